@@ -1,0 +1,8 @@
+# Dependencies only point downwards:
+# cli → study → render → radiosity → hierarchy → dm → visibility → raycast → scene → geometry → core
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(scene)
+add_subdirectory(raycast)
+add_subdirectory(render)
+add_subdirectory(cli)

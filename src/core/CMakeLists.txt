@@ -1,0 +1,1 @@
+penumbra_add_library(core SOURCES error.cpp log.cpp DEPS TBB::tbb)

@@ -1,0 +1,78 @@
+#pragma once
+/// The scene *description*: polygons with materials, light sources, cameras, exposure and solver
+/// defaults. No algorithms live here; later modules build runtime structures from it.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/rgb.h"
+#include "geometry/vec3.h"
+
+namespace penumbra {
+
+struct Material {
+  std::string name;
+  Rgb reflectance;  ///< Kd: diffuse reflectance, each channel in [0, 1)
+  Rgb emission;     ///< Ke: emitted radiosity in W/m² (0 for non-emitters)
+  bool isEmitter() const { return emission.maxComponent() > 0; }
+};
+
+/// A planar, convex-or-triangle polygon of the scene. Non-convex input faces are triangulated on load, so
+/// every Polygon is convex. Vertices are counter-clockwise seen from the side the normal points to.
+struct Polygon {
+  std::vector<Vec3> vertices;
+  Vec3 normal;           ///< unit normal (Newell)
+  double area = 0;       ///< m² (scene units²)
+  int material = -1;     ///< index into Scene::materials
+  std::string object;    ///< OBJ object/group name ("" if none)
+  int sourceLine = 0;    ///< 1-based line of the OBJ `f` statement this polygon came from
+};
+
+/// Pinhole camera description. `fovYDeg` is the full vertical field of view in degrees.
+struct CameraDesc {
+  std::string name = "main";
+  Vec3 position;
+  Vec3 lookAt;
+  Vec3 up{0, 1, 0};
+  double fovYDeg = 45;
+  int width = 512;
+  int height = 512;
+};
+
+/// Solver parameters a scene may suggest; unset ones use the solver's documented defaults.
+struct SolverDefaults {
+  std::optional<double> bfEps;          ///< BF refinement threshold (W/m² × form factor)
+  std::optional<double> minArea;        ///< minimum element area A_ε (scene units²)
+  std::optional<int> rays;              ///< rays per link for ray-cast visibility
+  std::optional<int> maxIterations;     ///< refine/solve iterations at most
+  std::optional<double> tolerance;      ///< τ: solve until max |ΔB| < τ max B
+};
+
+struct Scene {
+  std::string name;              ///< scene name (file stem of the JSON or OBJ)
+  std::string path;              ///< the file the user named
+  std::vector<Material> materials;
+  std::vector<Polygon> polygons;
+  std::vector<int> lights;       ///< indices of emitting polygons
+  std::vector<CameraDesc> cameras;
+  double exposure = 0;           ///< image scale 2^exposure applied to radiance before tone mapping
+  SolverDefaults solver;
+  std::vector<std::string> warnings;  ///< non-fatal findings of the loader, for `penumbra info`
+
+  bool isLight(int polygon) const { return materials[polygons[polygon].material].isEmitter(); }
+  const Material& materialOf(int polygon) const { return materials[polygons[polygon].material]; }
+  Bounds3 bounds() const;
+  double totalArea() const;
+  /// Number of distinct edges: unordered pairs of vertex positions (vertices welded by exact position).
+  int distinctEdgeCount() const;
+};
+
+/// Loads a scene from a JSON scene file (.json) or an OBJ/MTL file (.obj). Throws InputError naming the
+/// file and line on any bad input (docs/user-guide.md lists the checks). An OBJ without a JSON file gets
+/// a default camera framing the scene.
+Scene loadScene(const std::string& path);
+
+/// A camera that frames the scene's bounding box from the -z side (looking along +z), 512×512, 45°.
+CameraDesc defaultCamera(const Scene& scene);
+
+}  // namespace penumbra

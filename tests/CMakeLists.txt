@@ -1,0 +1,28 @@
+# One GoogleTest binary per module: tests/<module>/*.cpp → test_<module>, linked against penumbra_<module>.
+include(GoogleTest)
+set(PENUMBRA_TEST_DATA ${PROJECT_SOURCE_DIR})
+
+function(penumbra_add_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE penumbra_${module} GTest::gtest_main GTest::gmock penumbra_options)
+  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${module} PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                   PENUMBRA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(test_${module} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(module core geometry scene raycast render cli)
+  penumbra_add_module_tests(${module})
+endforeach()
+
+# Tests of the command-line program itself (exit codes, no output on bad input, ...) are shell scripts.
+file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${cli_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:penumbra> ${PROJECT_SOURCE_DIR}
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+endforeach()
