@@ -1,2 +1,2 @@
 penumbra_add_library(scene SOURCES scene.cpp load.cpp DEPS penumbra_geometry
-                     PRIVATE_DEPS tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)
+                     PRIVATE_DEPS tinyobjloader::tinyobjloader_double nlohmann_json::nlohmann_json)
