@@ -1,0 +1,37 @@
+# Penumbra: the two commands of the README, and a few helpers.
+#   make demo   install dependencies, build Release, run the main job on a shipped scene
+#   make test   install dependencies, build, run every test through ctest
+#   make asan   the same tests under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make bench  build and run the benchmarks
+JOBS ?= $(shell nproc)
+BUILD := build/release
+PENUMBRA := $(BUILD)/src/cli/penumbra
+
+.PHONY: all deps build demo test asan bench clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+build: deps
+	@cmake --preset release >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(PENUMBRA) render scenes/cornell_box/cornell_box.json --direct --out out/demo
+	@echo "demo: images in out/demo/ (open out/demo/main.png; out/demo/main.exr holds linear radiance)"
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+asan: deps
+	@cmake --preset asan >/dev/null
+	@cmake --build build/asan -j $(JOBS)
+	ctest --test-dir build/asan --output-on-failure -j $(JOBS)
+
+bench: build
+	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b --benchmark_repetitions=3 --benchmark_report_aggregates_only=true; done
+
+clean:
+	rm -rf build out
