@@ -1,3 +1,3 @@
-# placeholder until the render module lands
-add_library(penumbra_render INTERFACE)
-target_link_libraries(penumbra_render INTERFACE penumbra_raycast)
+penumbra_add_library(render SOURCES image.cpp tonemap.cpp camera.cpp renderer.cpp direct.cpp
+                     DEPS penumbra_raycast
+                     PRIVATE_DEPS PkgConfig::STB OpenEXR::OpenEXR TBB::tbb)

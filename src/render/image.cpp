@@ -1,0 +1,196 @@
+#include "render/image.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include "core/error.h"
+#include "render/tonemap.h"
+
+namespace penumbra {
+
+Image::Image(int width_, int height_) : width(width_), height(height_) {
+  PENUMBRA_CHECK(width_ >= 0 && height_ >= 0, "negative image size");
+  pixels.assign(static_cast<size_t>(width_) * static_cast<size_t>(height_), Rgb());
+}
+
+namespace {
+
+std::string errnoText() { return std::strerror(errno); }
+
+/// Creates a fresh, empty temporary file beside `path` (same directory, so the final rename stays on one
+/// file system and is atomic) and returns its name. The name is unique per process and call.
+std::string createTemporaryBeside(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  // Hidden name "<dir>/.<file>.tmp-<pid>-<n>" (appended piecewise: GCC 12 warns falsely on "." + string)
+  std::string stem(".");
+  stem += target.filename().string();
+  stem += ".tmp-";
+  stem += std::to_string(getpid());
+  stem += "-";
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const fs::path tmp = target.parent_path() / (stem + std::to_string(counter.fetch_add(1)));
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      return tmp.string();
+    }
+    if (errno != EEXIST) throw InputError(path, 0, "cannot write image: " + errnoText());
+  }
+  throw InputError(path, 0, "cannot write image: no free temporary file name");
+}
+
+/// Runs `write(tmp)` on a temporary file beside `path`, then renames it to `path`. On any failure the
+/// temporary is removed and InputError(path) thrown, so `path` is never left half-written.
+void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write) {
+  const std::string tmp = createTemporaryBeside(path);
+  try {
+    write(tmp);
+  } catch (const InputError&) {
+    std::remove(tmp.c_str());
+    throw;
+  } catch (const std::exception& e) {
+    std::remove(tmp.c_str());
+    throw InputError(path, 0, std::string("cannot write image: ") + e.what());
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = errnoText();
+    std::remove(tmp.c_str());
+    throw InputError(path, 0, "cannot write image: " + reason);
+  }
+}
+
+/// Writes a whole byte buffer to `file`, throwing InputError(reportedPath) on any short write.
+void writeBytes(const std::string& file, const std::vector<unsigned char>& bytes,
+                const std::string& reportedPath) {
+  std::FILE* f = std::fopen(file.c_str(), "wb");
+  if (!f) throw InputError(reportedPath, 0, "cannot write image: " + errnoText());
+  const size_t written = std::fwrite(bytes.data(), 1, bytes.size(), f);
+  const bool flushed = std::fflush(f) == 0;
+  const std::string reason = errnoText();
+  const bool closed = std::fclose(f) == 0;
+  if (written != bytes.size() || !flushed || !closed)
+    throw InputError(reportedPath, 0, "cannot write image: " + reason);
+}
+
+void appendBytes(void* context, void* data, int size) {
+  auto* out = static_cast<std::vector<unsigned char>*>(context);
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  out->insert(out->end(), bytes, bytes + size);
+}
+
+ImageFile readExr(const std::string& path) {
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    const long w = static_cast<long>(dw.max.x) - dw.min.x + 1;
+    const long h = static_cast<long>(dw.max.y) - dw.min.y + 1;
+    if (w <= 0 || h <= 0 || w > (1 << 20) || h > (1 << 20) || w * h > (1L << 28))
+      throw InputError(path, 0, "EXR image has an unsupported size");
+    // Read R, G, B as float into one interleaved buffer; absent channels are filled with 0
+    std::vector<float> rgb(static_cast<size_t>(w * h) * 3);
+    Imf::FrameBuffer fb;
+    const size_t xStride = 3 * sizeof(float);
+    const size_t yStride = xStride * static_cast<size_t>(w);
+    const char* names[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c)
+      fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, rgb.data() + c, dw, xStride, yStride, 1, 1, 0.0));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    ImageFile out;
+    out.isExr = true;
+    out.image = Image(static_cast<int>(w), static_cast<int>(h));
+    for (size_t i = 0; i < out.image.pixels.size(); ++i)
+      out.image.pixels[i] = Rgb(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
+    return out;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, 0, std::string("cannot read EXR image: ") + e.what());
+  }
+}
+
+ImageFile readPng(const std::string& path) {
+  int w = 0, h = 0, channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
+  if (!data) throw InputError(path, 0, std::string("cannot read PNG image: ") + stbi_failure_reason());
+  ImageFile out;
+  out.rgb8.assign(data, data + static_cast<size_t>(w) * static_cast<size_t>(h) * 3);
+  stbi_image_free(data);
+  out.image = inverseToneMap(w, h, out.rgb8, 0);
+  return out;
+}
+
+}  // namespace
+
+void writePng(const std::string& path, int width, int height, std::span<const uint8_t> rgb8) {
+  PENUMBRA_CHECK(width > 0 && height > 0, "PNG of zero size");
+  PENUMBRA_CHECK(rgb8.size() == static_cast<size_t>(width) * static_cast<size_t>(height) * 3,
+                 "byte count is not 3 × width × height");
+  // Encode in memory first: stb reports no reason on failure, and a file error must be ours to report
+  std::vector<unsigned char> bytes;
+  const int ok = stbi_write_png_to_func(appendBytes, &bytes, width, height, 3, rgb8.data(), 3 * width);
+  PENUMBRA_CHECK(ok != 0, "stb_image_write failed to encode a PNG in memory");
+  writeAtomically(path, [&](const std::string& tmp) { writeBytes(tmp, bytes, path); });
+}
+
+void writePng(const std::string& path, const Image& radiance, double exposure) {
+  const std::vector<uint8_t> rgb8 = toneMap(radiance, exposure);
+  writePng(path, radiance.width, radiance.height, rgb8);
+}
+
+void writeExr(const std::string& path, const Image& image) {
+  PENUMBRA_CHECK(image.width > 0 && image.height > 0, "EXR of zero size");
+  PENUMBRA_CHECK(image.pixels.size() == static_cast<size_t>(image.width) * static_cast<size_t>(image.height),
+                 "image size does not match its pixel count");
+  // Round to float once, interleaved, then hand OpenEXR three strided slices
+  std::vector<float> rgb(image.pixels.size() * 3);
+  for (size_t i = 0; i < image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = static_cast<float>(image.pixels[i][c]);
+  writeAtomically(path, [&](const std::string& tmp) {
+    Imf::Header header(image.width, image.height);
+    const char* names[3] = {"R", "G", "B"};
+    const size_t xStride = 3 * sizeof(float);
+    const size_t yStride = xStride * static_cast<size_t>(image.width);
+    Imf::FrameBuffer fb;
+    for (int c = 0; c < 3; ++c) {
+      header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+      fb.insert(names[c], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgb.data() + c), xStride, yStride));
+    }
+    Imf::OutputFile file(tmp.c_str(), header);
+    file.setFrameBuffer(fb);
+    file.writePixels(image.height);
+  });
+}
+
+ImageFile readImage(const std::string& path) {
+  // Recognise the format by its magic number
+  unsigned char magic[8] = {};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, 0, "cannot open image: " + errnoText());
+  const size_t n = std::fread(magic, 1, sizeof magic, f);
+  std::fclose(f);
+  static const unsigned char kExrMagic[4] = {0x76, 0x2f, 0x31, 0x01};
+  static const unsigned char kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (n >= 4 && std::memcmp(magic, kExrMagic, 4) == 0) return readExr(path);
+  if (n >= 8 && std::memcmp(magic, kPngMagic, 8) == 0) return readPng(path);
+  throw InputError(path, 0, "not a PNG or OpenEXR image");
+}
+
+}  // namespace penumbra
