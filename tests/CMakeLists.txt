@@ -15,7 +15,7 @@ function(penumbra_add_module_tests module)
   gtest_discover_tests(test_${module} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(module core geometry scene raycast render cli)
+foreach(module core geometry scene raycast hierarchy radiosity render cli)
   penumbra_add_module_tests(${module})
 endforeach()
 

@@ -1,0 +1,1 @@
+penumbra_add_library(hierarchy SOURCES mesh.cpp DEPS penumbra_scene)

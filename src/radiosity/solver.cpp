@@ -1,0 +1,362 @@
+#include "radiosity/solver.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "core/rng.h"
+#include "core/timer.h"
+
+namespace penumbra {
+namespace {
+
+/// n stratified sample positions in [0,1)²: a jittered √n × √n grid when n is a square, else N-rooks
+/// (one sample per row and per column of an n × n grid).
+void stratifiedSamples(int n, Rng& rng, std::vector<std::array<double, 2>>& out) {
+  out.resize(n);
+  const int side = static_cast<int>(std::lround(std::sqrt(static_cast<double>(n))));
+  if (side * side == n) {
+    for (int i = 0; i < n; ++i)
+      out[i] = {((i % side) + rng.uniform()) / side, ((i / side) + rng.uniform()) / side};
+    return;
+  }
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  for (int i = n - 1; i > 0; --i) std::swap(perm[i], perm[rng.nextU32() % static_cast<uint32_t>(i + 1)]);
+  for (int i = 0; i < n; ++i) out[i] = {(i + rng.uniform()) / n, (perm[i] + rng.uniform()) / n};
+}
+
+/// True when some corner of `b` lies strictly in front of the plane of polygon `a` (relative tolerance
+/// on the polygon size: touching and coplanar polygons do not see each other).
+bool facesTowards(const Polygon& a, const Polygon& b) {
+  const Vec3& o = a.vertices[0];
+  const double scale = std::sqrt(std::max(a.area, b.area));
+  for (const Vec3& v : b.vertices)
+    if (dot(a.normal, v - o) > 1e-9 * scale) return true;
+  return false;
+}
+
+}  // namespace
+
+Solver::Solver(Mesh& mesh, const RayCaster& caster, SolverOptions options)
+    : m_mesh(mesh), m_caster(caster), m_options(options) {
+  PENUMBRA_CHECK(m_options.rays >= 1, "rays per link must be at least 1");
+  const Scene& scene = mesh.scene();
+  for (const Polygon& p : scene.polygons) {
+    m_emission.push_back(scene.materials[p.material].emission);
+    m_reflectance.push_back(scene.materials[p.material].reflectance);
+  }
+}
+
+Link Solver::estimate(int receiver, int source, long* rays) const {
+  // F_pq ≈ A_q · (1/N) Σ_k V_k cosθ_p cosθ_q / (π r² + a), over N stratified pairs of points on the two
+  // elements: the disc approximation of each sample's share of q, times its visibility. a =
+  // (A_p + A_q) / (2N) keeps the kernel finite as r → 0 and symmetric in p and q, so that
+  // A_p F_pq = A_q F_qp exactly (the points of a pair do not depend on which one receives).
+  const Element& p = m_mesh.element(receiver);
+  const Element& q = m_mesh.element(source);
+  const Scene& scene = m_mesh.scene();
+  const Vec3& np = scene.polygons[p.polygon].normal;
+  const Vec3& nq = scene.polygons[q.polygon].normal;
+  const int n = m_options.rays;
+
+  // Sample points: generated for the lower element id first, so (p, q) and (q, p) get the same pairs.
+  const int lo = std::min(receiver, source), hi = std::max(receiver, source);
+  Rng rng(mixSeed(m_options.seed, static_cast<uint64_t>(lo), static_cast<uint64_t>(hi)));
+  std::vector<std::array<double, 2>> sLo, sHi;
+  stratifiedSamples(n, rng, sLo);
+  stratifiedSamples(n, rng, sHi);
+  std::vector<int> pairing(n);
+  std::iota(pairing.begin(), pairing.end(), 0);
+  for (int i = n - 1; i > 0; --i) std::swap(pairing[i], pairing[rng.nextU32() % static_cast<uint32_t>(i + 1)]);
+
+  const double a = (p.area + q.area) / (2.0 * n);
+  std::vector<double> kernel;
+  std::vector<Segment> segments;
+  kernel.reserve(n);
+  segments.reserve(n);
+  double unoccluded = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& uvLo = sLo[i];
+    const auto& uvHi = sHi[pairing[i]];
+    const Vec3 xLo = m_mesh.samplePoint(lo, uvLo[0], uvLo[1]);
+    const Vec3 xHi = m_mesh.samplePoint(hi, uvHi[0], uvHi[1]);
+    const Vec3& xp = receiver == lo ? xLo : xHi;
+    const Vec3& xq = receiver == lo ? xHi : xLo;
+    const Vec3 d = xq - xp;
+    const double r2 = lengthSquared(d);
+    if (r2 == 0) continue;
+    const double r = std::sqrt(r2);
+    const double cp = dot(np, d) / r, cq = -dot(nq, d) / r;
+    if (cp <= 0 || cq <= 0) continue;
+    const double k = cp * cq / (M_PI * r2 + a);
+    unoccluded += k;
+    kernel.push_back(k);
+    segments.push_back({xp, xq, p.polygon, q.polygon});
+  }
+
+  Link link;
+  link.receiver = receiver;
+  link.source = source;
+  link.unoccluded = q.area * unoccluded / n;
+  if (segments.empty()) return link;
+
+  // Visibility of each sample pair
+  std::unique_ptr<bool[]> blocked(new bool[segments.size()]);
+  m_caster.occluded(std::span<const Segment>(segments), std::span<bool>(blocked.get(), segments.size()));
+  if (rays) *rays += static_cast<long>(segments.size());
+  double visible = 0;
+  size_t blockedCount = 0;
+  for (size_t i = 0; i < segments.size(); ++i) {
+    if (blocked[i]) ++blockedCount;
+    else visible += kernel[i];
+  }
+  link.formFactor = q.area * visible / n;
+  link.cls = blockedCount == 0 ? LinkClass::Unoccluded
+                               : (blockedCount == segments.size() ? LinkClass::Occluded : LinkClass::Partial);
+  return link;
+}
+
+bool Solver::wantsRefinement(const Link& l) const {
+  if (m_radiosity[l.source].maxComponent() * l.formFactor < m_options.bfEps) return false;
+  return m_mesh.canSubdivide(l.receiver) || m_mesh.canSubdivide(l.source);
+}
+
+void Solver::initialLinks() {
+  const Scene& scene = m_mesh.scene();
+  const int n = m_mesh.rootCount();
+  // Candidate pairs of roots that face each other; receivers that reflect nothing gather nothing.
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < n; ++i) {
+    if (m_reflectance[i].maxComponent() == 0) continue;
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      if (facesTowards(scene.polygons[i], scene.polygons[j]) && facesTowards(scene.polygons[j], scene.polygons[i]))
+        pairs.emplace_back(m_mesh.root(i), m_mesh.root(j));
+    }
+  }
+  std::vector<Link> links(pairs.size());
+  std::vector<long> rays(pairs.size(), 0);
+  tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) { links[k] = estimate(pairs[k].first, pairs[k].second, &rays[k]); });
+  m_links.clear();
+  for (const Link& l : links)
+    if (l.unoccluded > 0) m_links.push_back(l);
+  m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
+}
+
+long Solver::refine() {
+  std::vector<Link> kept;
+  kept.reserve(m_links.size());
+  std::vector<std::pair<int, int>> work;
+  long newLinks = 0;
+
+  // Splits link l by subdividing the larger of its two elements that may be split; children inherit the
+  // parent's radiosity so the criterion can be evaluated on the new links in this same pass.
+  auto split = [&](const Link& l, std::vector<std::pair<int, int>>& out) {
+    const bool canR = m_mesh.canSubdivide(l.receiver), canS = m_mesh.canSubdivide(l.source);
+    const bool splitReceiver =
+        canR && (!canS || m_mesh.element(l.receiver).area >= m_mesh.element(l.source).area);
+    const int e = splitReceiver ? l.receiver : l.source;
+    const bool fresh = m_mesh.element(e).isLeaf();
+    const int first = m_mesh.subdivide(e);
+    const int count = m_mesh.element(e).childCount;
+    if (fresh) {
+      m_radiosity.resize(m_mesh.elementCount());
+      m_gathered.resize(m_mesh.elementCount());
+      for (int c = first; c < first + count; ++c) m_radiosity[c] = m_radiosity[e];
+    }
+    for (int c = first; c < first + count; ++c) out.emplace_back(splitReceiver ? c : l.receiver, splitReceiver ? l.source : c);
+  };
+
+  for (const Link& l : m_links) {
+    if (wantsRefinement(l)) split(l, work);
+    else kept.push_back(l);
+  }
+  // Breadth-first: estimate a whole generation in parallel, then decide serially in a fixed order, so the
+  // result does not depend on the number of threads.
+  while (!work.empty()) {
+    std::vector<Link> estimates(work.size());
+    std::vector<long> rays(work.size(), 0);
+    tbb::parallel_for(size_t(0), work.size(),
+                      [&](size_t k) { estimates[k] = estimate(work[k].first, work[k].second, &rays[k]); });
+    m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
+    std::vector<std::pair<int, int>> next;
+    for (const Link& l : estimates) {
+      if (l.unoccluded <= 0) continue;  // the two elements do not see each other at all
+      if (wantsRefinement(l)) {
+        split(l, next);
+      } else {
+        kept.push_back(l);
+        ++newLinks;
+      }
+    }
+    work.swap(next);
+  }
+  // Group links by receiver (gather order), deterministically.
+  std::sort(kept.begin(), kept.end(), [](const Link& a, const Link& b) {
+    return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
+  });
+  m_links.swap(kept);
+  return newLinks;
+}
+
+IterationRecord Solver::solve() {
+  IterationRecord rec;
+  const int count = m_mesh.elementCount();
+  m_radiosity.resize(count);
+  m_gathered.resize(count);
+  // Receiver ranges of the (sorted) link list.
+  std::vector<size_t> begin(count + 1, 0);
+  for (const Link& l : m_links) ++begin[l.receiver + 1];
+  for (int e = 0; e < count; ++e) begin[e + 1] += begin[e];
+
+  std::vector<Rgb> previous;
+  for (int sweep = 0; sweep < m_options.maxSweeps; ++sweep) {
+    // Gather: H_p = Σ_links F_pq B_q with the radiosities of the previous sweep (Jacobi).
+    tbb::parallel_for(0, count, [&](int e) {
+      Rgb h;
+      for (size_t k = begin[e]; k < begin[e + 1]; ++k) h += m_radiosity[m_links[k].source] * m_links[k].formFactor;
+      m_gathered[e] = h;
+    });
+    // Push/pull: irradiance down to the leaves, B = E + ρ H there, area-weighted means back up.
+    previous = m_radiosity;
+    auto pushPull = [&](auto&& self, int e, const Rgb& down) -> Rgb {
+      const Element& el = m_mesh.element(e);
+      const Rgb h = down + m_gathered[e];
+      Rgb b;
+      if (el.isLeaf()) {
+        b = m_emission[el.polygon] + m_reflectance[el.polygon] * h;
+      } else {
+        for (int c = el.firstChild; c < el.firstChild + el.childCount; ++c)
+          b += self(self, c, h) * (m_mesh.element(c).area / el.area);
+      }
+      m_radiosity[e] = b;
+      return b;
+    };
+    tbb::parallel_for(0, m_mesh.rootCount(), [&](int r) { pushPull(pushPull, m_mesh.root(r), Rgb()); });
+    // Convergence of the solve: max |ΔB| over the leaves against τ · max B.
+    double maxDelta = 0, maxB = 0;
+    for (int e = 0; e < count; ++e) {
+      if (!m_mesh.element(e).isLeaf()) continue;
+      const Rgb d = m_radiosity[e] - previous[e];
+      maxDelta = std::max({maxDelta, std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)});
+      maxB = std::max(maxB, m_radiosity[e].maxComponent());
+    }
+    rec.sweeps = sweep + 1;
+    rec.maxDeltaB = maxDelta;
+    if (maxDelta <= m_options.tolerance * maxB) break;
+  }
+  return rec;
+}
+
+void Solver::run(const std::function<void(const IterationRecord&)>& onIteration) {
+  Timer total;
+  m_stats = {};
+  // Before the first refinement only the emitters have radiosity.
+  m_radiosity.assign(m_mesh.elementCount(), Rgb());
+  m_gathered.assign(m_mesh.elementCount(), Rgb());
+  for (int r = 0; r < m_mesh.rootCount(); ++r) m_radiosity[m_mesh.root(r)] = m_emission[m_mesh.element(m_mesh.root(r)).polygon];
+
+  Timer phase;
+  initialLinks();
+  m_stats.linkSeconds = phase.seconds();
+  long initial = static_cast<long>(m_links.size());
+
+  for (int it = 1; it <= m_options.maxIterations; ++it) {
+    const long raysBefore = m_stats.rays;
+    phase.reset();
+    long created = refine() + (it == 1 ? initial : 0);
+    const double refineSeconds = phase.seconds();
+    phase.reset();
+    IterationRecord rec = solve();
+    rec.solveSeconds = phase.seconds();
+    rec.refineSeconds = refineSeconds;
+    rec.iteration = it;
+    rec.links = static_cast<long>(m_links.size());
+    rec.leaves = m_mesh.leafCount();
+    rec.newLinks = created;
+    rec.rays = m_stats.rays - raysBefore;
+    rec.seconds = total.seconds();
+    m_stats.refineSeconds += rec.refineSeconds;
+    m_stats.solveSeconds += rec.solveSeconds;
+    m_stats.iterations.push_back(rec);
+    if (m_options.progress)
+      logInfo("iteration " + std::to_string(it) + ": " + std::to_string(rec.leaves) + " leaves, " +
+              std::to_string(rec.links) + " links (" + std::to_string(rec.newLinks) + " new), " +
+              std::to_string(rec.sweeps) + " sweeps, " + std::to_string(rec.seconds).substr(0, 6) + " s");
+    if (onIteration) onIteration(rec);
+    if (created == 0) {
+      m_stats.converged = true;
+      break;
+    }
+  }
+  m_stats.totalSeconds = total.seconds();
+}
+
+std::vector<Rgb> Solver::vertexRadiosity() const {
+  const int nv = m_mesh.vertexCount();
+  std::vector<Rgb> sum(nv);
+  std::vector<double> weight(nv, 0);
+  std::vector<int> leaves = m_mesh.leaves();
+  for (int e : leaves) {
+    const Element& el = m_mesh.element(e);
+    for (int k = 0; k < el.cornerCount; ++k) {
+      sum[el.corners[k]] += m_radiosity[e] * el.area;
+      weight[el.corners[k]] += el.area;
+    }
+  }
+  std::vector<Rgb> out(nv);
+  for (int v = 0; v < nv; ++v) out[v] = weight[v] > 0 ? sum[v] / weight[v] : Rgb();
+  // T-vertices: a midpoint on the edge of an unsplit leaf takes the linear interpolation along that edge
+  // (coarse leaves first, so chains over several levels resolve).
+  std::stable_sort(leaves.begin(), leaves.end(),
+                   [&](int a, int b) { return m_mesh.element(a).depth < m_mesh.element(b).depth; });
+  auto anchor = [&](auto&& self, int a, int b) -> void {
+    const int m = m_mesh.findMidpoint(a, b);
+    if (m < 0) return;
+    out[m] = (out[a] + out[b]) * 0.5;
+    self(self, a, m);
+    self(self, m, b);
+  };
+  for (int e : leaves) {
+    const Element& el = m_mesh.element(e);
+    for (int k = 0; k < el.cornerCount; ++k) anchor(anchor, el.corners[k], el.corners[(k + 1) % el.cornerCount]);
+  }
+  return out;
+}
+
+Rgb Solver::radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vertexValues) const {
+  const int leaf = m_mesh.locateLeaf(polygon, p);
+  std::array<double, 4> w;
+  const int n = m_mesh.cornerWeights(leaf, p, w);
+  if (n == 0) return m_radiosity[leaf];
+  Rgb b;
+  for (int k = 0; k < n; ++k) b += vertexValues[m_mesh.element(leaf).corners[k]] * w[k];
+  return b;
+}
+
+Rgb Solver::totalPower() const {
+  Rgb p;
+  for (int e = 0; e < m_mesh.elementCount(); ++e)
+    if (m_mesh.element(e).isLeaf()) p += m_radiosity[e] * m_mesh.element(e).area;
+  return p;
+}
+
+Rgb Solver::emittedPower() const {
+  Rgb p;
+  const Scene& scene = m_mesh.scene();
+  for (size_t i = 0; i < scene.polygons.size(); ++i) p += m_emission[i] * scene.polygons[i].area;
+  return p;
+}
+
+long Solver::linkCount(LinkClass c) const {
+  return std::count_if(m_links.begin(), m_links.end(), [c](const Link& l) { return l.cls == c; });
+}
+
+}  // namespace penumbra

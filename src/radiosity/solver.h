@@ -1,0 +1,114 @@
+#pragma once
+/// Hierarchical radiosity (Hanrahan, Salzman & Aupperle 1991) on a Mesh: links with form-factor
+/// estimates, BF refinement with a minimum area, gather, push/pull, and the refine/solve iterations.
+/// docs/algorithms.md describes the algorithm as implemented; the formulas are quoted below.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/rgb.h"
+#include "hierarchy/mesh.h"
+#include "raycast/ray_caster.h"
+
+namespace penumbra {
+
+struct SolverOptions {
+  /// ε_BF: a link p←q is refined while max_channel(B_q) · F_pq ≥ bfEps (W/m², irradiance at p).
+  double bfEps = 0.02;
+  /// A_ε: elements are split only while their children would be at least this large (scene units²).
+  double minArea = 1e-3;
+  /// Shadow rays per link (jittered stratified pairs of points on the two elements).
+  int rays = 16;
+  /// Refine/solve iterations at most; the run converges earlier when an iteration adds no link.
+  int maxIterations = 12;
+  /// τ: the solve of each iteration stops when max |ΔB| < τ · max B over the leaves.
+  double tolerance = 1e-3;
+  /// Cap on the gather/push-pull sweeps of one solve.
+  int maxSweeps = 500;
+  uint64_t seed = 1;
+  bool progress = true;  ///< progress line on stderr for long runs
+};
+
+enum class LinkClass : uint8_t { Unoccluded, Partial, Occluded };
+
+/// Energy flows from `source` to `receiver`: the receiver gathers F · B_source (irradiance, W/m²).
+struct Link {
+  int receiver = -1;
+  int source = -1;
+  double formFactor = 0;   ///< F_receiver→source with visibility, the fraction of the receiver's view
+  double unoccluded = 0;   ///< the same estimate without visibility
+  LinkClass cls = LinkClass::Unoccluded;
+};
+
+struct IterationRecord {
+  int iteration = 0;
+  long links = 0;
+  long leaves = 0;
+  long newLinks = 0;       ///< links created by refinement in this iteration
+  long rays = 0;           ///< shadow rays cast in this iteration
+  int sweeps = 0;          ///< gather/push-pull sweeps of the solve
+  double maxDeltaB = 0;    ///< max |ΔB| of the last sweep (W/m²)
+  double refineSeconds = 0;
+  double solveSeconds = 0;
+  double seconds = 0;      ///< wall time since the start of the run
+};
+
+struct SolverStats {
+  std::vector<IterationRecord> iterations;
+  bool converged = false;
+  double linkSeconds = 0;    ///< initial linking
+  double refineSeconds = 0;
+  double solveSeconds = 0;
+  double totalSeconds = 0;
+  long rays = 0;
+};
+
+class Solver {
+ public:
+  /// `mesh` must outlive the solver; the solver subdivides it. `caster` answers the visibility queries.
+  Solver(Mesh& mesh, const RayCaster& caster, SolverOptions options);
+
+  /// Runs initial linking and the refine/solve iterations. `onIteration` (optional) is called after each
+  /// iteration, e.g. to render the intermediate solution.
+  void run(const std::function<void(const IterationRecord&)>& onIteration = {});
+
+  const Mesh& mesh() const { return m_mesh; }
+  const SolverStats& stats() const { return m_stats; }
+  const SolverOptions& options() const { return m_options; }
+  const std::vector<Link>& links() const { return m_links; }
+
+  /// Radiosity of element e (W/m²): leaves their own, inner nodes the area-weighted mean of children.
+  const Rgb& radiosity(int e) const { return m_radiosity[e]; }
+  /// Radiosity at every mesh vertex for display: the area-weighted mean of the leaves around it, T-vertices
+  /// (midpoints on an unsplit neighbour's edge) set to the linear interpolation along that edge so that
+  /// interpolated shading has no cracks. Indexed by Mesh vertex.
+  std::vector<Rgb> vertexRadiosity() const;
+  /// Interpolated radiosity at point p of polygon `polygon`.
+  Rgb radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vertexValues) const;
+
+  /// Σ_leaves A·B (W), per channel, and Σ over emitters of A·Ke.
+  Rgb totalPower() const;
+  Rgb emittedPower() const;
+  long linkCount(LinkClass c) const;
+
+  /// The estimate of link receiver ← source, as refinement computes it (deterministic in the pair).
+  Link estimate(int receiver, int source, long* rays = nullptr) const;
+
+ private:
+  void initialLinks();
+  long refine();   ///< one refinement pass over all links with the current B; returns new links
+  IterationRecord solve();
+  bool wantsRefinement(const Link& l) const;
+
+  Mesh& m_mesh;
+  const RayCaster& m_caster;
+  SolverOptions m_options;
+  std::vector<Link> m_links;
+  std::vector<Rgb> m_radiosity;   ///< per element
+  std::vector<Rgb> m_gathered;    ///< per element, irradiance gathered over its own links
+  std::vector<Rgb> m_emission;    ///< per polygon
+  std::vector<Rgb> m_reflectance; ///< per polygon
+  SolverStats m_stats;
+};
+
+}  // namespace penumbra

@@ -1,0 +1,185 @@
+// Hierarchical radiosity with ray-cast visibility against known answers and properties.
+#include <gtest/gtest.h>
+
+#include "radiosity/solver.h"
+#include "support/build_scene.h"
+
+using namespace penumbra;
+using namespace penumbra::testing;
+
+namespace {
+
+/// Area-weighted mean radiosity of polygon `poly`'s leaves (its root's pulled value).
+Rgb meanRadiosity(const Solver& s, int poly) { return s.radiosity(s.mesh().root(poly)); }
+
+SolverOptions fineOptions() {
+  SolverOptions o;
+  o.bfEps = 1e-4;
+  o.minArea = 1e-3;
+  o.rays = 16;
+  o.tolerance = 1e-6;
+  o.maxIterations = 10;
+  o.progress = false;
+  return o;
+}
+
+TEST(Solver, ParallelSquaresMatchHowellC11) {
+  // Unit squares at distance 1: F12 = 0.199825 (Howell C-11); receiver B = ρ F12 Ke.
+  Scene s;
+  const int emit = addMaterial(s, Rgb(0.0), Rgb(1.0));
+  const int recv = addMaterial(s, Rgb(0.5));
+  addRectZ(s, 0, 1, 0, 1, 1, false, emit);
+  addRectZ(s, 0, 1, 0, 1, 0, true, recv);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  Solver solver(mesh, caster, fineOptions());
+  solver.run();
+  EXPECT_TRUE(solver.stats().converged);
+  // 1%: the tolerance; the estimator's quadrature error here is a few 0.1%.
+  EXPECT_NEAR(meanRadiosity(solver, 1).g, 0.5 * 0.199825, 0.01 * 0.5 * 0.199825);
+  EXPECT_GT(mesh.leafCount(), 2);  // it refined
+}
+
+TEST(Solver, PerpendicularSquaresMatchHowellC14) {
+  // Unit squares sharing an edge at a right angle: F = 0.200044 (Howell C-14, w = h = l = 1).
+  Scene s;
+  const int emit = addMaterial(s, Rgb(0.0), Rgb(1.0));
+  const int recv = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}}, emit);  // x = 0, facing +x
+  addRectZ(s, 0, 1, 0, 1, 0, true, recv);
+  Mesh mesh = Mesh::fromScene(s, 1e-4);
+  RayCaster caster(s);
+  SolverOptions o = fineOptions();
+  o.minArea = 1e-4;  // the kernel is singular along the shared edge: fine elements there
+  o.bfEps = 1e-3;    // (measured: -0.46% at these settings, -1.2% with A_ε = 1e-3)
+  Solver solver(mesh, caster, o);
+  solver.run();
+  EXPECT_NEAR(meanRadiosity(solver, 1).g, 0.5 * 0.200044, 0.01 * 0.5 * 0.200044);
+}
+
+TEST(Solver, ClosedBoxEnergyBalance) {
+  // In a closed enclosure of uniform reflectance ρ: Σ A_i B_i = Φ_e / (1 − ρ).
+  const double rho = 0.5, ke = 9.0;
+  Scene s = closedBox(rho, ke);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  SolverOptions o = fineOptions();
+  o.bfEps = 1e-2;
+  Solver solver(mesh, caster, o);
+  solver.run();
+  const double emitted = ke / 9.0;  // the lamp is one ninth of the unit ceiling
+  EXPECT_NEAR(solver.emittedPower().g, emitted, 1e-12);
+  EXPECT_NEAR(solver.totalPower().g, emitted / (1 - rho), 0.03 * emitted / (1 - rho));
+}
+
+TEST(Solver, FormFactorEstimatesAreReciprocal) {
+  Scene s = closedBox(0.5, 1.0);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  for (int r = 0; r < mesh.rootCount(); ++r) mesh.subdivide(mesh.root(r));
+  RayCaster caster(s);
+  Solver solver(mesh, caster, fineOptions());
+  int checked = 0;
+  for (int p = 0; p < mesh.elementCount(); p += 3)
+    for (int q = 1; q < mesh.elementCount(); q += 5) {
+      if (mesh.element(p).polygon == mesh.element(q).polygon) continue;
+      const Link pq = solver.estimate(p, q), qp = solver.estimate(q, p);
+      const double a = mesh.element(p).area * pq.formFactor, b = mesh.element(q).area * qp.formFactor;
+      EXPECT_NEAR(a, b, 1e-12 * std::max(a, b) + 1e-300);  // exact up to rounding by construction
+      EXPECT_EQ(pq.cls, qp.cls);
+      checked += pq.formFactor > 0 ? 1 : 0;
+    }
+  EXPECT_GT(checked, 50);
+}
+
+TEST(Solver, PushPullConservesAreaWeightedRadiosity) {
+  Scene s = closedBox(0.6, 3.0);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  SolverOptions o = fineOptions();
+  o.bfEps = 5e-3;
+  Solver solver(mesh, caster, o);
+  solver.run();
+  int inner = 0;
+  for (int e = 0; e < mesh.elementCount(); ++e) {
+    const Element& el = mesh.element(e);
+    if (el.isLeaf()) continue;
+    Rgb sum;
+    for (int c = el.firstChild; c < el.firstChild + el.childCount; ++c)
+      sum += solver.radiosity(c) * mesh.element(c).area;
+    EXPECT_NEAR(sum.g, solver.radiosity(e).g * el.area, 1e-12 * (1 + sum.g));
+    ++inner;
+  }
+  EXPECT_GT(inner, 10);
+  // And the roots' A·B sums to the leaves' total power.
+  Rgb roots;
+  for (int r = 0; r < mesh.rootCount(); ++r) roots += solver.radiosity(mesh.root(r)) * mesh.element(mesh.root(r)).area;
+  EXPECT_NEAR(roots.r, solver.totalPower().r, 1e-12 * roots.r);
+}
+
+TEST(Solver, SmallerBfEpsNeverGivesFewerLeaves) {
+  long previous = 0;
+  for (double eps : {0.5, 0.1, 0.02, 0.005}) {
+    Scene s = closedBox(0.5, 9.0);
+    Mesh mesh = Mesh::fromScene(s, 1e-3);
+    RayCaster caster(s);
+    SolverOptions o = fineOptions();
+    o.bfEps = eps;
+    Solver solver(mesh, caster, o);
+    solver.run();
+    EXPECT_GE(mesh.leafCount(), previous) << "bf_eps " << eps;
+    previous = mesh.leafCount();
+  }
+  EXPECT_GT(previous, 100);
+}
+
+TEST(Solver, SameSeedSameSolution) {
+  Scene s = closedBox(0.5, 9.0);
+  std::vector<Rgb> first;
+  for (int run = 0; run < 2; ++run) {
+    Mesh mesh = Mesh::fromScene(s, 1e-3);
+    RayCaster caster(s);
+    SolverOptions o = fineOptions();
+    o.bfEps = 0.01;
+    Solver solver(mesh, caster, o);
+    solver.run();
+    std::vector<Rgb> b;
+    for (int e = 0; e < mesh.elementCount(); ++e) b.push_back(solver.radiosity(e));
+    if (run == 0) first = b;
+    else EXPECT_EQ(first, b);  // bitwise: the parallel refinement decides in a fixed order
+  }
+}
+
+TEST(Solver, VertexRadiosityIsContinuousAcrossTVertices) {
+  // Interpolated radiosity at points on both sides of every leaf edge must agree.
+  Scene s = closedBox(0.5, 9.0);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  SolverOptions o = fineOptions();
+  o.bfEps = 0.01;
+  Solver solver(mesh, caster, o);
+  solver.run();
+  const std::vector<Rgb> vv = solver.vertexRadiosity();
+  int checked = 0;
+  for (int e : mesh.leaves()) {
+    const Element& el = mesh.element(e);
+    for (int k = 0; k < el.cornerCount; ++k) {
+      const Vec3 a = mesh.vertex(el.corners[k]), b = mesh.vertex(el.corners[(k + 1) % el.cornerCount]);
+      for (double t : {0.3, 0.61}) {
+        const Vec3 x = lerp(a, b, t);
+        const Vec3 inward = normalize(mesh.element(e).centroid - x) * 1e-9;
+        const Vec3 outward = inward * -1.0;
+        const Rgb in = solver.radiosityAt(el.polygon, x + inward, vv);
+        const Rgb out = solver.radiosityAt(el.polygon, x + outward, vv);
+        const Polygon& poly = s.polygons[el.polygon];
+        // Skip edges on the polygon boundary (the outward point leaves the polygon).
+        if (mesh.locateLeaf(el.polygon, x + outward) == e) continue;
+        (void)poly;
+        EXPECT_NEAR(in.g, out.g, 1e-6 * (1 + in.g));
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+}  // namespace
