@@ -3,6 +3,8 @@
 /// and batched, safe to call from many threads at once (the Embree scene is read-only after build).
 /// Float precision only: use it for sampled visibility and for finding candidates, never for exact
 /// decisions.
+#include <cmath>
+#include <cstdint>
 #include <memory>
 #include <span>
 
@@ -13,8 +15,17 @@ namespace penumbra {
 
 struct Hit {
   int polygon = -1;  ///< index into Scene::polygons, -1 when nothing was hit
-  double t = 0;      ///< distance along the (normalised) ray direction
-  Vec3 point;
+  double t = 0;      ///< ray parameter of the hit, in units of |dir| (the distance when dir is unit)
+  Vec3 point;        ///< origin + t·dir, evaluated in double
+};
+
+/// One closest-hit query of a batch: origin + t·dir with t in (tMin, tMax], skipping polygon `ignore`.
+struct Ray {
+  Vec3 origin;
+  Vec3 dir;
+  double tMin = 0;
+  double tMax = INFINITY;
+  int ignore = -1;
 };
 
 /// A shadow segment from `from` to `to`. The polygons `ignoreA` / `ignoreB` (or -1) are not counted as
@@ -26,26 +37,65 @@ struct Segment {
   int ignoreB = -1;
 };
 
+/// Float margin of shadow segments, relative to the largest coordinate magnitude of the scene: 64 float
+/// ulps. Embree rounds the end points to float (½ ulp each) and evaluates the hit distance in float, so a
+/// polygon touching an end point (a box standing on the floor, a light set into the ceiling) is crossed
+/// within a few ulps of the end; tol::kRayEpsilon × diagonal (1e-7) is only 1–2 ulps and lets such
+/// crossings through as false occlusions. 64 ulps covers crossings down to ~5° between the segment and
+/// the touching polygon. (Candidate for geometry/tolerances.h.)
+inline constexpr double kRayFloatMargin = 64 * 0x1.0p-24;
+
+/// Construction options.
+struct RayCasterOptions {
+  /// Shadow segments stop this far (absolute, scene units) from either end, on top of ignoring the end
+  /// polygons; < 0 means the default max(tol::kRayEpsilon × scene diagonal, kRayFloatMargin × largest
+  /// |coordinate|).
+  double segmentEpsilon = -1;
+};
+
 class RayCaster {
  public:
-  explicit RayCaster(const Scene& scene);
+  /// Builds one Embree BVH (high quality, robust/watertight traversal) over all Scene::polygons, each
+  /// fan-triangulated. O(n log n) in the number of triangles; a few ms for 10^4 triangles.
+  explicit RayCaster(const Scene& scene, const RayCasterOptions& options = {});
   ~RayCaster();
   RayCaster(const RayCaster&) = delete;
   RayCaster& operator=(const RayCaster&) = delete;
 
   /// Closest hit along origin + t·dir (dir need not be unit), t in (tMin, tMax] measured in units of
-  /// |dir|, skipping polygon `ignore`. Returns Hit{polygon = -1} on a miss.
+  /// |dir|, skipping polygon `ignore`. Returns Hit{polygon = -1} on a miss. Precondition: tMin >= 0.
+  /// A ray lying in the plane of a polygon does not hit it (Embree rejects a zero determinant); a ray
+  /// through an edge or vertex shared by two triangles or polygons hits one of them (watertight).
   Hit closestHit(const Vec3& origin, const Vec3& dir, double tMin = 0, double tMax = INFINITY,
                  int ignore = -1) const;
 
-  /// True when something other than the ignored polygons blocks the open segment.
+  /// True when something other than the ignored polygons blocks the open segment, minus
+  /// segmentEpsilon() at each end. Segments shorter than 2 × segmentEpsilon() are never occluded.
   bool occluded(const Segment& s) const;
 
-  /// Batched occlusion: out[i] = occluded(segments[i]). Uses Embree's packet/stream path.
+  /// Batched occlusion: out[i] = occluded(segments[i]). Uses Embree's 16-wide packets.
+  /// Precondition: out.size() == segments.size().
   void occluded(std::span<const Segment> segments, std::span<bool> out) const;
 
-  /// Batched closest hit.
+  /// Batched closest hit: out[i] = closestHit(origins[i], dirs[i]).
+  /// Precondition: equal sizes.
   void closestHit(std::span<const Vec3> origins, std::span<const Vec3> dirs, std::span<Hit> out) const;
+
+  /// Batched closest hit with per-ray ranges and ignored polygon: out[i] = closestHit(rays[i]...).
+  void closestHit(std::span<const Ray> rays, std::span<Hit> out) const;
+
+  /// Number of rays given to Embree since construction (all queries, all threads). Relaxed: exact once
+  /// the queries have returned, approximate while they run. O(number of counter shards).
+  uint64_t raysCast() const;
+
+  /// The absolute end margin of shadow segments, in scene units (see RayCasterOptions).
+  double segmentEpsilon() const;
+
+  /// Number of triangles in the BVH (after fan triangulation).
+  int triangleCount() const;
+
+  /// Wall-clock seconds the BVH build (rtcCommitScene) took.
+  double buildSeconds() const;
 
  private:
   struct Impl;

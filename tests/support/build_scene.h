@@ -8,7 +8,12 @@
 namespace penumbra::testing {
 
 inline int addMaterial(Scene& s, const Rgb& kd, const Rgb& ke = Rgb()) {
-  s.materials.push_back({std::string("m") + std::to_string(s.materials.size()), kd, ke});
+  Material m;
+  m.name = "m";
+  m.name += std::to_string(s.materials.size());  // (GCC 12 -Wrestrict false positive on operator+)
+  m.reflectance = kd;
+  m.emission = ke;
+  s.materials.push_back(m);
   return static_cast<int>(s.materials.size()) - 1;
 }
 
