@@ -16,5 +16,7 @@ struct Command {
 
 Command addInfoCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
+Command addSolveCommand(CLI::App& app);
+Command addCompareCommand(CLI::App& app);
 
 }  // namespace penumbra::cli

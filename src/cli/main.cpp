@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   const std::vector<penumbra::cli::Command> commands = {
       penumbra::cli::addInfoCommand(app),
       penumbra::cli::addRenderCommand(app),
+      penumbra::cli::addSolveCommand(app),
+      penumbra::cli::addCompareCommand(app),
   };
 
   try {

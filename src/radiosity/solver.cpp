@@ -240,13 +240,14 @@ IterationRecord Solver::solve() {
       return b;
     };
     tbb::parallel_for(0, m_mesh.rootCount(), [&](int r) { pushPull(pushPull, m_mesh.root(r), Rgb()); });
-    // Convergence of the solve: max |ΔB| over the leaves against τ · max B.
+    // Convergence of the solve: max |ΔB| over the leaves against τ · max B, with B the reflected
+    // radiosity B − E (the emitters' own Ke would otherwise make τ meaningless for the light that matters).
     double maxDelta = 0, maxB = 0;
     for (int e = 0; e < count; ++e) {
       if (!m_mesh.element(e).isLeaf()) continue;
       const Rgb d = m_radiosity[e] - previous[e];
       maxDelta = std::max({maxDelta, std::fabs(d.r), std::fabs(d.g), std::fabs(d.b)});
-      maxB = std::max(maxB, m_radiosity[e].maxComponent());
+      maxB = std::max(maxB, (m_radiosity[e] - m_emission[m_mesh.element(e).polygon]).maxComponent());
     }
     rec.sweeps = sweep + 1;
     rec.maxDeltaB = maxDelta;

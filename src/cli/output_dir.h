@@ -1,0 +1,26 @@
+#pragma once
+/// The output folder of a command: created only once all input has been validated, so bad input leaves
+/// nothing behind.
+#include <filesystem>
+#include <string>
+
+#include "core/error.h"
+
+namespace penumbra::cli {
+
+/// Creates `dir` (and parents) if needed; throws InputError naming it if that fails or it is a file.
+inline std::string prepareOutputDir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) throw InputError(dir, 0, "cannot create output folder");
+  return dir;
+}
+
+/// File names of the images of camera k: the first camera's are image.png, image.exr, mesh.png; the
+/// others' carry the camera name (image_<name>.png, ...).
+inline std::string cameraFile(const std::string& stem, int k, const std::string& cameraName,
+                              const std::string& ext) {
+  return k == 0 ? stem + ext : stem + "_" + cameraName + ext;
+}
+
+}  // namespace penumbra::cli
