@@ -19,10 +19,17 @@ foreach(module core geometry scene raycast hierarchy radiosity render cli)
   penumbra_add_module_tests(${module})
 endforeach()
 
-# Tests of the command-line program itself (exit codes, no output on bad input, ...) are shell scripts.
-file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+# Tests of the command-line program itself (exit codes, no output on bad input, files read back by
+# independent readers) are shell and Python scripts (Debian's /usr/bin/python3, standard library only).
+file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.py)
 foreach(script ${cli_scripts})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:penumbra> ${PROJECT_SOURCE_DIR}
+  get_filename_component(ext ${script} EXT)
+  if(ext STREQUAL ".py")
+    set(interpreter /usr/bin/python3)
+  else()
+    set(interpreter bash)
+  endif()
+  add_test(NAME cli.${name} COMMAND ${interpreter} ${script} $<TARGET_FILE:penumbra> ${PROJECT_SOURCE_DIR}
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
