@@ -19,8 +19,9 @@ build: deps
 	@cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(PENUMBRA) render scenes/cornell_box/cornell_box.json --direct --out out/demo
-	@echo "demo: images in out/demo/ (open out/demo/main.png; out/demo/main.exr holds linear radiance)"
+	$(PENUMBRA) render scenes/cornell_box/cornell_box.json --direct --out out/demo/cornell_direct
+	$(PENUMBRA) solve scenes/desk_chair/desk_chair.json --mesh quadtree --visibility rays --out out/demo/desk_chair
+	@echo "demo: out/demo/cornell_direct/image.png (direct light), out/demo/desk_chair/image.png and mesh.png (QT/RT solution)"
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
