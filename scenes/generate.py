@@ -372,6 +372,13 @@ def provisional_solver(scene, receiver_area, light_distance, leaves=3000, rays=1
     return {"bf_eps": bf, "min_area": ma, "rays": rays, "max_iterations": 12, "tolerance": 0.001}, a_tot
 
 
+def tuned(solver, bf_eps, min_area, leaves):
+    """Parameters tuned by running `penumbra solve` (QT/RT): about the paper's leaf count."""
+    out = dict(solver)
+    out.update({"bf_eps": bf_eps, "min_area": min_area, "tuned_leaves": leaves})
+    return out
+
+
 def fnum(x, d=4):
     return ("%%.%dg" % d) % x
 
@@ -405,6 +412,12 @@ def lights_block(scene):
 
 
 def solver_block(solver, a_tot, dist, floor_area):
+    if "tuned_leaves" in solver:
+        return ("Solver parameters: `bf_eps` = %s, `min_area` = %s m², `rays` = %d, `max_iterations` = %d, "
+                "`tolerance` = %s, tuned with `penumbra solve --mesh quadtree --visibility rays` so that QT/RT "
+                "converges with about the paper's number of leaves (%d leaves measured)." % (
+                    solver["bf_eps"], solver["min_area"], solver["rays"], solver["max_iterations"],
+                    solver["tolerance"], solver["tuned_leaves"]))
     return ("Solver parameters (**provisional**, to be tuned once the solver runs): `bf_eps` = %s, "
             "`min_area` = %s m², `rays` = %d, `max_iterations` = %d, `tolerance` = %s. "
             "`min_area` ≈ receiver/floor area (%s m²) / 3000. `bf_eps` ≈ Ke_max · (A/3000) / (π r²) with "
@@ -702,6 +715,7 @@ def desk_chair():
     L = direct_white_radiance(s, ref_pt, (0, 1, 0), (0.75, 0.75, 0.75))
     exposure = choose_exposure(L)
     solver, a_tot = provisional_solver(s, 16.0, 2.0)
+    solver = tuned(solver, bf_eps=0.01, min_area=0.002, leaves=4288)
     L_floor = direct_white_radiance(s, P("2.0", "0", "2.3"), (0, 1, 0), (0.75, 0.75, 0.75))
     readme = """# desk_chair
 
@@ -924,6 +938,7 @@ def books():
     L = direct_white_radiance(s, ref_pt, (0, 1, 0), (0.75, 0.75, 0.75))
     exposure = choose_exposure(L)
     solver, a_tot = provisional_solver(s, 3.5 * 3.5, 1.8)
+    solver = tuned(solver, bf_eps=0.005, min_area=0.001, leaves=9143)
     L_spine = direct_white_radiance(s, P("1.75", "0.6", "3.2"), (0, 0, -1), (0.75, 0.75, 0.75))
     readme = """# books
 
