@@ -5,8 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <cstdlib>
+#include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
@@ -16,21 +17,6 @@
 namespace penumbra {
 
 namespace {
-
-// Temporary: measurement switches (PENUMBRA_RC_VARIANT="filter,occ,hit").
-struct Variant {
-  int filter = 0;  // 0 geometry filter, 1 context filter
-  int occ = 0;     // 0 packets16, 1 stream1M, 2 single loop
-  int hit = 0;     // 0 single loop, 1 packets16
-  int counter = 0; // 0 sharded, 1 shared
-  int chunk = 256;
-  int coherent = 0;
-};
-Variant variantFromEnv() {
-  Variant v;
-  if (const char* s = std::getenv("PENUMBRA_RC_VARIANT")) std::sscanf(s, "%d,%d,%d,%d,%d,%d", &v.filter, &v.occ, &v.hit, &v.counter, &v.chunk, &v.coherent);
-  return v;
-}
 
 /// The polygons a query must not report, for one ray.
 struct IgnorePair {
@@ -68,7 +54,18 @@ void embreeError(void*, RTCError code, const char* message) {
                  "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : ""));
 }
 
-/// Counter shards, one cache line each, so that threads counting rays do not contend on one line.
+/// Batched occlusion traces rtcOccluded1M streams of this many rays. Measured on the synthetic box field
+/// of bench/raycast_bench.cpp (11k triangles, shadow rays floor → light; one thread, CPU time, A/B runs
+/// interleaved in one process because the machine is noisy): streams 7.4 M rays/s, 16-wide packets
+/// (rtcOccluded16) 6.4 M/s, a loop of rtcOccluded1 6.2 M/s; chunks of 256 to 4096 rays within 3% of each
+/// other; RTC_INTERSECT_CONTEXT_FLAG_COHERENT 3× slower for these rays; the per-geometry filter and a
+/// context filter (RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION) equally fast. 512 rays keep the chunk (24 KB)
+/// on the stack of any worker thread.
+constexpr size_t kStreamChunk = 512;
+
+/// Counter shards, one cache line each, so that threads counting single rays do not contend on one line
+/// (a shared line costs a cross-core transfer per query on many-core machines; on the 2 cores here shared
+/// and sharded measured the same). Threads take shards round-robin on their first count.
 constexpr int kCounterShards = 16;
 struct alignas(64) CounterShard {
   std::atomic<uint64_t> count{0};
@@ -91,7 +88,6 @@ struct RayCaster::Impl {
   std::vector<int> polygonOfTriangle;
   double segmentEpsilon = 0;
   double buildSeconds = 0;
-  Variant variant;
   std::array<CounterShard, kCounterShards> rays;
 
   ~Impl() {
@@ -100,10 +96,6 @@ struct RayCaster::Impl {
   }
 
   void countRays(uint64_t n) {
-    if (variant.counter == 1) {
-      rays[0].count.fetch_add(n, std::memory_order_relaxed);
-      return;
-    }
     rays[counterShardOfThisThread()].count.fetch_add(n, std::memory_order_relaxed);
   }
 
@@ -111,7 +103,6 @@ struct RayCaster::Impl {
     rtcInitIntersectContext(&ctx.base);
     ctx.ignore = ignore;
     ctx.polygonOfTriangle = polygonOfTriangle.data();
-    if (variant.filter == 1) ctx.base.filter = ignore ? ignoreFilter : nullptr;
   }
 
   /// Embree ray of the open segment s (minus the end margins), or false when the segment is too short
@@ -154,9 +145,11 @@ struct RayCaster::Impl {
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   }
 
-  Hit closestHit(const Vec3& origin, const Vec3& dir, double tMin, double tMax, int ignore) const {
+  /// The closest hit; adds 1 to `cast` when a ray was traced (not for an empty range).
+  Hit closestHit(const Vec3& origin, const Vec3& dir, double tMin, double tMax, int ignore, uint64_t& cast) const {
     PENUMBRA_DCHECK(tMin >= 0, "closestHit: tMin must be >= 0");
     if (!(tMin <= tMax)) return {};
+    ++cast;
     // Trace one ray, its ignored polygon reached through the context
     const IgnorePair pair{ignore, -1};
     QueryContext ctx;
@@ -176,9 +169,9 @@ struct RayCaster::Impl {
 
 RayCaster::RayCaster(const Scene& scene, const RayCasterOptions& options) : m_impl(std::make_unique<Impl>()) {
   Impl& im = *m_impl;
-  im.variant = variantFromEnv();
 
-  // One device per RayCaster: no global state, and the error callback can be set before anything else.
+  // One device per RayCaster: no global state to initialise or tear down, and the error callback is
+  // installed before anything else. Embree's build uses the process-wide TBB scheduler either way.
   im.device = rtcNewDevice(nullptr);
   PENUMBRA_CHECK(im.device != nullptr,
                  "rtcNewDevice failed (error " + std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
@@ -194,9 +187,7 @@ RayCaster::RayCaster(const Scene& scene, const RayCasterOptions& options) : m_im
   im.polygonOfTriangle.reserve(triangleCount);
 
   im.scene = rtcNewScene(im.device);
-  int flags = RTC_SCENE_FLAG_ROBUST;
-  if (im.variant.filter == 1) flags |= RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION;
-  rtcSetSceneFlags(im.scene, static_cast<RTCSceneFlags>(flags));
+  rtcSetSceneFlags(im.scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(im.scene, RTC_BUILD_QUALITY_HIGH);
   if (triangleCount > 0) {
     RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -223,10 +214,8 @@ RayCaster::RayCaster(const Scene& scene, const RayCasterOptions& options) : m_im
       base += static_cast<unsigned>(v.size());
     }
     // Ignored polygons are rejected by a filter that reads the per-query context
-    if (im.variant.filter == 0) {
-      rtcSetGeometryIntersectFilterFunction(geom, ignoreFilter);
-      rtcSetGeometryOccludedFilterFunction(geom, ignoreFilter);
-    }
+    rtcSetGeometryIntersectFilterFunction(geom, ignoreFilter);
+    rtcSetGeometryOccludedFilterFunction(geom, ignoreFilter);
     rtcCommitGeometry(geom);
     rtcAttachGeometry(im.scene, geom);
     rtcReleaseGeometry(geom);
@@ -252,8 +241,10 @@ RayCaster::RayCaster(const Scene& scene, const RayCasterOptions& options) : m_im
 RayCaster::~RayCaster() = default;
 
 Hit RayCaster::closestHit(const Vec3& origin, const Vec3& dir, double tMin, double tMax, int ignore) const {
-  m_impl->countRays(1);
-  return m_impl->closestHit(origin, dir, tMin, tMax, ignore);
+  uint64_t cast = 0;
+  const Hit hit = m_impl->closestHit(origin, dir, tMin, tMax, ignore, cast);
+  if (cast > 0) m_impl->countRays(cast);
+  return hit;
 }
 
 bool RayCaster::occluded(const Segment& s) const {
@@ -263,7 +254,7 @@ bool RayCaster::occluded(const Segment& s) const {
   m_impl->countRays(1);
   const IgnorePair pair{s.ignoreA, s.ignoreB};
   QueryContext ctx;
-  im.initContext(ctx, &pair);
+  im.initContext(ctx, s.ignoreA >= 0 || s.ignoreB >= 0 ? &pair : nullptr);
   rtcOccluded1(im.scene, &ctx.base, &ray);
   return ray.tfar < 0;  // Embree sets tfar = -inf on a hit
 }
@@ -272,86 +263,28 @@ void RayCaster::occluded(std::span<const Segment> segments, std::span<bool> out)
   PENUMBRA_CHECK(out.size() == segments.size(), "occluded: output size differs from input size");
   const Impl& im = *m_impl;
   uint64_t cast = 0;
-  if (im.variant.occ == 2) {
-    for (size_t i = 0; i < segments.size(); ++i) {
-      alignas(16) RTCRay ray;
-      if (!im.segmentRay(segments[i], ray, 0)) {
-        out[i] = false;
-        continue;
-      }
-      ++cast;
-      const IgnorePair pair{segments[i].ignoreA, segments[i].ignoreB};
-      QueryContext ctx;
-      im.initContext(ctx, &pair);
-      rtcOccluded1(im.scene, &ctx.base, &ray);
-      out[i] = ray.tfar < 0;
-    }
-    m_impl->countRays(cast);
-    return;
-  }
-  if (im.variant.occ == 1) {
-    const size_t kChunk = im.variant.chunk;
-    std::vector<IgnorePair> pairs(kChunk);
-    std::vector<RTCRay> rays(kChunk);
-    for (size_t start = 0; start < segments.size(); start += kChunk) {
-      const size_t n = std::min(kChunk, segments.size() - start);
-      for (size_t k = 0; k < n; ++k) {
-        const Segment& s = segments[start + k];
-        pairs[k] = {s.ignoreA, s.ignoreB};
-        if (im.segmentRay(s, rays[k], static_cast<unsigned>(k))) {
-          ++cast;
-        } else {
-          rays[k].tnear = 1;
-          rays[k].tfar = 0;
-          rays[k].id = static_cast<unsigned>(k);
-          rays[k].mask = ~0u;
-        }
-      }
-      QueryContext ctx;
-      im.initContext(ctx, pairs.data());
-      if (im.variant.coherent) ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      rtcOccluded1M(im.scene, &ctx.base, rays.data(), static_cast<unsigned>(n), sizeof(RTCRay));
-      for (size_t k = 0; k < n; ++k) out[start + k] = rays[k].tfar < 0;
-    }
-    m_impl->countRays(cast);
-    return;
-  }
-  // Trace 16-wide packets; lanes of too-short segments are masked out
-  constexpr size_t kLanes = 16;
-  for (size_t start = 0; start < segments.size(); start += kLanes) {
-    const size_t n = std::min(kLanes, segments.size() - start);
-    alignas(64) RTCRay16 packet;
-    alignas(64) int valid[kLanes];
-    IgnorePair pairs[kLanes];
-    for (size_t k = 0; k < kLanes; ++k) {
-      alignas(16) RTCRay ray;
-      valid[k] = 0;
-      if (k < n && im.segmentRay(segments[start + k], ray, static_cast<unsigned>(k))) {
-        valid[k] = -1;
-        pairs[k] = {segments[start + k].ignoreA, segments[start + k].ignoreB};
+  // Trace chunks as Embree ray streams; too-short segments become inactive rays (tnear > tfar)
+  for (size_t start = 0; start < segments.size(); start += kStreamChunk) {
+    const size_t n = std::min(kStreamChunk, segments.size() - start);
+    std::array<IgnorePair, kStreamChunk> pairs;
+    std::array<RTCRay, kStreamChunk> rays;
+    for (size_t k = 0; k < n; ++k) {
+      const Segment& s = segments[start + k];
+      const unsigned id = static_cast<unsigned>(k);
+      pairs[k] = {s.ignoreA, s.ignoreB};
+      if (im.segmentRay(s, rays[k], id)) {
         ++cast;
       } else {
-        ray = RTCRay{};
-        ray.tnear = 1;
-        ray.tfar = 0;
+        rays[k] = RTCRay{};
+        rays[k].tnear = 1;
+        rays[k].tfar = 0;
+        rays[k].id = id;
       }
-      packet.org_x[k] = ray.org_x;
-      packet.org_y[k] = ray.org_y;
-      packet.org_z[k] = ray.org_z;
-      packet.tnear[k] = ray.tnear;
-      packet.dir_x[k] = ray.dir_x;
-      packet.dir_y[k] = ray.dir_y;
-      packet.dir_z[k] = ray.dir_z;
-      packet.time[k] = 0;
-      packet.tfar[k] = ray.tfar;
-      packet.mask[k] = ~0u;
-      packet.id[k] = static_cast<unsigned>(k);
-      packet.flags[k] = 0;
     }
     QueryContext ctx;
-    im.initContext(ctx, pairs);
-    rtcOccluded16(valid, im.scene, &ctx.base, &packet);
-    for (size_t k = 0; k < n; ++k) out[start + k] = valid[k] != 0 && packet.tfar[k] < 0;
+    im.initContext(ctx, pairs.data());
+    rtcOccluded1M(im.scene, &ctx.base, rays.data(), static_cast<unsigned>(n), sizeof(RTCRay));
+    for (size_t k = 0; k < n; ++k) out[start + k] = rays[k].tfar < 0;  // inactive rays keep tfar = 0
   }
   m_impl->countRays(cast);
 }
@@ -359,102 +292,20 @@ void RayCaster::occluded(std::span<const Segment> segments, std::span<bool> out)
 void RayCaster::closestHit(std::span<const Vec3> origins, std::span<const Vec3> dirs, std::span<Hit> out) const {
   PENUMBRA_CHECK(origins.size() == dirs.size() && out.size() == origins.size(),
                  "closestHit: origins, dirs and out differ in size");
-  for (size_t i = 0; i < origins.size(); ++i) out[i] = m_impl->closestHit(origins[i], dirs[i], 0, INFINITY, -1);
-  m_impl->countRays(origins.size());
+  uint64_t cast = 0;
+  for (size_t i = 0; i < origins.size(); ++i) out[i] = m_impl->closestHit(origins[i], dirs[i], 0, INFINITY, -1, cast);
+  m_impl->countRays(cast);
 }
 
 void RayCaster::closestHit(std::span<const Ray> rays, std::span<Hit> out) const {
   PENUMBRA_CHECK(out.size() == rays.size(), "closestHit: output size differs from input size");
   const Impl& im = *m_impl;
-  if (im.variant.hit == 2) {
-    const size_t kChunk = im.variant.chunk;
-    std::vector<IgnorePair> pairs(kChunk);
-    std::vector<RTCRayHit> rh(kChunk);
-    for (size_t start = 0; start < rays.size(); start += kChunk) {
-      const size_t n = std::min(kChunk, rays.size() - start);
-      bool any = false;
-      for (size_t k = 0; k < n; ++k) {
-        const Ray& r = rays[start + k];
-        im.rayHit(r.origin, r.dir, r.tMin, r.tMax, rh[k]);
-        rh[k].ray.id = static_cast<unsigned>(k);
-        if (!(r.tMin <= r.tMax)) { rh[k].ray.tnear = 1; rh[k].ray.tfar = 0; }
-        pairs[k] = {r.ignore, -1};
-        any = any || r.ignore >= 0;
-      }
-      QueryContext ctx;
-      im.initContext(ctx, any ? pairs.data() : nullptr);
-      rtcIntersect1M(im.scene, &ctx.base, rh.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
-      for (size_t k = 0; k < n; ++k) {
-        Hit h;
-        if (rh[k].hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-          const Ray& r = rays[start + k];
-          h.polygon = im.polygonOfTriangle[rh[k].hit.primID];
-          h.t = rh[k].ray.tfar;
-          h.point = r.origin + r.dir * h.t;
-        }
-        out[start + k] = h;
-      }
-    }
-    m_impl->countRays(rays.size());
-    return;
-  }
-  if (im.variant.hit == 1) {
-    constexpr size_t kLanes = 16;
-    for (size_t start = 0; start < rays.size(); start += kLanes) {
-      const size_t n = std::min(kLanes, rays.size() - start);
-      alignas(64) RTCRayHit16 packet;
-      alignas(64) int valid[kLanes];
-      IgnorePair pairs[kLanes];
-      bool any = false;
-      for (size_t k = 0; k < kLanes; ++k) {
-        alignas(16) RTCRayHit rh;
-        valid[k] = 0;
-        if (k < n && rays[start + k].tMin <= rays[start + k].tMax) {
-          const Ray& r = rays[start + k];
-          im.rayHit(r.origin, r.dir, r.tMin, r.tMax, rh);
-          valid[k] = -1;
-          pairs[k] = {r.ignore, -1};
-          any = any || r.ignore >= 0;
-        } else {
-          rh = RTCRayHit{};
-          rh.ray.tnear = 1;
-          rh.ray.tfar = 0;
-        }
-        packet.ray.org_x[k] = rh.ray.org_x;
-        packet.ray.org_y[k] = rh.ray.org_y;
-        packet.ray.org_z[k] = rh.ray.org_z;
-        packet.ray.tnear[k] = rh.ray.tnear;
-        packet.ray.dir_x[k] = rh.ray.dir_x;
-        packet.ray.dir_y[k] = rh.ray.dir_y;
-        packet.ray.dir_z[k] = rh.ray.dir_z;
-        packet.ray.time[k] = 0;
-        packet.ray.tfar[k] = rh.ray.tfar;
-        packet.ray.mask[k] = ~0u;
-        packet.ray.id[k] = static_cast<unsigned>(k);
-        packet.ray.flags[k] = 0;
-        packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-      }
-      QueryContext ctx;
-      im.initContext(ctx, any ? pairs : nullptr);
-      rtcIntersect16(valid, im.scene, &ctx.base, &packet);
-      for (size_t k = 0; k < n; ++k) {
-        Hit h;
-        if (valid[k] != 0 && packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID) {
-          const Ray& r = rays[start + k];
-          h.polygon = im.polygonOfTriangle[packet.hit.primID[k]];
-          h.t = packet.ray.tfar[k];
-          h.point = r.origin + r.dir * h.t;
-        }
-        out[start + k] = h;
-      }
-    }
-    m_impl->countRays(rays.size());
-    return;
-  }
+  // A loop over single rays: measured as fast as rtcIntersect1M streams and ~5% faster than 16-wide
+  // packets for rays leaving surfaces in random directions (measured like kStreamChunk).
+  uint64_t cast = 0;
   for (size_t i = 0; i < rays.size(); ++i)
-    out[i] = im.closestHit(rays[i].origin, rays[i].dir, rays[i].tMin, rays[i].tMax, rays[i].ignore);
-  m_impl->countRays(rays.size());
+    out[i] = im.closestHit(rays[i].origin, rays[i].dir, rays[i].tMin, rays[i].tMax, rays[i].ignore, cast);
+  m_impl->countRays(cast);
 }
 
 uint64_t RayCaster::raysCast() const {

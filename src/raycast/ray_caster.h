@@ -38,11 +38,12 @@ struct Segment {
 };
 
 /// Float margin of shadow segments, relative to the largest coordinate magnitude of the scene: 64 float
-/// ulps. Embree rounds the end points to float (½ ulp each) and evaluates the hit distance in float, so a
+/// ulps. Embree rounds the end points to float (½ ulp each) and evaluates hit distances in float, so a
 /// polygon touching an end point (a box standing on the floor, a light set into the ceiling) is crossed
-/// within a few ulps of the end; tol::kRayEpsilon × diagonal (1e-7) is only 1–2 ulps and lets such
-/// crossings through as false occlusions. 64 ulps covers crossings down to ~5° between the segment and
-/// the touching polygon. (Candidate for geometry/tolerances.h.)
+/// within a few ulps of that end, divided by the sine of the angle between segment and polygon.
+/// tol::kRayEpsilon × diagonal (1e-7) is only 1–2 ulps of the coordinates and reports about a third of
+/// such segments occluded (tests/raycast: PolygonTouchingEndPointDoesNotOcclude); 64 ulps measured clean
+/// down to ~0.6° between segment and touching polygon. (Candidate for geometry/tolerances.h.)
 inline constexpr double kRayFloatMargin = 64 * 0x1.0p-24;
 
 /// Construction options.
@@ -53,6 +54,8 @@ struct RayCasterOptions {
   double segmentEpsilon = -1;
 };
 
+/// Owns one Embree device and one scene (per RayCaster, no shared global device). Every query is const
+/// and thread-safe; the per-query data (ignored polygons) travels in the query's own context.
 class RayCaster {
  public:
   /// Builds one Embree BVH (high quality, robust/watertight traversal) over all Scene::polygons, each
@@ -70,14 +73,19 @@ class RayCaster {
                  int ignore = -1) const;
 
   /// True when something other than the ignored polygons blocks the open segment, minus
-  /// segmentEpsilon() at each end. Segments shorter than 2 × segmentEpsilon() are never occluded.
+  /// segmentEpsilon() = e at each end: the ray from + t·(to − from) with t in [e/L, 1 − e/L], L = |to − from|
+  /// (the absolute, scene-relative margin converted to this segment's parameter). Ignoring the end polygons
+  /// prevents self-hits; the margin only keeps polygons touching an end point (sharing its edge or corner)
+  /// from counting. Segments shorter than 2e are never occluded.
   bool occluded(const Segment& s) const;
 
-  /// Batched occlusion: out[i] = occluded(segments[i]). Uses Embree's 16-wide packets.
+  /// Batched occlusion: out[i] = occluded(segments[i]), traced as Embree ray streams (rtcOccluded1M,
+  /// 15–20% faster than single rays or 16-wide packets on one thread).
   /// Precondition: out.size() == segments.size().
   void occluded(std::span<const Segment> segments, std::span<bool> out) const;
 
-  /// Batched closest hit: out[i] = closestHit(origins[i], dirs[i]).
+  /// Batched closest hit: out[i] = closestHit(origins[i], dirs[i]) (a loop over single rays, measured as
+  /// fast as streams and faster than packets).
   /// Precondition: equal sizes.
   void closestHit(std::span<const Vec3> origins, std::span<const Vec3> dirs, std::span<Hit> out) const;
 
