@@ -1,5 +1,8 @@
 // penumbra: the command-line program. Thin: parse, run the subcommand, report. The one top-level catch.
+#include <tbb/global_control.h>
+
 #include <cstdio>
+#include <memory>
 
 #include "cli/commands.h"
 #include "core/error.h"
@@ -7,6 +10,9 @@
 int main(int argc, char** argv) {
   CLI::App app{"penumbra: hierarchical radiosity with exact visibility and discontinuity meshes"};
   app.require_subcommand(1);
+  int threads = 0;
+  app.add_option("--threads", threads, "Worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
   const std::vector<penumbra::cli::Command> commands = {
       penumbra::cli::addInfoCommand(app),
       penumbra::cli::addRenderCommand(app),
@@ -24,6 +30,9 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   }
+  std::unique_ptr<tbb::global_control> threadLimit;
+  if (threads > 0)
+    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   try {
     for (const penumbra::cli::Command& c : commands)
       if (c.app->parsed()) return c.run();
