@@ -12,7 +12,8 @@ function(penumbra_add_module_tests module)
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${module} PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                    PENUMBRA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(test_${module} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(test_${module} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       TEST_PREFIX "${module}.")
 endfunction()
 
 foreach(module core geometry scene raycast hierarchy radiosity render cli)

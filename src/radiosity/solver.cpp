@@ -51,10 +51,52 @@ Solver::Solver(Mesh& mesh, const RayCaster& caster, SolverOptions options)
   for (const Polygon& p : scene.polygons) {
     m_emission.push_back(scene.materials[p.material].emission);
     m_reflectance.push_back(scene.materials[p.material].reflectance);
+    m_isLight.push_back(scene.materials[p.material].isEmitter());
   }
+  PENUMBRA_CHECK(m_options.sourceQuadrature >= 1, "source quadrature needs at least one point");
 }
 
-Link Solver::estimate(int receiver, int source, long* rays) const {
+Link Solver::estimateSourceLink(int receiver, int source, long* evaluations) const {
+  // F_pq = (1/M) Σ_k F(x_k → visible part of q) over M stratified points x_k of the receiver: each term
+  // exact (oracle or backprojection), so only the quadrature over p is approximate.
+  const Element& p = m_mesh.element(receiver);
+  const Element& q = m_mesh.element(source);
+  const Scene& scene = m_mesh.scene();
+  const Vec3& np = scene.polygons[p.polygon].normal;
+  const int m = m_options.sourceQuadrature;
+  Rng rng(mixSeed(m_options.seed, static_cast<uint64_t>(receiver), static_cast<uint64_t>(source)));
+  std::vector<std::array<double, 2>> uv;
+  stratifiedSamples(m, rng, uv);
+  double f = 0, fu = 0;
+  int full = 0, none = 0;
+  for (int k = 0; k < m; ++k) {
+    const Vec3 x = m_mesh.samplePoint(receiver, uv[k][0], uv[k][1]);
+    const SourceSample ss =
+        m_options.sources->evaluate(x, np, p.polygon, q.polygon, mixSeed(m_options.seed, receiver, k + 1));
+    f += ss.formFactor;
+    fu += ss.unoccludedFormFactor;
+    full += ss.visibleFraction >= 1 ? 1 : 0;
+    none += ss.formFactor <= 0 ? 1 : 0;
+  }
+  if (evaluations) *evaluations += m;
+  Link link;
+  link.receiver = receiver;
+  link.source = source;
+  link.formFactor = f / m;
+  link.unoccluded = fu / m;
+  link.cls = full == m ? LinkClass::Unoccluded : (none == m ? LinkClass::Occluded : LinkClass::Partial);
+  return link;
+}
+
+bool Solver::canSplit(int e) const {
+  // With exact source visibility the source stays whole (the paper): links to it are refined on the
+  // receiver side only.
+  if (m_options.sources && isLightElement(e)) return false;
+  return m_mesh.canSubdivide(e);
+}
+
+Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) const {
+  if (exactSourceLink(source)) return estimateSourceLink(receiver, source, evaluations);
   // F_pq ≈ A_q · (1/N) Σ_k V_k cosθ_p cosθ_q / (π r² + a), over N stratified pairs of points on the two
   // elements: the disc approximation of each sample's share of q, times its visibility. a =
   // (A_p + A_q) / (2N) keeps the kernel finite as r → 0 and symmetric in p and q, so that
@@ -125,7 +167,7 @@ Link Solver::estimate(int receiver, int source, long* rays) const {
 
 bool Solver::wantsRefinement(const Link& l) const {
   if (m_radiosity[l.source].maxComponent() * l.formFactor < m_options.bfEps) return false;
-  return m_mesh.canSubdivide(l.receiver) || m_mesh.canSubdivide(l.source);
+  return canSplit(l.receiver) || canSplit(l.source);
 }
 
 void Solver::initialLinks() {
@@ -142,12 +184,15 @@ void Solver::initialLinks() {
     }
   }
   std::vector<Link> links(pairs.size());
-  std::vector<long> rays(pairs.size(), 0);
-  tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) { links[k] = estimate(pairs[k].first, pairs[k].second, &rays[k]); });
+  std::vector<long> rays(pairs.size(), 0), evaluations(pairs.size(), 0);
+  tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
+    links[k] = estimate(pairs[k].first, pairs[k].second, &rays[k], &evaluations[k]);
+  });
   m_links.clear();
   for (const Link& l : links)
     if (l.unoccluded > 0) m_links.push_back(l);
   m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
+  m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
 }
 
 long Solver::refine() {
@@ -159,7 +204,7 @@ long Solver::refine() {
   // Splits link l by subdividing the larger of its two elements that may be split; children inherit the
   // parent's radiosity so the criterion can be evaluated on the new links in this same pass.
   auto split = [&](const Link& l, std::vector<std::pair<int, int>>& out) {
-    const bool canR = m_mesh.canSubdivide(l.receiver), canS = m_mesh.canSubdivide(l.source);
+    const bool canR = canSplit(l.receiver), canS = canSplit(l.source);
     const bool splitReceiver =
         canR && (!canS || m_mesh.element(l.receiver).area >= m_mesh.element(l.source).area);
     const int e = splitReceiver ? l.receiver : l.source;
@@ -182,10 +227,12 @@ long Solver::refine() {
   // result does not depend on the number of threads.
   while (!work.empty()) {
     std::vector<Link> estimates(work.size());
-    std::vector<long> rays(work.size(), 0);
-    tbb::parallel_for(size_t(0), work.size(),
-                      [&](size_t k) { estimates[k] = estimate(work[k].first, work[k].second, &rays[k]); });
+    std::vector<long> rays(work.size(), 0), evaluations(work.size(), 0);
+    tbb::parallel_for(size_t(0), work.size(), [&](size_t k) {
+      estimates[k] = estimate(work[k].first, work[k].second, &rays[k], &evaluations[k]);
+    });
     m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
+    m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
     std::vector<std::pair<int, int>> next;
     for (const Link& l : estimates) {
       if (l.unoccluded <= 0) continue;  // the two elements do not see each other at all
@@ -206,22 +253,67 @@ long Solver::refine() {
   return newLinks;
 }
 
+void Solver::updateVertexDirect() {
+  // Exact direct irradiance at the vertices of the leaves of reflecting polygons that have none yet.
+  Timer timer;
+  const Scene& scene = m_mesh.scene();
+  m_vertexDirect.resize(m_mesh.vertexCount());
+  m_vertexDone.resize(m_mesh.vertexCount(), 0);
+  m_leafDirect.assign(m_mesh.elementCount(), Rgb());
+  std::vector<std::pair<int, int>> pending;  // (vertex, polygon)
+  for (int e = 0; e < m_mesh.elementCount(); ++e) {
+    const Element& el = m_mesh.element(e);
+    if (!el.isLeaf() || m_isLight[el.polygon] || m_reflectance[el.polygon].maxComponent() == 0) continue;
+    for (int k = 0; k < el.cornerCount; ++k)
+      if (!m_vertexDone[el.corners[k]]) {
+        m_vertexDone[el.corners[k]] = 1;
+        pending.emplace_back(el.corners[k], el.polygon);
+      }
+  }
+  tbb::parallel_for(size_t(0), pending.size(), [&](size_t i) {
+    const auto [v, poly] = pending[i];
+    Rgb e;
+    for (int light : scene.lights)
+      e += m_emission[light] *
+           m_options.sources->evaluate(m_mesh.vertex(v), scene.polygons[poly].normal, poly, light,
+                                       mixSeed(m_options.seed, static_cast<uint64_t>(v), 0x7665727465ULL))
+               .formFactor;
+    m_vertexDirect[v] = e;
+  });
+  m_stats.sourceEvaluations += static_cast<long>(pending.size() * scene.lights.size());
+  // Leaves take the mean of their corners (the paper: "these values are then averaged").
+  for (int e = 0; e < m_mesh.elementCount(); ++e) {
+    const Element& el = m_mesh.element(e);
+    if (!el.isLeaf() || el.cornerCount == 0 || m_isLight[el.polygon]) continue;
+    Rgb sum;
+    for (int k = 0; k < el.cornerCount; ++k) sum += m_vertexDirect[el.corners[k]];
+    m_leafDirect[e] = sum / el.cornerCount;
+  }
+  m_stats.directSeconds += timer.seconds();
+}
+
 IterationRecord Solver::solve() {
   IterationRecord rec;
   const int count = m_mesh.elementCount();
   m_radiosity.resize(count);
   m_gathered.resize(count);
+  m_leafDirect.resize(count);
+  if (directMode()) updateVertexDirect();
   // Receiver ranges of the (sorted) link list.
   std::vector<size_t> begin(count + 1, 0);
   for (const Link& l : m_links) ++begin[l.receiver + 1];
   for (int e = 0; e < count; ++e) begin[e + 1] += begin[e];
 
+  const bool skipSources = directMode();
   std::vector<Rgb> previous;
   for (int sweep = 0; sweep < m_options.maxSweeps; ++sweep) {
     // Gather: H_p = Σ_links F_pq B_q with the radiosities of the previous sweep (Jacobi).
     tbb::parallel_for(0, count, [&](int e) {
       Rgb h;
-      for (size_t k = begin[e]; k < begin[e + 1]; ++k) h += m_radiosity[m_links[k].source] * m_links[k].formFactor;
+      for (size_t k = begin[e]; k < begin[e + 1]; ++k) {
+        if (skipSources && isLightElement(m_links[k].source)) continue;  // evaluated at the vertices
+        h += m_radiosity[m_links[k].source] * m_links[k].formFactor;
+      }
       m_gathered[e] = h;
     });
     // Push/pull: irradiance down to the leaves, B = E + ρ H there, area-weighted means back up.
@@ -231,7 +323,7 @@ IterationRecord Solver::solve() {
       const Rgb h = down + m_gathered[e];
       Rgb b;
       if (el.isLeaf()) {
-        b = m_emission[el.polygon] + m_reflectance[el.polygon] * h;
+        b = m_emission[el.polygon] + m_reflectance[el.polygon] * (h + m_leafDirect[e]);
       } else {
         for (int c = el.firstChild; c < el.firstChild + el.childCount; ++c)
           b += self(self, c, h) * (m_mesh.element(c).area / el.area);
@@ -301,15 +393,23 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
 }
 
 std::vector<Rgb> Solver::vertexRadiosity() const {
+  // Interpolated is the part of B the leaves hold as constants: B − E − ρ·(exact direct), i.e. all of
+  // the reflected light with ray-cast visibility, the indirect part only when the direct part was
+  // evaluated at the vertices. Emission and the exact direct part are added back per vertex.
   const int nv = m_mesh.vertexCount();
+  const bool direct = directMode() && !m_vertexDirect.empty();
   std::vector<Rgb> sum(nv);
   std::vector<double> weight(nv, 0);
+  std::vector<int> vertexPolygon(nv, -1);
   std::vector<int> leaves = m_mesh.leaves();
   for (int e : leaves) {
     const Element& el = m_mesh.element(e);
+    const Rgb constant = m_radiosity[e] - m_emission[el.polygon] -
+                         (direct ? m_reflectance[el.polygon] * m_leafDirect[e] : Rgb());
     for (int k = 0; k < el.cornerCount; ++k) {
-      sum[el.corners[k]] += m_radiosity[e] * el.area;
+      sum[el.corners[k]] += constant * el.area;
       weight[el.corners[k]] += el.area;
+      vertexPolygon[el.corners[k]] = el.polygon;
     }
   }
   std::vector<Rgb> out(nv);
@@ -328,6 +428,12 @@ std::vector<Rgb> Solver::vertexRadiosity() const {
   for (int e : leaves) {
     const Element& el = m_mesh.element(e);
     for (int k = 0; k < el.cornerCount; ++k) anchor(anchor, el.corners[k], el.corners[(k + 1) % el.cornerCount]);
+  }
+  for (int v = 0; v < nv; ++v) {
+    const int poly = vertexPolygon[v];
+    if (poly < 0) continue;
+    out[v] += m_emission[poly];
+    if (direct && !m_isLight[poly]) out[v] += m_reflectance[poly] * m_vertexDirect[v];
   }
   return out;
 }

@@ -9,6 +9,7 @@
 #include "core/rgb.h"
 #include "hierarchy/mesh.h"
 #include "raycast/ray_caster.h"
+#include "visibility/source_visibility.h"
 
 namespace penumbra {
 
@@ -27,6 +28,19 @@ struct SolverOptions {
   int maxSweeps = 500;
   uint64_t seed = 1;
   bool progress = true;  ///< progress line on stderr for long runs
+
+  /// Visibility of the light sources for links whose source is an emitter. nullptr: those links use the
+  /// same ray-cast estimate as all others (QT/RT). Otherwise (exact oracle, backprojections) the link
+  /// form factor is the mean of the point-to-visible-source form factors at `sourceQuadrature`
+  /// stratified points of the receiver, and light sources are never subdivided (the paper keeps the
+  /// source whole). Must outlive the solver.
+  const SourceVisibility* sources = nullptr;
+  /// Points per receiver element in the quadrature of links to a light source (with `sources`).
+  int sourceQuadrature = 4;
+  /// With `sources`: skip the push of the sources' irradiance and evaluate the direct irradiance at
+  /// every leaf vertex instead (the paper, §4.3): leaves take the mean of their corners, display
+  /// vertices their own exact value.
+  bool directAtVertices = true;
 };
 
 enum class LinkClass : uint8_t { Unoccluded, Partial, Occluded };
@@ -61,6 +75,8 @@ struct SolverStats {
   double solveSeconds = 0;
   double totalSeconds = 0;
   long rays = 0;
+  long sourceEvaluations = 0;  ///< SourceVisibility::evaluate calls (link quadrature + vertices)
+  double directSeconds = 0;    ///< time spent evaluating the direct irradiance at vertices
 };
 
 class Solver {
@@ -92,13 +108,24 @@ class Solver {
   long linkCount(LinkClass c) const;
 
   /// The estimate of link receiver ← source, as refinement computes it (deterministic in the pair).
-  Link estimate(int receiver, int source, long* rays = nullptr) const;
+  /// Adds the shadow rays cast to *rays and the SourceVisibility evaluations to *evaluations.
+  Link estimate(int receiver, int source, long* rays = nullptr, long* evaluations = nullptr) const;
+
+  /// Exact direct irradiance (W/m²) at mesh vertex v from all light sources, when directAtVertices
+  /// computed it (zero otherwise).
+  const Rgb& vertexDirect(int v) const { return m_vertexDirect[v]; }
 
  private:
   void initialLinks();
   long refine();   ///< one refinement pass over all links with the current B; returns new links
   IterationRecord solve();
   bool wantsRefinement(const Link& l) const;
+  bool canSplit(int e) const;
+  bool isLightElement(int e) const { return m_isLight[m_mesh.element(e).polygon]; }
+  bool exactSourceLink(int source) const { return m_options.sources && isLightElement(source); }
+  Link estimateSourceLink(int receiver, int source, long* evaluations) const;
+  void updateVertexDirect();
+  bool directMode() const { return m_options.sources && m_options.directAtVertices; }
 
   Mesh& m_mesh;
   const RayCaster& m_caster;
@@ -108,6 +135,10 @@ class Solver {
   std::vector<Rgb> m_gathered;    ///< per element, irradiance gathered over its own links
   std::vector<Rgb> m_emission;    ///< per polygon
   std::vector<Rgb> m_reflectance; ///< per polygon
+  std::vector<bool> m_isLight;    ///< per polygon
+  std::vector<Rgb> m_vertexDirect;     ///< per mesh vertex: exact direct irradiance (directAtVertices)
+  std::vector<uint8_t> m_vertexDone;   ///< per mesh vertex: m_vertexDirect computed
+  std::vector<Rgb> m_leafDirect;       ///< per element: mean of its corners' direct irradiance (leaves)
   SolverStats m_stats;
 };
 

@@ -234,7 +234,7 @@ RayCaster::RayCaster(const Scene& scene, const RayCasterOptions& options) : m_im
     const Vec3 magnitude = componentMax(Vec3{std::fabs(b.lo.x), std::fabs(b.lo.y), std::fabs(b.lo.z)},
                                         Vec3{std::fabs(b.hi.x), std::fabs(b.hi.y), std::fabs(b.hi.z)});
     const double largest = std::fmax(magnitude.x, std::fmax(magnitude.y, magnitude.z));
-    im.segmentEpsilon = std::fmax(tol::kRayEpsilon * length(b.diagonal()), kRayFloatMargin * largest);
+    im.segmentEpsilon = std::fmax(tol::kRayEpsilon * length(b.diagonal()), tol::kRayFloatMargin * largest);
   }
 }
 

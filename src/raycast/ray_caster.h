@@ -37,19 +37,11 @@ struct Segment {
   int ignoreB = -1;
 };
 
-/// Float margin of shadow segments, relative to the largest coordinate magnitude of the scene: 64 float
-/// ulps. Embree rounds the end points to float (½ ulp each) and evaluates hit distances in float, so a
-/// polygon touching an end point (a box standing on the floor, a light set into the ceiling) is crossed
-/// within a few ulps of that end, divided by the sine of the angle between segment and polygon.
-/// tol::kRayEpsilon × diagonal (1e-7) is only 1–2 ulps of the coordinates and reports about a third of
-/// such segments occluded (tests/raycast: PolygonTouchingEndPointDoesNotOcclude); 64 ulps measured clean
-/// down to ~0.6° between segment and touching polygon. (Candidate for geometry/tolerances.h.)
-inline constexpr double kRayFloatMargin = 64 * 0x1.0p-24;
 
 /// Construction options.
 struct RayCasterOptions {
   /// Shadow segments stop this far (absolute, scene units) from either end, on top of ignoring the end
-  /// polygons; < 0 means the default max(tol::kRayEpsilon × scene diagonal, kRayFloatMargin × largest
+  /// polygons; < 0 means the default max(tol::kRayEpsilon × scene diagonal, tol::kRayFloatMargin × largest
   /// |coordinate|).
   double segmentEpsilon = -1;
 };
