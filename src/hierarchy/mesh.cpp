@@ -291,6 +291,68 @@ int Mesh::cornerWeights(int e, const Vec3& p, std::array<double, 4>& w) const {
   return 4;
 }
 
+std::vector<std::vector<int>> Mesh::leafNeighbours() const {
+  auto key = [](int a, int b) { return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b); };
+  // Directed leaf edges, and the edge each midpoint vertex splits.
+  std::unordered_map<uint64_t, int> edgeOwner;
+  for (int e = 0; e < elementCount(); ++e) {
+    const Element& el = m_elements[e];
+    if (!el.isLeaf()) continue;
+    for (int k = 0; k < el.cornerCount; ++k) edgeOwner[key(el.corners[k], el.corners[(k + 1) % el.cornerCount])] = e;
+  }
+  std::unordered_map<int, std::pair<int, int>> splitEdge;
+  for (const auto& [k, m] : m_midpoints) splitEdge[m] = {static_cast<int>(k >> 32), static_cast<int>(k & 0xffffffffu)};
+
+  std::vector<std::vector<int>> out(elementCount());
+  // Finer or equal neighbours across directed edge a→b: the reverse edge, or the reverses of its halves.
+  auto down = [&](auto&& self, int a, int b, std::vector<int>& found) -> bool {
+    auto it = edgeOwner.find(key(b, a));
+    if (it != edgeOwner.end()) {
+      found.push_back(it->second);
+      return true;
+    }
+    const int m = findMidpoint(a, b);
+    if (m < 0) return false;
+    const bool l = self(self, a, m, found);
+    const bool r = self(self, m, b, found);
+    return l || r;
+  };
+  // Coarser neighbour: the directed edge u→w that a→b is half of, climbing until one owns its reverse.
+  auto up = [&](auto&& self, int a, int b, std::vector<int>& found) -> void {
+    int u = -1, w = -1;
+    if (auto it = splitEdge.find(a); it != splitEdge.end()) {
+      const auto [x, y] = it->second;
+      if (b == y) u = x, w = y;
+      else if (b == x) u = y, w = x;
+    }
+    if (u < 0)
+      if (auto it = splitEdge.find(b); it != splitEdge.end()) {
+        const auto [x, y] = it->second;
+        if (a == x) u = x, w = y;
+        else if (a == y) u = y, w = x;
+      }
+    if (u < 0) return;
+    auto owner = edgeOwner.find(key(w, u));
+    if (owner != edgeOwner.end()) {
+      found.push_back(owner->second);
+      return;
+    }
+    self(self, u, w, found);
+  };
+  for (int e = 0; e < elementCount(); ++e) {
+    const Element& el = m_elements[e];
+    if (!el.isLeaf()) continue;
+    std::vector<int>& found = out[e];
+    for (int k = 0; k < el.cornerCount; ++k) {
+      const int a = el.corners[k], b = el.corners[(k + 1) % el.cornerCount];
+      if (!down(down, a, b, found)) up(up, a, b, found);
+    }
+    std::sort(found.begin(), found.end());
+    found.erase(std::unique(found.begin(), found.end()), found.end());
+  }
+  return out;
+}
+
 std::vector<int> Mesh::leaves() const {
   std::vector<int> out;
   for (int e = 0; e < elementCount(); ++e)

@@ -91,6 +91,12 @@ class Mesh {
   /// The vertex created at the midpoint of edge (a, b) by a split, or -1 if that edge was never split.
   int findMidpoint(int a, int b) const;
 
+  /// Leaf neighbours: for every element id, the leaves of the same polygon sharing a piece of one of its
+  /// edges (empty for inner nodes). Implicit quadtree/triangle neighbours, found through the shared
+  /// midpoint vertices: an edge is matched with its reverse, descending into split halves (finer
+  /// neighbours) and climbing to the edge it is half of (a coarser neighbour). Symmetric. O(leaves).
+  std::vector<std::vector<int>> leafNeighbours() const;
+
   /// Leaves, in element order.
   std::vector<int> leaves() const;
   int leafCount() const;

@@ -1,8 +1,9 @@
 // Element hierarchy: subdivision geometry, shared vertices, point location and interpolation weights.
+#include "hierarchy/mesh.h"
+
 #include <gtest/gtest.h>
 
 #include "core/rng.h"
-#include "hierarchy/mesh.h"
 #include "support/build_scene.h"
 
 using namespace penumbra;
@@ -118,6 +119,52 @@ TEST(Mesh, SamplePointsAreInsideAndCoverTheElement) {
     for (int j = 0; j < n; ++j) mean += mesh.samplePoint(tri, (i + 0.5) / n, (j + 0.5) / n);
   mean = mean / (n * n);
   EXPECT_NEAR(distance(mean, mesh.element(tri).centroid), 0.0, 1e-3);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Mesh, LeafNeighboursAreSymmetricAndShareEdges) {
+  // Refine a quad and a triangle unevenly (random leaves split), then check that neighbour relations are
+  // symmetric, stay inside the polygon, and that every interior leaf edge has a neighbour.
+  Scene s = quadAndTriangle();
+  Mesh mesh = Mesh::fromScene(s, 1e-9);
+  Rng rng(3);
+  for (int round = 0; round < 6; ++round)
+    for (int e : mesh.leaves())
+      if (mesh.element(e).polygon < 2 && rng.uniform() < 0.35) mesh.subdivide(e);
+  const auto nb = mesh.leafNeighbours();
+  int pairs = 0;
+  for (int e : mesh.leaves())
+    for (int n : nb[e]) {
+      EXPECT_TRUE(mesh.element(n).isLeaf());
+      EXPECT_EQ(mesh.element(n).polygon, mesh.element(e).polygon);
+      EXPECT_NE(n, e);
+      EXPECT_TRUE(std::binary_search(nb[n].begin(), nb[n].end(), e)) << e << " -> " << n << " but not back";
+      ++pairs;
+    }
+  EXPECT_GT(pairs, 100);
+  // Geometric check: points of every leaf edge not on the polygon boundary (at 0.3 and 0.7 of it, never a
+  // vertex of the dyadic splits), nudged outwards perpendicular to the edge, lie in one of the neighbours.
+  int interior = 0;
+  for (int e : mesh.leaves()) {
+    const Element& el = mesh.element(e);
+    for (int k = 0; k < el.cornerCount; ++k) {
+      const Vec3 a = mesh.vertex(el.corners[k]), b = mesh.vertex(el.corners[(k + 1) % el.cornerCount]);
+      const Vec3 outward = normalize(cross(b - a, s.polygons[el.polygon].normal));
+      for (double t : {0.3, 0.7}) {
+        const Vec3 out = lerp(a, b, t) + outward * 1e-9;
+        const int other = mesh.locateLeaf(el.polygon, out);
+        if (other == e) continue;  // boundary of the polygon
+        ++interior;
+        EXPECT_TRUE(std::binary_search(nb[e].begin(), nb[e].end(), other))
+            << "leaf " << e << " (polygon " << el.polygon << ", depth " << el.depth << ") edge " << k
+            << ": point is in leaf " << other << " (depth " << mesh.element(other).depth << ")";
+      }
+    }
+  }
+  EXPECT_GT(interior, 100);
 }
 
 }  // namespace
