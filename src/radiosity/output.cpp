@@ -46,16 +46,20 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                          {"partial", solver.linkCount(LinkClass::Partial)},
                          {"occluded", solver.linkCount(LinkClass::Occluded)}};
   j["rays"] = st.rays;
+  j["source_evaluations"] = st.sourceEvaluations;
   j["iterations"] = st.iterations.size();
   j["converged"] = st.converged;
   j["time_s"] = {{"total", st.totalSeconds},
                  {"initial_linking", st.linkSeconds},
                  {"refine", st.refineSeconds},
-                 {"solve", st.solveSeconds}};
+                 {"solve", st.solveSeconds},
+                 {"direct_at_vertices", st.directSeconds}};
   j["emitted_power"] = rgbJson(solver.emittedPower());
   j["total_power"] = rgbJson(solver.totalPower());
   j["options"] = {{"bf_eps", o.bfEps},     {"min_area", o.minArea},         {"rays", o.rays},
-                  {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed}};
+                  {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed},
+                  {"source_quadrature", o.sources ? o.sourceQuadrature : 0},
+                  {"direct_at_vertices", o.sources != nullptr && o.directAtVertices}};
   return j;
 }
 

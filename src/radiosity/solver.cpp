@@ -448,6 +448,19 @@ Rgb Solver::radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vert
   return b;
 }
 
+std::vector<Rgb> Solver::gatheredFromReflectors() const {
+  std::vector<Rgb> g(m_mesh.elementCount());
+  for (const Link& l : m_links)
+    if (!isLightElement(l.source)) g[l.receiver] += m_radiosity[l.source] * l.formFactor;
+  return g;
+}
+
+Rgb Solver::indirectIrradianceAt(int polygon, const Vec3& p, const std::vector<Rgb>& gathered) const {
+  Rgb h;
+  for (int e = m_mesh.locateLeaf(polygon, p); e >= 0; e = m_mesh.element(e).parent) h += gathered[e];
+  return h;
+}
+
 Rgb Solver::totalPower() const {
   Rgb p;
   for (int e = 0; e < m_mesh.elementCount(); ++e)

@@ -102,6 +102,13 @@ class Solver {
   /// Interpolated radiosity at point p of polygon `polygon`.
   Rgb radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vertexValues) const;
 
+  /// Per element: the irradiance (W/m²) it gathers over its own links from non-emitting sources, i.e.
+  /// the interreflected light. The indirect irradiance of a leaf is the sum over it and its ancestors.
+  std::vector<Rgb> gatheredFromReflectors() const;
+  /// Indirect irradiance at point p of polygon `polygon` (constant over the leaf containing p), from
+  /// gatheredFromReflectors().
+  Rgb indirectIrradianceAt(int polygon, const Vec3& p, const std::vector<Rgb>& gathered) const;
+
   /// Σ_leaves A·B (W), per channel, and Σ over emitters of A·Ke.
   Rgb totalPower() const;
   Rgb emittedPower() const;
