@@ -311,8 +311,12 @@ IterationRecord Solver::solve() {
     tbb::parallel_for(0, count, [&](int e) {
       Rgb h;
       for (size_t k = begin[e]; k < begin[e + 1]; ++k) {
-        if (skipSources && isLightElement(m_links[k].source)) continue;  // evaluated at the vertices
-        h += m_radiosity[m_links[k].source] * m_links[k].formFactor;
+        const int src = m_links[k].source;
+        Rgb b = m_radiosity[src];
+        // The emission of a source reaches the leaves through the exact values at their vertices; only
+        // what the source reflects travels along its links.
+        if (skipSources && isLightElement(src)) b -= m_emission[m_mesh.element(src).polygon];
+        h += b * m_links[k].formFactor;
       }
       m_gathered[e] = h;
     });
@@ -450,8 +454,11 @@ Rgb Solver::radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vert
 
 std::vector<Rgb> Solver::gatheredFromReflectors() const {
   std::vector<Rgb> g(m_mesh.elementCount());
-  for (const Link& l : m_links)
-    if (!isLightElement(l.source)) g[l.receiver] += m_radiosity[l.source] * l.formFactor;
+  for (const Link& l : m_links) {
+    Rgb b = m_radiosity[l.source];
+    if (isLightElement(l.source)) b -= m_emission[m_mesh.element(l.source).polygon];  // what it reflects
+    g[l.receiver] += b * l.formFactor;
+  }
   return g;
 }
 

@@ -102,8 +102,8 @@ class Solver {
   /// Interpolated radiosity at point p of polygon `polygon`.
   Rgb radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vertexValues) const;
 
-  /// Per element: the irradiance (W/m²) it gathers over its own links from non-emitting sources, i.e.
-  /// the interreflected light. The indirect irradiance of a leaf is the sum over it and its ancestors.
+  /// Per element: the irradiance (W/m²) it gathers over its own links from reflected light only (the
+  /// emission of light sources excluded, their reflection included): the interreflected light. The indirect irradiance of a leaf is the sum over it and its ancestors.
   std::vector<Rgb> gatheredFromReflectors() const;
   /// Indirect irradiance at point p of polygon `polygon` (constant over the leaf containing p), from
   /// gatheredFromReflectors().
