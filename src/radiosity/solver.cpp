@@ -354,6 +354,7 @@ IterationRecord Solver::solve() {
 
 void Solver::run(const std::function<void(const IterationRecord&)>& onIteration) {
   Timer total;
+  double callbackSeconds = 0;  // time spent in onIteration, excluded from the solver's figures
   m_stats = {};
   // Before the first refinement only the emitters have radiosity.
   m_radiosity.assign(m_mesh.elementCount(), Rgb());
@@ -379,7 +380,7 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
     rec.leaves = m_mesh.leafCount();
     rec.newLinks = created;
     rec.rays = m_stats.rays - raysBefore;
-    rec.seconds = total.seconds();
+    rec.seconds = total.seconds() - callbackSeconds;
     m_stats.refineSeconds += rec.refineSeconds;
     m_stats.solveSeconds += rec.solveSeconds;
     m_stats.iterations.push_back(rec);
@@ -387,13 +388,17 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
       logInfo("iteration " + std::to_string(it) + ": " + std::to_string(rec.leaves) + " leaves, " +
               std::to_string(rec.links) + " links (" + std::to_string(rec.newLinks) + " new), " +
               std::to_string(rec.sweeps) + " sweeps, " + std::to_string(rec.seconds).substr(0, 6) + " s");
-    if (onIteration) onIteration(rec);
+    if (onIteration) {
+      Timer callback;
+      onIteration(rec);
+      callbackSeconds += callback.seconds();
+    }
     if (created == 0) {
       m_stats.converged = true;
       break;
     }
   }
-  m_stats.totalSeconds = total.seconds();
+  m_stats.totalSeconds = total.seconds() - callbackSeconds;
 }
 
 std::vector<Rgb> Solver::vertexRadiosity() const {

@@ -85,7 +85,7 @@ class Solver {
   Solver(Mesh& mesh, const RayCaster& caster, SolverOptions options);
 
   /// Runs initial linking and the refine/solve iterations. `onIteration` (optional) is called after each
-  /// iteration, e.g. to render the intermediate solution.
+  /// iteration, e.g. to render the intermediate solution; its time is excluded from the statistics.
   void run(const std::function<void(const IterationRecord&)>& onIteration = {});
 
   const Mesh& mesh() const { return m_mesh; }
