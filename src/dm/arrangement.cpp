@@ -1,0 +1,223 @@
+#include "dm/arrangement.h"
+
+// The only translation unit of the dm module that includes CGAL (compile time ~40 s).
+#include <CGAL/Arr_consolidated_curve_data_traits_2.h>
+#include <CGAL/Arr_segment_traits_2.h>
+#include <CGAL/Arrangement_2.h>
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <unordered_map>
+
+namespace penumbra {
+
+namespace {
+
+using K = CGAL::Exact_predicates_exact_constructions_kernel;
+using EP2 = K::Point_2;
+using SegTraits = CGAL::Arr_segment_traits_2<K>;
+using Traits = CGAL::Arr_consolidated_curve_data_traits_2<SegTraits, int>;
+using Arrangement = CGAL::Arrangement_2<Traits>;
+
+using Vb = CGAL::Triangulation_vertex_base_2<K>;
+using Fbb = CGAL::Constrained_triangulation_face_base_2<K>;
+using Fb = CGAL::Triangulation_face_base_with_info_2<int, K, Fbb>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
+
+using P2 = std::array<double, 2>;
+
+double dist2(const P2& a, const P2& b) { return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]); }
+
+/// Welds end points: representatives within `weld` of each other are one point.
+class PointWelder {
+ public:
+  explicit PointWelder(double weld) : m_weld(weld), m_cell(std::max(weld, 1e-300)) {}
+  int add(const P2& p) {
+    const int64_t cx = static_cast<int64_t>(std::floor(p[0] / m_cell));
+    const int64_t cy = static_cast<int64_t>(std::floor(p[1] / m_cell));
+    int best = -1;
+    double bestD = m_weld * m_weld;
+    for (int64_t dx = -1; dx <= 1; ++dx)
+      for (int64_t dy = -1; dy <= 1; ++dy) {
+        auto it = m_grid.find(key(cx + dx, cy + dy));
+        if (it == m_grid.end()) continue;
+        for (int r : it->second)
+          if (double d = dist2(points[r], p); d <= bestD) bestD = d, best = r;
+      }
+    if (best >= 0) {
+      if (dist2(points[best], p) > 0) ++moved;
+      return best;
+    }
+    points.push_back(p);
+    m_grid[key(cx, cy)].push_back(static_cast<int>(points.size()) - 1);
+    return static_cast<int>(points.size()) - 1;
+  }
+  std::vector<P2> points;
+  int moved = 0;
+
+ private:
+  static uint64_t key(int64_t x, int64_t y) { return (static_cast<uint64_t>(x) * 0x9E3779B97F4A7C15ULL) ^ static_cast<uint64_t>(y); }
+  double m_weld, m_cell;
+  std::unordered_map<uint64_t, std::vector<int>> m_grid;
+};
+
+struct WeldedSegment {
+  int a, b;
+  std::vector<int> generators;
+};
+
+}  // namespace
+
+ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, std::vector<DmSegment2> segments,
+                                             double weld) {
+  ReceiverArrangement out;
+  for (size_t i = 0; i < boundary.size(); ++i) segments.push_back({boundary[i], boundary[(i + 1) % boundary.size()], -1});
+
+  // Weld end points (boundary first, so that traces snap onto the boundary's corners)
+  PointWelder welder(weld);
+  std::vector<std::pair<int, int>> ends;
+  ends.reserve(segments.size());
+  for (size_t i = 0; i < boundary.size(); ++i) welder.add(boundary[i]);
+  for (const DmSegment2& s : segments) ends.push_back({welder.add(s.a), welder.add(s.b)});
+  out.weldedPoints = welder.moved;
+  const auto& pts = welder.points;
+
+  // T-junctions: a welded point within `weld` of a segment's interior is inserted into it
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (const P2& p : pts)
+    for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const int grid = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(segments.size()))), 1, 256);
+  const double cw = std::max((hi[0] - lo[0]) / grid, 1e-300), ch = std::max((hi[1] - lo[1]) / grid, 1e-300);
+  auto cellX = [&](double x) { return std::clamp(static_cast<int>((x - lo[0]) / cw), 0, grid - 1); };
+  auto cellY = [&](double y) { return std::clamp(static_cast<int>((y - lo[1]) / ch), 0, grid - 1); };
+  std::vector<std::vector<int>> cells(static_cast<size_t>(grid) * grid);
+  for (size_t s = 0; s < ends.size(); ++s) {
+    const P2& a = pts[ends[s].first];
+    const P2& b = pts[ends[s].second];
+    const int x0 = cellX(std::min(a[0], b[0]) - weld), x1 = cellX(std::max(a[0], b[0]) + weld);
+    const int y0 = cellY(std::min(a[1], b[1]) - weld), y1 = cellY(std::max(a[1], b[1]) + weld);
+    for (int x = x0; x <= x1; ++x)
+      for (int y = y0; y <= y1; ++y) cells[static_cast<size_t>(x) * grid + y].push_back(static_cast<int>(s));
+  }
+  std::vector<std::vector<std::pair<double, int>>> splits(ends.size());
+  for (int p = 0; p < static_cast<int>(pts.size()); ++p) {
+    const P2& q = pts[p];
+    for (int s : cells[static_cast<size_t>(cellX(q[0])) * grid + cellY(q[1])]) {
+      const auto [ia, ib] = ends[s];
+      if (ia == p || ib == p || ia == ib) continue;
+      const P2& a = pts[ia];
+      const P2& b = pts[ib];
+      const double dx = b[0] - a[0], dy = b[1] - a[1];
+      const double l2 = dx * dx + dy * dy;
+      const double t = ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / l2;
+      if (t <= 0 || t >= 1) continue;
+      const double ex = a[0] + t * dx - q[0], ey = a[1] + t * dy - q[1];
+      if (ex * ex + ey * ey > weld * weld) continue;
+      if (dist2(q, a) <= weld * weld || dist2(q, b) <= weld * weld) continue;
+      splits[s].push_back({t, p});
+    }
+  }
+
+  // Split, drop zero-length pieces, merge duplicates (keeping every generator)
+  std::map<std::pair<int, int>, std::vector<int>> merged;
+  for (size_t s = 0; s < ends.size(); ++s) {
+    auto& sp = splits[s];
+    out.tJunctions += static_cast<int>(sp.size());
+    std::sort(sp.begin(), sp.end());
+    std::vector<int> chain{ends[s].first};
+    for (const auto& [t, p] : sp) chain.push_back(p);
+    chain.push_back(ends[s].second);
+    for (size_t k = 0; k + 1 < chain.size(); ++k) {
+      int a = chain[k], b = chain[k + 1];
+      if (a == b) continue;
+      if (a > b) std::swap(a, b);
+      auto& g = merged[{a, b}];
+      if (std::find(g.begin(), g.end(), segments[s].generator) == g.end()) g.push_back(segments[s].generator);
+    }
+  }
+  out.inputSegments = static_cast<int>(merged.size());
+
+  // Arrangement: one segment at a time (collinear overlaps consolidate their generator ids)
+  Arrangement arr;
+  std::vector<EP2> epts;
+  epts.reserve(pts.size());
+  for (const P2& p : pts) epts.emplace_back(p[0], p[1]);
+  for (const auto& [ab, gens] : merged)
+    for (int g : gens) CGAL::insert(arr, Traits::Curve_2(K::Segment_2(epts[ab.first], epts[ab.second]), g));
+  out.vertices = static_cast<int>(arr.number_of_vertices());
+
+  // Edges with their generators
+  Cdt cdt;
+  std::map<Arrangement::Vertex_const_handle, Cdt::Vertex_handle> cdtVertex;
+  for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) cdtVertex[v] = cdt.insert(v->point());
+  for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+    DmEdge2 edge;
+    const EP2& s = e->source()->point();
+    const EP2& t = e->target()->point();
+    edge.a = {CGAL::to_double(s.x()), CGAL::to_double(s.y())};
+    edge.b = {CGAL::to_double(t.x()), CGAL::to_double(t.y())};
+    for (auto it = e->curve().data().begin(); it != e->curve().data().end(); ++it) edge.generators.push_back(*it);
+    out.edges.push_back(std::move(edge));
+    cdt.insert_constraint(cdtVertex[e->source()], cdtVertex[e->target()]);
+  }
+
+  // Faces: connected components of the triangles across unconstrained edges
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = -1;
+  std::vector<Cdt::Face_handle> stack;
+  auto insideBoundary = [&](const EP2& p) {
+    // Convex boundary, either orientation: p strictly on the same side of every edge
+    int sign = 0;
+    for (size_t i = 0; i < boundary.size(); ++i) {
+      const P2& a = boundary[i];
+      const P2& b = boundary[(i + 1) % boundary.size()];
+      const CGAL::Orientation o = CGAL::orientation(EP2(a[0], a[1]), EP2(b[0], b[1]), p);
+      if (o == CGAL::COLLINEAR) return false;
+      const int s = o == CGAL::LEFT_TURN ? 1 : -1;
+      if (sign == 0) sign = s;
+      else if (s != sign) return false;
+    }
+    return true;
+  };
+  int component = 0;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (f->info() >= 0) continue;
+    DmFace2 face;
+    K::FT area = 0, bestArea = -1;
+    EP2 best;
+    stack.assign(1, f);
+    f->info() = component;
+    while (!stack.empty()) {
+      Cdt::Face_handle h = stack.back();
+      stack.pop_back();
+      const EP2& p0 = h->vertex(0)->point();
+      const EP2& p1 = h->vertex(1)->point();
+      const EP2& p2 = h->vertex(2)->point();
+      const K::FT a = CGAL::area(p0, p1, p2);
+      area += a;
+      if (a > bestArea) bestArea = a, best = CGAL::centroid(p0, p1, p2);
+      face.triangles.push_back({P2{CGAL::to_double(p0.x()), CGAL::to_double(p0.y())},
+                                P2{CGAL::to_double(p1.x()), CGAL::to_double(p1.y())},
+                                P2{CGAL::to_double(p2.x()), CGAL::to_double(p2.y())}});
+      for (int i = 0; i < 3; ++i) {
+        Cdt::Face_handle n = h->neighbor(i);
+        if (cdt.is_infinite(n) || n->info() >= 0 || cdt.is_constrained({h, i})) continue;
+        n->info() = component;
+        stack.push_back(n);
+      }
+    }
+    ++component;
+    if (!insideBoundary(best)) continue;
+    face.area = CGAL::to_double(area);
+    face.interior = {CGAL::to_double(best.x()), CGAL::to_double(best.y())};
+    out.faces.push_back(std::move(face));
+  }
+  return out;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,46 @@
+#pragma once
+/// The discontinuity mesh of one receiver in its 2D frame: a CGAL Arrangement_2 (segment traits on the
+/// exact kernel, consolidated curve data carrying the generator ids of every segment) of the receiver's
+/// boundary and all trace segments; its faces, triangulated (constrained Delaunay), are the DM faces.
+/// CGAL lives in arrangement.cpp only.
+#include <array>
+#include <vector>
+
+namespace penumbra {
+
+struct DmSegment2 {
+  std::array<double, 2> a, b;
+  int generator = -1;  ///< -1: the receiver's boundary
+};
+
+/// One face: its triangles (double, from the exact triangulation), exact area converted to double, and
+/// a point strictly inside (the centroid of its largest triangle).
+struct DmFace2 {
+  std::vector<std::array<std::array<double, 2>, 3>> triangles;
+  double area = 0;
+  std::array<double, 2> interior{};
+};
+
+struct DmEdge2 {
+  std::array<double, 2> a, b;
+  std::vector<int> generators;  ///< every generator whose segment covers this edge (-1: boundary)
+};
+
+struct ReceiverArrangement {
+  std::vector<DmFace2> faces;
+  std::vector<DmEdge2> edges;
+  int vertices = 0;
+  int inputSegments = 0;   ///< after welding, splitting at T-junctions and removing duplicates
+  int weldedPoints = 0;    ///< end points moved by the weld
+  int tJunctions = 0;      ///< end points inserted into another segment
+};
+
+/// Builds the arrangement of the convex `boundary` (2D, either orientation) and `segments`. End points
+/// closer than `weld` are merged (the same doubles), end points closer than `weld` to another segment
+/// are inserted into it; segments are inserted one at a time (robust to collinear overlaps, whose
+/// generator ids are consolidated). Faces outside the boundary (slivers of segments overshooting it by
+/// rounding) are dropped. Not thread-safe with respect to itself; separate calls may run concurrently.
+ReceiverArrangement buildReceiverArrangement(const std::vector<std::array<double, 2>>& boundary,
+                                             std::vector<DmSegment2> segments, double weld);
+
+}  // namespace penumbra

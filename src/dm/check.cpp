@@ -1,0 +1,137 @@
+#include "dm/check.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include "core/rng.h"
+#include "core/timer.h"
+
+namespace penumbra {
+
+std::string structureString(const VisibleSource& s) {
+  std::string out;
+  for (const VisiblePolygon& p : s.polygons) {
+    out += "[";
+    for (size_t i = 0; i < p.outer.labels.size(); ++i) out += (i ? " " : "") + toString(p.outer.labels[i]);
+    for (const VisibleLoop& h : p.holes) {
+      out += " | hole:";
+      for (const VertexLabel& l : h.labels) out += " " + toString(l);
+    }
+    out += "]";
+  }
+  return out.empty() ? "(empty)" : out;
+}
+
+namespace {
+
+double segmentDistance(const std::array<double, 2>& q, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  const double l2 = dx * dx + dy * dy;
+  double t = l2 > 0 ? ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / l2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(a[0] + t * dx - q[0], a[1] + t * dy - q[1]);
+}
+
+}  // namespace
+
+nlohmann::json DmCheckResult::toJson() const {
+  nlohmann::json j;
+  j["faces"] = faces;
+  j["points"] = points;
+  j["mismatched_points"] = mismatchedPoints;
+  j["mismatched_faces"] = mismatchedFaces;
+  j["mismatched_area_fraction"] = mismatchedAreaFraction();
+  j["excused_points_near_eee"] = excusedPoints;
+  j["max_relative_form_factor_difference"] = maxRelativeFormFactorDiff;
+  j["seconds"] = seconds;
+  j["passed"] = passed();
+  nlohmann::json list = nlohmann::json::array();
+  for (const DmCheckMismatch& m : mismatches)
+    list.push_back({{"light", m.light}, {"receiver", m.receiver}, {"face", m.face}, {"area", m.area},
+                    {"point", {m.point.x, m.point.y, m.point.z}}, {"expected", m.expected}, {"found", m.found}});
+  j["mismatches"] = list;
+  return j;
+}
+
+DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckOptions& options) {
+  Timer timer;
+  DmCheckResult result;
+  std::mutex mutex;
+  const Scene& scene = dm.scene();
+  for (const DmLight& l : dm.lights()) {
+    for (const DmReceiver& r : l.receivers) {
+      // EEE polyline edges of this receiver: the only places where a mismatch may be excused
+      std::vector<const DmEdge2*> eee;
+      for (const DmEdge2& e : r.edges)
+        for (int g : e.generators)
+          if (g >= 0 && l.events.generators[g].type == DmEventType::kEEE) {
+            eee.push_back(&e);
+            break;
+          }
+      tbb::parallel_for(size_t(0), r.faces.size(), [&](size_t fi) {
+        const DmFace& face = r.faces[fi];
+        Rng rng(mixSeed(options.seed, static_cast<uint64_t>(l.light), static_cast<uint64_t>(r.polygon) * 1000003u + fi));
+        double total = 0;
+        std::vector<double> cum;
+        for (const auto& t : face.triangles) {
+          const double a = std::fabs((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]));
+          total += a;
+          cum.push_back(total);
+        }
+        uint64_t points = 0, bad = 0, excused = 0;
+        double maxDiff = 0;
+        DmCheckMismatch first;
+        for (int k = 0; k < options.samplesPerFace && total > 0; ++k) {
+          const double pick = rng.uniform() * total;
+          const size_t ti = std::min<size_t>(std::lower_bound(cum.begin(), cum.end(), pick) - cum.begin(), cum.size() - 1);
+          const auto& t = face.triangles[ti];
+          double u = rng.uniform(), v = rng.uniform();
+          if (u + v > 1) u = 1 - u, v = 1 - v;
+          const std::array<double, 2> q{t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]),
+                                        t[0][1] + u * (t[1][1] - t[0][1]) + v * (t[2][1] - t[0][1])};
+          const Vec3 x = r.to3D(q);
+          ++points;
+          const VisibleSource vs = dm.oracle().visibleSource(x, r.normal, r.polygon, l.light, VisibleSourceDetail::kLabels);
+          if (!sameStructure(vs, face.backprojection.structure())) {
+            bool nearEee = false;
+            for (const DmEdge2* e : eee) nearEee = nearEee || segmentDistance(q, e->a, e->b) <= l.events.eeeChord;
+            if (nearEee) {
+              ++excused;
+              continue;
+            }
+            if (bad++ == 0) {
+              first = {l.light, r.polygon, static_cast<int>(fi), face.area, x,
+                       structureString(face.backprojection.structure()), structureString(vs)};
+            }
+            continue;
+          }
+          const double f = face.backprojection.formFactor(x, r.normal);
+          const double denom = std::max(std::fabs(vs.formFactor), 1e-9 * vs.unoccludedFormFactor);
+          if (denom > 0) maxDiff = std::max(maxDiff, std::fabs(f - vs.formFactor) / denom);
+        }
+        std::lock_guard lock(mutex);
+        result.points += points;
+        result.excusedPoints += excused;
+        result.maxRelativeFormFactorDiff = std::max(result.maxRelativeFormFactorDiff, maxDiff);
+        result.totalArea += face.area;
+        if (bad > 0) {
+          result.mismatchedPoints += bad;
+          result.mismatchedFaces++;
+          result.mismatchedArea += face.area;
+          if (static_cast<int>(result.mismatches.size()) < options.maxReported) result.mismatches.push_back(first);
+        }
+      });
+      result.faces += r.faces.size();
+    }
+  }
+  (void)scene;
+  std::sort(result.mismatches.begin(), result.mismatches.end(),
+            [](const DmCheckMismatch& a, const DmCheckMismatch& b) { return a.area > b.area; });
+  result.seconds = timer.seconds();
+  return result;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,48 @@
+#pragma once
+/// The completeness check of the discontinuity mesh (ARCHITECTURE §4.2): in every face, K random points
+/// strictly inside; the oracle's labelled structure at each must equal the face's (sameStructure). A
+/// missing event shows up as a mismatch.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dm/discontinuity_mesh.h"
+
+namespace penumbra {
+
+struct DmCheckOptions {
+  int samplesPerFace = 16;  ///< K
+  uint64_t seed = 1;
+  int maxReported = 20;     ///< mismatching faces listed in detail
+};
+
+struct DmCheckMismatch {
+  int light = -1, receiver = -1, face = -1;  ///< Scene polygon ids; face index in DmReceiver::faces
+  double area = 0;
+  Vec3 point;
+  std::string expected, found;  ///< the face's structure / the oracle's at `point` (outer loops' labels)
+};
+
+struct DmCheckResult {
+  uint64_t faces = 0, points = 0;
+  uint64_t mismatchedPoints = 0, mismatchedFaces = 0;
+  uint64_t excusedPoints = 0;          ///< mismatches within the EEE chord tolerance of an EEE polyline
+  double mismatchedArea = 0, totalArea = 0;
+  double maxRelativeFormFactorDiff = 0;  ///< |F_bp − F_oracle| / max(F_oracle, 1e-9 F_unoccluded), matching points
+  std::vector<DmCheckMismatch> mismatches;
+  double seconds = 0;
+  bool passed() const { return mismatchedPoints == 0; }
+  double mismatchedAreaFraction() const { return totalArea > 0 ? mismatchedArea / totalArea : 0; }
+  nlohmann::json toJson() const;
+};
+
+/// Runs the check over every face of every receiver and light (in parallel; deterministic for a seed:
+/// the points of face f of receiver r come from mixSeed(seed, light, r, f)).
+DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckOptions& options = {});
+
+/// Readable outer-loop labels of a structure, for reports.
+std::string structureString(const VisibleSource& s);
+
+}  // namespace penumbra

@@ -1,0 +1,355 @@
+#include "dm/discontinuity_mesh.h"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "core/timer.h"
+#include "dm/events_internal.h"
+#include "dm/tolerances.h"
+#include "geometry/form_factor.h"
+#include "geometry/polygon.h"
+
+namespace penumbra {
+
+std::array<double, 3> dmEventColour(DmEventType t) {
+  switch (t) {
+    case DmEventType::kBoundary: return {0, 0, 0};
+    case DmEventType::kVE: return {0.85, 0.1, 0.1};
+    case DmEventType::kEV: return {0.1, 0.35, 0.9};
+    case DmEventType::kEVNonSource: return {0.1, 0.65, 0.2};
+    case DmEventType::kEEE: return {0.8, 0.1, 0.8};
+    case DmEventType::kDegenerate: return {0.95, 0.55, 0.0};
+  }
+  return {0, 0, 0};
+}
+
+Vec3 DmReceiver::to3D(const std::array<double, 2>& q) const {
+  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  Vec3 p;
+  p[a1] = q[0];
+  p[a2] = q[1];
+  p[axis] = (offset - normal[a1] * q[0] - normal[a2] * q[1]) / normal[axis];
+  return p;
+}
+
+int DmReceiver::locate(const std::array<double, 2>& q) const {
+  if (gridW == 0) return -1;
+  const int cx = static_cast<int>(std::floor((q[0] - gridLo[0]) / gridCell[0]));
+  const int cy = static_cast<int>(std::floor((q[1] - gridLo[1]) / gridCell[1]));
+  if (cx < -1 || cy < -1 || cx > gridW || cy > gridH) return -1;
+  const auto& cell = grid[static_cast<size_t>(std::clamp(cx, 0, gridW - 1)) * gridH + std::clamp(cy, 0, gridH - 1)];
+  int best = -1;
+  double bestMin = -1e-9;  // relative barycentric slack for points on an edge (rounding)
+  for (const auto& [f, t] : cell) {
+    const auto& tri = faces[f].triangles[t];
+    const double ax = tri[0][0], ay = tri[0][1];
+    const double e1x = tri[1][0] - ax, e1y = tri[1][1] - ay, e2x = tri[2][0] - ax, e2y = tri[2][1] - ay;
+    const double det = e1x * e2y - e1y * e2x;
+    if (det == 0) continue;
+    const double px = q[0] - ax, py = q[1] - ay;
+    const double b1 = (px * e2y - py * e2x) / det, b2 = (e1x * py - e1y * px) / det;
+    const double m = std::min({b1, b2, 1 - b1 - b2});
+    if (m >= 0) return f;
+    if (m > bestMin) bestMin = m, best = f;
+  }
+  return best;
+}
+
+namespace {
+
+void buildGrid(DmReceiver& r) {
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  size_t count = 0;
+  for (const DmFace& f : r.faces)
+    for (const auto& t : f.triangles) {
+      ++count;
+      for (const auto& p : t)
+        for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    }
+  if (count == 0) return;
+  const int n = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(count))), 1, 512);
+  r.gridW = r.gridH = n;
+  r.gridLo = {lo[0], lo[1]};
+  r.gridCell = {std::max((hi[0] - lo[0]) / n, 1e-300), std::max((hi[1] - lo[1]) / n, 1e-300)};
+  r.grid.assign(static_cast<size_t>(n) * n, {});
+  auto cell = [&](double v, int k) { return std::clamp(static_cast<int>(std::floor((v - r.gridLo[k]) / r.gridCell[k])), 0, n - 1); };
+  for (int f = 0; f < static_cast<int>(r.faces.size()); ++f)
+    for (int t = 0; t < static_cast<int>(r.faces[f].triangles.size()); ++t) {
+      const auto& tri = r.faces[f].triangles[t];
+      double tl[2] = {INFINITY, INFINITY}, th[2] = {-INFINITY, -INFINITY};
+      for (const auto& p : tri)
+        for (int k = 0; k < 2; ++k) tl[k] = std::min(tl[k], p[k]), th[k] = std::max(th[k], p[k]);
+      for (int x = cell(tl[0], 0); x <= cell(th[0], 0); ++x)
+        for (int y = cell(tl[1], 1); y <= cell(th[1], 1); ++y) r.grid[static_cast<size_t>(x) * n + y].push_back({f, t});
+    }
+}
+
+}  // namespace
+
+DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& oracle, const DmOptions& options)
+    : m_scene(scene), m_oracle(oracle), m_options(options) {
+  Timer total;
+  const int np = static_cast<int>(scene.polygons.size());
+  m_lightIndex.assign(np, -1);
+  const double scale = length(scene.bounds().diagonal());
+  auto forEach = [&](size_t n, const std::function<void(size_t)>& f) {
+    if (m_options.parallel) tbb::parallel_for(size_t(0), n, f);
+    else
+      for (size_t i = 0; i < n; ++i) f(i);
+  };
+  for (int light : scene.lights) {
+    m_lightIndex[light] = static_cast<int>(m_lights.size());
+    DmLight& dl = m_lights.emplace_back();
+    dl.light = light;
+    const Polygon& L = scene.polygons[light];
+
+    // Events and their traces
+    Timer t;
+    DmEventOptions eo;
+    eo.eee = options.eee;
+    dl.events = computeEvents(scene, light, eo);
+    m_timings.events += t.seconds();
+
+    // One arrangement per receiver
+    t.reset();
+    const size_t nr = dl.events.receivers.size();
+    dl.receivers.resize(nr);
+    dl.receiverOf.assign(np, -1);
+    for (size_t i = 0; i < nr; ++i) dl.receiverOf[dl.events.receivers[i]] = static_cast<int>(i);
+    forEach(nr, [&](size_t i) {
+      DmReceiver& rec = dl.receivers[i];
+      const Polygon& R = scene.polygons[dl.events.receivers[i]];
+      rec.polygon = dl.events.receivers[i];
+      rec.normal = R.normal;
+      rec.offset = dot(R.normal, R.vertices[0]);
+      rec.axis = dominantAxis(R.normal);
+      std::vector<std::array<double, 2>> boundary;
+      for (const Vec3& v : R.vertices) boundary.push_back(rec.to2D(v));
+      std::vector<DmSegment2> segs;
+      segs.reserve(dl.events.traces[i].size() + 1);
+      for (const DmTrace& tr : dl.events.traces[i]) segs.push_back({rec.to2D(tr.a), rec.to2D(tr.b), tr.generator});
+      // Where the light's plane cuts the receiver: beyond it the light is behind the point
+      Vec3 a, b;
+      const dm::Plane lp{L.normal, dot(L.normal, L.vertices[0])};
+      if (dm::cutPolygon(R.vertices, lp, dm::tol::kTouch * scale, a, b) && lengthSquared(a - b) > 0)
+        segs.push_back({rec.to2D(a), rec.to2D(b), -1});
+      ReceiverArrangement ra = buildReceiverArrangement(boundary, std::move(segs), dm::tol::kWeld * scale);
+      rec.edges = std::move(ra.edges);
+      rec.segments = ra.inputSegments;
+      rec.vertices = ra.vertices;
+      const double areaScale = 1 / std::fabs(R.normal[rec.axis]);
+      for (DmFace2& f2 : ra.faces) {
+        DmFace f;
+        f.triangles = std::move(f2.triangles);
+        f.area = f2.area * areaScale;
+        f.interior = rec.to3D(f2.interior);
+        rec.faces.push_back(std::move(f));
+      }
+      buildGrid(rec);
+    });
+    m_timings.arrangements += t.seconds();
+
+    // A backprojection per face: the oracle's labelled structure at its interior point
+    t.reset();
+    std::vector<std::pair<int, int>> jobs;
+    for (size_t i = 0; i < nr; ++i)
+      for (size_t f = 0; f < dl.receivers[i].faces.size(); ++f) jobs.push_back({static_cast<int>(i), static_cast<int>(f)});
+    forEach(jobs.size(), [&](size_t j) {
+      DmReceiver& rec = dl.receivers[jobs[j].first];
+      DmFace& f = rec.faces[jobs[j].second];
+      const VisibleSource vs = oracle.visibleSource(f.interior, rec.normal, rec.polygon, light, VisibleSourceDetail::kLabels);
+      f.backprojection = Backprojection(scene, light, vs);
+      f.visibleFraction = vs.visibleFraction;
+      f.shade = vs.polygons.empty() ? DmShade::kUmbra : (vs.visibleFraction >= 1 - 1e-12 ? DmShade::kLit : DmShade::kPenumbra);
+    });
+    m_timings.backprojections += t.seconds();
+  }
+  m_timings.total = total.seconds();
+}
+
+DiscontinuityMesh::~DiscontinuityMesh() = default;
+
+size_t DiscontinuityMesh::faceCount() const {
+  size_t n = 0;
+  for (const DmLight& l : m_lights)
+    for (const DmReceiver& r : l.receivers) n += r.faces.size();
+  return n;
+}
+
+const DmFace* DiscontinuityMesh::locate(const Vec3& x, int receiver, int light) const {
+  if (light < 0 || light >= static_cast<int>(m_lightIndex.size()) || receiver < 0) return nullptr;
+  const int li = m_lightIndex[light];
+  if (li < 0) return nullptr;
+  const DmLight& dl = m_lights[li];
+  if (receiver >= static_cast<int>(dl.receiverOf.size())) return nullptr;
+  const int ri = dl.receiverOf[receiver];
+  if (ri < 0) return nullptr;
+  const DmReceiver& rec = dl.receivers[ri];
+  const int f = rec.locate(rec.to2D(x));
+  return f < 0 ? nullptr : &rec.faces[f];
+}
+
+SourceSample DiscontinuityMesh::evaluate(const Vec3& x, const Vec3& n, int receiver, int light, uint64_t seed) const {
+  const DmFace* face = locate(x, receiver, light);
+  if (!face) {
+    m_fallbacks.fetch_add(1, std::memory_order_relaxed);
+    return m_oracle.evaluate(x, n, receiver, light, seed);
+  }
+  SourceSample s;
+  const Polygon& L = m_scene.polygons[light];
+  if (dot(L.normal, x - L.vertices[0]) <= 0) return s;  // behind the light
+  const std::vector<Vec3> front = clipToHalfSpace(L.vertices, x, n);
+  if (front.size() < 3) return s;
+  s.unoccludedFormFactor = pointPolygonFormFactor(x, n, front);
+  s.formFactor = face->backprojection.formFactor(x, n);
+  const double frontArea = polygonArea(front);
+  if (frontArea > 0) s.visibleFraction = std::clamp(face->backprojection.visibleArea(x, n) / frontArea, 0.0, 1.0);
+  return s;
+}
+
+nlohmann::json DiscontinuityMesh::statsJson() const {
+  using nlohmann::json;
+  json out;
+  json lights = json::array();
+  uint64_t surfaces[kDmEventTypes] = {}, traces[kDmEventTypes] = {};
+  uint64_t totalSegments = 0, totalFaces = 0, totalEdges = 0;
+  for (const DmLight& l : m_lights) {
+    json jl;
+    jl["light"] = l.light;
+    json ev;
+    for (int t = 1; t < kDmEventTypes; ++t) {
+      ev[toString(static_cast<DmEventType>(t))] = {{"surfaces", l.events.counts.surfaces[t]}, {"traces", l.events.counts.traces[t]}};
+      surfaces[t] += l.events.counts.surfaces[t];
+      traces[t] += l.events.counts.traces[t];
+    }
+    jl["events"] = ev;
+    jl["candidates"] = l.events.counts.candidates;
+    jl["eee_triples"] = l.events.counts.eeeTriples;
+    jl["eee_chord_tolerance"] = l.events.eeeChord;
+    json recs = json::array();
+    for (const DmReceiver& r : l.receivers) {
+      int shades[3] = {};
+      for (const DmFace& f : r.faces) shades[static_cast<int>(f.shade)]++;
+      recs.push_back({{"polygon", r.polygon},
+                      {"object", m_scene.polygons[r.polygon].object},
+                      {"segments", r.segments},
+                      {"edges", r.edges.size()},
+                      {"vertices", r.vertices},
+                      {"faces", r.faces.size()},
+                      {"lit_faces", shades[0]},
+                      {"penumbra_faces", shades[1]},
+                      {"umbra_faces", shades[2]}});
+      totalSegments += r.segments;
+      totalFaces += r.faces.size();
+      totalEdges += r.edges.size();
+    }
+    jl["receivers"] = recs;
+    lights.push_back(jl);
+  }
+  out["lights"] = lights;
+  json ev;
+  for (int t = 1; t < kDmEventTypes; ++t)
+    ev[toString(static_cast<DmEventType>(t))] = {{"surfaces", surfaces[t]}, {"traces", traces[t]}};
+  out["events"] = ev;
+  out["segments"] = totalSegments;
+  out["edges"] = totalEdges;
+  out["faces"] = totalFaces;
+  out["time_s"] = {{"events", m_timings.events},
+                   {"arrangements", m_timings.arrangements},
+                   {"backprojections", m_timings.backprojections},
+                   {"total", m_timings.total}};
+  out["fallbacks"] = fallbacks();
+  return out;
+}
+
+std::vector<DmEdge3> DiscontinuityMesh::edges3D(bool withBoundary) const {
+  std::vector<DmEdge3> out;
+  for (const DmLight& l : m_lights)
+    for (const DmReceiver& r : l.receivers)
+      for (const DmEdge2& e : r.edges) {
+        DmEventType type = DmEventType::kBoundary;
+        for (int g : e.generators)
+          if (g >= 0) {
+            type = l.events.generators[g].type;
+            break;
+          }
+        if (type == DmEventType::kBoundary && !withBoundary) continue;
+        out.push_back({r.to3D(e.a), r.to3D(e.b), type, l.light, r.polygon});
+      }
+  return out;
+}
+
+bool DiscontinuityMesh::writeSvg(const std::string& path, int lightIndex, int receiverIndex, double widthPx) const {
+  if (lightIndex < 0 || lightIndex >= static_cast<int>(m_lights.size())) return false;
+  const DmLight& l = m_lights[lightIndex];
+  if (receiverIndex < 0 || receiverIndex >= static_cast<int>(l.receivers.size())) return false;
+  const DmReceiver& r = l.receivers[receiverIndex];
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (const Vec3& v : m_scene.polygons[r.polygon].vertices) {
+    const auto q = r.to2D(v);
+    for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+  }
+  const double w = std::max(hi[0] - lo[0], 1e-12), h = std::max(hi[1] - lo[1], 1e-12);
+  const double margin = 10, s = (widthPx - 2 * margin) / w;
+  const double heightPx = h * s + 2 * margin;
+  cairo_surface_t* surface = cairo_svg_surface_create(path.c_str(), widthPx, heightPx);
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(surface);
+    return false;
+  }
+  cairo_t* cr = cairo_create(surface);
+  auto move = [&](const std::array<double, 2>& q, bool line) {
+    const double x = margin + (q[0] - lo[0]) * s, y = heightPx - margin - (q[1] - lo[1]) * s;
+    line ? cairo_line_to(cr, x, y) : cairo_move_to(cr, x, y);
+  };
+  // Faces: lit pale yellow, umbra dark grey, penumbra grey by visible fraction, tinted per structure
+  for (const DmFace& f : r.faces) {
+    double c[3];
+    if (f.shade == DmShade::kLit) c[0] = 1, c[1] = 0.97, c[2] = 0.8;
+    else if (f.shade == DmShade::kUmbra) c[0] = c[1] = c[2] = 0.25;
+    else {
+      size_t hsh = 0;
+      for (const VisiblePolygon& p : f.backprojection.structure().polygons)
+        for (const VertexLabel& lb : p.outer.labels) hsh = hsh * 1000003u + std::hash<std::string>()(toString(lb));
+      const double g = 0.35 + 0.55 * f.visibleFraction;
+      for (int k = 0; k < 3; ++k) c[k] = std::clamp(g + 0.08 * ((static_cast<double>((hsh >> (8 * k)) & 255) / 255) - 0.5), 0.0, 1.0);
+    }
+    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+    for (const auto& t : f.triangles) {
+      move(t[0], false);
+      move(t[1], true);
+      move(t[2], true);
+      cairo_close_path(cr);
+    }
+    cairo_fill_preserve(cr);
+    cairo_set_line_width(cr, 0.3);
+    cairo_stroke(cr);
+  }
+  // Edges coloured by event type
+  cairo_set_line_width(cr, 0.8);
+  for (const DmEdge2& e : r.edges) {
+    DmEventType type = DmEventType::kBoundary;
+    for (int g : e.generators)
+      if (g >= 0) {
+        type = l.events.generators[g].type;
+        break;
+      }
+    const auto c = dmEventColour(type);
+    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+    move(e.a, false);
+    move(e.b, true);
+    cairo_stroke(cr);
+  }
+  cairo_destroy(cr);
+  cairo_surface_finish(surface);
+  const bool ok = cairo_surface_status(surface) == CAIRO_STATUS_SUCCESS;
+  cairo_surface_destroy(surface);
+  return ok;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,128 @@
+#pragma once
+/// The complete discontinuity mesh of every receiver with respect to every light of a scene, with a
+/// backprojection in every face (ARCHITECTURE §4.2, §5), and the SourceVisibility it gives (`--visibility
+/// bp`): exact visible source and form factor at any point of a meshed receiver, without visibility
+/// computation.
+///
+/// Build pipeline per light: computeEvents (dm/events.h: VE, EV, non-source EV, EEE traces clipped by 1D
+/// visibility) → per receiver, buildReceiverArrangement (dm/arrangement.h: CGAL arrangement, faces) → per
+/// face, the oracle's labelled structure at an interior point, compiled into a Backprojection.
+#include <array>
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dm/arrangement.h"
+#include "dm/backprojection.h"
+#include "dm/events.h"
+#include "scene/scene.h"
+#include "visibility/exact_visibility.h"
+#include "visibility/source_visibility.h"
+
+namespace penumbra {
+
+struct DmOptions {
+  bool eee = true;  ///< trace EEE surfaces
+  bool parallel = true;  ///< receivers in parallel (TBB); results do not depend on it
+};
+
+/// Shade class of a face (for drawings): the light wholly visible, partly, or not at all.
+enum class DmShade : uint8_t { kLit, kPenumbra, kUmbra };
+
+struct DmFace {
+  std::vector<std::array<std::array<double, 2>, 3>> triangles;  ///< in the receiver's 2D frame
+  double area = 0;                                              ///< scene units² (3D)
+  Vec3 interior;                                                ///< strictly inside, on the receiver
+  Backprojection backprojection;
+  DmShade shade = DmShade::kLit;
+  double visibleFraction = 1;  ///< at `interior`
+};
+
+struct DmReceiver {
+  int polygon = -1;
+  int axis = 2;  ///< the dropped coordinate: the 2D frame is (axis+1, axis+2) mod 3
+  Vec3 normal;
+  double offset = 0;
+  std::vector<DmFace> faces;
+  std::vector<DmEdge2> edges;  ///< arrangement edges, generator ids into DmLight::events.generators
+  int segments = 0;            ///< trace segments fed to the arrangement (after welding)
+  int vertices = 0;
+  // Point location: a uniform grid over the faces' triangles
+  std::array<double, 2> gridLo{}, gridCell{};
+  int gridW = 0, gridH = 0;
+  std::vector<std::vector<std::pair<int, int>>> grid;  ///< per cell: (face, triangle)
+
+  std::array<double, 2> to2D(const Vec3& p) const { return {p[(axis + 1) % 3], p[(axis + 2) % 3]}; }
+  Vec3 to3D(const std::array<double, 2>& q) const;
+  /// The face containing 2D point q (−1 when none within rounding). O(triangles per grid cell).
+  int locate(const std::array<double, 2>& q) const;
+};
+
+struct DmLight {
+  int light = -1;
+  EventSet events;
+  std::vector<DmReceiver> receivers;
+  std::vector<int> receiverOf;  ///< per scene polygon: index into receivers, or −1
+};
+
+struct DmTimings {
+  double events = 0, arrangements = 0, backprojections = 0, total = 0;  ///< seconds (wall clock)
+};
+
+/// One DM edge in 3D, for drawings over camera images.
+struct DmEdge3 {
+  Vec3 a, b;
+  DmEventType type = DmEventType::kBoundary;  ///< the first non-boundary generator's type
+  int light = -1, receiver = -1;              ///< Scene::polygons indices
+};
+
+class DiscontinuityMesh : public SourceVisibility {
+ public:
+  /// Builds the DM of every receiver for every light of `scene` (Scene::lights). `scene` and `oracle`
+  /// must outlive this object; the oracle labels the faces and answers off-mesh queries.
+  DiscontinuityMesh(const Scene& scene, const ExactVisibility& oracle, const DmOptions& options = {});
+  ~DiscontinuityMesh() override;
+
+  /// The backprojection of the face of `receiver` containing x, evaluated at x: exact form factor,
+  /// unoccluded form factor, visible fraction. Points off the mesh (receiver −1 or not meshed for this
+  /// light, light not in Scene::lights, x in no face) go to the oracle and are counted (fallbacks()).
+  /// Thread-safe. Cost: point location + O(structure size).
+  SourceSample evaluate(const Vec3& x, const Vec3& n, int receiver, int light, uint64_t seed) const override;
+  bool exact() const override { return true; }
+
+  /// The face of `receiver` containing x for `light` (nullptr when off the mesh).
+  const DmFace* locate(const Vec3& x, int receiver, int light) const;
+
+  const Scene& scene() const { return m_scene; }
+  const ExactVisibility& oracle() const { return m_oracle; }
+  const std::vector<DmLight>& lights() const { return m_lights; }
+  const DmTimings& timings() const { return m_timings; }
+  uint64_t fallbacks() const { return m_fallbacks.load(std::memory_order_relaxed); }
+  size_t faceCount() const;
+
+  /// dm_stats.json: events by type (surfaces and trace pieces), segments, faces and vertices per
+  /// receiver, time per phase.
+  nlohmann::json statsJson() const;
+  /// Every DM edge (boundary edges included when `withBoundary`) in 3D.
+  std::vector<DmEdge3> edges3D(bool withBoundary = false) const;
+  /// SVG drawing of one receiver's DM (Cairo): faces shaded lit / penumbra / umbra, tinted per distinct
+  /// structure, discontinuity edges coloured by event type. Returns false when the file cannot be written.
+  bool writeSvg(const std::string& path, int lightIndex, int receiverIndex, double widthPx = 800) const;
+
+ private:
+  const Scene& m_scene;
+  const ExactVisibility& m_oracle;
+  DmOptions m_options;
+  std::vector<DmLight> m_lights;
+  std::vector<int> m_lightIndex;  ///< per scene polygon: index into m_lights or −1
+  DmTimings m_timings;
+  mutable std::atomic<uint64_t> m_fallbacks{0};
+};
+
+/// Colour of an event type in drawings (RGB in [0, 1]).
+std::array<double, 3> dmEventColour(DmEventType t);
+
+}  // namespace penumbra

@@ -1,0 +1,7 @@
+#include "dm/eee.h"
+
+namespace penumbra::dm {
+
+void traceEeeEvents(const LightContext&, EventSet&) {}
+
+}  // namespace penumbra::dm

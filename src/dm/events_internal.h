@@ -1,0 +1,90 @@
+#pragma once
+/// Internals shared by events.cpp and eee.cpp: per-light geometry and the pencil of critical lines.
+#include <utility>
+#include <vector>
+
+#include "dm/events.h"
+
+namespace penumbra::dm {
+
+struct Plane {
+  Vec3 n;
+  double d = 0;
+  double value(const Vec3& p) const { return dot(n, p) - d; }
+};
+
+/// Sorted disjoint closed intervals of angles.
+using Intervals = std::vector<std::pair<double, double>>;
+Intervals intersect(const Intervals& a, const Intervals& b);
+/// Removes the open interval (lo, hi) from a.
+void subtractOpen(Intervals& a, double lo, double hi);
+
+/// The lines through c in the plane spanned by unit e0, e1; a line is its undirected angle φ ∈
+/// (−π/2, π/2] from e0.
+struct Pencil {
+  Vec3 c, e0, e1;
+  double touch = 0;
+  /// Lines through c meeting segment [A, B]. Empty when [A, B] is (within touch) a point or on a line
+  /// through c (it then meets the other lines at most at c).
+  Intervals seen(const Vec3& A, const Vec3& B) const;
+  double angle(const Vec3& q) const;
+};
+
+/// The segment where a convex polygon meets a plane (A = B when it touches at one vertex); false when
+/// it misses or lies in the plane (within tol). `crosses` (optional): the polygon has vertices strictly
+/// on both sides (otherwise it only touches the plane along its boundary).
+bool cutPolygon(const std::vector<Vec3>& v, const Plane& plane, double tol, Vec3& A, Vec3& B,
+                bool* crosses = nullptr);
+/// Keeps the part of [A, B] with plane.value ≥ −tol; false when nothing remains.
+bool clipSegment(Vec3& A, Vec3& B, const Plane& plane, double tol);
+double distanceToLine(const Vec3& p, const Vec3& a, const Vec3& b);
+
+struct Occluder {
+  int polygon = -1;
+  std::vector<Vec3> vertices;
+  Plane plane;
+  Bounds3 box;
+};
+
+struct Receiver {
+  int polygon = -1;
+  Plane plane;
+  std::vector<Vec3> front;   ///< the receiver clipped to the light's front half-space
+  std::vector<Vec3> sPrime;  ///< the light clipped to the receiver's front half-space
+  bool straddles = false;    ///< the light has vertices behind the receiver's plane
+};
+
+struct Edge {
+  int a = -1, b = -1;            ///< canonical vertex ids
+  std::vector<int> occluders;    ///< occluders having this edge
+  bool potential = true;         ///< may be a silhouette edge as seen from some point of the light
+};
+
+struct Blocker {
+  int occluder = -1;
+  Vec3 a, b;  ///< the occluder's cut with a pencil plane, clipped to the light's front half-space
+};
+
+/// Per-light geometry.
+struct LightContext {
+  LightContext(const Scene& scene, int light);
+
+  const Scene& scene;
+  int light;
+  std::vector<Vec3> lightVertices;
+  Plane lightPlane;  ///< normal on the emitting side
+  double scale = 1;  ///< scene diagonal
+  double touch = 0;  ///< tol::kTouch × scale
+  std::vector<Occluder> occluders;
+  std::vector<Receiver> receivers;
+  std::vector<Vec3> vertices;  ///< canonical occluder vertices
+  std::vector<Edge> edges;
+  std::vector<std::vector<int>> vertexEdges;
+  std::vector<bool> vertexPotential;
+
+  void blockersInPlane(const Plane& pi, std::vector<Blocker>& out) const;
+  int tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0, const Vec3& g1, const Vec3* sigma,
+                  DmGenerator gen, EventSet& out, std::vector<Blocker>& blockers) const;
+};
+
+}  // namespace penumbra::dm

@@ -1,0 +1,56 @@
+// The completeness check on the shipped scenes: the oracle's labelled structure at random points of every
+// face equals the face's backprojection.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "dm/check.h"
+#include "dm/discontinuity_mesh.h"
+#include "raycast/ray_caster.h"
+#include "visibility/exact_visibility.h"
+
+namespace penumbra {
+namespace {
+
+struct Built {
+  Scene scene;
+  std::unique_ptr<RayCaster> caster;
+  std::unique_ptr<ExactVisibility> oracle;
+  std::unique_ptr<DiscontinuityMesh> dm;
+};
+
+std::unique_ptr<Built> build(const std::string& name) {
+  auto b = std::make_unique<Built>();
+  b->scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  b->caster = std::make_unique<RayCaster>(b->scene);
+  b->oracle = std::make_unique<ExactVisibility>(b->scene, *b->caster);
+  b->dm = std::make_unique<DiscontinuityMesh>(b->scene, *b->oracle);
+  return b;
+}
+
+void expectComplete(const std::string& name, int k) {
+  auto b = build(name);
+  const DmCheckResult r = checkDiscontinuityMesh(*b->dm, {k, 7, 10});
+  std::printf("%s: %s\n", name.c_str(), b->dm->statsJson()["events"].dump().c_str());
+  std::printf("%s: faces %llu points %llu mismatched points %llu faces %llu (area fraction %.3g) excused %llu max dF %.3g; "
+              "DM %.3f s (events %.3f, arrangements %.3f, backprojections %.3f), check %.2f s\n",
+              name.c_str(), (unsigned long long)r.faces, (unsigned long long)r.points,
+              (unsigned long long)r.mismatchedPoints, (unsigned long long)r.mismatchedFaces, r.mismatchedAreaFraction(),
+              (unsigned long long)r.excusedPoints, r.maxRelativeFormFactorDiff, b->dm->timings().total,
+              b->dm->timings().events, b->dm->timings().arrangements, b->dm->timings().backprojections, r.seconds);
+  for (const DmCheckMismatch& m : r.mismatches)
+    std::printf("  mismatch receiver %d face %d area %.3g at (%.6f %.6f %.6f)\n    face:   %s\n    oracle: %s\n", m.receiver,
+                m.face, m.area, m.point.x, m.point.y, m.point.z, m.expected.c_str(), m.found.c_str());
+  EXPECT_EQ(r.mismatchedPoints, 0u);
+  EXPECT_LT(r.maxRelativeFormFactorDiff, 1e-9);
+}
+
+TEST(DmScenes, Occluder) { expectComplete("occluder", 16); }
+TEST(DmScenes, DegenerateContact) { expectComplete("degenerate_contact", 16); }
+TEST(DmScenes, DegenerateCoplanar) { expectComplete("degenerate_coplanar", 16); }
+TEST(DmScenes, DegenerateParallel) { expectComplete("degenerate_parallel", 16); }
+TEST(DmScenes, CornellBox) { expectComplete("cornell_box", 8); }
+
+}  // namespace
+}  // namespace penumbra
