@@ -80,6 +80,28 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
   for (size_t i = 0; i < boundary.size(); ++i) segments.push_back({boundary[i], boundary[(i + 1) % boundary.size()], -1});
 
   // Weld end points (boundary first, so that traces snap onto the boundary's corners)
+  // Traces along the boundary duplicate it (up to rounding, which would make slivers): drop them
+  {
+    std::vector<DmSegment2> kept;
+    kept.reserve(segments.size());
+    auto nearLine = [&](const P2& p, const P2& a, const P2& b) {
+      const double dx = b[0] - a[0], dy = b[1] - a[1];
+      const double l = std::hypot(dx, dy);
+      return l > 0 && std::fabs((p[0] - a[0]) * dy - (p[1] - a[1]) * dx) / l <= weld;
+    };
+    for (const DmSegment2& s : segments) {
+      bool along = false;
+      if (s.generator >= 0)
+        for (size_t i = 0; i < boundary.size() && !along; ++i) {
+          const P2& a = boundary[i];
+          const P2& b = boundary[(i + 1) % boundary.size()];
+          along = nearLine(s.a, a, b) && nearLine(s.b, a, b);
+        }
+      if (!along) kept.push_back(s);
+      else ++out.droppedAlongBoundary;
+    }
+    segments.swap(kept);
+  }
   PointWelder welder(weld);
   std::vector<std::pair<int, int>> ends;
   ends.reserve(segments.size());

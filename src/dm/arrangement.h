@@ -33,6 +33,7 @@ struct ReceiverArrangement {
   int inputSegments = 0;   ///< after welding, splitting at T-junctions and removing duplicates
   int weldedPoints = 0;    ///< end points moved by the weld
   int tJunctions = 0;      ///< end points inserted into another segment
+  int droppedAlongBoundary = 0;  ///< traces lying along the boundary (within the weld), redundant
 };
 
 /// Builds the arrangement of the convex `boundary` (2D, either orientation) and `segments`. End points

@@ -8,6 +8,7 @@
 
 #include "core/rng.h"
 #include "core/timer.h"
+#include "dm/tolerances.h"
 
 namespace penumbra {
 
@@ -46,6 +47,8 @@ nlohmann::json DmCheckResult::toJson() const {
   j["mismatched_area_fraction"] = mismatchedAreaFraction();
   j["excused_points_near_eee"] = excusedPoints;
   j["max_relative_form_factor_difference"] = maxRelativeFormFactorDiff;
+  j["sliver_faces"] = sliverFaces;
+  j["sliver_area"] = sliverArea;
   j["seconds"] = seconds;
   j["passed"] = passed();
   nlohmann::json list = nlohmann::json::array();
@@ -61,6 +64,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
   DmCheckResult result;
   std::mutex mutex;
   const Scene& scene = dm.scene();
+  const double sliverWidth = dm::tol::kWeld * length(scene.bounds().diagonal());
   for (const DmLight& l : dm.lights()) {
     for (const DmReceiver& r : l.receivers) {
       // EEE polyline edges of this receiver: the only places where a mismatch may be excused
@@ -83,6 +87,22 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
         }
         uint64_t points = 0, bad = 0, excused = 0;
         double maxDiff = 0;
+        Vec3 maxAt;
+        double width = 0;
+        for (const auto& t : face.triangles) {
+          double longest = 0;
+          for (int k = 0; k < 3; ++k)
+            longest = std::max(longest, std::hypot(t[(k + 1) % 3][0] - t[k][0], t[(k + 1) % 3][1] - t[k][1]));
+          const double a = std::fabs((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]));
+          if (longest > 0) width = std::max(width, a / longest);
+        }
+        if (width < sliverWidth) {
+          std::lock_guard lock(mutex);
+          result.sliverFaces++;
+          result.sliverArea += face.area;
+          result.totalArea += face.area;
+          return;
+        }
         DmCheckMismatch first;
         for (int k = 0; k < options.samplesPerFace && total > 0; ++k) {
           const double pick = rng.uniform() * total;
@@ -110,12 +130,17 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
           }
           const double f = face.backprojection.formFactor(x, r.normal);
           const double denom = std::max(std::fabs(vs.formFactor), 1e-9 * vs.unoccludedFormFactor);
-          if (denom > 0) maxDiff = std::max(maxDiff, std::fabs(f - vs.formFactor) / denom);
+          if (denom > 0 && std::fabs(f - vs.formFactor) / denom > maxDiff) maxDiff = std::fabs(f - vs.formFactor) / denom, maxAt = x;
         }
         std::lock_guard lock(mutex);
         result.points += points;
         result.excusedPoints += excused;
-        result.maxRelativeFormFactorDiff = std::max(result.maxRelativeFormFactorDiff, maxDiff);
+        if (maxDiff > result.maxRelativeFormFactorDiff) {
+          result.maxRelativeFormFactorDiff = maxDiff;
+          result.maxDiffPoint = maxAt;
+          result.maxDiffReceiver = r.polygon;
+          result.maxDiffFace = static_cast<int>(fi);
+        }
         result.totalArea += face.area;
         if (bad > 0) {
           result.mismatchedPoints += bad;

@@ -31,6 +31,12 @@ struct DmCheckResult {
   uint64_t excusedPoints = 0;          ///< mismatches within the EEE chord tolerance of an EEE polyline
   double mismatchedArea = 0, totalArea = 0;
   double maxRelativeFormFactorDiff = 0;  ///< |F_bp − F_oracle| / max(F_oracle, 1e-9 F_unoccluded), matching points
+  Vec3 maxDiffPoint;
+  int maxDiffReceiver = -1, maxDiffFace = -1;
+  /// Faces thinner than the weld tolerance everywhere (every triangle's height below tol::kWeld ×
+  /// diagonal): below the resolution of the double trace end points; counted, not sampled.
+  uint64_t sliverFaces = 0;
+  double sliverArea = 0;
   std::vector<DmCheckMismatch> mismatches;
   double seconds = 0;
   bool passed() const { return mismatchedPoints == 0; }

@@ -1,7 +1,218 @@
 #include "dm/eee.h"
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include "dm/tolerances.h"
+
 namespace penumbra::dm {
 
-void traceEeeEvents(const LightContext&, EventSet&) {}
+namespace {
+
+/// The state of one line of an EEE surface.
+struct LineState {
+  bool valid = false;
+  int receiver = -1;  ///< index into LightContext::receivers
+  Vec3 p;             ///< the line's point on the receiver
+  bool operator==(const LineState& o) const { return valid == o.valid && receiver == o.receiver; }
+};
+
+struct Segment3 {
+  Vec3 a, b;
+};
+
+class EeeSurface {
+ public:
+  EeeSurface(const LightContext& ctx, const std::array<int, 3>& triple) : m_ctx(ctx) {
+    // The parameter edge: the light edge if there is one (triples are sorted, light edges negative)
+    for (int k = 0; k < 3; ++k) {
+      const int e = triple[k];
+      Segment3 s;
+      if (e < 0) {
+        const int i = -1 - e;
+        const auto& L = ctx.lightVertices;
+        s = {L[i], L[(i + 1) % L.size()]};
+        m_lightEdge = true;
+      } else {
+        s = {ctx.vertices[ctx.edges[e].a], ctx.vertices[ctx.edges[e].b]};
+        Vec3 a = s.a, b = s.b;
+        clipSegment(a, b, ctx.lightPlane, ctx.touch);
+        s = {a, b};
+      }
+      m_edges[k] = s;
+    }
+  }
+
+  bool lightEdge() const { return m_lightEdge; }
+
+  /// The line through the parameter edge's point at u meeting the other two edges' lines.
+  LineState at(double u) const {
+    LineState st;
+    const Vec3 X = lerp(m_edges[0].a, m_edges[0].b, u);
+    const Vec3 da = m_edges[1].b - m_edges[1].a, db = m_edges[2].b - m_edges[2].a;
+    const Vec3 na = cross(da, m_edges[1].a - X), nb = cross(db, m_edges[2].a - X);
+    Vec3 w = cross(na, nb);
+    const double wl = length(w);
+    if (!(wl > 0)) return st;
+    w = w / wl;
+    if (dot(w, m_ctx.lightPlane.n) < 0) w = -w;
+    const double wn = dot(w, m_ctx.lightPlane.n);
+    if (wn <= 1e-12) return st;  // parallel to the light
+    // The points on the other two edges (within the segments)
+    double lambda[3];
+    lambda[0] = 0;
+    for (int k = 1; k < 3; ++k) {
+      const Vec3 d = m_edges[k].b - m_edges[k].a;
+      const Vec3 c = cross(d, w);
+      const double cc = dot(c, c);
+      if (cc == 0) return st;
+      const double s = dot(cross(X - m_edges[k].a, w), c) / cc;
+      if (s < 0 || s > 1) return st;
+      lambda[k] = dot(m_edges[k].a + d * s - X, w);
+    }
+    // The light point: on the light polygon, before every generator
+    const double lx = -m_ctx.lightPlane.value(X) / wn;  // X + lx w on the light's plane
+    const Vec3 l = X + w * lx;
+    if (!insideLight(l)) return st;
+    double far = 0;
+    for (double lam : lambda) far = std::max(far, lam - lx);
+    for (double lam : lambda)
+      if (lam - lx < -m_ctx.touch) return st;
+    // Unobstructed from the light to the last generator; the first polygon beyond it receives
+    double hitT = INFINITY;
+    int hitOcc = -1;
+    for (int o = 0; o < static_cast<int>(m_ctx.occluders.size()); ++o) {
+      const Occluder& oc = m_ctx.occluders[o];
+      const double den = dot(oc.plane.n, w);
+      if (std::fabs(den) < 1e-14) continue;
+      const double t = (oc.plane.d - dot(oc.plane.n, l)) / den;
+      if (t <= m_ctx.touch) continue;
+      const Vec3 q = l + w * t;
+      const double inside = insideMargin(oc, q);
+      if (inside < -m_ctx.touch) continue;
+      if (t < far - m_ctx.touch) {
+        // Touching a generator edge is not an obstruction
+        if (nearGenerator(q) || inside <= m_ctx.touch) continue;
+        return st;
+      }
+      if (t <= far + m_ctx.touch && nearGenerator(q)) continue;
+      if (t < hitT) hitT = t, hitOcc = o;
+    }
+    if (hitOcc < 0) return st;
+    const int poly = m_ctx.occluders[hitOcc].polygon;
+    for (int r = 0; r < static_cast<int>(m_ctx.receivers.size()); ++r)
+      if (m_ctx.receivers[r].polygon == poly) {
+        if (m_ctx.receivers[r].plane.value(l) < -m_ctx.touch) return st;  // light point behind it
+        st.valid = true;
+        st.receiver = r;
+        st.p = l + w * hitT;
+        return st;
+      }
+    return st;
+  }
+
+ private:
+  bool insideLight(const Vec3& l) const {
+    const auto& L = m_ctx.lightVertices;
+    for (size_t i = 0; i < L.size(); ++i) {
+      const Vec3 e = L[(i + 1) % L.size()] - L[i];
+      if (dot(cross(e, l - L[i]), m_ctx.lightPlane.n) < -m_ctx.touch * length(e)) return false;
+    }
+    return true;
+  }
+  /// Signed distance of q (on the polygon's plane) inside the convex polygon (positive inside).
+  static double insideMargin(const Occluder& o, const Vec3& q) {
+    double m = INFINITY;
+    const auto& v = o.vertices;
+    for (size_t i = 0; i < v.size(); ++i) {
+      const Vec3 e = v[(i + 1) % v.size()] - v[i];
+      const double l = length(e);
+      if (l == 0) continue;
+      m = std::min(m, dot(cross(e, q - v[i]), o.plane.n) / l);
+    }
+    return m;
+  }
+  bool nearGenerator(const Vec3& q) const {
+    for (const Segment3& s : m_edges)
+      if (distanceToLine(q, s.a, s.b) <= m_ctx.touch) return true;
+    return false;
+  }
+
+  const LightContext& m_ctx;
+  std::array<Segment3, 3> m_edges;
+  bool m_lightEdge = false;
+};
+
+}  // namespace
+
+void traceEeeEvents(const LightContext& ctx, EventSet& out) {
+  const double chord = tol::kEeeChord * ctx.scale;
+  constexpr int kSamples = 48;
+  constexpr int kMaxDepth = 24;
+  for (const std::array<int, 3>& triple : ctx.eeeTags) {
+    ++out.counts.eeeTriples;
+    // Parameter edge first: the light edge (negative id) is already first in sorted order
+    EeeSurface surface(ctx, triple);
+    std::vector<double> us;
+    std::vector<LineState> states;
+    for (int k = 0; k <= kSamples; ++k) {
+      us.push_back(static_cast<double>(k) / kSamples);
+      states.push_back(surface.at(us.back()));
+    }
+    // Runs of valid lines on one receiver, their ends located by bisection
+    int genId = -1;
+    size_t k = 0;
+    while (k < states.size()) {
+      if (!states[k].valid) {
+        ++k;
+        continue;
+      }
+      size_t j = k;
+      while (j + 1 < states.size() && states[j + 1] == states[k]) ++j;
+      auto bisect = [&](double good, double bad) {
+        for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
+          const double m = 0.5 * (good + bad);
+          (surface.at(m) == states[k] ? good : bad) = m;
+        }
+        return good;
+      };
+      const double u0 = k > 0 ? bisect(us[k], us[k - 1]) : us[k];
+      const double u1 = j + 1 < states.size() ? bisect(us[j], us[j + 1]) : us[j];
+      // Adaptive polyline: split a chord while the conic strays from it by more than the tolerance
+      std::vector<std::pair<double, Vec3>> pts;
+      std::function<void(double, const Vec3&, double, const Vec3&, int)> refine =
+          [&](double ua, const Vec3& pa, double ub, const Vec3& pb, int depth) {
+            const double um = 0.5 * (ua + ub);
+            const LineState sm = surface.at(um);
+            if (sm == states[k] && depth < kMaxDepth) {
+              if (distanceToLine(sm.p, pa, pb) > chord || depth < 2) {
+                refine(ua, pa, um, sm.p, depth + 1);
+                refine(um, sm.p, ub, pb, depth + 1);
+                return;
+              }
+            }
+            pts.push_back({ub, pb});
+          };
+      const LineState s0 = surface.at(u0), s1 = surface.at(u1);
+      if (s0 == states[k] && s1 == states[k] && u1 > u0) {
+        pts.push_back({u0, s0.p});
+        refine(u0, s0.p, u1, s1.p, 0);
+        if (genId < 0) {
+          genId = static_cast<int>(out.generators.size());
+          out.generators.push_back({DmEventType::kEEE, triple[0], triple[1], triple[2]});
+          out.counts.surfaces[static_cast<int>(DmEventType::kEEE)]++;
+        }
+        for (size_t i = 0; i + 1 < pts.size(); ++i) {
+          if (pts[i].second == pts[i + 1].second) continue;
+          out.traces[states[k].receiver].push_back({pts[i].second, pts[i + 1].second, genId});
+          out.counts.traces[static_cast<int>(DmEventType::kEEE)]++;
+        }
+      }
+      k = j + 1;
+    }
+  }
+}
 
 }  // namespace penumbra::dm

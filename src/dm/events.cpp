@@ -214,6 +214,15 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
       edges[it->second].occluders.push_back(o);
     }
   }
+  occluderEdges.resize(occluders.size());
+  for (int o = 0; o < static_cast<int>(occluders.size()); ++o) {
+    const auto& v = occluders[o].vertices;
+    for (size_t i = 0; i < v.size(); ++i) {
+      int a = vertexId.at({v[i].x, v[i].y, v[i].z}), b = vertexId.at({v[(i + 1) % v.size()].x, v[(i + 1) % v.size()].y, v[(i + 1) % v.size()].z});
+      if (a > b) std::swap(a, b);
+      occluderEdges[o].push_back(a == b ? -1 : edgeId.at({a, b}));
+    }
+  }
   vertexEdges.assign(vertices.size(), {});
   for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
     vertexEdges[edges[e].a].push_back(e);
@@ -258,8 +267,21 @@ void LightContext::blockersInPlane(const Plane& pi, std::vector<Blocker>& out) c
     Vec3 A, B;
     bool crosses = false;
     if (!cutPolygon(occluders[o].vertices, pi, touch, A, B, &crosses) || !crosses) continue;
+    const Vec3 A0 = A, B0 = B;
     if (!clipSegment(A, B, lightPlane, touch)) continue;
-    out.push_back({o, A, B});
+    // Which polygon edges cross the plane at the cut's ends (for EEE tagging)
+    Blocker b{o, A, B, -1, -1};
+    const auto& v = occluders[o].vertices;
+    for (size_t i = 0; i < v.size(); ++i) {
+      const Vec3& p = v[i];
+      const Vec3& q = v[(i + 1) % v.size()];
+      const double fp = pi.value(p), fq = pi.value(q);
+      if (!((fp > touch && fq < -touch) || (fp < -touch && fq > touch))) continue;
+      const Vec3 x = lerp(p, q, fp / (fp - fq));
+      if (A == A0 && lengthSquared(x - A) <= touch * touch) b.edgeA = occluderEdges[o][i];
+      if (B == B0 && lengthSquared(x - B) <= touch * touch) b.edgeB = occluderEdges[o][i];
+    }
+    out.push_back(b);
   }
 }
 
@@ -325,6 +347,38 @@ int LightContext::tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0,
     }
     if (d.empty()) continue;
 
+    // EEE seeds: an occluder edge crossing the wedge plane where the critical line is unobstructed
+    // starts EEE surfaces through this line
+    if (gen.type == DmEventType::kVE || gen.type == DmEventType::kEV || gen.type == DmEventType::kEVNonSource) {
+      for (const Blocker& b : blockers)
+        for (int k = 0; k < 2; ++k) {
+          const int e2 = k == 0 ? b.edgeA : b.edgeB;
+          if (e2 < 0 || !edges[e2].potential) continue;
+          const double phi = pencil.angle(k == 0 ? b.a : b.b);
+          bool seen = false;
+          for (const auto& [lo, hi] : d) seen = seen || (phi >= lo - 1e-9 && phi <= hi + 1e-9);
+          if (!seen) continue;
+          auto tag = [&](int x, int y, int z) {
+            if (x == y || y == z || x == z) return;
+            std::array<int, 3> t{x, y, z};
+            std::sort(t.begin(), t.end());
+            eeeTags.insert(t);
+          };
+          const int nl = static_cast<int>(lightVertices.size());
+          if (gen.type == DmEventType::kVE) {
+            // Lines through light vertex a: light edges a−1 and a
+            tag(-1 - gen.a, gen.b, e2);
+            tag(-1 - ((gen.a + nl - 1) % nl), gen.b, e2);
+          } else if (gen.type == DmEventType::kEV) {
+            for (int ev : vertexEdges[gen.b])
+              if (edges[ev].potential) tag(-1 - gen.a, e2, ev);
+          } else {
+            for (int ev : vertexEdges[gen.b])
+              if (edges[ev].potential) tag(gen.a, e2, ev);
+          }
+        }
+    }
+
     // Trace: the lines' crossings with the receiver's plane
     DmGenerator g = gen;
     if (g.type == DmEventType::kVE && std::fabs(r.plane.value(g0)) <= touch && std::fabs(r.plane.value(g1)) <= touch)
@@ -349,6 +403,183 @@ int LightContext::tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0,
     }
   }
   return pieces;
+}
+
+/// Two coplanar edges (of one face, or parallel / crossing edges of different occluders): from a point
+/// of their plane both project onto one line, so the whole plane is a critical surface (a degenerate
+/// EEE whose lines fill the plane). Trace: the receiver chord of the plane, restricted to the in-plane
+/// shadows of both edges from the light chord (conservative), dropped only when one occluder blocks
+/// every segment from the light chord to one of the edges.
+void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Vec3, 2>>& clipped,
+                        const std::vector<bool>& usable, EventSet& out, std::vector<Blocker>& blockers) {
+  const double touch = ctx.touch;
+  auto segmentsCross = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& n) {
+    // In-plane test (plane normal n): strictly crossing
+    auto side = [&](const Vec3& p, const Vec3& q, const Vec3& x) { return dot(cross(q - p, x - p), n); };
+    const double s1 = side(a, b, c), s2 = side(a, b, d), s3 = side(c, d, a), s4 = side(c, d, b);
+    return ((s1 > 0 && s2 < 0) || (s1 < 0 && s2 > 0)) && ((s3 > 0 && s4 < 0) || (s3 < 0 && s4 > 0));
+  };
+  const int ne = static_cast<int>(ctx.edges.size());
+  for (int i = 0; i < ne; ++i) {
+    if (!usable[i]) continue;
+    const Vec3 a0 = clipped[i][0], a1 = clipped[i][1];
+    const Vec3 d1 = a1 - a0;
+    const double l1 = length(d1);
+    if (l1 <= touch) continue;
+    for (int j = i + 1; j < ne; ++j) {
+      if (!usable[j]) continue;
+      const Vec3 b0 = clipped[j][0], b1 = clipped[j][1];
+      // Coplanar, not collinear
+      const Vec3 r = distanceToLine(b0, a0, a1) > distanceToLine(b1, a0, a1) ? b0 : b1;
+      Vec3 n = cross(d1, r - a0);
+      const double nl = length(n);
+      if (nl <= touch * l1) continue;
+      n = n / nl;
+      if (std::fabs(dot(n, b0 - a0)) > touch || std::fabs(dot(n, b1 - a0)) > touch) continue;
+      const Plane pi{n, dot(n, a0)};
+      Vec3 sigma[2];
+      if (!cutPolygon(ctx.lightVertices, pi, touch, sigma[0], sigma[1])) continue;
+      if (lengthSquared(sigma[1] - sigma[0]) == 0) continue;
+      ++out.counts.candidates;
+      bool haveBlockers = false;
+      int genId = -1;
+      for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
+        const Receiver& rc = ctx.receivers[ri];
+        Vec3 rho0, rho1;
+        if (!cutPolygon(rc.front, pi, touch, rho0, rho1)) continue;
+        const Vec3 rd = rho1 - rho0;
+        const double rl2 = lengthSquared(rd);
+        if (rl2 <= touch * touch) continue;
+        Vec3 s0 = sigma[0], s1 = sigma[1], e[2][2] = {{a0, a1}, {b0, b1}};
+        if (!clipSegment(s0, s1, rc.plane, touch)) continue;
+        if (!clipSegment(e[0][0], e[0][1], rc.plane, touch) || !clipSegment(e[1][0], e[1][1], rc.plane, touch)) continue;
+        // In-plane shadow of each edge from the light chord, as parameters along rho
+        double lo = 0, hi = 1;
+        for (int k = 0; k < 2 && lo < hi; ++k) {
+          double elo = INFINITY, ehi = -INFINITY;
+          bool unbounded = false;
+          for (const Vec3& l : {s0, s1})
+            for (const Vec3& w : {e[k][0], e[k][1]}) {
+              const double fl = rc.plane.value(l), fw = rc.plane.value(w);
+              if (!(fl - fw > touch)) {
+                unbounded = true;
+                continue;
+              }
+              const Vec3 q = l + (w - l) * (fl / (fl - fw));
+              const double t = dot(q - rho0, rd) / rl2;
+              elo = std::min(elo, t);
+              ehi = std::max(ehi, t);
+            }
+          if (unbounded) continue;
+          lo = std::max(lo, elo - 1e-9);
+          hi = std::min(hi, ehi + 1e-9);
+        }
+        if (!(hi > lo)) continue;
+        // One occluder blocking every segment from the light chord to an edge hides the whole surface
+        if (!haveBlockers) {
+          ctx.blockersInPlane(pi, blockers);
+          haveBlockers = true;
+        }
+        bool hidden = false;
+        for (const Blocker& b : blockers) {
+          if (ctx.occluders[b.occluder].polygon == rc.polygon) continue;
+          for (int k = 0; k < 2 && !hidden; ++k) {
+            bool all = true;
+            for (const Vec3& l : {s0, s1})
+              for (const Vec3& w : {e[k][0], e[k][1]}) all = all && segmentsCross(l, w, b.a, b.b, n);
+            hidden = all;
+          }
+          if (hidden) break;
+        }
+        if (hidden) continue;
+        if (genId < 0) {
+          genId = static_cast<int>(out.generators.size());
+          out.generators.push_back({DmEventType::kDegenerate, i, j, -1});
+          out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
+        }
+        out.traces[ri].push_back({rho0 + rd * lo, rho0 + rd * hi, genId});
+        out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+      }
+    }
+  }
+}
+
+/// Receivers whose plane cuts the light: S' has vertices h on the receiver's plane (a light edge crossing
+/// it), and occluder features in the receiver's plane (vertices on it, edges piercing it at q) project
+/// onto the horizon line from any receiver point. Their events are lines in the receiver's plane: from q
+/// away from h, and through two such points q1, q2 when that line meets the horizon chord of S'.
+/// Conservative: no visibility test.
+void traceInPlane(const LightContext& ctx, EventSet& out) {
+  const double touch = ctx.touch;
+  for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
+    const Receiver& rc = ctx.receivers[ri];
+    if (!rc.straddles) continue;
+    std::vector<Vec3> h;
+    for (const Vec3& v : rc.sPrime)
+      if (std::fabs(rc.plane.value(v)) <= touch) h.push_back(v);
+    if (h.size() < 2) continue;
+    std::vector<Vec3> q;
+    for (const Edge& e : ctx.edges) {
+      const Vec3 a = ctx.vertices[e.a], b = ctx.vertices[e.b];
+      const double fa = rc.plane.value(a), fb = rc.plane.value(b);
+      if ((fa > touch && fb < -touch) || (fa < -touch && fb > touch)) q.push_back(lerp(a, b, fa / (fa - fb)));
+    }
+    for (size_t v = 0; v < ctx.vertices.size(); ++v)
+      if (std::fabs(rc.plane.value(ctx.vertices[v])) <= touch) q.push_back(ctx.vertices[v]);
+    std::vector<Vec3> kept;
+    for (const Vec3& p : q)
+      if (ctx.lightPlane.value(p) > touch) kept.push_back(p);
+    q.swap(kept);
+    if (q.empty()) continue;
+    const Vec3 hd = h[1] - h[0];
+    int genId = -1;
+    auto emit = [&](const Vec3& from, const Vec3& dir) {
+      // The ray from `from` along dir, clipped to the receiver's front part (convex)
+      double t0 = 0, t1 = INFINITY;
+      const auto& poly = rc.front;
+      const Vec3 c = polygonCentroid(poly);
+      for (size_t k = 0; k < poly.size(); ++k) {
+        const Vec3 a = poly[k], b = poly[(k + 1) % poly.size()];
+        Vec3 inward = cross(rc.plane.n, b - a);
+        if (dot(inward, c - a) < 0) inward = -inward;
+        const double f0 = dot(inward, from - a), fd = dot(inward, dir);
+        if (fd == 0) {
+          if (f0 < 0) return;
+          continue;
+        }
+        const double t = -f0 / fd;
+        if (fd > 0) t0 = std::max(t0, t);
+        else t1 = std::min(t1, t);
+      }
+      if (!(t1 > t0) || !std::isfinite(t1)) return;
+      if (genId < 0) {
+        genId = static_cast<int>(out.generators.size());
+        out.generators.push_back({DmEventType::kDegenerate, -1, -1, -1});
+        out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
+      }
+      out.traces[ri].push_back({from + dir * t0, from + dir * t1, genId});
+      out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+    };
+    for (const Vec3& p : q)
+      for (const Vec3& hv : h)
+        if (lengthSquared(p - hv) > touch * touch) emit(p, p - hv);
+    // Lines through two in-plane points that meet the horizon chord, beyond both points
+    for (size_t i = 0; i < q.size(); ++i)
+      for (size_t j = i + 1; j < q.size(); ++j) {
+        const Vec3 d = q[j] - q[i];
+        if (length(d) <= touch) continue;
+        // Crossing of line(q_i, q_j) with the horizon line, in the plane
+        const Vec3 w = cross(d, hd);
+        const double ww = dot(w, w);
+        if (ww == 0) continue;
+        const double s = dot(cross(h[0] - q[i], hd), w) / ww;  // along d from q_i
+        const double u = dot(cross(h[0] - q[i], d), w) / ww;   // along hd from h0
+        if (u < 0 || u > 1) continue;
+        // Beyond both points, away from the horizon
+        if (s > 1) emit(q[i], q[i] - q[j]);
+        else if (s < 0) emit(q[j], d);
+      }
+  }
 }
 
 }  // namespace dm
@@ -444,6 +675,8 @@ EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& opti
                         {DmEventType::kEVNonSource, inc[i], static_cast<int>(v), inc[j]}, out, blockers);
       }
   }
+  traceCoplanarPairs(ctx, clipped, usable, out, blockers);
+  traceInPlane(ctx, out);
   out.eeeChord = tol::kEeeChord * ctx.scale;
   if (options.eee) traceEeeEvents(ctx, out);
   return out;

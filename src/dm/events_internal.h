@@ -1,5 +1,7 @@
 #pragma once
 /// Internals shared by events.cpp and eee.cpp: per-light geometry and the pencil of critical lines.
+#include <array>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -63,6 +65,7 @@ struct Edge {
 struct Blocker {
   int occluder = -1;
   Vec3 a, b;  ///< the occluder's cut with a pencil plane, clipped to the light's front half-space
+  int edgeA = -1, edgeB = -1;  ///< canonical edges crossing the plane at a, b (−1: a vertex or a clip)
 };
 
 /// Per-light geometry.
@@ -81,6 +84,9 @@ struct LightContext {
   std::vector<Edge> edges;
   std::vector<std::vector<int>> vertexEdges;
   std::vector<bool> vertexPotential;
+  std::vector<std::vector<int>> occluderEdges;  ///< per occluder, per polygon edge: canonical edge id
+  /// EEE candidate triples tagged while tracing planar pencils (sorted; a light edge i is −1 − i)
+  mutable std::set<std::array<int, 3>> eeeTags;
 
   void blockersInPlane(const Plane& pi, std::vector<Blocker>& out) const;
   int tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0, const Vec3& g1, const Vec3* sigma,

@@ -39,6 +39,8 @@ void expectComplete(const std::string& name, int k) {
               (unsigned long long)r.mismatchedPoints, (unsigned long long)r.mismatchedFaces, r.mismatchedAreaFraction(),
               (unsigned long long)r.excusedPoints, r.maxRelativeFormFactorDiff, b->dm->timings().total,
               b->dm->timings().events, b->dm->timings().arrangements, b->dm->timings().backprojections, r.seconds);
+  std::printf("  slivers %llu (area %.3g); max dF at receiver %d face %d (%.6f %.6f %.6f)\n", (unsigned long long)r.sliverFaces,
+              r.sliverArea, r.maxDiffReceiver, r.maxDiffFace, r.maxDiffPoint.x, r.maxDiffPoint.y, r.maxDiffPoint.z);
   for (const DmCheckMismatch& m : r.mismatches)
     std::printf("  mismatch receiver %d face %d area %.3g at (%.6f %.6f %.6f)\n    face:   %s\n    oracle: %s\n", m.receiver,
                 m.face, m.area, m.point.x, m.point.y, m.point.z, m.expected.c_str(), m.found.c_str());
@@ -52,5 +54,16 @@ TEST(DmScenes, DegenerateCoplanar) { expectComplete("degenerate_coplanar", 16); 
 TEST(DmScenes, DegenerateParallel) { expectComplete("degenerate_parallel", 16); }
 TEST(DmScenes, CornellBox) { expectComplete("cornell_box", 8); }
 
+}  // namespace
+}  // namespace penumbra
+
+namespace penumbra {
+namespace {
+TEST(DmScenes, EeeTest) {
+  expectComplete("eee_test", 8);
+  auto b = build("eee_test");
+  const auto stats = b->dm->statsJson();
+  EXPECT_GT(stats["events"]["EEE"]["surfaces"].get<int>(), 0);
+}
 }  // namespace
 }  // namespace penumbra
