@@ -6,3 +6,7 @@ foreach(source ${bench_sources})
   target_link_libraries(${name} PRIVATE penumbra_all benchmark::benchmark penumbra_options)
   target_compile_definitions(${name} PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# penumbra_all does not include the visibility module yet
+if(TARGET visibility_bench)
+  target_link_libraries(visibility_bench PRIVATE penumbra_visibility)
+endif()

@@ -16,12 +16,7 @@ using namespace penumbra;
 void solveScene(benchmark::State& state, const std::string& name) {
   const Scene scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
   const RayCaster caster(scene);
-  SolverOptions o;
-  o.bfEps = scene.solver.bfEps.value_or(o.bfEps);
-  o.minArea = scene.solver.minArea.value_or(o.minArea);
-  o.rays = scene.solver.rays.value_or(o.rays);
-  o.maxIterations = scene.solver.maxIterations.value_or(o.maxIterations);
-  o.tolerance = scene.solver.tolerance.value_or(o.tolerance);
+  SolverOptions o = sceneSolverOptions(scene);
   o.progress = false;
   SolverStats stats;
   long leaves = 0, links = 0;

@@ -360,14 +360,16 @@ def sig(x, digits=2):
 
 
 def provisional_solver(scene, receiver_area, light_distance, leaves=3000, rays=16):
-    """Provisional solver parameters.
+    """Provisional solver parameters (the solver's own defaults, written out).
     min_area = receiver (floor) area / 3000 (within the 1/2000..1/5000 rule), one significant digit.
-    bf_eps: with the disc estimate F ~ A_q/(pi r^2), a link from a source element of area a carries
-    B F ~ Ke a/(pi r^2); asking for elements of about (total area)/leaves gives
-    bf_eps ~ Ke_max * (A_total/leaves) / (pi r^2), two significant digits."""
+    bf_eps: the threshold is on the power a link carries (B_q F_pq A_p, W), so relative to the sources:
+    2e-4 x the emitted power sum(A Ke_max), two significant digits."""
     a_tot = scene.area(lambda name, mat: max(scene.materials[mat][1]) == 0)
-    ke_max = max(float(max(ke)) for _, _, ke in scene.lights())
-    bf = sig(ke_max * (a_tot / leaves) / (math.pi * light_distance ** 2), 2)
+    emitted = 0.0
+    for _, f, ke in scene.lights():
+        n = newell(f)
+        emitted += math.sqrt(float(dot(n, n))) / 2 * float(max(ke))
+    bf = sig(2e-4 * emitted, 2)
     ma = sig(receiver_area / 3000.0, 1)
     return {"bf_eps": bf, "min_area": ma, "rays": rays, "max_iterations": 12, "tolerance": 0.001}, a_tot
 
@@ -420,10 +422,9 @@ def solver_block(solver, a_tot, dist, floor_area):
                     solver["tolerance"], solver["tuned_leaves"]))
     return ("Solver parameters (**provisional**, to be tuned once the solver runs): `bf_eps` = %s, "
             "`min_area` = %s m², `rays` = %d, `max_iterations` = %d, `tolerance` = %s. "
-            "`min_area` ≈ receiver/floor area (%s m²) / 3000. `bf_eps` ≈ Ke_max · (A/3000) / (π r²) with "
-            "A = %s m² (total non-emitting area) and r = %s m (typical light-to-receiver distance): "
-            "the B·F carried by a link to a source element of about A/3000 m² under the disc "
-            "estimate, aiming at a few thousand leaves." % (
+            "`min_area` ≈ receiver/floor area (%s m²) / 3000. `bf_eps` = 2e-4 × the emitted power "
+            "(W; the BF criterion is on the power a link carries); total non-emitting area %s m², "
+            "typical light-to-receiver distance %s m." % (
                 solver["bf_eps"], solver["min_area"], solver["rays"], solver["max_iterations"],
                 solver["tolerance"], fnum(floor_area), fnum(a_tot), fnum(dist, 3)))
 
@@ -715,7 +716,7 @@ def desk_chair():
     L = direct_white_radiance(s, ref_pt, (0, 1, 0), (0.75, 0.75, 0.75))
     exposure = choose_exposure(L)
     solver, a_tot = provisional_solver(s, 16.0, 2.0)
-    solver = tuned(solver, bf_eps=0.01, min_area=0.002, leaves=4288)
+    solver = tuned(solver, bf_eps=0.0005, min_area=0.002, leaves=4024)
     L_floor = direct_white_radiance(s, P("2.0", "0", "2.3"), (0, 1, 0), (0.75, 0.75, 0.75))
     readme = """# desk_chair
 
@@ -938,7 +939,7 @@ def books():
     L = direct_white_radiance(s, ref_pt, (0, 1, 0), (0.75, 0.75, 0.75))
     exposure = choose_exposure(L)
     solver, a_tot = provisional_solver(s, 3.5 * 3.5, 1.8)
-    solver = tuned(solver, bf_eps=0.005, min_area=0.001, leaves=9143)
+    solver = tuned(solver, bf_eps=0.0001, min_area=0.001, leaves=9056)
     L_spine = direct_white_radiance(s, P("1.75", "0.6", "3.2"), (0, 0, -1), (0.75, 0.75, 0.75))
     readme = """# books
 

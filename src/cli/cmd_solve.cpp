@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "cli/output_dir.h"
+#include "cli/solver_setup.h"
 #include "core/timer.h"
 #include "radiosity/output.h"
 #include "radiosity/solver.h"
@@ -15,6 +16,7 @@
 #include "render/renderer.h"
 #include "render/solution_view.h"
 #include "scene/scene.h"
+#include "study/configuration.h"
 
 namespace penumbra::cli {
 namespace {
@@ -24,30 +26,11 @@ struct Options {
   std::string out = "out/solve";
   std::string mesh = "quadtree";
   std::string visibility = "rays";
-  std::optional<double> bfEps, minArea, tolerance;
-  std::optional<int> rays, maxIterations;
+  SolverOverrides solver;
+  int quadrature = 4;
   uint64_t seed = 1;
   int samples = 3;
 };
-
-/// Command line over scene file over built-in defaults. Built-in: ε_BF = 1e-3 × the largest emitted
-/// radiosity (the threshold is on B·F, so relative to the sources it is scale-free), A_ε = the largest
-/// polygon's area / 4096 (six quadtree levels on it), 16 rays, 12 iterations, τ = 1e-3.
-SolverOptions resolve(const Options& o, const Scene& scene) {
-  SolverOptions s;
-  double maxKe = 0, maxArea = 0;
-  for (const Polygon& p : scene.polygons) {
-    maxKe = std::max(maxKe, scene.materials[p.material].emission.maxComponent());
-    maxArea = std::max(maxArea, p.area);
-  }
-  s.bfEps = o.bfEps.value_or(scene.solver.bfEps.value_or(1e-3 * (maxKe > 0 ? maxKe : 1)));
-  s.minArea = o.minArea.value_or(scene.solver.minArea.value_or(maxArea / 4096));
-  s.rays = o.rays.value_or(scene.solver.rays.value_or(16));
-  s.maxIterations = o.maxIterations.value_or(scene.solver.maxIterations.value_or(12));
-  s.tolerance = o.tolerance.value_or(scene.solver.tolerance.value_or(1e-3));
-  s.seed = o.seed;
-  return s;
-}
 
 }  // namespace
 
@@ -56,33 +39,38 @@ Command addSolveCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("solve", "Hierarchical radiosity solution with images, mesh and statistics");
   sub->add_option("scene", opt->scene, "Scene file (.json or .obj)")->required();
   sub->add_option("--mesh", opt->mesh, "Element mesh: quadtree")->check(CLI::IsMember({"quadtree"}))->capture_default_str();
-  sub->add_option("--visibility", opt->visibility, "Visibility to the light sources: rays")
-      ->check(CLI::IsMember({"rays"}))->capture_default_str();
-  sub->add_option("--bf-eps", opt->bfEps, "BF refinement threshold ε_BF on B·F (W/m²)")->check(CLI::PositiveNumber);
-  sub->add_option("--min-area", opt->minArea, "Minimum element area A_ε (scene units²)")->check(CLI::PositiveNumber);
-  sub->add_option("--rays", opt->rays, "Shadow rays per link")->check(CLI::Range(1, 1024));
-  sub->add_option("--max-iterations", opt->maxIterations, "Refine/solve iterations at most")->check(CLI::Range(1, 1000));
-  sub->add_option("--tolerance", opt->tolerance, "Solve until max |ΔB| < τ max B")->check(CLI::Range(1e-12, 0.5));
+  sub->add_option("--visibility", opt->visibility,
+                  "Visibility to the light sources: rays (sampled) or exact (the oracle: exact form factors at "
+                  "quadrature points, exact direct irradiance at vertices)")
+      ->check(CLI::IsMember({"rays", "exact"}))->capture_default_str();
+  sub->add_option("--quadrature", opt->quadrature, "Points per receiver element for links to sources (exact)")
+      ->check(CLI::Range(1, 256))->capture_default_str();
+  sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on B·F (W/m²)")->check(CLI::PositiveNumber);
+  sub->add_option("--min-area", opt->solver.minArea, "Minimum element area A_ε (scene units²)")->check(CLI::PositiveNumber);
+  sub->add_option("--rays", opt->solver.rays, "Shadow rays per link")->check(CLI::Range(1, 1024));
+  sub->add_option("--max-iterations", opt->solver.maxIterations, "Refine/solve iterations at most")->check(CLI::Range(1, 1000));
+  sub->add_option("--tolerance", opt->solver.tolerance, "Solve until max |ΔB| < τ max B")->check(CLI::Range(1e-12, 0.5));
   sub->add_option("--seed", opt->seed, "Random seed (same seed, same images and mesh)")->capture_default_str();
   sub->add_option("--samples", opt->samples, "Pixel samples per axis for the images")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--out", opt->out, "Output folder")->capture_default_str();
   return {sub, [opt]() {
             Scene scene = loadScene(opt->scene);
-            const SolverOptions so = resolve(*opt, scene);
+            SolverOptions so = solverOptionsFor(scene, opt->solver);
+            so.seed = opt->seed;
+            so.sourceQuadrature = opt->quadrature;
             const std::string dir = prepareOutputDir(opt->out);
             Timer total;
 
             // Solve
             RayCaster caster(scene);
-            Timer phase;
-            Mesh mesh = Mesh::fromScene(scene, so.minArea);
-            const double buildSeconds = phase.seconds();
-            const int initialLeaves = mesh.leafCount();
-            Solver solver(mesh, caster, so);
-            solver.run();
+            const Configuration config{opt->mesh, opt->visibility};
+            ConfiguredRun run(scene, caster, config, so);
+            run.run();
+            const Mesh& mesh = run.mesh();
+            const Solver& solver = run.solver();
 
             // Pictures
-            phase.reset();
+            Timer phase;
             const std::vector<Rgb> vertexValues = solver.vertexRadiosity();
             RenderOptions ro;
             ro.samplesPerAxis = opt->samples;
@@ -101,22 +89,24 @@ Command addSolveCommand(CLI::App& app) {
 
             nlohmann::json stats = solverStatsJson(solver);
             stats["scene"] = scene.name;
-            stats["config"] = "QT/RT";
+            stats["config"] = config.name();
             stats["mesh"] = opt->mesh;
             stats["visibility"] = opt->visibility;
-            stats["n_init"] = initialLeaves;
-            stats["t_dm_s"] = 0.0;
-            stats["t_c_s"] = buildSeconds;
-            stats["time_s"]["hierarchy"] = buildSeconds;
+            stats["n_init"] = run.initialLeaves();
+            stats["t_dm_s"] = run.dmSeconds();
+            stats["t_c_s"] = run.hierarchySeconds();
+            stats["time_s"]["total_T"] = run.totalSeconds();
+            stats["time_s"]["dm"] = run.dmSeconds();
+            stats["time_s"]["hierarchy"] = run.hierarchySeconds();
             stats["time_s"]["images"] = imageSeconds;
             stats["time_s"]["command"] = total.seconds();
             writeTextFile(dir + "/stats.json", stats.dump(2) + "\n");
             const SolverStats& st = solver.stats();
             std::fprintf(stderr,
-                         "penumbra: %s QT/RT: %d leaves, %zu links, %ld rays, %zu iterations (%s), solve %.2f s; "
+                         "penumbra: %s %s: %d leaves, %zu links, %ld rays, %zu iterations (%s), solve %.2f s; "
                          "outputs in %s/\n",
-                         scene.name.c_str(), mesh.leafCount(), solver.links().size(), st.rays, st.iterations.size(),
-                         st.converged ? "converged" : "not converged", st.totalSeconds, dir.c_str());
+                         scene.name.c_str(), config.name().c_str(), mesh.leafCount(), solver.links().size(), st.rays, st.iterations.size(),
+                         st.converged ? "converged" : "not converged", run.totalSeconds(), dir.c_str());
             return 0;
           }};
 }

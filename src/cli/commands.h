@@ -18,5 +18,7 @@ Command addInfoCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addSolveCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
+Command addProbeCommand(CLI::App& app);
+Command addStudyCommand(CLI::App& app);
 
 }  // namespace penumbra::cli

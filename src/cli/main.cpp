@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
       penumbra::cli::addRenderCommand(app),
       penumbra::cli::addSolveCommand(app),
       penumbra::cli::addCompareCommand(app),
+      penumbra::cli::addProbeCommand(app),
+      penumbra::cli::addStudyCommand(app),
   };
 
   try {
@@ -40,6 +42,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: error: %s\n", e.line() > 0 ? (e.file() + ":" + std::to_string(e.line())).c_str()
                                                            : e.file().c_str(),
                  e.message().c_str());
+    return 2;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "penumbra: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "penumbra: error: %s\n", e.what());

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "geometry/form_factor.h"
 #include "geometry/polygon.h"
 
 namespace penumbra {
@@ -67,6 +68,20 @@ int Mesh::midpoint(int a, int b) {
   const int v = addVertex((m_vertices[a] + m_vertices[b]) * 0.5);
   m_midpoints.emplace(key, v);
   return v;
+}
+
+double Mesh::pointFormFactor(const Vec3& x, const Vec3& n, int e) const {
+  const Element& el = m_elements[e];
+  const Polygon& poly = m_scene->polygons[el.polygon];
+  if (dot(poly.normal, x - poly.vertices[0]) <= 0) return 0;  // behind the element: it does not face x
+  if (el.cornerCount == 0) {
+    double f = 0;
+    for (int c = el.firstChild; c < el.firstChild + el.childCount; ++c) f += pointFormFactor(x, n, c);
+    return f;
+  }
+  std::array<Vec3, 4> c;
+  for (int k = 0; k < el.cornerCount; ++k) c[k] = m_vertices[el.corners[k]];
+  return std::max(0.0, pointPolygonFormFactorClipped(x, n, std::span<const Vec3>(c.data(), el.cornerCount)));
 }
 
 int Mesh::findMidpoint(int a, int b) const {

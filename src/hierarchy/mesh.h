@@ -88,6 +88,11 @@ class Mesh {
   /// bilinear for quads). Returns the number of corners; weights sum to 1.
   int cornerWeights(int e, const Vec3& p, std::array<double, 4>& w) const;
 
+  /// F(dA_x → e): the exact unoccluded form factor from a differential area at x with unit normal n to
+  /// element e (Lambert's formula on e clipped to x's tangent half-space; a cluster sums its children);
+  /// 0 when x is not in front of e's (one-sided) polygon. O(corners) or O(descendants) for clusters.
+  double pointFormFactor(const Vec3& x, const Vec3& n, int e) const;
+
   /// The vertex created at the midpoint of edge (a, b) by a split, or -1 if that edge was never split.
   int findMidpoint(int a, int b) const;
 

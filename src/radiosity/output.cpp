@@ -59,7 +59,8 @@ nlohmann::json solverStatsJson(const Solver& solver) {
   j["options"] = {{"bf_eps", o.bfEps},     {"min_area", o.minArea},         {"rays", o.rays},
                   {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed},
                   {"source_quadrature", o.sources ? o.sourceQuadrature : 0},
-                  {"direct_at_vertices", o.sources != nullptr && o.directAtVertices}};
+                  {"direct_at_vertices", o.sources != nullptr && o.directAtVertices},
+                  {"vertex_mean_leaves", o.sources != nullptr && o.directAtVertices && o.vertexMeanLeaves}};
   return j;
 }
 

@@ -44,6 +44,21 @@ bool facesTowards(const Polygon& a, const Polygon& b) {
 
 }  // namespace
 
+SolverOptions sceneSolverOptions(const Scene& scene) {
+  SolverOptions s;
+  double emitted = 0, maxArea = 0;
+  for (const Polygon& p : scene.polygons) {
+    emitted += scene.materials[p.material].emission.maxComponent() * p.area;
+    maxArea = std::max(maxArea, p.area);
+  }
+  s.bfEps = scene.solver.bfEps.value_or(2e-4 * (emitted > 0 ? emitted : 1));
+  s.minArea = scene.solver.minArea.value_or(maxArea / 4096);
+  s.rays = scene.solver.rays.value_or(16);
+  s.maxIterations = scene.solver.maxIterations.value_or(12);
+  s.tolerance = scene.solver.tolerance.value_or(1e-3);
+  return s;
+}
+
 Solver::Solver(Mesh& mesh, const RayCaster& caster, SolverOptions options)
     : m_mesh(mesh), m_caster(caster), m_options(options) {
   PENUMBRA_CHECK(m_options.rays >= 1, "rays per link must be at least 1");
@@ -68,23 +83,36 @@ Link Solver::estimateSourceLink(int receiver, int source, long* evaluations) con
   std::vector<std::array<double, 2>> uv;
   stratifiedSamples(m, rng, uv);
   double f = 0, fu = 0;
-  int full = 0, none = 0;
+  int full = 0, none = 0, counted = 0;
   for (int k = 0; k < m; ++k) {
     const Vec3 x = m_mesh.samplePoint(receiver, uv[k][0], uv[k][1]);
     const SourceSample ss =
         m_options.sources->evaluate(x, np, p.polygon, q.polygon, mixSeed(m_options.seed, receiver, k + 1));
     f += ss.formFactor;
     fu += ss.unoccludedFormFactor;
+    if (ss.unoccludedFormFactor > 0) {
+      full += ss.visibleFraction >= 1 ? 1 : 0;
+      none += ss.formFactor <= 0 ? 1 : 0;
+      ++counted;
+    }
+  }
+  // Classification also looks at the element's corners: a shadow boundary crossing the element between
+  // the quadrature points must still make the link partial.
+  for (int k = 0; k < p.cornerCount; ++k) {
+    const SourceSample ss = m_options.sources->evaluate(m_mesh.vertex(p.corners[k]), np, p.polygon, q.polygon,
+                                                        mixSeed(m_options.seed, receiver, 100 + k));
+    if (ss.unoccludedFormFactor <= 0) continue;  // the corner does not face the light: says nothing
     full += ss.visibleFraction >= 1 ? 1 : 0;
     none += ss.formFactor <= 0 ? 1 : 0;
+    ++counted;
   }
-  if (evaluations) *evaluations += m;
+  if (evaluations) *evaluations += m + p.cornerCount;
   Link link;
   link.receiver = receiver;
   link.source = source;
   link.formFactor = f / m;
   link.unoccluded = fu / m;
-  link.cls = full == m ? LinkClass::Unoccluded : (none == m ? LinkClass::Occluded : LinkClass::Partial);
+  link.cls = full == counted ? LinkClass::Unoccluded : (none == counted ? LinkClass::Occluded : LinkClass::Partial);
   return link;
 }
 
@@ -97,19 +125,22 @@ bool Solver::canSplit(int e) const {
 
 Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) const {
   if (exactSourceLink(source)) return estimateSourceLink(receiver, source, evaluations);
-  // F_pq ≈ A_q · (1/N) Σ_k V_k cosθ_p cosθ_q / (π r² + a), over N stratified pairs of points on the two
-  // elements: the disc approximation of each sample's share of q, times its visibility. a =
-  // (A_p + A_q) / (2N) keeps the kernel finite as r → 0 and symmetric in p and q, so that
-  // A_p F_pq = A_q F_qp exactly (the points of a pair do not depend on which one receives).
+  // A_p F_pq ≈ G_pq = ½ [A_p (1/N) Σ_k F(dA_{x_k} → q) V_k + A_q (1/N) Σ_k F(dA_{y_k} → p) V_k] over N
+  // stratified pairs (x_k on p, y_k on q): the exact unoccluded point-to-polygon form factor (Lambert) at
+  // the sample points of both elements, times the visibility V_k of the shadow ray x_k → y_k. The
+  // unoccluded part is a quadrature of a bounded integrand (no 1/r² singularity to regularise between
+  // adjacent elements), so closed environments conserve energy; the visibility is the paper's fraction
+  // of unblocked rays; and the symmetric G makes A_p F_pq = A_q F_qp exact.
   const Element& p = m_mesh.element(receiver);
-  const Element& q = m_mesh.element(source);
   const Scene& scene = m_mesh.scene();
-  const Vec3& np = scene.polygons[p.polygon].normal;
-  const Vec3& nq = scene.polygons[q.polygon].normal;
   const int n = m_options.rays;
 
-  // Sample points: generated for the lower element id first, so (p, q) and (q, p) get the same pairs.
+  // Sample points: generated for the lower element id first, so (p, q) and (q, p) compute the same G.
   const int lo = std::min(receiver, source), hi = std::max(receiver, source);
+  const Element& eLo = m_mesh.element(lo);
+  const Element& eHi = m_mesh.element(hi);
+  const Vec3& nLo = scene.polygons[eLo.polygon].normal;
+  const Vec3& nHi = scene.polygons[eHi.polygon].normal;
   Rng rng(mixSeed(m_options.seed, static_cast<uint64_t>(lo), static_cast<uint64_t>(hi)));
   std::vector<std::array<double, 2>> sLo, sHi;
   stratifiedSamples(n, rng, sLo);
@@ -118,55 +149,59 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
   std::iota(pairing.begin(), pairing.end(), 0);
   for (int i = n - 1; i > 0; --i) std::swap(pairing[i], pairing[rng.nextU32() % static_cast<uint32_t>(i + 1)]);
 
-  const double a = (p.area + q.area) / (2.0 * n);
-  std::vector<double> kernel;
+  // Per pair i: the point form factors at both ends, and the shadow ray where the pair is a possible
+  // light path (each point in front of the other).
+  std::vector<double> ffLo(n), ffHi(n);
+  std::vector<int> segmentOf(n, -1);
   std::vector<Segment> segments;
-  kernel.reserve(n);
   segments.reserve(n);
-  double unoccluded = 0;
+  double unoccLo = 0, unoccHi = 0;
   for (int i = 0; i < n; ++i) {
-    const auto& uvLo = sLo[i];
-    const auto& uvHi = sHi[pairing[i]];
-    const Vec3 xLo = m_mesh.samplePoint(lo, uvLo[0], uvLo[1]);
-    const Vec3 xHi = m_mesh.samplePoint(hi, uvHi[0], uvHi[1]);
-    const Vec3& xp = receiver == lo ? xLo : xHi;
-    const Vec3& xq = receiver == lo ? xHi : xLo;
-    const Vec3 d = xq - xp;
-    const double r2 = lengthSquared(d);
-    if (r2 == 0) continue;
-    const double r = std::sqrt(r2);
-    const double cp = dot(np, d) / r, cq = -dot(nq, d) / r;
-    if (cp <= 0 || cq <= 0) continue;
-    const double k = cp * cq / (M_PI * r2 + a);
-    unoccluded += k;
-    kernel.push_back(k);
-    segments.push_back({xp, xq, p.polygon, q.polygon});
+    const Vec3 x = m_mesh.samplePoint(lo, sLo[i][0], sLo[i][1]);
+    const Vec3 y = m_mesh.samplePoint(hi, sHi[pairing[i]][0], sHi[pairing[i]][1]);
+    ffLo[i] = m_mesh.pointFormFactor(x, nLo, hi);
+    ffHi[i] = m_mesh.pointFormFactor(y, nHi, lo);
+    unoccLo += ffLo[i];
+    unoccHi += ffHi[i];
+    const Vec3 d = y - x;
+    if (dot(nLo, d) > 0 && dot(nHi, d) < 0) {
+      segmentOf[i] = static_cast<int>(segments.size());
+      segments.push_back({x, y, eLo.polygon, eHi.polygon});
+    }
   }
-
   Link link;
   link.receiver = receiver;
   link.source = source;
-  link.unoccluded = q.area * unoccluded / n;
-  if (segments.empty()) return link;
+  const double gUnocc = 0.5 * (eLo.area * unoccLo + eHi.area * unoccHi) / n;
+  link.unoccluded = gUnocc / p.area;
+  if (gUnocc <= 0) return link;
 
-  // Visibility of each sample pair
-  std::unique_ptr<bool[]> blocked(new bool[segments.size()]);
+  // Visibility of each pair; pairs without a valid ray take the mean of the others.
+  std::unique_ptr<bool[]> blocked(new bool[segments.size() + 1]);
   m_caster.occluded(std::span<const Segment>(segments), std::span<bool>(blocked.get(), segments.size()));
   if (rays) *rays += static_cast<long>(segments.size());
-  double visible = 0;
   size_t blockedCount = 0;
-  for (size_t i = 0; i < segments.size(); ++i) {
-    if (blocked[i]) ++blockedCount;
-    else visible += kernel[i];
+  for (size_t i = 0; i < segments.size(); ++i) blockedCount += blocked[i] ? 1 : 0;
+  const double meanVisibility =
+      segments.empty() ? 1.0 : 1.0 - static_cast<double>(blockedCount) / static_cast<double>(segments.size());
+  double visLo = 0, visHi = 0;
+  for (int i = 0; i < n; ++i) {
+    const double v = segmentOf[i] >= 0 ? (blocked[segmentOf[i]] ? 0.0 : 1.0) : meanVisibility;
+    visLo += ffLo[i] * v;
+    visHi += ffHi[i] * v;
   }
-  link.formFactor = q.area * visible / n;
+  link.formFactor = 0.5 * (eLo.area * visLo + eHi.area * visHi) / n / p.area;
   link.cls = blockedCount == 0 ? LinkClass::Unoccluded
                                : (blockedCount == segments.size() ? LinkClass::Occluded : LinkClass::Partial);
   return link;
 }
 
 bool Solver::wantsRefinement(const Link& l) const {
-  if (m_radiosity[l.source].maxComponent() * l.formFactor < m_options.bfEps) return false;
+  const double f = l.cls == LinkClass::Partial
+                       ? l.formFactor + m_options.visibilityFactor * (l.unoccluded - l.formFactor)
+                       : l.formFactor;
+  const double power = m_radiosity[l.source].maxComponent() * f * m_mesh.element(l.receiver).area;
+  if (power < m_options.bfEps) return false;
   return canSplit(l.receiver) || canSplit(l.source);
 }
 
@@ -282,6 +317,10 @@ void Solver::updateVertexDirect() {
   });
   m_stats.sourceEvaluations += static_cast<long>(pending.size() * scene.lights.size());
   // Leaves take the mean of their corners (the paper: "these values are then averaged").
+  if (!m_options.vertexMeanLeaves) {
+    m_stats.directSeconds += timer.seconds();
+    return;
+  }
   for (int e = 0; e < m_mesh.elementCount(); ++e) {
     const Element& el = m_mesh.element(e);
     if (!el.isLeaf() || el.cornerCount == 0 || m_isLight[el.polygon]) continue;
@@ -304,38 +343,48 @@ IterationRecord Solver::solve() {
   for (const Link& l : m_links) ++begin[l.receiver + 1];
   for (int e = 0; e < count; ++e) begin[e + 1] += begin[e];
 
-  const bool skipSources = directMode();
+  // With direct irradiance at the vertices the sources' emission is kept apart from the reflected light:
+  // either skipped (leaves take the mean of their corners) or pushed separately, so that the display can
+  // replace it by the exact vertex values.
+  const bool separateDirect = directMode();
+  const bool pushDirect = !(separateDirect && m_options.vertexMeanLeaves);
+  m_gatheredDirect.assign(count, Rgb());
   std::vector<Rgb> previous;
   for (int sweep = 0; sweep < m_options.maxSweeps; ++sweep) {
     // Gather: H_p = Σ_links F_pq B_q with the radiosities of the previous sweep (Jacobi).
     tbb::parallel_for(0, count, [&](int e) {
-      Rgb h;
+      Rgb h, hd;
       for (size_t k = begin[e]; k < begin[e + 1]; ++k) {
         const int src = m_links[k].source;
         Rgb b = m_radiosity[src];
-        // The emission of a source reaches the leaves through the exact values at their vertices; only
-        // what the source reflects travels along its links.
-        if (skipSources && isLightElement(src)) b -= m_emission[m_mesh.element(src).polygon];
+        if (separateDirect && isLightElement(src)) {
+          const Rgb& emitted = m_emission[m_mesh.element(src).polygon];
+          b -= emitted;
+          hd += emitted * m_links[k].formFactor;
+        }
         h += b * m_links[k].formFactor;
       }
       m_gathered[e] = h;
+      m_gatheredDirect[e] = hd;
     });
     // Push/pull: irradiance down to the leaves, B = E + ρ H there, area-weighted means back up.
     previous = m_radiosity;
-    auto pushPull = [&](auto&& self, int e, const Rgb& down) -> Rgb {
+    auto pushPull = [&](auto&& self, int e, const Rgb& down, const Rgb& downDirect) -> Rgb {
       const Element& el = m_mesh.element(e);
       const Rgb h = down + m_gathered[e];
+      const Rgb hd = downDirect + m_gatheredDirect[e];
       Rgb b;
       if (el.isLeaf()) {
+        if (separateDirect && pushDirect) m_leafDirect[e] = hd;
         b = m_emission[el.polygon] + m_reflectance[el.polygon] * (h + m_leafDirect[e]);
       } else {
         for (int c = el.firstChild; c < el.firstChild + el.childCount; ++c)
-          b += self(self, c, h) * (m_mesh.element(c).area / el.area);
+          b += self(self, c, h, hd) * (m_mesh.element(c).area / el.area);
       }
       m_radiosity[e] = b;
       return b;
     };
-    tbb::parallel_for(0, m_mesh.rootCount(), [&](int r) { pushPull(pushPull, m_mesh.root(r), Rgb()); });
+    tbb::parallel_for(0, m_mesh.rootCount(), [&](int r) { pushPull(pushPull, m_mesh.root(r), Rgb(), Rgb()); });
     // Convergence of the solve: max |ΔB| over the leaves against τ · max B, with B the reflected
     // radiosity B − E (the emitters' own Ke would otherwise make τ meaningless for the light that matters).
     double maxDelta = 0, maxB = 0;

@@ -14,8 +14,14 @@
 namespace penumbra {
 
 struct SolverOptions {
-  /// ε_BF: a link p←q is refined while max_channel(B_q) · F_pq ≥ bfEps (W/m², irradiance at p).
-  double bfEps = 0.02;
+  /// ε_BF: a link p←q is refined while max_channel(B_q) · F_pq · A_p ≥ bfEps: the power the link
+  /// carries (W; "the mutual form factor multiplied by the power on the link", the paper §4.4). It
+  /// shrinks whichever element is split, so it also works when the source is kept whole.
+  double bfEps = 1e-3;
+  /// Visibility factor (after Hanrahan et al. 1991): a *partial* link is judged on
+  /// B_q · A_p · (F + v·(F_unoccluded − F)), so that v = 1 refines shadow boundaries as if the link were
+  /// unoccluded (the error a partial link can make), v = 0 is plain BF.
+  double visibilityFactor = 1.0;
   /// A_ε: elements are split only while their children would be at least this large (scene units²).
   double minArea = 1e-3;
   /// Shadow rays per link (jittered stratified pairs of points on the two elements).
@@ -37,11 +43,22 @@ struct SolverOptions {
   const SourceVisibility* sources = nullptr;
   /// Points per receiver element in the quadrature of links to a light source (with `sources`).
   int sourceQuadrature = 4;
-  /// With `sources`: skip the push of the sources' irradiance and evaluate the direct irradiance at
-  /// every leaf vertex instead (the paper, §4.3): leaves take the mean of their corners, display
-  /// vertices their own exact value.
+  /// With `sources`: evaluate the exact direct irradiance at every leaf vertex (the paper, §4.3); display
+  /// vertices show their own exact value (plus the interpolated indirect light).
   bool directAtVertices = true;
+  /// With directAtVertices, what a leaf's own (constant) direct irradiance is — it is what the leaf
+  /// reflects to the rest of the scene. false (default): the exact link quadrature, pushed down as usual.
+  /// true: the mean of its corners' exact values, skipping the push of the sources (the paper's
+  /// variant; on coarse leaves four corners misjudge the mean, e.g. a wall whose top corners see
+  /// nothing of a ceiling light — measured in docs/results.md).
+  bool vertexMeanLeaves = false;
 };
+
+/// The options a scene suggests (its JSON "solver" block) over the built-in defaults: ε_BF = 2e-4 × the
+/// emitted power Σ A·Ke (the threshold is on the power a link carries, so relative to the sources it is
+/// scale-free),
+/// A_ε = the largest polygon's area / 4096 (six quadtree levels on it), 16 rays, 12 iterations, τ = 1e-3.
+SolverOptions sceneSolverOptions(const Scene& scene);
 
 enum class LinkClass : uint8_t { Unoccluded, Partial, Occluded };
 
@@ -145,7 +162,8 @@ class Solver {
   std::vector<bool> m_isLight;    ///< per polygon
   std::vector<Rgb> m_vertexDirect;     ///< per mesh vertex: exact direct irradiance (directAtVertices)
   std::vector<uint8_t> m_vertexDone;   ///< per mesh vertex: m_vertexDirect computed
-  std::vector<Rgb> m_leafDirect;       ///< per element: mean of its corners' direct irradiance (leaves)
+  std::vector<Rgb> m_leafDirect;       ///< per element: the leaf's direct irradiance (see vertexMeanLeaves)
+  std::vector<Rgb> m_gatheredDirect;   ///< per element: irradiance gathered from the sources' emission
   SolverStats m_stats;
 };
 

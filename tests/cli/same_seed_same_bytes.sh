@@ -8,7 +8,7 @@ src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 scene="$src/scenes/cornell_box/cornell_box.json"
-args=(solve "$scene" --bf-eps 0.1 --min-area 0.0005 --samples 1)
+args=(solve "$scene" --bf-eps 0.001 --min-area 0.0005 --samples 1)
 "$penumbra" --threads 1 "${args[@]}" --out "$work/a" 2>/dev/null
 "$penumbra" --threads 2 "${args[@]}" --out "$work/b" 2>/dev/null
 "$penumbra" --threads 2 "${args[@]}" --seed 7 --out "$work/c" 2>/dev/null

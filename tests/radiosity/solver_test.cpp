@@ -47,11 +47,10 @@ TEST(Solver, PerpendicularSquaresMatchHowellC14) {
   const int recv = addMaterial(s, Rgb(0.5));
   addPolygon(s, {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}}, emit);  // x = 0, facing +x
   addRectZ(s, 0, 1, 0, 1, 0, true, recv);
-  Mesh mesh = Mesh::fromScene(s, 1e-4);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
   RayCaster caster(s);
   SolverOptions o = fineOptions();
-  o.minArea = 1e-4;  // the kernel is singular along the shared edge: fine elements there
-  o.bfEps = 1e-3;    // (measured: -0.46% at these settings, -1.2% with A_ε = 1e-3)
+  o.bfEps = 1e-3;  // measured: -0.06% (the point form factors are exact; only the quadrature errs)
   Solver solver(mesh, caster, o);
   solver.run();
   EXPECT_NEAR(meanRadiosity(solver, 1).g, 0.5 * 0.200044, 0.01 * 0.5 * 0.200044);
@@ -84,7 +83,7 @@ TEST(Solver, FormFactorEstimatesAreReciprocal) {
       if (mesh.element(p).polygon == mesh.element(q).polygon) continue;
       const Link pq = solver.estimate(p, q), qp = solver.estimate(q, p);
       const double a = mesh.element(p).area * pq.formFactor, b = mesh.element(q).area * qp.formFactor;
-      EXPECT_NEAR(a, b, 1e-12 * std::max(a, b) + 1e-300);  // exact up to rounding by construction
+      EXPECT_NEAR(a, b, 1e-12 * std::max(a, b) + 1e-300);  // exact up to rounding: G_pq is symmetric
       EXPECT_EQ(pq.cls, qp.cls);
       checked += pq.formFactor > 0 ? 1 : 0;
     }
@@ -180,6 +179,82 @@ TEST(Solver, VertexRadiosityIsContinuousAcrossTVertices) {
     }
   }
   EXPECT_GT(checked, 100);
+}
+
+}  // namespace
+
+// --- links to the sources through a SourceVisibility (the exact and backprojection configurations)
+
+#include "geometry/form_factor.h"
+
+namespace {
+
+/// Exact visibility for scenes without occluders: Lambert's formula on the light clipped to the
+/// receiver's tangent half-space; zero unless x is strictly in front of the (one-sided) light.
+class UnoccludedLambert : public SourceVisibility {
+ public:
+  explicit UnoccludedLambert(const Scene& s) : m_scene(s) {}
+  SourceSample evaluate(const Vec3& x, const Vec3& n, int, int light, uint64_t) const override {
+    SourceSample s;
+    const Polygon& l = m_scene.polygons[light];
+    if (dot(l.normal, x - l.vertices[0]) <= 0) return s;
+    s.formFactor = s.unoccludedFormFactor = pointPolygonFormFactorClipped(x, n, m_scene.polygons[light].vertices);
+    s.visibleFraction = s.formFactor > 0 ? 1 : 0;
+    return s;
+  }
+  bool exact() const override { return true; }
+
+ private:
+  const Scene& m_scene;
+};
+
+TEST(SolverWithSources, ParallelSquaresMatchHowellC11) {
+  Scene s;
+  const int emit = addMaterial(s, Rgb(0.0), Rgb(1.0));
+  const int recv = addMaterial(s, Rgb(0.5));
+  addRectZ(s, 0, 1, 0, 1, 1, false, emit);
+  addRectZ(s, 0, 1, 0, 1, 0, true, recv);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  UnoccludedLambert sources(s);
+  SolverOptions o = fineOptions();
+  o.bfEps = 1e-3;
+  o.sources = &sources;
+  Solver solver(mesh, caster, o);
+  solver.run();
+  EXPECT_TRUE(solver.stats().converged);
+  EXPECT_EQ(mesh.element(mesh.root(0)).childCount, 0);  // the source stays whole
+  // The direct part comes from exact values at the leaf corners (trapezoid rule over the leaves):
+  // -0.12% measured, inside the 1%.
+  EXPECT_NEAR(meanRadiosity(solver, 1).g, 0.5 * 0.199825, 0.005 * 0.5 * 0.199825);
+  // Display values at the vertices are the exact direct irradiance times ρ (no indirect light here).
+  const std::vector<Rgb> vv = solver.vertexRadiosity();
+  for (int e : mesh.leaves()) {
+    const Element& el = mesh.element(e);
+    if (el.polygon != 1) continue;
+    for (int k = 0; k < el.cornerCount; ++k) {
+      const Vec3& x = mesh.vertex(el.corners[k]);
+      EXPECT_NEAR(vv[el.corners[k]].g, 0.5 * pointPolygonFormFactorClipped(x, {0, 0, 1}, s.polygons[0].vertices),
+                  1e-12);
+    }
+  }
+  EXPECT_GT(solver.stats().sourceEvaluations, 0);
+  EXPECT_EQ(solver.stats().rays, 0);  // no link needed a shadow ray
+}
+
+TEST(SolverWithSources, ClosedBoxEnergyBalance) {
+  const double rho = 0.5, ke = 9.0;
+  Scene s = closedBox(rho, ke);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  UnoccludedLambert sources(s);  // a closed box has no occluders
+  SolverOptions o = fineOptions();
+  o.bfEps = 1e-2;
+  o.sources = &sources;
+  Solver solver(mesh, caster, o);
+  solver.run();
+  const double emitted = ke / 9.0;
+  EXPECT_NEAR(solver.totalPower().g, emitted / (1 - rho), 0.03 * emitted / (1 - rho));
 }
 
 }  // namespace

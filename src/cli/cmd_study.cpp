@@ -1,0 +1,62 @@
+// penumbra study SCENE --out DIR: the investigation harness (reference, matched leaf counts, Table 1,
+// error per iteration, images, report.html).
+#include <cstdio>
+#include <sstream>
+
+#include "cli/commands.h"
+#include "cli/output_dir.h"
+#include "core/error.h"
+#include "scene/scene.h"
+#include "study/study.h"
+
+namespace penumbra::cli {
+
+Command addStudyCommand(CLI::App& app) {
+  struct Options {
+    std::string scene;
+    std::string out = "out/study";
+    std::string configs;
+    std::optional<int> targetLeaves;
+    StudyOptions study;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("study", "Measure every configuration against a fine reference (the paper's Table 1)");
+  sub->add_option("scene", opt->scene, "Scene file (.json or .obj)")->required();
+  sub->add_option("--out", opt->out, "Output folder")->capture_default_str();
+  sub->add_option("--configs", opt->configs,
+                  "Comma-separated configurations (QT/RT, QT/exact, QT/BP, DM/RT, DM/BP); default: all available");
+  sub->add_option("--target-leaves", opt->targetLeaves, "Leaves to match (default: QT/RT at the scene's ε_BF)")
+      ->check(CLI::Range(1, 100000000));
+  sub->add_option("--reference-level", opt->study.referenceLevel,
+                  "Reference: A_ε and ε_BF divided by 4^level, τ by 10")->check(CLI::Range(0, 6))->capture_default_str();
+  sub->add_option("--reference-rays", opt->study.referenceRays, "Rays per link of the ray-cast reference")
+      ->check(CLI::Range(1, 4096))->capture_default_str();
+  sub->add_option("--samples", opt->study.pixelSamples, "Pixel samples per axis of every image")
+      ->check(CLI::Range(1, 16))->capture_default_str();
+  sub->add_option("--max-tuning-runs", opt->study.maxTuningRuns, "Solver runs of the ε_BF bisection at most")
+      ->check(CLI::Range(1, 100))->capture_default_str();
+  sub->add_option("--cache", opt->study.cacheDir, "Folder of cached reference solutions")->capture_default_str();
+  sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
+  return {sub, [opt]() {
+            Scene scene = loadScene(opt->scene);
+            StudyOptions so = opt->study;
+            so.targetLeaves = opt->targetLeaves;
+            std::stringstream ss(opt->configs);
+            std::string name;
+            while (std::getline(ss, name, ',')) {
+              if (name.empty()) continue;
+              std::optional<Configuration> c = parseConfiguration(name);
+              if (!c) throw InputError("--configs", 0, "unknown configuration '" + name + "' (QT/RT, QT/exact, QT/BP, DM/RT, DM/BP)");
+              if (!isAvailable(*c)) throw InputError("--configs", 0, "configuration " + c->name() + " is not available yet");
+              so.configs.push_back(*c);
+            }
+            const std::string dir = prepareOutputDir(opt->out);
+            const StudyResult result = runStudy(scene, so);
+            writeStudy(result, scene, dir);
+            std::fprintf(stderr, "penumbra: study of %s in %.1f s: open %s/report.html (tables: table.md, table.csv)\n",
+                         scene.name.c_str(), result.seconds, dir.c_str());
+            return 0;
+          }};
+}
+
+}  // namespace penumbra::cli

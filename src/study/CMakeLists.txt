@@ -1,0 +1,23 @@
+penumbra_add_library(study SOURCES configuration.cpp study.cpp plot.cpp report.cpp
+                     DEPS penumbra_render penumbra_visibility
+                     PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+
+# The reference cache key includes a hash of every source file that can change a solution, so that a
+# changed solver never reuses a stale reference. CMake re-configures when one of them changes.
+file(GLOB_RECURSE solution_sources CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/geometry/*.cpp ${PROJECT_SOURCE_DIR}/src/geometry/*.h
+     ${PROJECT_SOURCE_DIR}/src/scene/*.cpp ${PROJECT_SOURCE_DIR}/src/raycast/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/visibility/*.cpp ${PROJECT_SOURCE_DIR}/src/dm/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/hierarchy/*.cpp ${PROJECT_SOURCE_DIR}/src/radiosity/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/radiosity/*.h ${PROJECT_SOURCE_DIR}/src/render/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/study/study.cpp)
+list(SORT solution_sources)
+set(solution_text "")
+foreach(f ${solution_sources})
+  file(READ ${f} content)
+  string(APPEND solution_text "${content}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
+endforeach()
+string(SHA1 solution_hash "${solution_text}")
+string(SUBSTRING ${solution_hash} 0 16 solution_hash)
+set_source_files_properties(study.cpp PROPERTIES COMPILE_DEFINITIONS PENUMBRA_SOLUTION_HASH="${solution_hash}")

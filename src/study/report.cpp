@@ -1,0 +1,178 @@
+// The study's outputs: tables (Markdown, CSV), study.json, images, the convergence plot and report.html.
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "radiosity/output.h"
+#include "render/tonemap.h"
+#include "study/plot.h"
+#include "study/study.h"
+
+namespace penumbra {
+namespace {
+
+/// 8-bit difference per pixel (RMS over channels) mapped to a perceptual ramp, black (0) → purple →
+/// orange → yellow (≥ kDiffScale). Makes where each configuration errs visible at a glance.
+constexpr double kDiffScale = 32;
+
+std::vector<uint8_t> differenceImage(const Image& a, const Image& b, double exposure) {
+  const std::vector<uint8_t> qa = toneMap(a, exposure), qb = toneMap(b, exposure);
+  static const double kRamp[5][3] = {{0, 0, 0}, {0.34, 0.06, 0.43}, {0.73, 0.21, 0.33}, {0.98, 0.55, 0.04}, {0.99, 0.99, 0.64}};
+  std::vector<uint8_t> out(qa.size());
+  for (size_t p = 0; p < qa.size() / 3; ++p) {
+    double s = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double d = static_cast<double>(qa[3 * p + c]) - static_cast<double>(qb[3 * p + c]);
+      s += d * d;
+    }
+    const double t = std::clamp(std::sqrt(s / 3) / kDiffScale, 0.0, 1.0) * 4;
+    const int i = std::min(static_cast<int>(t), 3);
+    const double f = t - i;
+    for (int c = 0; c < 3; ++c)
+      out[3 * p + c] = static_cast<uint8_t>(std::lround(255 * (kRamp[i][c] * (1 - f) + kRamp[i + 1][c] * f)));
+  }
+  return out;
+}
+
+std::string fmt(double v, int digits = 4) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string htmlEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '<' ? "&lt;" : (c == '>' ? "&gt;" : (c == '&' ? "&amp;" : std::string(1, c)));
+  return o;
+}
+
+}  // namespace
+
+void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir) {
+  const ReferenceResult& ref = r.reference;
+  // Images
+  writePng(dir + "/reference.png", ref.exact, scene.exposure);
+  writePng(dir + "/reference_rays.png", ref.rays, scene.exposure);
+  for (const ConfigResult& c : r.configs) {
+    const std::string s = configSlug(c.config);
+    writePng(dir + "/image_" + s + ".png", c.image, scene.exposure);
+    writePng(dir + "/mesh_" + s + ".png", c.meshImage, scene.exposure);
+    writePng(dir + "/diff_" + s + ".png", c.image.width, c.image.height,
+             differenceImage(c.image, ref.exact, scene.exposure));
+  }
+
+  // table.csv (the columns of the issue) and table.md (laid out like the paper's Table 1)
+  std::ostringstream csv;
+  csv << "config,T_s,t_dm_s,t_c_s,N_init,N,links,rays,iterations,E\n";
+  std::ostringstream md;
+  md << "# Study: " << r.scene << "\n\n"
+     << "Leaves matched to " << r.targetLeaves << " (±5%) by tuning ε_BF; E is the L2 image error (RMS of 8-bit sRGB "
+     << "differences, 0–255) against the reference.\n\n"
+     << "| Solution | T (s) | t_DM (s) | t_C (s) | N_init | N | E | links | rays | iterations | ε_BF |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const ConfigResult& c : r.configs) {
+    const bool dm = c.config.mesh == "dm", bp = c.config.visibility == "bp";
+    csv << c.config.name() << ',' << fmt(c.totalSeconds, 6) << ',' << fmt(c.dmSeconds, 6) << ','
+        << fmt(c.hierarchySeconds, 6) << ',' << c.initialLeaves << ',' << c.leaves << ',' << c.links << ',' << c.rays
+        << ',' << c.iterations << ',' << fmt(c.error, 6) << '\n';
+    md << "| " << c.config.name() << (c.matched ? "" : " (unmatched)") << " | " << fixed(c.totalSeconds, 2) << " | "
+       << (bp || dm ? fixed(c.dmSeconds, 2) : "") << " | " << (dm ? fixed(c.hierarchySeconds, 3) : "") << " | "
+       << (dm ? std::to_string(c.initialLeaves) : "") << " | " << c.leaves << " | " << fixed(c.error, 2) << " | "
+       << c.links << " | " << c.rays << " | " << c.iterations << (c.converged ? "" : " (cap)") << " | " << fmt(c.bfEps, 3)
+       << " |\n";
+  }
+  md << "\nReference: quadtree with ε_BF " << fmt(ref.bfEps, 3) << ", A_ε " << fmt(ref.minArea, 3) << ": "
+     << ref.leavesExact << " leaves with exact visibility of the sources (" << fixed(ref.secondsExact, 1) << " s), "
+     << ref.leavesRays << " with ray casting (" << fixed(ref.secondsRays, 1) << " s). The L2 error between these two "
+     << "references, the reference's own uncertainty: **" << fixed(ref.uncertainty, 2) << "**.\n";
+  writeTextFile(dir + "/table.csv", csv.str());
+  writeTextFile(dir + "/table.md", md.str());
+
+  // study.json
+  nlohmann::json j;
+  j["scene"] = r.scene;
+  j["target_leaves"] = r.targetLeaves;
+  j["seconds"] = r.seconds;
+  j["base"] = {{"bf_eps", r.base.bfEps}, {"min_area", r.base.minArea}, {"rays", r.base.rays},
+               {"tolerance", r.base.tolerance}, {"max_iterations", r.base.maxIterations}};
+  j["reference"] = {{"key", ref.key},           {"from_cache", ref.fromCache},   {"bf_eps", ref.bfEps},
+                    {"min_area", ref.minArea},  {"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
+                    {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
+                    {"uncertainty", ref.uncertainty}};
+  for (const ConfigResult& c : r.configs) {
+    nlohmann::json cj = {{"config", c.config.name()}, {"bf_eps", c.bfEps},        {"matched", c.matched},
+                         {"tuning_runs", c.tuningRuns}, {"T_s", c.totalSeconds},  {"t_dm_s", c.dmSeconds},
+                         {"t_c_s", c.hierarchySeconds}, {"N_init", c.initialLeaves}, {"N", c.leaves},
+                         {"links", c.links},         {"rays", c.rays},            {"source_evaluations", c.sourceEvaluations},
+                         {"iterations", c.iterations}, {"converged", c.converged}, {"E", c.error},
+                         {"relative_l2_linear", c.relativeError}};
+    for (const IterationError& ie : c.perIteration)
+      cj["per_iteration"].push_back(
+          {{"iteration", ie.iteration}, {"seconds", ie.seconds}, {"leaves", ie.leaves}, {"E", ie.error}});
+    j["configs"].push_back(cj);
+  }
+  writeTextFile(dir + "/study.json", j.dump(2) + "\n");
+
+  // Convergence plot: error per iteration, one line per configuration (the paper's Fig. 3).
+  std::vector<PlotSeries> series;
+  for (const ConfigResult& c : r.configs) {
+    PlotSeries s;
+    s.label = c.config.name();
+    for (const IterationError& ie : c.perIteration) {
+      s.x.push_back(ie.iteration);
+      s.y.push_back(ie.error);
+    }
+    series.push_back(s);
+  }
+  PlotSpec spec;
+  spec.title = "Convergence: " + r.scene;
+  spec.xLabel = "iteration";
+  spec.yLabel = "L2 image error (8-bit sRGB)";
+  writeLinePlot(dir + "/convergence.svg", spec, series);
+  writeLinePlot(dir + "/convergence.png", spec, series);
+
+  // report.html: everything side by side, offline (relative links only).
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Penumbra study: "
+    << htmlEscape(r.scene) << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1400px}"
+    << "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:4px 8px;text-align:right}"
+    << "th:first-child,td:first-child{text-align:left}figure{display:inline-block;margin:6px;vertical-align:top}"
+    << "figure img{width:360px;display:block}figcaption{font-size:0.9em;text-align:center}</style></head><body>\n"
+    << "<h1>Penumbra study: " << htmlEscape(r.scene) << "</h1>\n"
+    << "<p>Every configuration tuned (ε<sub>BF</sub> by bisection) to " << r.targetLeaves
+    << " leaves ±5%. E: L2 image error (RMS of 8-bit sRGB differences, 0–255) against the reference; "
+    << "reference uncertainty (ray-cast vs exact reference): " << fixed(ref.uncertainty, 2) << ". Study time "
+    << fixed(r.seconds, 1) << " s.</p>\n<table><tr><th>Solution</th><th>T (s)</th><th>t<sub>DM</sub> (s)</th>"
+    << "<th>t<sub>C</sub> (s)</th><th>N<sub>init</sub></th><th>N</th><th>E</th><th>links</th><th>rays</th>"
+    << "<th>iterations</th><th>ε<sub>BF</sub></th></tr>\n";
+  for (const ConfigResult& c : r.configs)
+    h << "<tr><td>" << c.config.name() << (c.matched ? "" : " (unmatched)") << "</td><td>" << fixed(c.totalSeconds, 2)
+      << "</td><td>" << fixed(c.dmSeconds, 2) << "</td><td>" << fixed(c.hierarchySeconds, 3) << "</td><td>"
+      << c.initialLeaves << "</td><td>" << c.leaves << "</td><td><b>" << fixed(c.error, 2) << "</b></td><td>"
+      << c.links << "</td><td>" << c.rays << "</td><td>" << c.iterations << "</td><td>" << fmt(c.bfEps, 3)
+      << "</td></tr>\n";
+  h << "</table>\n<h2>Error per iteration</h2>\n<img src=\"convergence.svg\" alt=\"convergence plot\" width=\"720\">\n"
+    << "<h2>Images</h2>\n<figure><img src=\"reference.png\" alt=\"reference\"><figcaption>reference (exact, "
+    << ref.leavesExact << " leaves)</figcaption></figure>\n<figure><img src=\"reference_rays.png\" alt=\"reference rays\">"
+    << "<figcaption>reference (rays, " << ref.leavesRays << " leaves)</figcaption></figure>\n";
+  for (const ConfigResult& c : r.configs) {
+    const std::string s = configSlug(c.config);
+    h << "<h3>" << c.config.name() << ": " << c.leaves << " leaves, E = " << fixed(c.error, 2) << "</h3>\n"
+      << "<figure><img src=\"image_" << s << ".png\" alt=\"" << c.config.name() << "\"><figcaption>solution</figcaption></figure>"
+      << "<figure><img src=\"mesh_" << s << ".png\" alt=\"mesh\"><figcaption>mesh</figcaption></figure>"
+      << "<figure><img src=\"diff_" << s << ".png\" alt=\"difference\"><figcaption>|difference| to the reference "
+      << "(black 0, yellow ≥ " << kDiffScale << " of 255)</figcaption></figure>\n";
+  }
+  h << "<p>Files: <a href=\"table.md\">table.md</a>, <a href=\"table.csv\">table.csv</a>, "
+    << "<a href=\"study.json\">study.json</a>.</p>\n</body></html>\n";
+  writeTextFile(dir + "/report.html", h.str());
+}
+
+}  // namespace penumbra

@@ -1,0 +1,96 @@
+#pragma once
+/// The investigation harness (`penumbra study`): a fine reference solution, every configuration tuned to
+/// the same number of leaves, and the paper's measurements (Table 1, the error per iteration of Fig. 3,
+/// the images of Figs. 2, 4, 5) written as tables, plots, images and an offline HTML report.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+#include "scene/scene.h"
+#include "study/configuration.h"
+
+namespace penumbra {
+
+struct StudyOptions {
+  std::vector<Configuration> configs;  ///< empty: every available configuration
+  /// Leaves every configuration is tuned to (±leafTolerance); unset: QT/RT's count at the scene's ε_BF.
+  std::optional<int> targetLeaves;
+  double leafTolerance = 0.05;
+  int maxTuningRuns = 14;  ///< solver runs per configuration for the ε_BF bisection at most
+  /// Reference: a quadtree with A_ε / 4^level and ε_BF / 4^level, τ / 10, run to convergence, once with
+  /// `referenceRays` rays per link and once with exact visibility of the sources.
+  int referenceLevel = 1;
+  int referenceRays = 64;
+  int pixelSamples = 2;  ///< per axis, for every image of the study (the same for all, and the reference)
+  std::string cacheDir = "out/cache";
+  uint64_t seed = 1;
+  bool progress = true;
+};
+
+struct IterationError {
+  int iteration = 0;
+  double seconds = 0;  ///< solver time at the end of the iteration
+  long leaves = 0;
+  double error = 0;    ///< L2 image error against the reference after this iteration
+};
+
+struct ConfigResult {
+  Configuration config;
+  double bfEps = 0;
+  bool matched = false;   ///< leaves within the tolerance of the target
+  int tuningRuns = 0;
+  double totalSeconds = 0, dmSeconds = 0, hierarchySeconds = 0;
+  long initialLeaves = 0, leaves = 0, links = 0, rays = 0, sourceEvaluations = 0;
+  int iterations = 0;
+  bool converged = false;
+  double error = 0;             ///< E: L2 image error (8-bit sRGB RMS) against the reference
+  double relativeError = 0;     ///< relative L2 error of linear radiance
+  std::vector<IterationError> perIteration;
+  Image image;                  ///< the final image (radiance)
+  Image meshImage;
+};
+
+struct ReferenceResult {
+  std::string key;               ///< cache key (hash of scene files and parameters)
+  bool fromCache = false;
+  double bfEps = 0, minArea = 0;
+  long leavesExact = 0, leavesRays = 0;
+  double secondsExact = 0, secondsRays = 0;
+  double uncertainty = 0;        ///< L2 image error between the ray-cast and the exact reference
+  Image exact;                   ///< the reference image (exact visibility)
+  Image rays;
+};
+
+struct StudyResult {
+  std::string scene;
+  int targetLeaves = 0;
+  SolverOptions base;            ///< the scene's parameters
+  ReferenceResult reference;
+  std::vector<ConfigResult> configs;
+  double seconds = 0;
+};
+
+/// Runs the study. Throws InputError for an unavailable configuration. Cost: the reference (cached) plus
+/// up to maxTuningRuns solver runs per configuration.
+StudyResult runStudy(const Scene& scene, const StudyOptions& options);
+
+/// Writes table.md, table.csv, study.json, per configuration image_<c>.png, mesh_<c>.png, diff_<c>.png,
+/// reference.png, convergence.svg and convergence.png, report.html into `dir` (which must exist).
+void writeStudy(const StudyResult& result, const Scene& scene, const std::string& dir);
+
+/// File-name form of a configuration name: "QT/RT" → "qt_rt".
+std::string configSlug(const Configuration& c);
+
+/// The ε_BF bisection alone (exposed for tests): the ε whose converged leaf count is within
+/// tolerance × target of target, searching in log ε from `start`; `leavesFor(eps)` runs the solver.
+struct TuneResult {
+  double bfEps = 0;
+  long leaves = 0;
+  int runs = 0;
+  bool matched = false;
+};
+TuneResult tuneBfEps(const std::function<long(double)>& leavesFor, long target, double start, double tolerance,
+                     int maxRuns);
+
+}  // namespace penumbra

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# `penumbra probe --visibility exact` on the occluder scene prints the oracle values to 6 digits:
+# 0.165979 at the origin and 0.175585 at (0.6, 0.3, 0); the grid summary is printed; bad points files
+# name their line and exit 2.
+set -u
+penumbra=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+printf 'x,y,z,nx,ny,nz\n0,0,0,0,0,1\n0.6,0.3,0,0,0,1\n' >"$work/points.csv"
+out=$("$penumbra" probe "$src/scenes/occluder/occluder.json" --points "$work/points.csv" --visibility exact) || fail=1
+ff=$(echo "$out" | awk -F, 'NR>1 {printf "%.6f\n", $8}')
+expected=$(printf '0.165979\n0.175585')
+[ "$ff" = "$expected" ] || { echo "FAIL: form factors '$ff', expected '$expected'"; fail=1; }
+header=$(echo "$out" | head -1)
+[ "$header" = "x,y,z,nx,ny,nz,light,form_factor,visible_fraction,E_r,E_g,E_b" ] || { echo "FAIL: header $header"; fail=1; }
+grid=$("$penumbra" probe "$src/scenes/occluder/occluder.json" --grid floor --spacing 0.5 --visibility exact) || fail=1
+echo "$grid" | grep -q '^uniformity' || { echo "FAIL: no uniformity in grid summary: $grid"; fail=1; }
+printf 'x,y,z,nx,ny,nz\n0,0,0,0,0,1\n0,0,0,0,0\n' >"$work/bad.csv"
+"$penumbra" probe "$src/scenes/occluder/occluder.json" --points "$work/bad.csv" 2>"$work/err" >/dev/null
+rc=$?
+[ $rc -eq 2 ] || { echo "FAIL: bad points file exit code $rc"; fail=1; }
+grep -q "bad.csv:3: error" "$work/err" || { echo "FAIL: bad points message: $(cat "$work/err")"; fail=1; }
+[ $fail -eq 0 ] && echo "probe: 0.165979 and 0.175585 at the occluder points; grid summary; bad input line named"
+exit $fail
