@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <unordered_map>
 
@@ -163,15 +164,93 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
       if (std::find(g.begin(), g.end(), segments[s].generator) == g.end()) g.push_back(segments[s].generator);
     }
   }
-  out.inputSegments = static_cast<int>(merged.size());
 
-  // Arrangement: one segment at a time (collinear overlaps consolidate their generator ids)
-  Arrangement arr;
+  // Exact points; collinear overlapping segments are merged into elementary pieces carrying the union of
+  // their generators (CGAL 5.5's aggregated insertion can assert on many collinear overlaps)
   std::vector<EP2> epts;
   epts.reserve(pts.size());
   for (const P2& p : pts) epts.emplace_back(p[0], p[1]);
-  for (const auto& [ab, gens] : merged)
-    for (int g : gens) CGAL::insert(arr, Traits::Curve_2(K::Segment_2(epts[ab.first], epts[ab.second]), g));
+  std::vector<std::pair<std::pair<int, int>, std::vector<int>>> segs(merged.begin(), merged.end());
+  {
+    // Candidate groups: segments whose supporting lines agree in double to 1e-9 (then checked exactly)
+    std::map<std::pair<int64_t, int64_t>, std::vector<int>> buckets;
+    std::vector<std::pair<int64_t, int64_t>> keyOf(segs.size());
+    const double scale = std::max({hi[0] - lo[0], hi[1] - lo[1], 1e-300});
+    for (size_t i = 0; i < segs.size(); ++i) {
+      const P2& a = pts[segs[i].first.first];
+      const P2& b = pts[segs[i].first.second];
+      double dx = b[0] - a[0], dy = b[1] - a[1];
+      const double l = std::hypot(dx, dy);
+      dx /= l, dy /= l;
+      if (dx < 0 || (dx == 0 && dy < 0)) dx = -dx, dy = -dy;
+      const double theta = std::atan2(dy, dx), c = (dx * a[1] - dy * a[0]) / scale;
+      keyOf[i] = {static_cast<int64_t>(std::floor(theta * 1e8)), static_cast<int64_t>(std::floor(c * 1e8))};
+      buckets[keyOf[i]].push_back(static_cast<int>(i));
+    }
+    std::vector<int> parent(segs.size());
+    for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+    std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+    auto overlapExact = [&](int i, int j) {
+      const EP2& a = epts[segs[i].first.first];
+      const EP2& b = epts[segs[i].first.second];
+      const EP2& c = epts[segs[j].first.first];
+      const EP2& d = epts[segs[j].first.second];
+      if (!CGAL::collinear(a, b, c) || !CGAL::collinear(a, b, d)) return false;
+      // Overlap of more than a point along the common line (lexicographic order is monotone on it)
+      const EP2& lo1 = CGAL::compare_xy(a, b) == CGAL::SMALLER ? a : b;
+      const EP2& hi1 = &lo1 == &a ? b : a;
+      const EP2& lo2 = CGAL::compare_xy(c, d) == CGAL::SMALLER ? c : d;
+      const EP2& hi2 = &lo2 == &c ? d : c;
+      return CGAL::compare_xy(lo1, hi2) == CGAL::SMALLER && CGAL::compare_xy(lo2, hi1) == CGAL::SMALLER;
+    };
+    for (size_t i = 0; i < segs.size(); ++i)
+      for (int64_t dt = -1; dt <= 1; ++dt)
+        for (int64_t dc = -1; dc <= 1; ++dc) {
+          auto it = buckets.find({keyOf[i].first + dt, keyOf[i].second + dc});
+          if (it == buckets.end()) continue;
+          for (int j : it->second)
+            if (j > static_cast<int>(i) && find(j) != find(static_cast<int>(i)) && overlapExact(static_cast<int>(i), j))
+              parent[find(j)] = find(static_cast<int>(i));
+        }
+    std::map<int, std::vector<int>> groups;
+    for (size_t i = 0; i < segs.size(); ++i) groups[find(static_cast<int>(i))].push_back(static_cast<int>(i));
+    std::vector<std::pair<std::pair<int, int>, std::vector<int>>> out2;
+    for (auto& [root, members] : groups) {
+      if (members.size() == 1) {
+        out2.push_back(segs[members[0]]);
+        continue;
+      }
+      // Elementary pieces between the sorted end points of the group
+      std::vector<int> ids;
+      for (int m : members) ids.push_back(segs[m].first.first), ids.push_back(segs[m].first.second);
+      auto less = [&](int x, int y) { return CGAL::compare_xy(epts[x], epts[y]) == CGAL::SMALLER; };
+      std::sort(ids.begin(), ids.end(), less);
+      ids.erase(std::unique(ids.begin(), ids.end(), [&](int x, int y) { return !less(x, y) && !less(y, x); }), ids.end());
+      for (size_t k = 0; k + 1 < ids.size(); ++k) {
+        std::vector<int> gens;
+        for (int m : members) {
+          int a = segs[m].first.first, b = segs[m].first.second;
+          if (less(b, a)) std::swap(a, b);
+          if (!less(ids[k], a) && !less(b, ids[k + 1]))
+            for (int g : segs[m].second)
+              if (std::find(gens.begin(), gens.end(), g) == gens.end()) gens.push_back(g);
+        }
+        if (!gens.empty()) out2.push_back({{ids[k], ids[k + 1]}, gens});
+      }
+    }
+    segs.swap(out2);
+  }
+  out.inputSegments = static_cast<int>(segs.size());
+
+  // Arrangement: aggregated insertion (a sweep); the curve data is the segment's index
+  Arrangement arr;
+  {
+    std::vector<Traits::Curve_2> curves;
+    curves.reserve(segs.size());
+    for (size_t i = 0; i < segs.size(); ++i)
+      curves.emplace_back(K::Segment_2(epts[segs[i].first.first], epts[segs[i].first.second]), static_cast<int>(i));
+    CGAL::insert(arr, curves.begin(), curves.end());
+  }
   out.vertices = static_cast<int>(arr.number_of_vertices());
 
   // Edges with their generators
@@ -184,7 +263,9 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
     const EP2& t = e->target()->point();
     edge.a = {CGAL::to_double(s.x()), CGAL::to_double(s.y())};
     edge.b = {CGAL::to_double(t.x()), CGAL::to_double(t.y())};
-    for (auto it = e->curve().data().begin(); it != e->curve().data().end(); ++it) edge.generators.push_back(*it);
+    for (auto it = e->curve().data().begin(); it != e->curve().data().end(); ++it)
+      for (int g : segs[*it].second)
+        if (std::find(edge.generators.begin(), edge.generators.end(), g) == edge.generators.end()) edge.generators.push_back(g);
     out.edges.push_back(std::move(edge));
     cdt.insert_constraint(cdtVertex[e->source()], cdtVertex[e->target()]);
   }

@@ -38,8 +38,8 @@ struct ReceiverArrangement {
 
 /// Builds the arrangement of the convex `boundary` (2D, either orientation) and `segments`. End points
 /// closer than `weld` are merged (the same doubles), end points closer than `weld` to another segment
-/// are inserted into it; segments are inserted one at a time (robust to collinear overlaps, whose
-/// generator ids are consolidated). Faces outside the boundary (slivers of segments overshooting it by
+/// are inserted into it; exactly collinear overlapping segments are merged into elementary pieces carrying
+/// all their generator ids, then everything is inserted at once (a sweep). Faces outside the boundary (slivers of segments overshooting it by
 /// rounding) are dropped. Not thread-safe with respect to itself; separate calls may run concurrently.
 ReceiverArrangement buildReceiverArrangement(const std::vector<std::array<double, 2>>& boundary,
                                              std::vector<DmSegment2> segments, double weld);

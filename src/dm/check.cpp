@@ -36,6 +36,57 @@ double segmentDistance(const std::array<double, 2>& q, const std::array<double, 
   return std::hypot(a[0] + t * dx - q[0], a[1] + t * dy - q[1]);
 }
 
+/// Labels with every occluder edge lying in the receiver's plane replaced by the horizon (from a point
+/// of that plane such an edge projects onto the horizon line: the two are one line, and which name the
+/// oracle gives a vertex on it is a tie-break decided by rounding), vertices between two such lines
+/// dropped (collinear), occluder vertices in the plane dropped (on the horizon line), each loop rotated to start at its smallest label, loops and polygons sorted.
+using LabelLoops = std::vector<std::vector<std::vector<VertexLabel>>>;
+LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const DmReceiver& r, double touch) {
+  auto inPlane = [&](const Feature& f) {
+    if (f.type == Feature::Type::kHorizon) return true;
+    if (f.type != Feature::Type::kOccluderEdge) return false;
+    const auto& v = scene.polygons[f.polygon].vertices;
+    const Vec3 a = v[f.index], b = v[(f.index + 1) % v.size()];
+    return std::fabs(dot(r.normal, a) - r.offset) <= touch && std::fabs(dot(r.normal, b) - r.offset) <= touch;
+  };
+  const Feature horizon{Feature::Type::kHorizon, -1, -1};
+  auto loop = [&](const VisibleLoop& l) {
+    std::vector<VertexLabel> out;
+    for (const VertexLabel& lb : l.labels) {
+      if (lb.kind == VertexLabel::Kind::kOccluderVertex) {
+        // An occluder vertex in the receiver's plane projects onto the horizon line: a collinear vertex
+        const Vec3 v = scene.polygons[lb.a.polygon].vertices[lb.a.index];
+        if (std::fabs(dot(r.normal, v) - r.offset) > touch) out.push_back(lb);
+        continue;
+      }
+      if (lb.kind == VertexLabel::Kind::kSourceVertex) {
+        out.push_back(lb);
+        continue;
+      }
+      const bool ia = inPlane(lb.a), ib = inPlane(lb.b);
+      if (ia && ib) continue;
+      if (!ia && !ib) {
+        out.push_back(lb);
+        continue;
+      }
+      out.push_back(VertexLabel::lines(ia ? horizon : lb.a, ib ? horizon : lb.b));
+    }
+    if (!out.empty()) std::rotate(out.begin(), std::min_element(out.begin(), out.end()), out.end());
+    return out;
+  };
+  LabelLoops polys;
+  for (const VisiblePolygon& p : vs.polygons) {
+    std::vector<std::vector<VertexLabel>> loops{loop(p.outer)};
+    std::vector<std::vector<VertexLabel>> holes;
+    for (const VisibleLoop& h : p.holes) holes.push_back(loop(h));
+    std::sort(holes.begin(), holes.end());
+    loops.insert(loops.end(), holes.begin(), holes.end());
+    polys.push_back(std::move(loops));
+  }
+  std::sort(polys.begin(), polys.end());
+  return polys;
+}
+
 }  // namespace
 
 nlohmann::json DmCheckResult::toJson() const {
@@ -47,6 +98,7 @@ nlohmann::json DmCheckResult::toJson() const {
   j["mismatched_area_fraction"] = mismatchedAreaFraction();
   j["excused_points_near_eee"] = excusedPoints;
   j["max_relative_form_factor_difference"] = maxRelativeFormFactorDiff;
+  j["horizon_equivalent_points"] = horizonEquivalentPoints;
   j["sliver_faces"] = sliverFaces;
   j["sliver_area"] = sliverArea;
   j["seconds"] = seconds;
@@ -65,6 +117,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
   std::mutex mutex;
   const Scene& scene = dm.scene();
   const double sliverWidth = dm::tol::kWeld * length(scene.bounds().diagonal());
+  const double touch = dm::tol::kTouch * length(scene.bounds().diagonal());
   for (const DmLight& l : dm.lights()) {
     for (const DmReceiver& r : l.receivers) {
       // EEE polyline edges of this receiver: the only places where a mismatch may be excused
@@ -85,7 +138,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
           total += a;
           cum.push_back(total);
         }
-        uint64_t points = 0, bad = 0, excused = 0;
+        uint64_t points = 0, bad = 0, excused = 0, horizon = 0;
         double maxDiff = 0;
         Vec3 maxAt;
         double width = 0;
@@ -115,7 +168,10 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
           const Vec3 x = r.to3D(q);
           ++points;
           const VisibleSource vs = dm.oracle().visibleSource(x, r.normal, r.polygon, l.light, VisibleSourceDetail::kLabels);
-          if (!sameStructure(vs, face.backprojection.structure())) {
+          if (!sameStructure(vs, face.backprojection.structure()) && r.straddles &&
+              horizonNormalised(vs, scene, r, touch) == horizonNormalised(face.backprojection.structure(), scene, r, touch)) {
+            ++horizon;
+          } else if (!sameStructure(vs, face.backprojection.structure())) {
             bool nearEee = false;
             for (const DmEdge2* e : eee) nearEee = nearEee || segmentDistance(q, e->a, e->b) <= l.events.eeeChord;
             if (nearEee) {
@@ -129,12 +185,13 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
             continue;
           }
           const double f = face.backprojection.formFactor(x, r.normal);
-          const double denom = std::max(std::fabs(vs.formFactor), 1e-9 * vs.unoccludedFormFactor);
+          const double denom = std::max(std::fabs(vs.formFactor), 1e-6 * vs.unoccludedFormFactor);
           if (denom > 0 && std::fabs(f - vs.formFactor) / denom > maxDiff) maxDiff = std::fabs(f - vs.formFactor) / denom, maxAt = x;
         }
         std::lock_guard lock(mutex);
         result.points += points;
         result.excusedPoints += excused;
+        result.horizonEquivalentPoints += horizon;
         if (maxDiff > result.maxRelativeFormFactorDiff) {
           result.maxRelativeFormFactorDiff = maxDiff;
           result.maxDiffPoint = maxAt;

@@ -30,12 +30,16 @@ struct DmCheckResult {
   uint64_t mismatchedPoints = 0, mismatchedFaces = 0;
   uint64_t excusedPoints = 0;          ///< mismatches within the EEE chord tolerance of an EEE polyline
   double mismatchedArea = 0, totalArea = 0;
-  double maxRelativeFormFactorDiff = 0;  ///< |F_bp − F_oracle| / max(F_oracle, 1e-9 F_unoccluded), matching points
+  double maxRelativeFormFactorDiff = 0;  ///< |F_bp − F_oracle| / max(F_oracle, 1e-6 F_unoccluded) at matching points: below 1e-6 F_unoccluded the difference is the rounding of Lambert's terms (of size F_unoccluded), not of the structure
   Vec3 maxDiffPoint;
   int maxDiffReceiver = -1, maxDiffFace = -1;
   /// Faces thinner than the weld tolerance everywhere (every triangle's height below tol::kWeld ×
   /// diagonal): below the resolution of the double trace end points; counted, not sampled.
   uint64_t sliverFaces = 0;
+  /// Points whose structures differ only in naming the horizon line: an occluder edge lying in the
+  /// receiver's plane projects onto the horizon, and the oracle names a vertex on that line by either,
+  /// depending on rounding (receivers whose plane cuts the light only). Same region, same form factor.
+  uint64_t horizonEquivalentPoints = 0;
   double sliverArea = 0;
   std::vector<DmCheckMismatch> mismatches;
   double seconds = 0;

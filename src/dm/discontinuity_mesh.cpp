@@ -128,6 +128,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       rec.normal = R.normal;
       rec.offset = dot(R.normal, R.vertices[0]);
       rec.axis = dominantAxis(R.normal);
+      for (const Vec3& v : L.vertices) rec.straddles = rec.straddles || dot(R.normal, v) - rec.offset < -dm::tol::kTouch * scale;
       std::vector<std::array<double, 2>> boundary;
       for (const Vec3& v : R.vertices) boundary.push_back(rec.to2D(v));
       std::vector<DmSegment2> segs;

@@ -50,6 +50,7 @@ struct DmReceiver {
   std::vector<DmEdge2> edges;  ///< arrangement edges, generator ids into DmLight::events.generators
   int segments = 0;            ///< trace segments fed to the arrangement (after welding)
   int vertices = 0;
+  bool straddles = false;  ///< the receiver's plane cuts the light
   // Point location: a uniform grid over the faces' triangles
   std::array<double, 2> gridLo{}, gridCell{};
   int gridW = 0, gridH = 0;

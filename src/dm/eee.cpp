@@ -4,6 +4,9 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <set>
+#include <cstdio>
+#include <cstdlib>
 
 #include "dm/tolerances.h"
 
@@ -14,6 +17,8 @@ namespace {
 /// The state of one line of an EEE surface.
 struct LineState {
   bool valid = false;
+  int blocker = -1;   ///< when not valid: the occluder obstructing the line, if that is why
+  Vec3 l, w;          ///< the line (light point, unit direction), when it exists
   int receiver = -1;  ///< index into LightContext::receivers
   Vec3 p;             ///< the line's point on the receiver
   bool operator==(const LineState& o) const { return valid == o.valid && receiver == o.receiver; }
@@ -75,6 +80,8 @@ class EeeSurface {
     // The light point: on the light polygon, before every generator
     const double lx = -m_ctx.lightPlane.value(X) / wn;  // X + lx w on the light's plane
     const Vec3 l = X + w * lx;
+    st.l = l;
+    st.w = w;
     if (!insideLight(l)) return st;
     double far = 0;
     for (double lam : lambda) far = std::max(far, lam - lx);
@@ -95,12 +102,14 @@ class EeeSurface {
       if (t < far - m_ctx.touch) {
         // Touching a generator edge is not an obstruction
         if (nearGenerator(q) || inside <= m_ctx.touch) continue;
+        st.blocker = o;
         return st;
       }
       if (t <= far + m_ctx.touch && nearGenerator(q)) continue;
       if (t < hitT) hitT = t, hitOcc = o;
     }
     if (hitOcc < 0) return st;
+    st.blocker = hitOcc;  // (the receiver: a change of receiver is a line grazing one of its edges)
     const int poly = m_ctx.occluders[hitOcc].polygon;
     for (int r = 0; r < static_cast<int>(m_ctx.receivers.size()); ++r)
       if (m_ctx.receivers[r].polygon == poly) {
@@ -147,11 +156,46 @@ class EeeSurface {
 
 }  // namespace
 
+/// The potential silhouette edges (other than the surface's own) within 1e-5 × scene diagonal of the line
+/// (l, w): the edges a critical line grazes where it becomes obstructed (or changes receiver).
+std::vector<int> grazedEdges(const LightContext& ctx, const std::array<int, 3>& own, const Vec3& l, const Vec3& w) {
+  std::vector<int> out;
+  const double near = 1e-5 * ctx.scale;
+  for (int e = 0; e < static_cast<int>(ctx.edges.size()); ++e) {
+    if (!ctx.edges[e].potential || e == own[0] || e == own[1] || e == own[2]) continue;
+    const Vec3 a = ctx.vertices[ctx.edges[e].a], b = ctx.vertices[ctx.edges[e].b];
+    // Distance between the line and the segment (closest point of the edge's line, clamped to the edge)
+    const Vec3 d = b - a;
+    const Vec3 n = cross(d, w);
+    const double nn = dot(n, n);
+    double t = 0;
+    if (nn > 1e-28 * dot(d, d)) t = std::clamp(dot(cross(l - a, w), n) / nn, 0.0, 1.0);
+    const double dist = length(cross(a + d * t - l, w));
+    if (dist < near) out.push_back(e);
+  }
+  return out;
+}
+
 void traceEeeEvents(const LightContext& ctx, EventSet& out) {
   const double chord = tol::kEeeChord * ctx.scale;
-  constexpr int kSamples = 48;
+  constexpr int kSamples = 256;
   constexpr int kMaxDepth = 24;
-  for (const std::array<int, 3>& triple : ctx.eeeTags) {
+  constexpr size_t kMaxTriples = 20000;
+  // Worklist: tagged triples, and the triples of lines found grazing a fourth edge while tracing
+  std::set<std::array<int, 3>> done;
+  std::vector<std::array<int, 3>> queue(ctx.eeeTags.begin(), ctx.eeeTags.end());
+  auto enqueue = [&](int x, int y, int z) {
+    if (x == y || y == z || x == z || x < -1000000 || y < -1000000 || z < -1000000) return;
+    std::array<int, 3> t{x, y, z};
+    std::sort(t.begin(), t.end());
+    if (t[1] < 0) return;  // at most one light edge
+    if (done.size() + queue.size() >= kMaxTriples || done.count(t)) return;
+    done.insert(t);
+    queue.push_back(t);
+  };
+  for (const auto& t : queue) done.insert(t);
+  for (size_t qi = 0; qi < queue.size(); ++qi) {
+    const std::array<int, 3> triple = queue[qi];
     ++out.counts.eeeTriples;
     // Parameter edge first: the light edge (negative id) is already first in sorted order
     EeeSurface surface(ctx, triple);
@@ -175,6 +219,16 @@ void traceEeeEvents(const LightContext& ctx, EventSet& out) {
         for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
           const double m = 0.5 * (good + bad);
           (surface.at(m) == states[k] ? good : bad) = m;
+        }
+        // The line at the end grazes an edge of the obstructing / next receiving occluder: the lines
+        // meeting it and two of this surface's edges form another EEE surface
+        const LineState sb = surface.at(bad), sg = surface.at(good);
+        if (sg.valid && !sb.valid) {
+          for (int e4 : grazedEdges(ctx, triple, sg.l, sg.w)) {
+            enqueue(triple[0], triple[1], e4);
+            enqueue(triple[0], triple[2], e4);
+            enqueue(triple[1], triple[2], e4);
+          }
         }
         return good;
       };

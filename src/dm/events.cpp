@@ -408,17 +408,12 @@ int LightContext::tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0,
 /// Two coplanar edges (of one face, or parallel / crossing edges of different occluders): from a point
 /// of their plane both project onto one line, so the whole plane is a critical surface (a degenerate
 /// EEE whose lines fill the plane). Trace: the receiver chord of the plane, restricted to the in-plane
-/// shadows of both edges from the light chord (conservative), dropped only when one occluder blocks
-/// every segment from the light chord to one of the edges.
+/// shadows of both edges from the light chord, and to the points from which some line in the plane meets
+/// the chord and both edges without crossing an occluder (2D visibility in the plane, decided between
+/// consecutive lines through two end points).
 void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Vec3, 2>>& clipped,
                         const std::vector<bool>& usable, EventSet& out, std::vector<Blocker>& blockers) {
   const double touch = ctx.touch;
-  auto segmentsCross = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& n) {
-    // In-plane test (plane normal n): strictly crossing
-    auto side = [&](const Vec3& p, const Vec3& q, const Vec3& x) { return dot(cross(q - p, x - p), n); };
-    const double s1 = side(a, b, c), s2 = side(a, b, d), s3 = side(c, d, a), s4 = side(c, d, b);
-    return ((s1 > 0 && s2 < 0) || (s1 < 0 && s2 > 0)) && ((s3 > 0 && s4 < 0) || (s3 < 0 && s4 > 0));
-  };
   const int ne = static_cast<int>(ctx.edges.size());
   for (int i = 0; i < ne; ++i) {
     if (!usable[i]) continue;
@@ -475,30 +470,79 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
           hi = std::min(hi, ehi + 1e-9);
         }
         if (!(hi > lo)) continue;
-        // One occluder blocking every segment from the light chord to an edge hides the whole surface
         if (!haveBlockers) {
           ctx.blockersInPlane(pi, blockers);
           haveBlockers = true;
         }
-        bool hidden = false;
-        for (const Blocker& b : blockers) {
-          if (ctx.occluders[b.occluder].polygon == rc.polygon) continue;
-          for (int k = 0; k < 2 && !hidden; ++k) {
-            bool all = true;
-            for (const Vec3& l : {s0, s1})
-              for (const Vec3& w : {e[k][0], e[k][1]}) all = all && segmentsCross(l, w, b.a, b.b, n);
-            hidden = all;
+        // Exact-up-to-rounding 2D visibility in the plane: the lines through p meeting the light chord
+        // and both edges, minus those crossing an occluder. Validity along the chord only changes where p
+        // is on a line through two end points (of the chord, the edges, the blockers): test between them.
+        std::vector<std::array<Vec3, 2>> bl;
+        {
+          // Blockers that can matter: near the region spanned by the chord, the edges and the trace
+          Bounds3 hull;
+          for (const Vec3& v : {s0, s1, e[0][0], e[0][1], e[1][0], e[1][1], rho0 + rd * lo, rho0 + rd * hi}) hull.extend(v);
+          for (const Blocker& b : blockers) {
+            if (ctx.occluders[b.occluder].polygon == rc.polygon) continue;
+            Vec3 A = b.a, B = b.b;
+            if (!clipSegment(A, B, rc.plane, touch)) continue;
+            if (std::fabs(rc.plane.value(A)) <= touch && std::fabs(rc.plane.value(B)) <= touch) continue;
+            bool generator = false;
+            for (int k = 0; k < 2; ++k)
+              generator = generator || (distanceToLine(A, e[k][0], e[k][1]) <= touch && distanceToLine(B, e[k][0], e[k][1]) <= touch);
+            if (generator) continue;
+            Bounds3 bb;
+            bb.extend(A);
+            bb.extend(B);
+            bool overlaps = true;
+            for (int k = 0; k < 3; ++k) overlaps = overlaps && bb.lo[k] <= hull.hi[k] + touch && bb.hi[k] >= hull.lo[k] - touch;
+            if (overlaps) bl.push_back({A, B});
           }
-          if (hidden) break;
         }
-        if (hidden) continue;
+        std::vector<Vec3> ends{s0, s1, e[0][0], e[0][1], e[1][0], e[1][1]};
+        for (const auto& b : bl) ends.push_back(b[0]), ends.push_back(b[1]);
+        std::vector<double> cuts{lo, hi};
+        for (size_t u = 0; u < ends.size(); ++u)
+          for (size_t v = u + 1; v < ends.size(); ++v) {
+            const Vec3 dq = ends[v] - ends[u];
+            const double den = dot(cross(rd, dq), n);
+            if (std::fabs(den) <= 1e-300) continue;
+            const double t = dot(cross(ends[u] - rho0, dq), n) / den;
+            if (t > lo && t < hi) cuts.push_back(t);
+          }
+        std::sort(cuts.begin(), cuts.end());
+        auto validAt = [&](double t) {
+          Pencil pc;
+          pc.c = rho0 + rd * t;
+          pc.touch = touch;
+          const Vec3 toward = (s0 + s1) * 0.5 - pc.c;
+          if (length(toward) <= touch) return false;
+          pc.e0 = normalize(toward);
+          pc.e1 = cross(n, pc.e0);
+          Intervals d = intersect(intersect(pc.seen(s0, s1), pc.seen(e[0][0], e[0][1])), pc.seen(e[1][0], e[1][1]));
+          for (const auto& b : bl) {
+            if (d.empty()) break;
+            for (const auto& [blo, bhi] : pc.seen(b[0], b[1])) subtractOpen(d, blo + tol::kAngleMargin, bhi - tol::kAngleMargin);
+          }
+          return !d.empty();
+        };
+        std::vector<std::pair<double, double>> pieces;
+        for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+          if (!(cuts[k + 1] > cuts[k])) continue;
+          if (!validAt(0.5 * (cuts[k] + cuts[k + 1]))) continue;
+          if (!pieces.empty() && pieces.back().second == cuts[k]) pieces.back().second = cuts[k + 1];
+          else pieces.push_back({cuts[k], cuts[k + 1]});
+        }
+        if (pieces.empty()) continue;
         if (genId < 0) {
           genId = static_cast<int>(out.generators.size());
-          out.generators.push_back({DmEventType::kDegenerate, i, j, -1});
+          out.generators.push_back({DmEventType::kDegenerate, i, j, -2});
           out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
         }
-        out.traces[ri].push_back({rho0 + rd * lo, rho0 + rd * hi, genId});
-        out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+        for (const auto& [plo, phi] : pieces) {
+          out.traces[ri].push_back({rho0 + rd * plo, rho0 + rd * phi, genId});
+          out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+        }
       }
     }
   }
@@ -507,8 +551,8 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
 /// Receivers whose plane cuts the light: S' has vertices h on the receiver's plane (a light edge crossing
 /// it), and occluder features in the receiver's plane (vertices on it, edges piercing it at q) project
 /// onto the horizon line from any receiver point. Their events are lines in the receiver's plane: from q
-/// away from h, and through two such points q1, q2 when that line meets the horizon chord of S'.
-/// Conservative: no visibility test.
+/// away from h, and through two such points q1, q2 when that line meets the horizon chord of S'; each
+/// kept where the line is clear of the occluders' cuts with the receiver's plane (2D visibility).
 void traceInPlane(const LightContext& ctx, EventSet& out) {
   const double touch = ctx.touch;
   for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
@@ -532,10 +576,36 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
     q.swap(kept);
     if (q.empty()) continue;
     const Vec3 hd = h[1] - h[0];
+    // Occluders crossing the receiver's plane, as segments in it (2D visibility along the lines)
+    std::vector<std::array<Vec3, 2>> cuts;
+    for (const Occluder& o : ctx.occluders) {
+      if (o.polygon == rc.polygon) continue;
+      Vec3 A, B;
+      bool crosses = false;
+      if (!cutPolygon(o.vertices, rc.plane, touch, A, B, &crosses) || !crosses) continue;
+      if (!clipSegment(A, B, ctx.lightPlane, touch)) continue;
+      cuts.push_back({A, B});
+    }
+    // First crossing of the ray from `from` along dir with an occluder cut not passing through `from`
+    auto firstCrossing = [&](const Vec3& from, const Vec3& dir) {
+      double best = INFINITY;
+      for (const auto& c : cuts) {
+        if (distanceToLine(from, c[0], c[1]) <= touch) continue;
+        const Vec3 e = c[1] - c[0];
+        const double den = dot(cross(dir, e), rc.plane.n);
+        if (std::fabs(den) <= 1e-300) continue;
+        const double t = dot(cross(c[0] - from, e), rc.plane.n) / den;
+        const double u = dot(cross(c[0] - from, dir), rc.plane.n) / den;
+        if (t > 0 && u > 1e-12 && u < 1 - 1e-12) best = std::min(best, t);
+      }
+      return best;
+    };
     int genId = -1;
     auto emit = [&](const Vec3& from, const Vec3& dir) {
+      // The line from the horizon point must be clear up to `from`; beyond it, clear up to the first cut
+      const double limit = firstCrossing(from, dir);
       // The ray from `from` along dir, clipped to the receiver's front part (convex)
-      double t0 = 0, t1 = INFINITY;
+      double t0 = 0, t1 = limit;
       const auto& poly = rc.front;
       const Vec3 c = polygonCentroid(poly);
       for (size_t k = 0; k < poly.size(); ++k) {
@@ -560,9 +630,14 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
       out.traces[ri].push_back({from + dir * t0, from + dir * t1, genId});
       out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
     };
+    auto clearBetween = [&](const Vec3& from, const Vec3& to) {
+      // No occluder cut crosses the open segment (from, to) away from its ends
+      const double l = length(to - from);
+      return !(firstCrossing(to, (from - to) / l) < l - touch);
+    };
     for (const Vec3& p : q)
       for (const Vec3& hv : h)
-        if (lengthSquared(p - hv) > touch * touch) emit(p, p - hv);
+        if (lengthSquared(p - hv) > touch * touch && clearBetween(hv, p)) emit(p, normalize(p - hv));
     // Lines through two in-plane points that meet the horizon chord, beyond both points
     for (size_t i = 0; i < q.size(); ++i)
       for (size_t j = i + 1; j < q.size(); ++j) {
@@ -575,9 +650,10 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
         const double s = dot(cross(h[0] - q[i], hd), w) / ww;  // along d from q_i
         const double u = dot(cross(h[0] - q[i], d), w) / ww;   // along hd from h0
         if (u < 0 || u > 1) continue;
-        // Beyond both points, away from the horizon
-        if (s > 1) emit(q[i], q[i] - q[j]);
-        else if (s < 0) emit(q[j], d);
+        // Beyond both points, away from the horizon, clear from the horizon point to the farther one
+        const Vec3 hp = h[0] + hd * u;
+        if (s > 1 && clearBetween(hp, q[i])) emit(q[i], normalize(q[i] - q[j]));
+        else if (s < 0 && clearBetween(hp, q[j])) emit(q[j], normalize(d));
       }
   }
 }

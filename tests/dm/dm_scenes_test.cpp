@@ -39,8 +39,16 @@ void expectComplete(const std::string& name, int k) {
               (unsigned long long)r.mismatchedPoints, (unsigned long long)r.mismatchedFaces, r.mismatchedAreaFraction(),
               (unsigned long long)r.excusedPoints, r.maxRelativeFormFactorDiff, b->dm->timings().total,
               b->dm->timings().events, b->dm->timings().arrangements, b->dm->timings().backprojections, r.seconds);
+  std::printf("  horizon-equivalent points %llu\n", (unsigned long long)r.horizonEquivalentPoints);
   std::printf("  slivers %llu (area %.3g); max dF at receiver %d face %d (%.6f %.6f %.6f)\n", (unsigned long long)r.sliverFaces,
               r.sliverArea, r.maxDiffReceiver, r.maxDiffFace, r.maxDiffPoint.x, r.maxDiffPoint.y, r.maxDiffPoint.z);
+  if (r.maxDiffReceiver >= 0) {
+    const Vec3 n = b->scene.polygons[r.maxDiffReceiver].normal;
+    const DmFace* f = b->dm->locate(r.maxDiffPoint, r.maxDiffReceiver, b->scene.lights[0]);
+    const VisibleSource vs = b->oracle->visibleSource(r.maxDiffPoint, n, r.maxDiffReceiver, b->scene.lights[0]);
+    std::printf("  at max dF: bp %.17g oracle %.17g unoccluded %.6g structure %s\n", f ? f->backprojection.formFactor(r.maxDiffPoint, n) : -1.0,
+                vs.formFactor, vs.unoccludedFormFactor, structureString(vs).c_str());
+  }
   for (const DmCheckMismatch& m : r.mismatches)
     std::printf("  mismatch receiver %d face %d area %.3g at (%.6f %.6f %.6f)\n    face:   %s\n    oracle: %s\n", m.receiver,
                 m.face, m.area, m.point.x, m.point.y, m.point.z, m.expected.c_str(), m.found.c_str());
