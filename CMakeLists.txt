@@ -47,9 +47,11 @@ function(penumbra_add_library name)
   target_link_libraries(penumbra_${name} PUBLIC ${ARG_DEPS} penumbra_options PRIVATE ${ARG_PRIVATE_DEPS})
 endfunction()
 
+# CTest before the sources: CGAL's config declares option(BUILD_TESTING ... OFF) if it comes first.
+include(CTest)
+
 add_subdirectory(src)
 
-include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
