@@ -10,3 +10,7 @@ endforeach()
 if(TARGET visibility_bench)
   target_link_libraries(visibility_bench PRIVATE penumbra_visibility)
 endif()
+# penumbra_all does not include the discontinuity-mesh module yet
+if(TARGET dm_bench)
+  target_link_libraries(dm_bench PRIVATE penumbra_dm)
+endif()

@@ -232,6 +232,10 @@ nlohmann::json DiscontinuityMesh::statsJson() const {
     jl["candidates"] = l.events.counts.candidates;
     jl["eee_triples"] = l.events.counts.eeeTriples;
     jl["eee_chord_tolerance"] = l.events.eeeChord;
+    jl["time_s"] = {{"pencils", l.events.counts.secondsPencils},
+                    {"coplanar_planes", l.events.counts.secondsCoplanar},
+                    {"in_plane", l.events.counts.secondsInPlane},
+                    {"eee", l.events.counts.secondsEee}};
     json recs = json::array();
     for (const DmReceiver& r : l.receivers) {
       int shades[3] = {};

@@ -6,6 +6,7 @@
 #include <map>
 #include <numbers>
 
+#include "core/timer.h"
 #include "dm/eee.h"
 #include "dm/events_internal.h"
 #include "dm/tolerances.h"
@@ -662,6 +663,7 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
 
 EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& options) {
   using namespace dm;
+  Timer timer;
   LightContext ctx(scene, light);
   EventSet out;
   out.light = light;
@@ -751,10 +753,17 @@ EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& opti
                         {DmEventType::kEVNonSource, inc[i], static_cast<int>(v), inc[j]}, out, blockers);
       }
   }
+  out.counts.secondsPencils = timer.seconds();
+  timer.reset();
   traceCoplanarPairs(ctx, clipped, usable, out, blockers);
+  out.counts.secondsCoplanar = timer.seconds();
+  timer.reset();
   traceInPlane(ctx, out);
+  out.counts.secondsInPlane = timer.seconds();
+  timer.reset();
   out.eeeChord = tol::kEeeChord * ctx.scale;
   if (options.eee) traceEeeEvents(ctx, out);
+  out.counts.secondsEee = timer.seconds();
   return out;
 }
 

@@ -46,6 +46,8 @@ struct DmEventCounts {
   uint64_t traces[kDmEventTypes] = {};    ///< trace pieces (an EEE polyline counts its chords)
   uint64_t candidates = 0;                ///< pencils / triples examined after culling
   uint64_t eeeTriples = 0;                ///< EEE candidate triples examined
+  /// Seconds per family: planar pencils (VE, EV, non-source EV), coplanar planes, in-plane events, EEE
+  double secondsPencils = 0, secondsCoplanar = 0, secondsInPlane = 0, secondsEee = 0;
 };
 
 /// Every trace of the light `light` (a Scene::polygons index) on every receiver.

@@ -1,0 +1,122 @@
+// Discontinuity mesh: construction time by phase on desk_chair and books (and the small scenes), and
+// backprojection evaluations per second against oracle evaluations per second at random receiver points.
+//
+// Run: dm_bench --benchmark_counters_tabular=true
+// Counters of BM_BuildDm: seconds per phase (events, arrangements, backprojections), faces, segments.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "dm/discontinuity_mesh.h"
+#include "geometry/polygon.h"
+#include "raycast/ray_caster.h"
+#include "scene/scene.h"
+#include "visibility/exact_visibility.h"
+
+namespace penumbra {
+namespace {
+
+const char* kScenes[] = {"cornell_box", "desk_chair", "books", "eee_test"};
+
+struct Fixture {
+  Scene scene;
+  std::unique_ptr<RayCaster> caster;
+  std::unique_ptr<ExactVisibility> oracle;
+  std::unique_ptr<DiscontinuityMesh> dm;
+  /// Query points on the receivers (x, normal, receiver): uniform by area over the meshed receivers
+  struct Query {
+    Vec3 x, n;
+    int receiver;
+  };
+  std::vector<Query> queries;
+};
+
+Fixture& fixture(int index) {
+  static std::unique_ptr<Fixture> cache[4];
+  if (!cache[index]) {
+    auto f = std::make_unique<Fixture>();
+    const std::string name = kScenes[index];
+    f->scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+    f->caster = std::make_unique<RayCaster>(f->scene);
+    f->oracle = std::make_unique<ExactVisibility>(f->scene, *f->caster);
+    f->dm = std::make_unique<DiscontinuityMesh>(f->scene, *f->oracle);
+    // Points in the penumbra and umbra are where the oracle works hardest: take points of faces that are
+    // not lit, weighted by area, and as many of lit faces
+    Rng rng(17);
+    const DmLight& l = f->dm->lights()[0];
+    std::vector<std::pair<int, int>> faces;
+    for (int r = 0; r < static_cast<int>(l.receivers.size()); ++r)
+      for (int k = 0; k < static_cast<int>(l.receivers[r].faces.size()); ++k) faces.push_back({r, k});
+    for (int q = 0; q < 4096 && !faces.empty(); ++q) {
+      const auto [r, k] = faces[rng.nextU32() % faces.size()];
+      const DmReceiver& rec = l.receivers[r];
+      const auto& t = rec.faces[k].triangles[rng.nextU32() % rec.faces[k].triangles.size()];
+      double u = rng.uniform(), v = rng.uniform();
+      if (u + v > 1) u = 1 - u, v = 1 - v;
+      const std::array<double, 2> p{t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]),
+                                    t[0][1] + u * (t[1][1] - t[0][1]) + v * (t[2][1] - t[0][1])};
+      f->queries.push_back({rec.to3D(p), rec.normal, rec.polygon});
+    }
+    cache[index] = std::move(f);
+  }
+  return *cache[index];
+}
+
+void BM_BuildDm(benchmark::State& state) {
+  Fixture& f = fixture(static_cast<int>(state.range(0)));
+  DmTimings t;
+  size_t faces = 0;
+  double segments = 0;
+  for (auto _ : state) {
+    DiscontinuityMesh dm(f.scene, *f.oracle);
+    t = dm.timings();
+    faces = dm.faceCount();
+    segments = dm.statsJson()["segments"].get<double>();
+  }
+  state.SetLabel(kScenes[state.range(0)]);
+  state.counters["t_events_s"] = t.events;
+  state.counters["t_arrangements_s"] = t.arrangements;
+  state.counters["t_backprojections_s"] = t.backprojections;
+  state.counters["t_total_s"] = t.total;
+  state.counters["faces"] = static_cast<double>(faces);
+  state.counters["segments"] = segments;
+}
+BENCHMARK(BM_BuildDm)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+void BM_EvaluateBackprojection(benchmark::State& state) {
+  Fixture& f = fixture(static_cast<int>(state.range(0)));
+  const int light = f.scene.lights[0];
+  size_t k = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const auto& q = f.queries[k++ % f.queries.size()];
+    sum += f.dm->evaluate(q.x, q.n, q.receiver, light, 0).formFactor;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(kScenes[state.range(0)]);
+  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EvaluateBackprojection)->DenseRange(0, 3);
+
+void BM_EvaluateOracle(benchmark::State& state) {
+  Fixture& f = fixture(static_cast<int>(state.range(0)));
+  const int light = f.scene.lights[0];
+  size_t k = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const auto& q = f.queries[k++ % f.queries.size()];
+    sum += f.oracle->evaluate(q.x, q.n, q.receiver, light, 0).formFactor;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(kScenes[state.range(0)]);
+  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EvaluateOracle)->DenseRange(0, 3);
+
+}  // namespace
+}  // namespace penumbra
+
+BENCHMARK_MAIN();

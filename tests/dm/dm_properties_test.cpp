@@ -1,0 +1,178 @@
+// Properties of the discontinuity mesh and its backprojections: face areas sum to the receiver's area,
+// backprojection form factors equal the oracle's, concurrent evaluation, seeded random scenes.
+#include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/rng.h"
+#include "dm/check.h"
+#include "dm/discontinuity_mesh.h"
+#include "geometry/polygon.h"
+#include "raycast/ray_caster.h"
+#include "support/build_scene.h"
+#include "visibility/exact_visibility.h"
+
+namespace penumbra {
+namespace {
+
+struct Built {
+  Scene scene;
+  std::unique_ptr<RayCaster> caster;
+  std::unique_ptr<ExactVisibility> oracle;
+  std::unique_ptr<DiscontinuityMesh> dm;
+  void build() {
+    caster = std::make_unique<RayCaster>(scene);
+    oracle = std::make_unique<ExactVisibility>(scene, *caster);
+    dm = std::make_unique<DiscontinuityMesh>(scene, *oracle);
+  }
+};
+
+Built shipped(const std::string& name) {
+  Built b;
+  b.scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  b.build();
+  return b;
+}
+
+// Face areas are exact (CGAL) areas converted to double and divided by |n_axis|: rounding only.
+constexpr double kAreaTolerance = 1e-12;
+
+TEST(DmProperties, FaceAreasSumToReceiverArea) {
+  for (const char* name : {"occluder", "degenerate_contact", "degenerate_parallel", "cornell_box"}) {
+    Built b = shipped(name);
+    for (const DmLight& l : b.dm->lights())
+      for (const DmReceiver& r : l.receivers) {
+        double sum = 0;
+        for (const DmFace& f : r.faces) sum += f.area;
+        const double area = polygonArea(b.scene.polygons[r.polygon].vertices);
+        EXPECT_NEAR(sum, area, kAreaTolerance * area) << name << " receiver " << r.polygon;
+      }
+  }
+}
+
+/// Random points on every receiver: the backprojection's answer equals the oracle's, without fallback.
+void expectBackprojectionMatchesOracle(Built& b, int pointsPerReceiver, uint64_t seed) {
+  Rng rng(seed);
+  double worst = 0;
+  int points = 0;
+  for (const DmLight& l : b.dm->lights())
+    for (const DmReceiver& r : l.receivers) {
+      const Polygon& P = b.scene.polygons[r.polygon];
+      const auto tris = triangulatePolygon(P.vertices);
+      ASSERT_TRUE(tris.has_value());
+      for (int k = 0; k < pointsPerReceiver; ++k) {
+        const auto& t = (*tris)[rng.nextU32() % tris->size()];
+        double u = rng.uniform(), v = rng.uniform();
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        const Vec3 x = P.vertices[t[0]] + (P.vertices[t[1]] - P.vertices[t[0]]) * u + (P.vertices[t[2]] - P.vertices[t[0]]) * v;
+        const SourceSample bp = b.dm->evaluate(x, P.normal, r.polygon, l.light, 0);
+        const SourceSample ex = b.oracle->evaluate(x, P.normal, r.polygon, l.light, 0);
+        // Relative to max(F, 1e-6 F_unoccluded): below that, Lambert's terms (of size F_unoccluded)
+        // cancel and the difference is their rounding
+        const double denom = std::max(std::fabs(ex.formFactor), 1e-6 * ex.unoccludedFormFactor);
+        if (denom > 0) worst = std::max(worst, std::fabs(bp.formFactor - ex.formFactor) / denom);
+        EXPECT_NEAR(bp.unoccludedFormFactor, ex.unoccludedFormFactor, 1e-12 + 1e-12 * ex.unoccludedFormFactor);
+        EXPECT_NEAR(bp.visibleFraction, ex.visibleFraction, 1e-9);
+        ++points;
+      }
+    }
+  EXPECT_LT(worst, 1e-9) << "over " << points << " points";
+  EXPECT_EQ(b.dm->fallbacks(), 0u);
+}
+
+TEST(DmProperties, BackprojectionFormFactorEqualsOracle) {
+  for (const char* name : {"occluder", "degenerate_contact", "degenerate_coplanar", "degenerate_parallel", "cornell_box"}) {
+    SCOPED_TRACE(name);
+    Built b = shipped(name);
+    expectBackprojectionMatchesOracle(b, 40, 11);
+  }
+}
+
+TEST(DmProperties, OccluderOracleValues) {
+  // ARCHITECTURE §7: source [−1,1]² at z=2, occluder [−0.25,0.25]² at z=1
+  Built b = shipped("occluder");
+  const int floor = 2, light = b.scene.lights[0];
+  EXPECT_NEAR(b.dm->evaluate({0, 0, 0}, {0, 0, 1}, floor, light, 0).formFactor, 0.165979, 1e-6);
+  EXPECT_NEAR(b.dm->evaluate({0.6, 0.3, 0}, {0, 0, 1}, floor, light, 0).formFactor, 0.175585, 1e-6);
+}
+
+TEST(DmProperties, ConcurrentEvaluationIsDeterministic) {
+  Built b = shipped("cornell_box");
+  const Polygon& floor = b.scene.polygons[0];
+  std::vector<Vec3> xs;
+  Rng rng(5);
+  for (int k = 0; k < 2000; ++k) xs.push_back({0.55 * rng.uniform(), 0, 0.55 * rng.uniform()});
+  std::vector<double> serial(xs.size()), parallel(xs.size());
+  for (size_t k = 0; k < xs.size(); ++k) serial[k] = b.dm->evaluate(xs[k], floor.normal, 0, b.scene.lights[0], 0).formFactor;
+  tbb::parallel_for(size_t(0), xs.size(), [&](size_t k) {
+    parallel[k] = b.dm->evaluate(xs[k], floor.normal, 0, b.scene.lights[0], 0).formFactor;
+  });
+  EXPECT_EQ(serial, parallel);
+}
+
+TEST(DmProperties, OffMeshQueriesFallBackToTheOracle) {
+  Built b = shipped("occluder");
+  const int light = b.scene.lights[0];
+  const SourceSample s = b.dm->evaluate({0, 0, 0.5}, {0, 0, 1}, -1, light, 0);
+  EXPECT_EQ(b.dm->fallbacks(), 1u);
+  EXPECT_EQ(s.formFactor, b.oracle->evaluate({0, 0, 0.5}, {0, 0, 1}, -1, light, 0).formFactor);
+}
+
+/// A quad light at z = 2 facing down, a floor, and `count` random occluders: axis-aligned boxes resting
+/// on the floor or floating, and horizontal quads, on a coarse grid of coordinates (shared planes,
+/// contacts and parallel edges are frequent) and turned by multiples of 90°.
+Scene randomScene(uint64_t seed, int count) {
+  using testing::addMaterial;
+  using testing::addPolygon;
+  using testing::addRectZ;
+  Scene s;
+  Rng rng(seed);
+  const int grey = addMaterial(s, Rgb(0.5));
+  const int lamp = addMaterial(s, Rgb(0.0), Rgb(1.0));
+  addRectZ(s, -0.5, 0.5, -0.5, 0.5, 2, false, lamp);
+  addRectZ(s, -2, 2, -2, 2, 0, true, grey);
+  auto grid = [&](int n, double step) { return step * static_cast<int>(rng.nextU32() % n); };
+  for (int k = 0; k < count; ++k) {
+    const double x0 = -1 + grid(10, 0.2), y0 = -1 + grid(10, 0.2);
+    const double w = 0.1 + grid(4, 0.1), d = 0.1 + grid(4, 0.1);
+    if (rng.uniform() < 0.5) {
+      // A box, on the floor or floating
+      const double z0 = rng.uniform() < 0.5 ? 0 : 0.2 + grid(6, 0.2), h = 0.1 + grid(4, 0.1);
+      const double x1 = x0 + w, y1 = y0 + d, z1 = z0 + h;
+      addRectZ(s, x0, x1, y0, y1, z1, true, grey);
+      if (z0 > 0) addRectZ(s, x0, x1, y0, y1, z0, false, grey);
+      addPolygon(s, {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}, grey);
+      addPolygon(s, {{x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}}, grey);
+      addPolygon(s, {{x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}}, grey);
+      addPolygon(s, {{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}}, grey);
+    } else {
+      addRectZ(s, x0, x0 + w, y0, y0 + d, 0.3 + grid(7, 0.2), true, grey);
+    }
+  }
+  return s;
+}
+
+TEST(DmRandomScenes, CompleteOnSeededScenes) {
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    SCOPED_TRACE(seed);
+    Built b;
+    b.scene = randomScene(seed, 4);
+    b.build();
+    const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {6, seed, 5});
+    std::printf("random %llu: faces %llu points %llu mismatched %llu (faces %llu, area fraction %.3g) slivers %llu "
+                "horizon-equivalent %llu max dF %.3g\n",
+                (unsigned long long)seed, (unsigned long long)r.faces, (unsigned long long)r.points,
+                (unsigned long long)r.mismatchedPoints, (unsigned long long)r.mismatchedFaces, r.mismatchedAreaFraction(),
+                (unsigned long long)r.sliverFaces, (unsigned long long)r.horizonEquivalentPoints, r.maxRelativeFormFactorDiff);
+    for (const DmCheckMismatch& m : r.mismatches)
+      std::printf("  receiver %d face %d area %.3g\n    face:   %s\n    oracle: %s\n", m.receiver, m.face, m.area,
+                  m.expected.c_str(), m.found.c_str());
+    EXPECT_EQ(r.mismatchedPoints, 0u);
+    EXPECT_LT(r.maxRelativeFormFactorDiff, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace penumbra
