@@ -125,6 +125,9 @@ Vec3 Backprojection::evaluate(const Instruction& ins, const Vec3& x, const Vec3&
       // Cramer: y' = (o1 (m2×m3) + o2 (m3×m1) + ds (m1×m2)) / (m1·(m2×m3))
       const Vec3 c12 = cross(m1, m2);
       const double det = dot(c12, m3);
+      // Two names of one line (an occluder edge lying in the tangent plane and the horizon): a vertex
+      // on that line between its neighbours, which Lambert's formula does not need
+      if (!(std::fabs(det) > 1e-12 * length(m1) * length(m2) * length(m3))) return {NAN, NAN, NAN};
       Vec3 y = c12 * ds;
       if (o1 != 0) y += cross(m2, m3) * o1;
       if (o2 != 0) y += cross(m3, m1) * o2;
@@ -138,7 +141,10 @@ void Backprojection::instantiate(const Vec3& x, const Vec3& n, std::vector<std::
   loops.resize(m_loops.size());
   for (size_t i = 0; i < m_loops.size(); ++i) {
     loops[i].clear();
-    for (const Instruction& ins : m_loops[i]) loops[i].push_back(evaluate(ins, x, n));
+    for (const Instruction& ins : m_loops[i]) {
+      const Vec3 v = evaluate(ins, x, n);
+      if (isFinite(v)) loops[i].push_back(v);
+    }
   }
 }
 

@@ -18,7 +18,9 @@ class Backprojection {
   Backprojection(const Scene& scene, int light, const VisibleSource& structure);
 
   /// The visible region's loops instantiated at x (with unit normal n): outer loops counter-clockwise
-  /// about the light's normal, holes clockwise, in `loops` (cleared first); `outer[i]` tells which.
+  /// about the light's normal, holes clockwise, in `loops` (cleared first). A vertex between two names
+  /// of one line (an occluder edge lying in the tangent plane, and the horizon) has no position from its
+  /// label and is left out: it lies on that line between its neighbours.
   void instantiate(const Vec3& x, const Vec3& n, std::vector<std::vector<Vec3>>& loops) const;
 
   /// Lambert's formula (geometry/form_factor.h) over the instantiated loops: the exact form factor from

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <tbb/parallel_for.h>
+
 #include "dm/tolerances.h"
 
 namespace penumbra::dm {
@@ -51,6 +53,15 @@ class EeeSurface {
   }
 
   bool lightEdge() const { return m_lightEdge; }
+
+  /// The parameter u of the point of the parameter edge closest to the line (p, d).
+  double parameterOf(const Vec3& p, const Vec3& d) const {
+    const Vec3 e = m_edges[0].b - m_edges[0].a;
+    const Vec3 n = cross(e, d);
+    const double nn = dot(n, n);
+    if (!(nn > 0)) return NAN;
+    return dot(cross(p - m_edges[0].a, d), n) / nn;
+  }
 
   /// The line through the parameter edge's point at u meeting the other two edges' lines.
   LineState at(double u) const {
@@ -96,6 +107,7 @@ class EeeSurface {
       if (std::fabs(den) < 1e-14) continue;
       const double t = (oc.plane.d - dot(oc.plane.n, l)) / den;
       if (t <= m_ctx.touch) continue;
+      if (t > far + m_ctx.touch && t >= hitT) continue;  // neither obstructing nor the nearest hit
       const Vec3 q = l + w * t;
       const double inside = insideMargin(oc, q);
       if (inside < -m_ctx.touch) continue;
@@ -176,96 +188,140 @@ std::vector<int> grazedEdges(const LightContext& ctx, const std::array<int, 3>& 
   return out;
 }
 
-void traceEeeEvents(const LightContext& ctx, EventSet& out) {
-  const double chord = tol::kEeeChord * ctx.scale;
-  constexpr int kSamples = 256;
+namespace {
+
+struct Chord {
+  int receiver;
+  Vec3 a, b;
+};
+using Seed = std::pair<Vec3, Vec3>;  ///< a line (point, direction) of the surface, from the tagging
+struct TripleResult {
+  std::vector<Chord> chords;
+  std::vector<std::pair<std::array<int, 3>, Seed>> tags;  ///< triples of lines grazing a fourth edge
+};
+
+TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& triple, const std::vector<Seed>& seeds,
+                         double chord) {
+  constexpr int kSamples = 128;
   constexpr int kMaxDepth = 24;
-  constexpr size_t kMaxTriples = 20000;
-  // Worklist: tagged triples, and the triples of lines found grazing a fourth edge while tracing
-  std::set<std::array<int, 3>> done;
-  std::vector<std::array<int, 3>> queue(ctx.eeeTags.begin(), ctx.eeeTags.end());
-  auto enqueue = [&](int x, int y, int z) {
-    if (x == y || y == z || x == z || x < -1000000 || y < -1000000 || z < -1000000) return;
+  TripleResult result;
+  Seed current;
+  auto tag = [&](int x, int y, int z) {
+    if (x == y || y == z || x == z) return;
     std::array<int, 3> t{x, y, z};
     std::sort(t.begin(), t.end());
     if (t[1] < 0) return;  // at most one light edge
-    if (done.size() + queue.size() >= kMaxTriples || done.count(t)) return;
-    done.insert(t);
-    queue.push_back(t);
+    result.tags.push_back({t, current});
   };
-  for (const auto& t : queue) done.insert(t);
-  for (size_t qi = 0; qi < queue.size(); ++qi) {
-    const std::array<int, 3> triple = queue[qi];
-    ++out.counts.eeeTriples;
-    // Parameter edge first: the light edge (negative id) is already first in sorted order
-    EeeSurface surface(ctx, triple);
-    std::vector<double> us;
-    std::vector<LineState> states;
-    for (int k = 0; k <= kSamples; ++k) {
-      us.push_back(static_cast<double>(k) / kSamples);
-      states.push_back(surface.at(us.back()));
+  // Parameter edge first: the light edge (negative id) is already first in sorted order
+  EeeSurface surface(ctx, triple);
+  // Uniform samples, plus samples around the seed lines (a seed is a line of the surface, usually at the
+  // end of a run of valid lines, which may be shorter than the sample spacing)
+  std::vector<double> us;
+  for (int k = 0; k <= kSamples; ++k) us.push_back(static_cast<double>(k) / kSamples);
+  for (const Seed& sd : seeds) {
+    const double u = surface.parameterOf(sd.first, sd.second);
+    if (!std::isfinite(u)) continue;
+    for (double du : {0.0, 1e-9, 1e-7, 1e-5, 1e-3})
+      for (double sign : {-1.0, 1.0}) us.push_back(std::clamp(u + sign * du, 0.0, 1.0));
+  }
+  std::sort(us.begin(), us.end());
+  us.erase(std::unique(us.begin(), us.end()), us.end());
+  std::vector<LineState> states;
+  for (double u : us) states.push_back(surface.at(u));
+  // Runs of valid lines on one receiver, their ends located by bisection
+  size_t k = 0;
+  while (k < states.size()) {
+    if (!states[k].valid) {
+      ++k;
+      continue;
     }
-    // Runs of valid lines on one receiver, their ends located by bisection
-    int genId = -1;
-    size_t k = 0;
-    while (k < states.size()) {
-      if (!states[k].valid) {
-        ++k;
-        continue;
+    size_t j = k;
+    while (j + 1 < states.size() && states[j + 1] == states[k]) ++j;
+    auto bisect = [&](double good, double bad) {
+      for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
+        const double m = 0.5 * (good + bad);
+        (surface.at(m) == states[k] ? good : bad) = m;
       }
-      size_t j = k;
-      while (j + 1 < states.size() && states[j + 1] == states[k]) ++j;
-      auto bisect = [&](double good, double bad) {
-        for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
-          const double m = 0.5 * (good + bad);
-          (surface.at(m) == states[k] ? good : bad) = m;
+      // The line at the end grazes an edge of the obstructing / next receiving occluder: the lines
+      // meeting it and two of this surface's edges form another EEE surface
+      const LineState sb = surface.at(bad), sg = surface.at(good);
+      current = {sg.l, sg.w};
+      if (sg.valid && !sb.valid)
+        for (int e4 : grazedEdges(ctx, triple, sg.l, sg.w)) {
+          tag(triple[0], triple[1], e4);
+          tag(triple[0], triple[2], e4);
+          tag(triple[1], triple[2], e4);
         }
-        // The line at the end grazes an edge of the obstructing / next receiving occluder: the lines
-        // meeting it and two of this surface's edges form another EEE surface
-        const LineState sb = surface.at(bad), sg = surface.at(good);
-        if (sg.valid && !sb.valid) {
-          for (int e4 : grazedEdges(ctx, triple, sg.l, sg.w)) {
-            enqueue(triple[0], triple[1], e4);
-            enqueue(triple[0], triple[2], e4);
-            enqueue(triple[1], triple[2], e4);
+      return good;
+    };
+    const double u0 = k > 0 ? bisect(us[k], us[k - 1]) : us[k];
+    const double u1 = j + 1 < states.size() ? bisect(us[j], us[j + 1]) : us[j];
+    // Adaptive polyline: split a chord while the conic strays from it by more than the tolerance
+    std::vector<Vec3> pts;
+    std::function<void(double, const Vec3&, double, const Vec3&, int)> refine =
+        [&](double ua, const Vec3& pa, double ub, const Vec3& pb, int depth) {
+          const double um = 0.5 * (ua + ub);
+          const LineState sm = surface.at(um);
+          if (sm == states[k] && depth < kMaxDepth && (distanceToLine(sm.p, pa, pb) > chord || depth < 1)) {
+            refine(ua, pa, um, sm.p, depth + 1);
+            refine(um, sm.p, ub, pb, depth + 1);
+            return;
           }
-        }
-        return good;
-      };
-      const double u0 = k > 0 ? bisect(us[k], us[k - 1]) : us[k];
-      const double u1 = j + 1 < states.size() ? bisect(us[j], us[j + 1]) : us[j];
-      // Adaptive polyline: split a chord while the conic strays from it by more than the tolerance
-      std::vector<std::pair<double, Vec3>> pts;
-      std::function<void(double, const Vec3&, double, const Vec3&, int)> refine =
-          [&](double ua, const Vec3& pa, double ub, const Vec3& pb, int depth) {
-            const double um = 0.5 * (ua + ub);
-            const LineState sm = surface.at(um);
-            if (sm == states[k] && depth < kMaxDepth) {
-              if (distanceToLine(sm.p, pa, pb) > chord || depth < 2) {
-                refine(ua, pa, um, sm.p, depth + 1);
-                refine(um, sm.p, ub, pb, depth + 1);
-                return;
-              }
-            }
-            pts.push_back({ub, pb});
-          };
-      const LineState s0 = surface.at(u0), s1 = surface.at(u1);
-      if (s0 == states[k] && s1 == states[k] && u1 > u0) {
-        pts.push_back({u0, s0.p});
-        refine(u0, s0.p, u1, s1.p, 0);
-        if (genId < 0) {
-          genId = static_cast<int>(out.generators.size());
-          out.generators.push_back({DmEventType::kEEE, triple[0], triple[1], triple[2]});
-          out.counts.surfaces[static_cast<int>(DmEventType::kEEE)]++;
-        }
-        for (size_t i = 0; i + 1 < pts.size(); ++i) {
-          if (pts[i].second == pts[i + 1].second) continue;
-          out.traces[states[k].receiver].push_back({pts[i].second, pts[i + 1].second, genId});
+          pts.push_back(pb);
+        };
+    const LineState s0 = surface.at(u0), s1 = surface.at(u1);
+    if (s0 == states[k] && s1 == states[k] && u1 > u0) {
+      pts.push_back(s0.p);
+      refine(u0, s0.p, u1, s1.p, 0);
+      for (size_t i = 0; i + 1 < pts.size(); ++i)
+        if (pts[i] != pts[i + 1]) result.chords.push_back({states[k].receiver, pts[i], pts[i + 1]});
+    }
+    k = j + 1;
+  }
+  return result;
+}
+
+}  // namespace
+
+void traceEeeEvents(const LightContext& ctx, EventSet& out) {
+  const double chord = tol::kEeeChord * ctx.scale;
+  constexpr size_t kMaxTriples = 20000;
+  // Worklist in rounds (deterministic: each round is traced in parallel and merged in order): the
+  // tagged triples, then the triples of lines found grazing a fourth edge while tracing
+  std::map<std::array<int, 3>, std::vector<Seed>> done(ctx.eeeTags.begin(), ctx.eeeTags.end());
+  std::vector<std::array<int, 3>> round;
+  for (const auto& [t, seeds] : ctx.eeeTags) round.push_back(t);
+  std::map<std::array<int, 3>, std::vector<Seed>> pending;
+  while (!round.empty()) {
+    std::vector<TripleResult> results(round.size());
+    tbb::parallel_for(size_t(0), round.size(), [&](size_t i) { results[i] = traceTriple(ctx, round[i], done[round[i]], chord); });
+    std::vector<std::array<int, 3>> next;
+    for (size_t i = 0; i < round.size(); ++i) {
+      ++out.counts.eeeTriples;
+      const TripleResult& r = results[i];
+      if (!r.chords.empty()) {
+        const int genId = static_cast<int>(out.generators.size());
+        out.generators.push_back({DmEventType::kEEE, round[i][0], round[i][1], round[i][2]});
+        out.counts.surfaces[static_cast<int>(DmEventType::kEEE)]++;
+        for (const Chord& c : r.chords) {
+          out.traces[c.receiver].push_back({c.a, c.b, genId});
           out.counts.traces[static_cast<int>(DmEventType::kEEE)]++;
         }
       }
-      k = j + 1;
+      for (const auto& [t, seed] : r.tags) {
+        if (done.count(t)) continue;  // already traced (or queued this round)
+        auto& seeds = pending[t];
+        if (seeds.size() < LightContext::kMaxSeeds) seeds.push_back(seed);
+      }
     }
+    for (auto& [t, seeds] : pending) {
+      if (done.size() >= kMaxTriples) break;
+      done[t] = std::move(seeds);
+      next.push_back(t);
+    }
+    pending.clear();
+    round.swap(next);
   }
 }
 

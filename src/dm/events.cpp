@@ -6,6 +6,8 @@
 #include <map>
 #include <numbers>
 
+#include <tbb/parallel_for.h>
+
 #include "core/timer.h"
 #include "dm/eee.h"
 #include "dm/events_internal.h"
@@ -359,11 +361,13 @@ int LightContext::tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0,
           bool seen = false;
           for (const auto& [lo, hi] : d) seen = seen || (phi >= lo - 1e-9 && phi <= hi + 1e-9);
           if (!seen) continue;
+          const Vec3 seedPoint = k == 0 ? b.a : b.b;
           auto tag = [&](int x, int y, int z) {
             if (x == y || y == z || x == z) return;
             std::array<int, 3> t{x, y, z};
             std::sort(t.begin(), t.end());
-            eeeTags.insert(t);
+            auto& seeds = eeeTags[t];
+            if (seeds.size() < kMaxSeeds) seeds.push_back({c, seedPoint - c});
           };
           const int nl = static_cast<int>(lightVertices.size());
           if (gen.type == DmEventType::kVE) {
@@ -412,11 +416,35 @@ int LightContext::tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0,
 /// shadows of both edges from the light chord, and to the points from which some line in the plane meets
 /// the chord and both edges without crossing an occluder (2D visibility in the plane, decided between
 /// consecutive lines through two end points).
+/// Appends `part` (traced on its own, generator ids from 0) to `out`.
+void mergeInto(EventSet& out, const EventSet& part) {
+  const int offset = static_cast<int>(out.generators.size());
+  out.generators.insert(out.generators.end(), part.generators.begin(), part.generators.end());
+  for (size_t r = 0; r < part.traces.size(); ++r)
+    for (DmTrace t : part.traces[r]) {
+      t.generator += offset;
+      out.traces[r].push_back(t);
+    }
+  for (int t = 0; t < kDmEventTypes; ++t) {
+    out.counts.surfaces[t] += part.counts.surfaces[t];
+    out.counts.traces[t] += part.counts.traces[t];
+  }
+  out.counts.candidates += part.counts.candidates;
+}
+
 void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Vec3, 2>>& clipped,
-                        const std::vector<bool>& usable, EventSet& out, std::vector<Blocker>& blockers) {
+                        const std::vector<bool>& usable, EventSet& result) {
   const double touch = ctx.touch;
   const int ne = static_cast<int>(ctx.edges.size());
-  for (int i = 0; i < ne; ++i) {
+  // In parallel over chunks of first edges, merged in order (deterministic)
+  constexpr int kChunk = 8;
+  const int chunks = (ne + kChunk - 1) / kChunk;
+  std::vector<EventSet> parts(chunks);
+  tbb::parallel_for(0, chunks, [&](int chunk) {
+  EventSet& out = parts[chunk];
+  out.traces.resize(ctx.receivers.size());
+  std::vector<Blocker> blockers;
+  for (int i = chunk * kChunk; i < std::min(ne, (chunk + 1) * kChunk); ++i) {
     if (!usable[i]) continue;
     const Vec3 a0 = clipped[i][0], a1 = clipped[i][1];
     const Vec3 d1 = a1 - a0;
@@ -547,6 +575,8 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
       }
     }
   }
+  });
+  for (const EventSet& part : parts) mergeInto(result, part);
 }
 
 /// Receivers whose plane cuts the light: S' has vertices h on the receiver's plane (a light edge crossing
@@ -755,7 +785,7 @@ EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& opti
   }
   out.counts.secondsPencils = timer.seconds();
   timer.reset();
-  traceCoplanarPairs(ctx, clipped, usable, out, blockers);
+  traceCoplanarPairs(ctx, clipped, usable, out);
   out.counts.secondsCoplanar = timer.seconds();
   timer.reset();
   traceInPlane(ctx, out);

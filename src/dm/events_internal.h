@@ -1,6 +1,7 @@
 #pragma once
 /// Internals shared by events.cpp and eee.cpp: per-light geometry and the pencil of critical lines.
 #include <array>
+#include <map>
 #include <set>
 #include <utility>
 #include <vector>
@@ -85,8 +86,10 @@ struct LightContext {
   std::vector<std::vector<int>> vertexEdges;
   std::vector<bool> vertexPotential;
   std::vector<std::vector<int>> occluderEdges;  ///< per occluder, per polygon edge: canonical edge id
-  /// EEE candidate triples tagged while tracing planar pencils (sorted; a light edge i is −1 − i)
-  mutable std::set<std::array<int, 3>> eeeTags;
+  /// EEE candidate triples tagged while tracing planar pencils (sorted; a light edge i is −1 − i), each
+  /// with the seed lines (point, direction) that tagged it (at most kMaxSeeds)
+  static constexpr size_t kMaxSeeds = 8;
+  mutable std::map<std::array<int, 3>, std::vector<std::pair<Vec3, Vec3>>> eeeTags;
 
   void blockersInPlane(const Plane& pi, std::vector<Blocker>& out) const;
   int tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0, const Vec3& g1, const Vec3* sigma,

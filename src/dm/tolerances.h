@@ -20,8 +20,8 @@ inline constexpr double kAngleMargin = 1e-10;
 inline constexpr double kWeld = 1e-9;
 
 /// EEE conics are traced as polylines whose chord error (largest distance between the conic and the
-/// chord, measured on the receiver) is below kEeeChord × diagonal. Points closer than that to an EEE
+/// chord, measured on the receiver) is below kEeeChord × diagonal (6 µm in the 6 m rooms). Points closer than that to an EEE
 /// polyline are the only ones the completeness check may excuse.
-inline constexpr double kEeeChord = 1e-7;
+inline constexpr double kEeeChord = 1e-6;
 
 }  // namespace penumbra::dm::tol
