@@ -291,7 +291,7 @@ void LightContext::blockersInPlane(const Plane& pi, std::vector<Blocker>& out) c
 /// Traces one pencil of critical lines (centre c, in the plane of c and the generator segment g) on
 /// every receiver. `sigma`: the chord of the light in the pencil's plane (unused when c is on the
 /// light). Returns the number of trace pieces.
-int LightContext::tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0, const Vec3& g1,
+int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3& g0, const Vec3& g1,
                               const Vec3* sigma, DmGenerator gen, EventSet& out,
                               std::vector<Blocker>& blockers) const {
   Vec3 normal = cross(g0 - c, g1 - c);
@@ -369,11 +369,11 @@ int LightContext::tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0,
             auto& seeds = eeeTags[t];
             if (seeds.size() < kMaxSeeds) seeds.push_back({c, seedPoint - c});
           };
-          const int nl = static_cast<int>(lightVertices.size());
+          const int nlv = static_cast<int>(lightVertices.size());
           if (gen.type == DmEventType::kVE) {
             // Lines through light vertex a: light edges a−1 and a
             tag(-1 - gen.a, gen.b, e2);
-            tag(-1 - ((gen.a + nl - 1) % nl), gen.b, e2);
+            tag(-1 - ((gen.a + nlv - 1) % nlv), gen.b, e2);
           } else if (gen.type == DmEventType::kEV) {
             for (int ev : vertexEdges[gen.b])
               if (edges[ev].potential) tag(-1 - gen.a, e2, ev);
@@ -579,8 +579,8 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
   for (const EventSet& part : parts) mergeInto(result, part);
 }
 
-/// Receivers whose plane cuts the light: S' has vertices h on the receiver's plane (a light edge crossing
-/// it), and occluder features in the receiver's plane (vertices on it, edges piercing it at q) project
+/// Receivers whose plane cuts or touches the light: S' has vertices h on the receiver's plane (a light
+/// edge crossing it, or light vertices lying in it), and occluder features in the receiver's plane (vertices on it, edges piercing it at q) project
 /// onto the horizon line from any receiver point. Their events are lines in the receiver's plane: from q
 /// away from h, and through two such points q1, q2 when that line meets the horizon chord of S'; each
 /// kept where the line is clear of the occluders' cuts with the receiver's plane (2D visibility).
@@ -588,11 +588,11 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
   const double touch = ctx.touch;
   for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
     const Receiver& rc = ctx.receivers[ri];
-    if (!rc.straddles) continue;
+    // S' vertices on the receiver's plane: where the light crosses it, or light vertices lying in it
     std::vector<Vec3> h;
     for (const Vec3& v : rc.sPrime)
       if (std::fabs(rc.plane.value(v)) <= touch) h.push_back(v);
-    if (h.size() < 2) continue;
+    if (h.empty()) continue;
     std::vector<Vec3> q;
     for (const Edge& e : ctx.edges) {
       const Vec3 a = ctx.vertices[e.a], b = ctx.vertices[e.b];
@@ -606,7 +606,7 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
       if (ctx.lightPlane.value(p) > touch) kept.push_back(p);
     q.swap(kept);
     if (q.empty()) continue;
-    const Vec3 hd = h[1] - h[0];
+    const Vec3 hd = h.size() >= 2 ? h[1] - h[0] : Vec3{};
     // Occluders crossing the receiver's plane, as segments in it (2D visibility along the lines)
     std::vector<std::array<Vec3, 2>> cuts;
     for (const Occluder& o : ctx.occluders) {
@@ -670,7 +670,7 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
       for (const Vec3& hv : h)
         if (lengthSquared(p - hv) > touch * touch && clearBetween(hv, p)) emit(p, normalize(p - hv));
     // Lines through two in-plane points that meet the horizon chord, beyond both points
-    for (size_t i = 0; i < q.size(); ++i)
+    for (size_t i = 0; i < q.size() && h.size() >= 2; ++i)
       for (size_t j = i + 1; j < q.size(); ++j) {
         const Vec3 d = q[j] - q[i];
         if (length(d) <= touch) continue;
