@@ -176,3 +176,40 @@ TEST(DmRandomScenes, CompleteOnSeededScenes) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+TEST(DmOutputs, StatsSvgAndEdges) {
+  Built b = shipped("occluder");
+  const nlohmann::json stats = b.dm->statsJson();
+  EXPECT_EQ(stats["faces"].get<size_t>(), b.dm->faceCount());
+  EXPECT_GT(stats["events"]["VE"]["surfaces"].get<int>(), 0);
+  EXPECT_GT(stats["events"]["EV"]["surfaces"].get<int>(), 0);
+  EXPECT_TRUE(stats["time_s"].contains("arrangements"));
+  const std::string svg = std::string(PENUMBRA_BINARY_DIR) + "/dm_test_occluder_floor.svg";
+  const DmLight& l = b.dm->lights()[0];
+  int floorIndex = l.receiverOf[2];
+  ASSERT_GE(floorIndex, 0);
+  ASSERT_TRUE(b.dm->writeSvg(svg, 0, floorIndex));
+  FILE* f = std::fopen(svg.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  char head[64] = {};
+  const size_t n = std::fread(head, 1, sizeof head - 1, f);
+  std::fclose(f);
+  EXPECT_GT(n, 0u);
+  EXPECT_NE(std::string(head).find("<?xml"), std::string::npos);
+  EXPECT_FALSE(b.dm->writeSvg("/nonexistent-dir/x.svg", 0, floorIndex));
+  // 3D edges lie on their receivers' planes
+  const auto edges = b.dm->edges3D();
+  EXPECT_FALSE(edges.empty());
+  for (const DmEdge3& e : edges) {
+    const Polygon& P = b.scene.polygons[e.receiver];
+    EXPECT_NEAR(dot(P.normal, e.a - P.vertices[0]), 0, 1e-12);
+    EXPECT_NEAR(dot(P.normal, e.b - P.vertices[0]), 0, 1e-12);
+    EXPECT_NE(e.type, DmEventType::kBoundary);
+  }
+}
+
+}  // namespace
+}  // namespace penumbra
