@@ -40,9 +40,10 @@ Command addSolveCommand(CLI::App& app) {
   sub->add_option("scene", opt->scene, "Scene file (.json or .obj)")->required();
   sub->add_option("--mesh", opt->mesh, "Element mesh: quadtree")->check(CLI::IsMember({"quadtree"}))->capture_default_str();
   sub->add_option("--visibility", opt->visibility,
-                  "Visibility to the light sources: rays (sampled) or exact (the oracle: exact form factors at "
-                  "quadrature points, exact direct irradiance at vertices)")
-      ->check(CLI::IsMember({"rays", "exact"}))->capture_default_str();
+                  "Visibility to the light sources: rays (sampled), exact (the oracle: exact form factors at "
+                  "quadrature points, exact direct irradiance at vertices) or bp (the same from the "
+                  "backprojections of the complete discontinuity mesh)")
+      ->check(CLI::IsMember({"rays", "exact", "bp"}))->capture_default_str();
   sub->add_option("--quadrature", opt->quadrature, "Points per receiver element for links to sources (exact)")
       ->check(CLI::Range(1, 256))->capture_default_str();
   sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on B·F (W/m²)")->check(CLI::PositiveNumber);

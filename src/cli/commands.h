@@ -20,5 +20,6 @@ Command addSolveCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addProbeCommand(CLI::App& app);
 Command addStudyCommand(CLI::App& app);
+Command addDmCommand(CLI::App& app);
 
 }  // namespace penumbra::cli

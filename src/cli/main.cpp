@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       penumbra::cli::addCompareCommand(app),
       penumbra::cli::addProbeCommand(app),
       penumbra::cli::addStudyCommand(app),
+      penumbra::cli::addDmCommand(app),
   };
 
   try {

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/timer.h"
+#include "dm/discontinuity_mesh.h"
 #include "visibility/exact_visibility.h"
 
 namespace penumbra {
@@ -33,8 +34,8 @@ std::optional<Configuration> parseConfiguration(const std::string& name) {
 }
 
 bool isAvailable(const Configuration& c) {
-  // The discontinuity mesh (backprojections, the DM hierarchy) joins here when it lands.
-  return c.mesh == "quadtree" && (c.visibility == "rays" || c.visibility == "exact");
+  // The discontinuity-mesh hierarchy (DM/RT, DM/BP) joins here when it lands.
+  return c.mesh == "quadtree";
 }
 
 std::vector<Configuration> availableConfigurations() {
@@ -50,8 +51,17 @@ ConfiguredRun::ConfiguredRun(const Scene& scene, const RayCaster& caster, const 
   PENUMBRA_CHECK(isAvailable(config), "configuration " + config.name() + " is not available in this build");
   // Visibility to the sources
   Timer t;
-  if (config.visibility == "exact") m_sources = std::make_unique<ExactVisibility>(scene, caster);
-  options.sources = m_sources.get();
+  if (config.visibility == "exact" || config.visibility == "bp") {
+    m_oracle = std::make_unique<ExactVisibility>(scene, caster);
+    m_sources = m_oracle.get();
+  }
+  if (config.visibility == "bp") {
+    // t_DM: the complete discontinuity mesh of every receiver with its backprojections.
+    m_dm = std::make_unique<DiscontinuityMesh>(scene, *m_oracle);
+    m_dmSeconds = t.seconds();
+    m_sources = m_dm.get();
+  }
+  options.sources = m_sources;
   // Hierarchy
   t.reset();
   m_mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, options.minArea));

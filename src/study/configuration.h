@@ -15,6 +15,11 @@
 #include "visibility/source_visibility.h"
 
 namespace penumbra {
+class DiscontinuityMesh;
+class ExactVisibility;
+}  // namespace penumbra
+
+namespace penumbra {
 
 struct Configuration {
   std::string mesh = "quadtree";   ///< "quadtree" or "dm"
@@ -48,7 +53,9 @@ class ConfiguredRun {
   const Configuration& configuration() const { return m_config; }
   Mesh& mesh() { return *m_mesh; }
   const Solver& solver() const { return *m_solver; }
-  const SourceVisibility* sources() const { return m_sources.get(); }
+  const SourceVisibility* sources() const { return m_sources; }
+  /// The discontinuity mesh with its backprojections (visibility "bp"), else nullptr.
+  const DiscontinuityMesh* discontinuityMesh() const { return m_dm.get(); }
   double dmSeconds() const { return m_dmSeconds; }          ///< t_DM: discontinuity mesh + backprojections
   double hierarchySeconds() const { return m_hierarchySeconds; }  ///< t_C: building the initial hierarchy
   int initialLeaves() const { return m_initialLeaves; }     ///< N_init
@@ -57,7 +64,9 @@ class ConfiguredRun {
 
  private:
   Configuration m_config;
-  std::unique_ptr<SourceVisibility> m_sources;
+  std::unique_ptr<ExactVisibility> m_oracle;
+  std::unique_ptr<DiscontinuityMesh> m_dm;
+  const SourceVisibility* m_sources = nullptr;
   std::unique_ptr<Mesh> m_mesh;
   std::unique_ptr<Solver> m_solver;
   double m_dmSeconds = 0, m_hierarchySeconds = 0;
