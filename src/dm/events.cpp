@@ -689,6 +689,42 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
   }
 }
 
+/// Occluders piercing a receiver (interpenetrating or resting a hair off contact): the segment where the
+/// occluder crosses the receiver's plane bounds the region under it, so it is a discontinuity (a contact
+/// event without a shared edge). Conservative: no visibility test.
+void traceReceiverCuts(const LightContext& ctx, EventSet& out) {
+  const double touch = ctx.touch;
+  for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
+    const Receiver& rc = ctx.receivers[ri];
+    const auto& poly = rc.front;
+    const Vec3 centre = polygonCentroid(poly);
+    int genId = -1;
+    for (const Occluder& o : ctx.occluders) {
+      if (o.polygon == rc.polygon) continue;
+      Vec3 A, B;
+      bool crosses = false;
+      if (!cutPolygon(o.vertices, rc.plane, touch, A, B, &crosses) || !crosses) continue;
+      // Clip to the receiver's front part (convex, in its plane)
+      bool inside = true;
+      for (size_t k = 0; k < poly.size() && inside; ++k) {
+        const Vec3 a = poly[k], b = poly[(k + 1) % poly.size()];
+        Vec3 inward = cross(rc.plane.n, b - a);
+        if (dot(inward, centre - a) < 0) inward = -inward;
+        inward = normalize(inward);
+        inside = clipSegment(A, B, {inward, dot(inward, a)}, 0.0);
+      }
+      if (!inside || lengthSquared(B - A) <= touch * touch) continue;
+      if (genId < 0) {
+        genId = static_cast<int>(out.generators.size());
+        out.generators.push_back({DmEventType::kDegenerate, -1, -1, -3});
+        out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
+      }
+      out.traces[ri].push_back({A, B, genId});
+      out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+    }
+  }
+}
+
 }  // namespace dm
 
 EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& options) {
@@ -789,6 +825,7 @@ EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& opti
   out.counts.secondsCoplanar = timer.seconds();
   timer.reset();
   traceInPlane(ctx, out);
+  traceReceiverCuts(ctx, out);
   out.counts.secondsInPlane = timer.seconds();
   timer.reset();
   out.eeeChord = tol::kEeeChord * ctx.scale;
