@@ -104,7 +104,7 @@ Command addSolveCommand(CLI::App& app) {
             writeTextFile(dir + "/stats.json", stats.dump(2) + "\n");
             const SolverStats& st = solver.stats();
             std::fprintf(stderr,
-                         "penumbra: %s %s: %d leaves, %zu links, %ld rays, %zu iterations (%s), solve %.2f s; "
+                         "penumbra: %s %s: %d leaves, %zu links, %ld rays, %zu iterations (%s), T %.2f s; "
                          "outputs in %s/\n",
                          scene.name.c_str(), config.name().c_str(), mesh.leafCount(), solver.links().size(), st.rays, st.iterations.size(),
                          st.converged ? "converged" : "not converged", run.totalSeconds(), dir.c_str());

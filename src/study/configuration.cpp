@@ -45,25 +45,42 @@ std::vector<Configuration> availableConfigurations() {
   return out;
 }
 
+VisibilityCache::VisibilityCache(const Scene& scene, const RayCaster& caster) : m_scene(scene), m_caster(caster) {}
+VisibilityCache::~VisibilityCache() = default;
+
+const ExactVisibility& VisibilityCache::oracle() {
+  if (!m_oracle) m_oracle = std::make_unique<ExactVisibility>(m_scene, m_caster);
+  return *m_oracle;
+}
+
+const DiscontinuityMesh& VisibilityCache::discontinuityMesh() {
+  if (!m_dm) {
+    const ExactVisibility& o = oracle();
+    Timer t;
+    m_dm = std::make_unique<DiscontinuityMesh>(m_scene, o);
+    m_dmSeconds = t.seconds();
+  }
+  return *m_dm;
+}
+
 ConfiguredRun::ConfiguredRun(const Scene& scene, const RayCaster& caster, const Configuration& config,
-                             SolverOptions options)
+                             SolverOptions options, VisibilityCache* shared)
     : m_config(config) {
   PENUMBRA_CHECK(isAvailable(config), "configuration " + config.name() + " is not available in this build");
-  // Visibility to the sources
-  Timer t;
-  if (config.visibility == "exact" || config.visibility == "bp") {
-    m_oracle = std::make_unique<ExactVisibility>(scene, caster);
-    m_sources = m_oracle.get();
+  if (!shared && config.visibility != "rays") {
+    m_ownCache = std::make_unique<VisibilityCache>(scene, caster);
+    shared = m_ownCache.get();
   }
+  // Visibility to the sources: the oracle, or the backprojections of the discontinuity mesh (t_DM).
+  if (config.visibility == "exact") m_sources = &shared->oracle();
   if (config.visibility == "bp") {
-    // t_DM: the complete discontinuity mesh of every receiver with its backprojections.
-    m_dm = std::make_unique<DiscontinuityMesh>(scene, *m_oracle);
-    m_dmSeconds = t.seconds();
-    m_sources = m_dm.get();
+    m_dm = &shared->discontinuityMesh();
+    m_dmSeconds = shared->dmSeconds();
+    m_sources = m_dm;
   }
   options.sources = m_sources;
+  Timer t;
   // Hierarchy
-  t.reset();
   m_mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, options.minArea));
   m_hierarchySeconds = t.seconds();
   m_initialLeaves = m_mesh->leafCount();

@@ -38,13 +38,32 @@ std::vector<Configuration> availableConfigurations();
 /// True when `c` can run in this build (the discontinuity mesh may not be there yet).
 bool isAvailable(const Configuration& c);
 
+/// The exact oracle and the discontinuity mesh of a scene, built once (lazily) and shared by the runs of
+/// a study: they do not depend on the solver's parameters. Keeps the DM's build time for t_DM.
+class VisibilityCache {
+ public:
+  VisibilityCache(const Scene& scene, const RayCaster& caster);
+  ~VisibilityCache();
+  const ExactVisibility& oracle();
+  const DiscontinuityMesh& discontinuityMesh();
+  double dmSeconds() const { return m_dmSeconds; }
+
+ private:
+  const Scene& m_scene;
+  const RayCaster& m_caster;
+  std::unique_ptr<ExactVisibility> m_oracle;
+  std::unique_ptr<DiscontinuityMesh> m_dm;
+  double m_dmSeconds = 0;
+};
+
 /// One run of a configuration on a scene: the source visibility (with its construction time t_DM for
 /// backprojections), the element hierarchy (t_C, N_init) and the solver.
 class ConfiguredRun {
  public:
   /// Builds the visibility and the hierarchy (timed). Precondition: isAvailable(config). `scene` and
   /// `caster` must outlive the run.
-  ConfiguredRun(const Scene& scene, const RayCaster& caster, const Configuration& config, SolverOptions options);
+  ConfiguredRun(const Scene& scene, const RayCaster& caster, const Configuration& config, SolverOptions options,
+                VisibilityCache* shared = nullptr);
   ~ConfiguredRun();
 
   /// Solves; `onIteration` as Solver::run (its time excluded).
@@ -55,8 +74,9 @@ class ConfiguredRun {
   const Solver& solver() const { return *m_solver; }
   const SourceVisibility* sources() const { return m_sources; }
   /// The discontinuity mesh with its backprojections (visibility "bp"), else nullptr.
-  const DiscontinuityMesh* discontinuityMesh() const { return m_dm.get(); }
-  double dmSeconds() const { return m_dmSeconds; }          ///< t_DM: discontinuity mesh + backprojections
+  const DiscontinuityMesh* discontinuityMesh() const { return m_dm; }
+  /// t_DM: building the discontinuity mesh and its backprojections (also when a shared cache built it).
+  double dmSeconds() const { return m_dmSeconds; }
   double hierarchySeconds() const { return m_hierarchySeconds; }  ///< t_C: building the initial hierarchy
   int initialLeaves() const { return m_initialLeaves; }     ///< N_init
   /// T: total time of the run, t_DM + t_C + the solver's total (the paper's T).
@@ -64,8 +84,8 @@ class ConfiguredRun {
 
  private:
   Configuration m_config;
-  std::unique_ptr<ExactVisibility> m_oracle;
-  std::unique_ptr<DiscontinuityMesh> m_dm;
+  std::unique_ptr<VisibilityCache> m_ownCache;
+  const DiscontinuityMesh* m_dm = nullptr;
   const SourceVisibility* m_sources = nullptr;
   std::unique_ptr<Mesh> m_mesh;
   std::unique_ptr<Solver> m_solver;

@@ -127,6 +127,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   for (const Configuration& c : configs)
     if (!isAvailable(c)) throw InputError(scene.path, 0, "configuration " + c.name() + " is not available yet");
   RayCaster caster(scene);
+  VisibilityCache shared(scene, caster);  // the oracle and the DM, built once for every run
   auto say = [&](const std::string& s) {
     if (options.progress) logInfo("study: " + s);
   };
@@ -167,7 +168,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     say("reference (exact visibility), ε_BF " + std::to_string(refOptions.bfEps) + ", A_ε " +
         std::to_string(refOptions.minArea));
     {
-      ConfiguredRun run(scene, caster, *parseConfiguration("QT/exact"), refOptions);
+      ConfiguredRun run(scene, caster, *parseConfiguration("QT/exact"), refOptions, &shared);
       run.run();
       ref.leavesExact = run.mesh().leafCount();
       ref.secondsExact = run.totalSeconds();
@@ -217,7 +218,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
         [&](double eps) {
           SolverOptions o = result.base;
           o.bfEps = eps;
-          ConfiguredRun run(scene, caster, c, o);
+          ConfiguredRun run(scene, caster, c, o, &shared);
           run.run();
           return static_cast<long>(run.mesh().leafCount());
         },
@@ -228,7 +229,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
 
     SolverOptions o = result.base;
     o.bfEps = tune.bfEps;
-    ConfiguredRun run(scene, caster, c, o);
+    ConfiguredRun run(scene, caster, c, o, &shared);
     run.run([&](const IterationRecord& rec) {
       IterationError ie;
       ie.iteration = rec.iteration;
