@@ -98,6 +98,7 @@ nlohmann::json DmCheckResult::toJson() const {
   j["mismatched_area_fraction"] = mismatchedAreaFraction();
   j["excused_points_near_eee"] = excusedPoints;
   j["max_relative_form_factor_difference"] = maxRelativeFormFactorDiff;
+  j["max_form_factor_difference_of_unoccluded"] = maxFormFactorDiffOfUnoccluded;
   j["horizon_equivalent_points"] = horizonEquivalentPoints;
   j["sliver_faces"] = sliverFaces;
   j["sliver_area"] = sliverArea;
@@ -139,7 +140,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
           cum.push_back(total);
         }
         uint64_t points = 0, bad = 0, excused = 0, horizon = 0;
-        double maxDiff = 0;
+        double maxDiff = 0, maxDiffUnoccluded = 0;
         Vec3 maxAt;
         double width = 0;
         for (const auto& t : face.triangles) {
@@ -185,13 +186,17 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
             continue;
           }
           const double f = face.backprojection.formFactor(x, r.normal);
-          const double denom = std::max(std::fabs(vs.formFactor), 1e-6 * vs.unoccludedFormFactor);
-          if (denom > 0 && std::fabs(f - vs.formFactor) / denom > maxDiff) maxDiff = std::fabs(f - vs.formFactor) / denom, maxAt = x;
+          const double diff = std::fabs(f - vs.formFactor);
+          if (vs.unoccludedFormFactor > 0) maxDiffUnoccluded = std::max(maxDiffUnoccluded, diff / vs.unoccludedFormFactor);
+          if (std::fabs(vs.formFactor) >= 1e-6 * vs.unoccludedFormFactor && vs.formFactor != 0 &&
+              diff / std::fabs(vs.formFactor) > maxDiff)
+            maxDiff = diff / std::fabs(vs.formFactor), maxAt = x;
         }
         std::lock_guard lock(mutex);
         result.points += points;
         result.excusedPoints += excused;
         result.horizonEquivalentPoints += horizon;
+        result.maxFormFactorDiffOfUnoccluded = std::max(result.maxFormFactorDiffOfUnoccluded, maxDiffUnoccluded);
         if (maxDiff > result.maxRelativeFormFactorDiff) {
           result.maxRelativeFormFactorDiff = maxDiff;
           result.maxDiffPoint = maxAt;

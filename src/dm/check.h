@@ -30,7 +30,12 @@ struct DmCheckResult {
   uint64_t mismatchedPoints = 0, mismatchedFaces = 0;
   uint64_t excusedPoints = 0;          ///< mismatches within the EEE chord tolerance of an EEE polyline
   double mismatchedArea = 0, totalArea = 0;
-  double maxRelativeFormFactorDiff = 0;  ///< |F_bp − F_oracle| / max(F_oracle, 1e-6 F_unoccluded) at matching points: below 1e-6 F_unoccluded the difference is the rounding of Lambert's terms (of size F_unoccluded), not of the structure
+  /// max |F_bp − F_oracle| / F_oracle over the points where the structures agree and F_oracle ≥ 1e-6
+  /// F_unoccluded (below that, Lambert's terms, of size F_unoccluded, cancel: the difference is their
+  /// rounding, reported by the next figure)
+  double maxRelativeFormFactorDiff = 0;
+  /// max |F_bp − F_oracle| / F_unoccluded over the same points and the horizon-equivalent ones
+  double maxFormFactorDiffOfUnoccluded = 0;
   Vec3 maxDiffPoint;
   int maxDiffReceiver = -1, maxDiffFace = -1;
   /// Faces thinner than the weld tolerance everywhere (every triangle's height below tol::kWeld ×

@@ -69,8 +69,8 @@ void expectBackprojectionMatchesOracle(Built& b, int pointsPerReceiver, uint64_t
         const Vec3 x = P.vertices[t[0]] + (P.vertices[t[1]] - P.vertices[t[0]]) * u + (P.vertices[t[2]] - P.vertices[t[0]]) * v;
         const SourceSample bp = b.dm->evaluate(x, P.normal, r.polygon, l.light, 0);
         const SourceSample ex = b.oracle->evaluate(x, P.normal, r.polygon, l.light, 0);
-        // Relative to max(F, 1e-6 F_unoccluded): below that, Lambert's terms (of size F_unoccluded)
-        // cancel and the difference is their rounding
+        // Relative to F where F ≥ 1e-6 F_unoccluded; below that, Lambert's terms (of size F_unoccluded)
+        // cancel and the difference is their rounding: relative to F_unoccluded
         const double denom = std::max(std::fabs(ex.formFactor), 1e-6 * ex.unoccludedFormFactor);
         if (denom > 0) worst = std::max(worst, std::fabs(bp.formFactor - ex.formFactor) / denom);
         EXPECT_NEAR(bp.unoccludedFormFactor, ex.unoccludedFormFactor, 1e-12 + 1e-12 * ex.unoccludedFormFactor);

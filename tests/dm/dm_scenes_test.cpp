@@ -59,6 +59,7 @@ void expectComplete(const std::string& name, int k) {
   const DmCheckResult r = runCheck(name, k);
   EXPECT_EQ(r.mismatchedPoints, 0u);
   EXPECT_LT(r.maxRelativeFormFactorDiff, 1e-9);
+  EXPECT_LT(r.maxFormFactorDiffOfUnoccluded, 1e-12);
 }
 
 TEST(DmScenes, Occluder) { expectComplete("occluder", 16); }
