@@ -14,6 +14,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <tuple>
 #include <utility>
 
 #include "core/error.h"
@@ -37,9 +38,49 @@ using XV3 = EK::Vector_3;
 using XP2 = EK::Point_2;
 using EP3 = K::Point_3;
 using EP2 = K::Point_2;
-using Polygon2 = CGAL::Polygon_2<K>;
-using PolygonWithHoles2 = CGAL::Polygon_with_holes_2<K>;
-using PolygonSet2 = CGAL::Polygon_set_2<K>;
+
+/// Segment traits whose point equality and xy-comparison first recognise the same point object. The
+/// arrangement code compares every curve end with the vertex it was copied to (Arr_overlay_traits_2),
+/// and without this shortcut each such comparison of equal points is an exact evaluation.
+class SegmentTraits : public CGAL::Arr_segment_traits_2<K> {
+  using Base = CGAL::Arr_segment_traits_2<K>;
+
+ public:
+  class Equal_2 {
+   public:
+    explicit Equal_2(const Base::Equal_2& base) : m_base(base) {}
+    bool operator()(const Point_2& p, const Point_2& q) const {
+      if (p.identical(q)) return true;
+      const CGAL::Bbox_2 a = p.bbox(), b = q.bbox();
+      if (a.xmax() < b.xmin() || b.xmax() < a.xmin() || a.ymax() < b.ymin() || b.ymax() < a.ymin()) return false;
+      return m_base(p, q);
+    }
+    bool operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b) const {
+      return (*this)(a.left(), b.left()) && (*this)(a.right(), b.right());
+    }
+
+   private:
+    Base::Equal_2 m_base;
+  };
+  Equal_2 equal_2_object() const { return Equal_2(Base::equal_2_object()); }
+
+  class Compare_xy_2 {
+   public:
+    explicit Compare_xy_2(const Base::Compare_xy_2& base) : m_base(base) {}
+    CGAL::Comparison_result operator()(const Point_2& p, const Point_2& q) const {
+      if (p.identical(q)) return CGAL::EQUAL;
+      return m_base(p, q);
+    }
+
+   private:
+    Base::Compare_xy_2 m_base;
+  };
+  Compare_xy_2 compare_xy_2_object() const { return Compare_xy_2(Base::compare_xy_2_object()); }
+};
+using GpsTraits = CGAL::Gps_segment_traits_2<K, std::vector<K::Point_2>, SegmentTraits>;
+using Polygon2 = GpsTraits::Polygon_2;
+using PolygonWithHoles2 = GpsTraits::Polygon_with_holes_2;
+using PolygonSet2 = CGAL::General_polygon_set_2<GpsTraits>;
 using FType = Feature::Type;
 
 // Named tolerances of the double-precision filters (candidates for geometry/tolerances.h). They only
@@ -51,6 +92,11 @@ using FType = Feature::Type;
 constexpr double kCullMargin = 1e-9;
 /// The exact path clips occluders to the cone over the light enlarged this many times about its centroid.
 constexpr double kEnlarge = 20;
+/// The 2D frame of the light's plane is the dropped-axis frame (u, v) turned by the exact similarity
+/// (u, v) → (u − k v, k u + v): axis-parallel edges (every box in the shipped scenes) would otherwise
+/// give projected points exactly equal coordinates, and every lexicographic comparison between such
+/// points has to be decided exactly. k is an arbitrary dyadic with no special geometric meaning.
+constexpr double kFrameTurn = 871.0 / 4096.0;
 /// Umbra test: S' must lie inside every edge plane of the occluder's projection, and the projection must
 /// be convex, by kUmbraMargin relative to the product of the vectors' lengths in the determinant.
 constexpr double kUmbraMargin = 1e-10;
@@ -164,23 +210,22 @@ bool overlaps(const CGAL::Bbox_2& a, const CGAL::Bbox_2& b) {
 
 /// Exact point equality with the interval boxes tested first (Epeck's own == was measured to evaluate
 /// exactly whenever one coordinate's intervals overlap).
-bool samePoint(const EP2& a, const EP2& b) { return overlaps(a.bbox(), b.bbox()) && a == b; }
+bool samePoint(const EP2& a, const EP2& b) { return a.identical(b) || (overlaps(a.bbox(), b.bbox()) && a == b); }
 
-/// The central projection from x onto the light's exact plane, in the light's 2D frame (coordinates
-/// (au, av), the normal's largest component `ax` dropped). Exact in GMP rationals, or as intervals.
+/// The central projection from x onto the light's exact plane, in the light's turned 2D frame (dropped-axis
+/// coordinates (au, av) turned by kFrameTurn): exactly in GMP rationals, or as an interval enclosure.
+/// The plane is coordinate ax = axisValue for axis-aligned lights, else the plane through planeVertices.
+/// t = g(x) / (g(x) − g(p)) does not depend on the sign or scale of the plane's normal.
 struct Projector {
-  int ax = 2, au = 0, av = 1;
-  bool axisAligned = false;  ///< plane: coordinate ax = axisValue
-  double axisValue = 0;
-  Vec3 x;
-  Vec3 planeNormal;  ///< exact plane normal for non-axis-aligned lights: (L1 − L0) × (L2 − L0), oriented
-  Vec3 planePoint;   ///< L0
-  bool normalFlipped = false;
-
   using AT = EP2::Rep::AT;
   using Interval = CGAL::Interval_nt<false>;
 
-  /// Depth of p below x's level toward the light (the denominator), and g(x) (the numerator), exactly.
+  int ax = 2, au = 0, av = 1;
+  bool axisAligned = false;
+  double axisValue = 0;
+  Vec3 x;
+  std::array<Vec3, 3> planeVertices;
+
   XP2 exact(const Vec3& p) const {
     const XP3 X(x.x, x.y, x.z), P(p.x, p.y, p.z);
     EFT gx, gp;
@@ -188,16 +233,15 @@ struct Projector {
       gx = X[ax] - EFT(axisValue);
       gp = P[ax] - EFT(axisValue);
     } else {
-      const XP3 L0(planePoint.x, planePoint.y, planePoint.z);
-      const XV3 nrm = exactNormal();
-      gx = nrm * (X - L0);
-      gp = nrm * (P - L0);
+      const XP3 a = toRational(planeVertices[0]);
+      const XV3 nrm = CGAL::cross_product(toRational(planeVertices[1]) - a, toRational(planeVertices[2]) - a);
+      gx = nrm * (X - a);
+      gp = nrm * (P - a);
     }
     const EFT t = gx / (gx - gp);
-    return XP2(X[au] + t * (P[au] - X[au]), X[av] + t * (P[av] - X[av]));
+    return turn(X[au] + t * (P[au] - X[au]), X[av] + t * (P[av] - X[av]));
   }
 
-  /// The same in interval arithmetic (valid enclosure; wide when the depth is near 0).
   AT approx(const Vec3& p) const {
     CGAL::Protect_FPU_rounding<true> guard;
     Interval gx, gp;
@@ -205,35 +249,32 @@ struct Projector {
       gx = Interval(x[ax]) - axisValue;
       gp = Interval(p[ax]) - axisValue;
     } else {
-      // Normal by interval arithmetic from the double vertices' differences (as exactNormal)
-      const Interval n0 = nx(), n1 = ny(), n2 = nz();
-      gx = n0 * (Interval(x.x) - planePoint.x) + n1 * (Interval(x.y) - planePoint.y) + n2 * (Interval(x.z) - planePoint.z);
-      gp = n0 * (Interval(p.x) - planePoint.x) + n1 * (Interval(p.y) - planePoint.y) + n2 * (Interval(p.z) - planePoint.z);
+      const Vec3& a = planeVertices[0];
+      const Vec3& b = planeVertices[1];
+      const Vec3& c = planeVertices[2];
+      Interval nrm[3];
+      for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        nrm[i] = (Interval(b[j]) - a[j]) * (Interval(c[k]) - a[k]) - (Interval(b[k]) - a[k]) * (Interval(c[j]) - a[j]);
+      }
+      gx = nrm[0] * (Interval(x.x) - a.x) + nrm[1] * (Interval(x.y) - a.y) + nrm[2] * (Interval(x.z) - a.z);
+      gp = nrm[0] * (Interval(p.x) - a.x) + nrm[1] * (Interval(p.y) - a.y) + nrm[2] * (Interval(p.z) - a.z);
     }
     const Interval t = gx / (gx - gp);
-    return AT(Interval(x[au]) + t * (Interval(p[au]) - x[au]), Interval(x[av]) + t * (Interval(p[av]) - x[av]));
+    return turn(Interval(x[au]) + t * (Interval(p[au]) - x[au]), Interval(x[av]) + t * (Interval(p[av]) - x[av]));
   }
 
-  // The exact plane normal from the three defining vertices (stored as their differences' inputs)
-  std::array<Vec3, 3> planeVertices;
-  XV3 exactNormal() const {
-    const XP3 a(planeVertices[0].x, planeVertices[0].y, planeVertices[0].z);
-    const XP3 b(planeVertices[1].x, planeVertices[1].y, planeVertices[1].z);
-    const XP3 c(planeVertices[2].x, planeVertices[2].y, planeVertices[2].z);
-    const XV3 nrm = CGAL::cross_product(b - a, c - a);
-    return normalFlipped ? -nrm : nrm;
+  /// The frame turn (u, v) → (u − k v, k u + v), exactly and in intervals.
+  static XP2 turn(const EFT& u, const EFT& v) {
+    const EFT k = kFrameTurn;
+    return XP2(u - k * v, k * u + v);
   }
-  Interval component(int i) const {
-    const Vec3& a = planeVertices[0];
-    const Vec3& b = planeVertices[1];
-    const Vec3& c = planeVertices[2];
-    const int j = (i + 1) % 3, k = (i + 2) % 3;
-    const Interval v = (Interval(b[j]) - a[j]) * (Interval(c[k]) - a[k]) - (Interval(b[k]) - a[k]) * (Interval(c[j]) - a[j]);
-    return normalFlipped ? -v : v;
+  static AT turn(const Interval& u, const Interval& v) { return AT(u - kFrameTurn * v, kFrameTurn * u + v); }
+  /// Inverse of the turn, in double: (u, v) from turned (a, b).
+  static std::pair<double, double> unturn(double a, double b) {
+    const double k = kFrameTurn, s = 1 + k * k;
+    return {(a + k * b) / s, (b - k * a) / s};
   }
-  Interval nx() const { return component(0); }
-  Interval ny() const { return component(1); }
-  Interval nz() const { return component(2); }
 };
 
 /// An Epeck point whose exact value is computed only when a predicate cannot decide from its interval
@@ -294,6 +335,35 @@ void clipExact(std::vector<ExactVertex>& loop, const Value& value, const Feature
   }
   if (out.size() < 3) out.clear();
   loop.swap(out);
+}
+
+/// The part of the counter-clockwise loop `c` to the left of (or on) every edge of the counter-clockwise
+/// convex polygon `p` (Sutherland–Hodgman with filtered predicates and lazy crossing points). Empty when
+/// fewer than 3 vertices remain.
+std::vector<EP2> clipConvex(std::vector<EP2> c, const Polygon2& p) {
+  std::vector<EP2> out;
+  std::vector<CGAL::Orientation> side;
+  const size_t m = p.size();
+  for (size_t e = 0; e < m && c.size() >= 3; ++e) {
+    const EP2& a = p[e];
+    const EP2& b = p[(e + 1) % m];
+    const size_t n = c.size();
+    side.resize(n);
+    for (size_t i = 0; i < n; ++i) side[i] = CGAL::orientation(a, b, c[i]);
+    out.clear();
+    for (size_t i = 0; i < n; ++i) {
+      const size_t j = (i + 1) % n;
+      if (side[i] != CGAL::RIGHT_TURN) out.push_back(c[i]);
+      if ((side[i] == CGAL::LEFT_TURN && side[j] == CGAL::RIGHT_TURN) ||
+          (side[i] == CGAL::RIGHT_TURN && side[j] == CGAL::LEFT_TURN)) {
+        const auto hit = CGAL::intersection(K::Line_2(a, b), K::Line_2(c[i], c[j]));
+        out.push_back(boost::get<EP2>(*hit));
+      }
+    }
+    c.swap(out);
+  }
+  if (c.size() < 3) c.clear();
+  return c;
 }
 
 /// The loop's vertices with exact duplicates removed (the zero-length edge's feature is dropped).
@@ -808,12 +878,15 @@ struct ExactVisibility::Impl {
     projector.axisValue = d.light[0][ax];
     projector.x = x;
     projector.planeVertices = {d.light[d.planeVertices[0]], d.light[d.planeVertices[1]], d.light[d.planeVertices[2]]};
-    projector.planePoint = projector.planeVertices[0];
-    projector.normalFlipped =
-        dot(cross(projector.planeVertices[1] - projector.planeVertices[0], projector.planeVertices[2] - projector.planeVertices[0]),
-            d.normal) < 0;
-    const XP3 L0 = toRational(projector.planePoint);
-    const XV3 planeNormal = d.axisAligned ? XV3(0, 0, 0) : projector.exactNormal();
+    const XP3 L0 = toRational(projector.planeVertices[0]);
+    XV3 planeNormal(0, 0, 0);
+    if (!d.axisAligned) {
+      planeNormal = CGAL::cross_product(toRational(projector.planeVertices[1]) - L0,
+                                        toRational(projector.planeVertices[2]) - L0);
+      const Vec3 approx = cross(projector.planeVertices[1] - projector.planeVertices[0],
+                                projector.planeVertices[2] - projector.planeVertices[0]);
+      if (dot(approx, d.normal) < 0) planeNormal = -planeNormal;
+    }
     const bool axisUp = d.normal[ax] > 0;
     const EFT axisValue = d.light[0][ax];
     auto g = [&](const XP3& p) -> EFT {
@@ -830,10 +903,10 @@ struct ExactVisibility::Impl {
       const EFT depth = gx - g(p);
       if (CGAL::sign(depth) == CGAL::ZERO) return std::nullopt;
       const EFT t = gx / depth;
-      return XP2(X[au] + t * (p[au] - X[au]), X[av] + t * (p[av] - X[av]));
+      return Projector::turn(X[au] + t * (p[au] - X[au]), X[av] + t * (p[av] - X[av]));
     };
     auto to2d = [&](const XP3& p) -> XP2 {
-      if (d.exactlyPlanar) return XP2(p[au], p[av]);
+      if (d.exactlyPlanar) return Projector::turn(p[au], p[av]);
       return *project(p);
     };
 
@@ -894,6 +967,7 @@ struct ExactVisibility::Impl {
 
     // Clip each survivor to the enlarged cone and the light's plane exactly, then project it
     std::vector<Polygon2> pieces;
+    std::vector<char> pieceConvex;  // per piece: convex (counter-clockwise)
     std::vector<PointFeature> points;
     std::vector<LineFeature> lines;
     for (const Vertex2& v : s2) {
@@ -925,11 +999,8 @@ struct ExactVisibility::Impl {
       const ClosedGroup& grp = groups[gi];
       for (int p : grp.polygons)
         if (p == receiver) return false;
-      static std::atomic<long> f1{0}, f2{0}, f3{0}, f4{0};
-      struct Pr2 { std::atomic<long>*a,*b,*c,*d; ~Pr2(){ fprintf(stderr,"recv %ld inside %ld ident %ld edge %ld\n", a->load(), b->load(), c->load(), d->load()); } };
-      static Pr2 pr2{&f1,&f2,&f3,&f4};
       for (const Vec3& w : grp.vertices)
-        if (!insideAll(w)) { ++f2; return false; }
+        if (!insideAll(w)) return false;
       std::vector<EP2> proj, hull;
       for (size_t k = 0; k < grp.vertices.size(); ++k) proj.push_back(projectedVertex(grp.vertexLabel[k], grp.vertices[k]));
       CGAL::convex_hull_2(proj.begin(), proj.end(), std::back_inserter(hull), K());
@@ -941,16 +1012,17 @@ struct ExactVisibility::Impl {
         int id = -1;
         for (size_t k = 0; k < proj.size() && id < 0; ++k)
           if (h.identical(proj[k])) id = static_cast<int>(k);
-        if (id < 0) { ++f3; return false; }
+        if (id < 0) return false;
         ids.push_back(id);
       }
       std::vector<Feature> edgeOf;
       for (size_t k = 0; k < ids.size(); ++k) {
         const auto it = grp.edges.find(std::minmax(ids[k], ids[(k + 1) % ids.size()]));
-        if (it == grp.edges.end()) { ++f4; return false; }
+        if (it == grp.edges.end()) return false;
         edgeOf.push_back(it->second);
       }
       pieces.emplace_back(hull.begin(), hull.end());
+      pieceConvex.push_back(1);
       if (wantLabels) {
         for (size_t k = 0; k < hull.size(); ++k) {
           points.push_back({hull[k], grp.vertexLabel[ids[k]]});
@@ -963,21 +1035,17 @@ struct ExactVisibility::Impl {
 
     std::vector<ExactVertex> loop;
     std::vector<Vertex2> q;
-    static std::atomic<long> nSurv{0}, nClosed{0}, nConvexGroup{0}, nHull{0}, nHullFail{0};
-    struct Pr { std::atomic<long>*a,*b,*c,*d,*e; ~Pr(){ fprintf(stderr,"surv %ld closed %ld convexgrp %ld hull %ld hullfail %ld\n", a->load(), b->load(), c->load(), d->load(), e->load()); } };
-    static Pr pr{&nSurv,&nClosed,&nConvexGroup,&nHull,&nHullFail};
     for (int ci : survivors) {
       const Candidate& c = d.candidates[ci];
-      ++nSurv; if (closedGroup[c.polygon] >= 0) ++nClosed; if (c.group >= 0) ++nConvexGroup;
       const Vec3* v = d.vertices.data() + c.first;
       if (c.group >= 0) {
         if (std::find(hullGroups.begin(), hullGroups.end(), c.group) != hullGroups.end()) continue;
         if (std::find(faceGroups.begin(), faceGroups.end(), c.group) == faceGroups.end()) {
-          if (hullPiece(c.group)) { ++nHull;
+          if (hullPiece(c.group)) {
             hullGroups.push_back(c.group);
             continue;
           }
-          faceGroups.push_back(c.group); ++nHullFail;
+          faceGroups.push_back(c.group);
         }
       }
       // Planes the polygon is wholly inside of (by the margin, in double) need no exact clip
@@ -1031,6 +1099,7 @@ struct ExactVisibility::Impl {
       if (right == pts.size()) std::reverse(pts.begin(), pts.end());
       if (left == pts.size() || right == pts.size()) {
         pieces.emplace_back(pts.begin(), pts.end());
+        pieceConvex.push_back(1);
       } else {
         // Not convex: a non-planar polygon seen nearly edge-on. Decide exactly; a self-intersecting
         // projection is replaced by its fan triangles, each simple
@@ -1042,6 +1111,7 @@ struct ExactVisibility::Impl {
         if (area == CGAL::NEGATIVE) std::reverse(xs.begin(), xs.end());
         if (CGAL::is_simple_2(xs.begin(), xs.end(), EK())) {
           pieces.emplace_back(pts.begin(), pts.end());
+          pieceConvex.push_back(0);
         } else {
           for (size_t k = 1; k + 1 < pts.size(); ++k) {
             std::array<EP2, 3> tri{pts[0], pts[k], pts[k + 1]};
@@ -1049,6 +1119,7 @@ struct ExactVisibility::Impl {
             if (o == CGAL::COLLINEAR) continue;
             if (o == CGAL::CLOCKWISE) std::swap(tri[1], tri[2]);
             pieces.emplace_back(tri.begin(), tri.end());
+            pieceConvex.push_back(1);
           }
         }
       }
@@ -1062,6 +1133,44 @@ struct ExactVisibility::Impl {
           lines.push_back({seg, q[k].edge, seg.bbox()});
         }
       }
+    }
+    std::vector<EP2> sPts;
+    for (const Vertex2& v : s2) sPts.push_back(v.p);
+    if (CGAL::orientation_2(sPts.begin(), sPts.end(), K()) == CGAL::CLOCKWISE) std::reverse(sPts.begin(), sPts.end());
+    // Pieces whose bounding box misses S''s do not matter; a convex piece containing S' hides it all
+    {
+      CGAL::Bbox_2 sBox = sPts[0].bbox();
+      for (const EP2& p : sPts) sBox += p.bbox();
+      size_t kept = 0;
+      for (size_t k = 0; k < pieces.size(); ++k) {
+        if (!overlaps(pieces[k].bbox(), sBox)) continue;
+        if (pieceConvex[k]) {
+          bool covers = true;
+          const size_t m = pieces[k].size();
+          for (size_t e = 0; e < m && covers; ++e)
+            for (const EP2& p : sPts)
+              if (CGAL::orientation(pieces[k][e], pieces[k][(e + 1) % m], p) == CGAL::RIGHT_TURN) {
+                covers = false;
+                break;
+              }
+          if (covers) {
+            // Umbra, decided exactly
+            const double frontArea = result.frontArea, unoccluded = result.unoccludedFormFactor;
+            const int count = result.exactOccluders;
+            result = VisibleSource{};
+            result.frontArea = frontArea;
+            result.unoccludedFormFactor = unoccluded;
+            result.exactOccluders = count + 1;
+            result.path = VisibilityPath::kExact;
+            return result;
+          }
+        }
+        pieces[kept] = std::move(pieces[k]);
+        pieceConvex[kept] = pieceConvex[k];
+        ++kept;
+      }
+      pieces.resize(kept);
+      pieceConvex.resize(kept);
     }
     result.exactOccluders = static_cast<int>(pieces.size());
 
@@ -1077,26 +1186,35 @@ struct ExactVisibility::Impl {
       return result;
     }
 
-    // V = S' \ ∪ pieces (the pieces reach beyond S': only their part inside S' matters)
-    PolygonSet2 occluded;
-    occluded.join(pieces.begin(), pieces.end());
-    Polygon2 sPoly;
-    for (const Vertex2& v : s2) sPoly.push_back(v.p);
-    if (sPoly.orientation() == CGAL::CLOCKWISE) sPoly.reverse_orientation();
-    PolygonSet2 visible(sPoly);
-    visible.difference(occluded);
-    std::vector<PolygonWithHoles2> parts;
-    visible.polygons_with_holes(std::back_inserter(parts));
-
     // 2D → 3D on the light's plane, in double from the exact 2D point
     auto lift = [&](const EP2& p) {
       Vec3 out;
-      out[au] = CGAL::to_double(p.x());
-      out[av] = CGAL::to_double(p.y());
+      std::tie(out[au], out[av]) = Projector::unturn(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
       out[ax] = d.axisAligned ? d.light[0][ax]
                               : (d.offset - d.normal[au] * out[au] - d.normal[av] * out[av]) / d.normal[ax];
       return out;
     };
+    if (!wantLoops && pieces.size() == 1 && pieceConvex[0]) {
+      // Numbers only, one convex piece: F(V) = F(S') − F(S' ∩ P), no arrangement
+      std::vector<Vec3> inter;
+      for (const EP2& p : clipConvex(sPts, pieces[0])) inter.push_back(lift(p));
+      if (d.flip) std::reverse(inter.begin(), inter.end());
+      const double fHidden = inter.empty() ? 0.0 : pointPolygonFormFactor(x, n, inter);
+      const double aHidden = inter.empty() ? 0.0 : signedArea(inter, d.normal);
+      result.formFactor = std::clamp(result.unoccludedFormFactor - fHidden, 0.0, result.unoccludedFormFactor);
+      result.visibleArea = std::clamp(result.frontArea - aHidden, 0.0, result.frontArea);
+      result.visibleFraction = result.visibleArea / result.frontArea;
+      return result;
+    }
+
+    // V = S' \ ∪ pieces (the pieces reach beyond S': only their part inside S' matters)
+    PolygonSet2 occluded;
+    occluded.join(pieces.begin(), pieces.end());
+    PolygonSet2 visible(Polygon2(sPts.begin(), sPts.end()));
+    visible.difference(occluded);
+    std::vector<PolygonWithHoles2> parts;
+    visible.polygons_with_holes(std::back_inserter(parts));
+
     auto makeLoop = [&](const Polygon2& boundary) {
       // Numbers only: the loop's vertices as they come (collinear ones change nothing)
       std::vector<EP2> pts(boundary.vertices_begin(), boundary.vertices_end());

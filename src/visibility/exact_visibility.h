@@ -34,23 +34,34 @@ struct ExactVisibilityStats {
 /// with the light, and polygons wholly behind the light's plane or outside the shaft.
 ///
 /// Algorithm per query (visibleSource):
-///  1. S' = the light clipped to n·(y − x) ≥ 0 (double; exact when the light straddles the plane).
+///  1. S' = the light clipped to n·(y − x) ≥ 0 (double; exactly when the light straddles the plane).
+///     x on or behind the light's plane, or S' empty: kNone, all zero.
 ///  2. Shaft cull (double, conservative: planes pushed outward by a margin far above rounding): each
-///     candidate polygon is clipped against the shaft's side planes and the light's plane. None left:
-///     V = S' (fast path, no CGAL). A closed, outward-oriented polygon group (a box) with the light
-///     outside its bounding box contributes only its faces that x is behind (the last surface a segment
-///     leaving the solid crosses is such a face), halving the work on closed objects.
-///  3. Umbra test (double, conservative): one convex occluder whose projection contains S' → V = ∅.
-///  4. Exact: each survivor is clipped to the shaft (Epeck, exact planes through x and the light's
-///     edges), centrally projected onto the light's exact plane in 2D (dropping the coordinate of the
-///     normal's largest component), unioned (Polygon_set_2 aggregated join) and subtracted from S'.
-///  5. Labels: each output vertex equal to a source / projected occluder vertex is that point; otherwise
-///     the projected segments through it are found with exact predicates (VertexLabel's rule in
-///     degenerate cases).
+///     candidate polygon is clipped against the planes through x and the edges of S' and the light's
+///     plane. None left: V = S' (kUnoccluded, no CGAL). A closed, outward-oriented polygon group (a box)
+///     with the light outside its bounding box contributes only the faces that x is behind (the last
+///     surface a segment leaving the solid crosses is such a face).
+///  3. Umbra test (double, conservative): one convex occluder whose projection contains S' → V = ∅
+///     (kUmbra, no CGAL).
+///  4. Exact (kExact): each survivor is clipped exactly to the cone from x over the light enlarged 20×
+///     and to the light's plane (only where a double test cannot show it wholly inside), centrally
+///     projected onto the light's exact plane in 2D (the coordinate of the normal's largest component
+///     dropped, then an exact rational turn of the frame so that axis-parallel edges do not produce
+///     equal coordinates). A convex closed group wholly inside that cone becomes one piece, the convex
+///     hull of its projected vertices. Then V = S' \ ∪ pieces with CGAL Polygon_set_2 (Epeck); a convex
+///     piece containing S' gives V = ∅ and, for numbers only, a single convex piece P gives
+///     F(V) = F(S') − F(S' ∩ P) without an arrangement.
+///  5. Labels: an output vertex equal to a source vertex or a projected occluder vertex is that point;
+///     otherwise the projected segments through it are found with exact predicates (VertexLabel's rule
+///     in degenerate cases). Hull pieces carry the labels of the solid's vertices and edges.
 /// Exactness assumes planar polygons are exactly planar; for a light whose vertices are not exactly
 /// coplanar, its plane is the one through its three best-spread vertices and the others are projected
 /// onto it from x. An occluder vertex exactly at x (x on an occluder's boundary) is dropped from that
 /// occluder's loop (its projection is undefined; for a planar occluder the projection has zero area).
+///
+/// Cost (Release, one thread, shipped rooms, random floor points): ~2–5 µs on the fast paths, 0.2 ms
+/// (desk_chair, ~3 pieces) to 0.6 ms (books, ~6 pieces) on the exact path, two thirds of it in the
+/// Boolean operations; 20–45 µs per call on average (73–95% of floor points take a fast path).
 ///
 /// Thread-safe: all exact objects are local to a call. Per-light data (candidate occluders, planes) are
 /// built at construction for Scene::lights; other polygons used as `light` are accepted, with an O(scene)
@@ -65,8 +76,8 @@ class ExactVisibility : public SourceVisibility {
   ExactVisibility& operator=(const ExactVisibility&) = delete;
 
   /// V(x) for the light polygon `light` seen from x with unit normal n on polygon `receiver` (-1: none).
-  /// Loops and labels as `detail` asks (labels by default). Cost: ~1–3 µs on the fast paths; on the exact
-  /// path roughly 0.1–0.5 ms per surviving occluder piece (docs in the benchmark report).
+  /// Loops and labels as `detail` asks (labels by default; kLabels costs ~15% more than kNumbers on the
+  /// exact path, nothing on the fast paths).
   VisibleSource visibleSource(const Vec3& x, const Vec3& n, int receiver, int light,
                               VisibleSourceDetail detail = VisibleSourceDetail::kLabels) const;
 
