@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/rng.h"
+#include "dm/built_dm.h"
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
 #include "geometry/polygon.h"
@@ -17,17 +18,6 @@
 namespace penumbra {
 namespace {
 
-struct Built {
-  Scene scene;
-  std::unique_ptr<RayCaster> caster;
-  std::unique_ptr<ExactVisibility> oracle;
-  std::unique_ptr<DiscontinuityMesh> dm;
-  void build() {
-    caster = std::make_unique<RayCaster>(scene);
-    oracle = std::make_unique<ExactVisibility>(scene, *caster);
-    dm = std::make_unique<DiscontinuityMesh>(scene, *oracle);
-  }
-};
 
 Built shipped(const std::string& name) {
   Built b;

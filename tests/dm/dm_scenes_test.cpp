@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "dm/built_dm.h"
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
 #include "raycast/ray_caster.h"
@@ -13,19 +14,11 @@
 namespace penumbra {
 namespace {
 
-struct Built {
-  Scene scene;
-  std::unique_ptr<RayCaster> caster;
-  std::unique_ptr<ExactVisibility> oracle;
-  std::unique_ptr<DiscontinuityMesh> dm;
-};
 
 std::unique_ptr<Built> build(const std::string& name) {
   auto b = std::make_unique<Built>();
   b->scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
-  b->caster = std::make_unique<RayCaster>(b->scene);
-  b->oracle = std::make_unique<ExactVisibility>(b->scene, *b->caster);
-  b->dm = std::make_unique<DiscontinuityMesh>(b->scene, *b->oracle);
+  b->build();
   return b;
 }
 
