@@ -29,7 +29,7 @@ double cross2(const std::array<double, 2>& a, const std::array<double, 2>& b, co
 
 }  // namespace
 
-Mesh Mesh::fromScene(const Scene& scene, double minArea) {
+Mesh Mesh::fromScene(const Scene& scene, double minArea, bool fanPolygons) {
   Mesh mesh;
   mesh.m_scene = &scene;
   mesh.m_minArea = minArea;
@@ -51,7 +51,7 @@ Mesh Mesh::fromScene(const Scene& scene, double minArea) {
     mesh.m_roots.push_back(mesh.addElement(e));
     // Polygons with more than 4 vertices are split into their triangle fan at once, so every leaf has
     // corners to interpolate over.
-    if (e.shape == ElementShape::Polygon) mesh.subdivide(mesh.m_roots.back());
+    if (e.shape == ElementShape::Polygon && fanPolygons) mesh.subdivide(mesh.m_roots.back());
   }
   return mesh;
 }
@@ -122,16 +122,11 @@ bool Mesh::canSubdivide(int e) const {
   return el.area >= 4 * m_minArea;
 }
 
-int Mesh::subdivide(int e) {
-  if (m_elements[e].childCount > 0) return m_elements[e].firstChild;
-  PENUMBRA_CHECK(m_elements[e].shape != ElementShape::Cluster, "a cluster without children cannot be split");
-  const Element parent = m_elements[e];
+std::vector<Element> Mesh::regularChildren(const Element& parent) {
   std::vector<Element> kids;
   auto child = [&](std::initializer_list<int> corners) {
     Element c;
     c.polygon = parent.polygon;
-    c.parent = e;
-    c.depth = parent.depth + 1;
     c.cornerCount = static_cast<uint8_t>(corners.size());
     c.shape = corners.size() == 3 ? ElementShape::Triangle : ElementShape::Quad;
     int k = 0;
@@ -157,6 +152,7 @@ int Mesh::subdivide(int e) {
     child({m20, m12, c[2]});
     child({m01, m12, m20});
   } else {
+    PENUMBRA_CHECK(parent.shape == ElementShape::Polygon, "a cluster has no regular split");
     const Polygon& poly = m_scene->polygons[parent.polygon];
     const int n = static_cast<int>(poly.vertices.size());
     std::vector<int> ring(n);
@@ -164,11 +160,32 @@ int Mesh::subdivide(int e) {
     int centre = addVertex(parent.centroid);
     for (int k = 0; k < n; ++k) child({centre, ring[k], ring[(k + 1) % n]});
   }
+  return kids;
+}
+
+int Mesh::attachChildren(int e, std::vector<Element> kids) {
+  PENUMBRA_CHECK(m_elements[e].childCount == 0, "attachChildren: the element already has children");
+  PENUMBRA_CHECK(!kids.empty(), "attachChildren: no children");
   const int first = static_cast<int>(m_elements.size());
-  for (const Element& k : kids) m_elements.push_back(k);
+  const Element parent = m_elements[e];
+  for (Element& k : kids) {
+    k.parent = e;
+    k.depth = parent.depth + 1;
+    k.polygon = parent.polygon;
+    k.firstChild = -1;
+    k.childCount = 0;
+    m_elements.push_back(k);
+  }
   m_elements[e].firstChild = first;
   m_elements[e].childCount = static_cast<int>(kids.size());
   return first;
+}
+
+int Mesh::subdivide(int e) {
+  if (m_elements[e].childCount > 0) return m_elements[e].firstChild;
+  PENUMBRA_CHECK(m_elements[e].shape != ElementShape::Cluster, "a cluster without children cannot be split");
+  const Element parent = m_elements[e];
+  return attachChildren(e, regularChildren(parent));
 }
 
 std::vector<Vec3> Mesh::cornerPositions(int e) const {
@@ -306,66 +323,207 @@ int Mesh::cornerWeights(int e, const Vec3& p, std::array<double, 4>& w) const {
   return 4;
 }
 
-std::vector<std::vector<int>> Mesh::leafNeighbours() const {
-  auto key = [](int a, int b) { return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b); };
-  // Directed leaf edges, and the edge each midpoint vertex splits.
-  std::unordered_map<uint64_t, int> edgeOwner;
-  for (int e = 0; e < elementCount(); ++e) {
-    const Element& el = m_elements[e];
-    if (!el.isLeaf()) continue;
-    for (int k = 0; k < el.cornerCount; ++k) edgeOwner[key(el.corners[k], el.corners[(k + 1) % el.cornerCount])] = e;
-  }
-  std::unordered_map<int, std::pair<int, int>> splitEdge;
-  for (const auto& [k, m] : m_midpoints) splitEdge[m] = {static_cast<int>(k >> 32), static_cast<int>(k & 0xffffffffu)};
-
-  std::vector<std::vector<int>> out(elementCount());
-  // Finer or equal neighbours across directed edge a→b: the reverse edge, or the reverses of its halves.
-  auto down = [&](auto&& self, int a, int b, std::vector<int>& found) -> bool {
-    auto it = edgeOwner.find(key(b, a));
-    if (it != edgeOwner.end()) {
-      found.push_back(it->second);
-      return true;
-    }
-    const int m = findMidpoint(a, b);
-    if (m < 0) return false;
-    const bool l = self(self, a, m, found);
-    const bool r = self(self, m, b, found);
-    return l || r;
+std::vector<EdgeMatch> Mesh::matchLeafEdges() const {
+  // Per polygon: the leaves' directed edges in the polygon's 2D frame, bucketed in a uniform grid over
+  // their bounding boxes; candidate pairs in a shared cell are tested for collinear opposite overlap.
+  std::vector<std::vector<int>> leavesOf(m_roots.size());
+  for (int e = 0; e < elementCount(); ++e)
+    if (m_elements[e].isLeaf() && m_elements[e].cornerCount >= 3) leavesOf[m_elements[e].polygon].push_back(e);
+  std::vector<EdgeMatch> out;
+  struct Edge {
+    std::array<double, 2> a, b;
+    int leaf, k;
   };
-  // Coarser neighbour: the directed edge u→w that a→b is half of, climbing until one owns its reverse.
-  auto up = [&](auto&& self, int a, int b, std::vector<int>& found) -> void {
-    int u = -1, w = -1;
-    if (auto it = splitEdge.find(a); it != splitEdge.end()) {
-      const auto [x, y] = it->second;
-      if (b == y) u = x, w = y;
-      else if (b == x) u = y, w = x;
-    }
-    if (u < 0)
-      if (auto it = splitEdge.find(b); it != splitEdge.end()) {
-        const auto [x, y] = it->second;
-        if (a == x) u = x, w = y;
-        else if (a == y) u = y, w = x;
+  for (size_t poly = 0; poly < leavesOf.size(); ++poly) {
+    const std::vector<int>& ls = leavesOf[poly];
+    if (ls.size() < 2) continue;
+    const PlaneFrame frame(m_scene->polygons[poly].normal);
+    std::vector<Edge> edges;
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (int e : ls) {
+      const Element& el = m_elements[e];
+      for (int k = 0; k < el.cornerCount; ++k) {
+        Edge ed{frame(m_vertices[el.corners[k]]), frame(m_vertices[el.corners[(k + 1) % el.cornerCount]]), e, k};
+        for (int d = 0; d < 2; ++d) {
+          lo[d] = std::min({lo[d], ed.a[d], ed.b[d]});
+          hi[d] = std::max({hi[d], ed.a[d], ed.b[d]});
+        }
+        edges.push_back(ed);
       }
-    if (u < 0) return;
-    auto owner = edgeOwner.find(key(w, u));
-    if (owner != edgeOwner.end()) {
-      found.push_back(owner->second);
-      return;
     }
-    self(self, u, w, found);
-  };
-  for (int e = 0; e < elementCount(); ++e) {
-    const Element& el = m_elements[e];
-    if (!el.isLeaf()) continue;
-    std::vector<int>& found = out[e];
-    for (int k = 0; k < el.cornerCount; ++k) {
-      const int a = el.corners[k], b = el.corners[(k + 1) % el.cornerCount];
-      if (!down(down, a, b, found)) up(up, a, b, found);
+    const double extent = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+    const double tol = 1e-10 * extent;
+    // Grid of about one cell per leaf.
+    const int side = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(ls.size()))), 1, 1024);
+    const double cw = std::max((hi[0] - lo[0]) / side, tol), ch = std::max((hi[1] - lo[1]) / side, tol);
+    std::vector<std::vector<int>> grid(static_cast<size_t>(side) * side);
+    auto cellRange = [&](const Edge& ed, int& x0, int& x1, int& y0, int& y1) {
+      x0 = std::clamp(static_cast<int>((std::min(ed.a[0], ed.b[0]) - tol - lo[0]) / cw), 0, side - 1);
+      x1 = std::clamp(static_cast<int>((std::max(ed.a[0], ed.b[0]) + tol - lo[0]) / cw), 0, side - 1);
+      y0 = std::clamp(static_cast<int>((std::min(ed.a[1], ed.b[1]) - tol - lo[1]) / ch), 0, side - 1);
+      y1 = std::clamp(static_cast<int>((std::max(ed.a[1], ed.b[1]) + tol - lo[1]) / ch), 0, side - 1);
+    };
+    for (size_t i = 0; i < edges.size(); ++i) {
+      int x0, x1, y0, y1;
+      cellRange(edges[i], x0, x1, y0, y1);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) grid[static_cast<size_t>(y) * side + x].push_back(static_cast<int>(i));
     }
-    std::sort(found.begin(), found.end());
-    found.erase(std::unique(found.begin(), found.end()), found.end());
+    // Distance of q from the line of e (signed), and the parameter of q along e in length units.
+    auto offLine = [](const Edge& e, const std::array<double, 2>& q, double len) {
+      return ((e.b[0] - e.a[0]) * (q[1] - e.a[1]) - (e.b[1] - e.a[1]) * (q[0] - e.a[0])) / len;
+    };
+    auto along = [](const Edge& e, const std::array<double, 2>& q, double len) {
+      return ((e.b[0] - e.a[0]) * (q[0] - e.a[0]) + (e.b[1] - e.a[1]) * (q[1] - e.a[1])) / len;
+    };
+    std::vector<int> seen;
+    for (size_t i = 0; i < edges.size(); ++i) {
+      const Edge& e = edges[i];
+      const double len = std::hypot(e.b[0] - e.a[0], e.b[1] - e.a[1]);
+      if (len <= tol) continue;
+      int x0, x1, y0, y1;
+      cellRange(e, x0, x1, y0, y1);
+      seen.clear();
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x)
+          for (int j : grid[static_cast<size_t>(y) * side + x])
+            if (static_cast<size_t>(j) > i) seen.push_back(j);
+      std::sort(seen.begin(), seen.end());
+      seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+      for (int j : seen) {
+        const Edge& f = edges[j];
+        if (f.leaf == e.leaf) continue;
+        const double flen = std::hypot(f.b[0] - f.a[0], f.b[1] - f.a[1]);
+        if (flen <= tol) continue;
+        if ((e.b[0] - e.a[0]) * (f.b[0] - f.a[0]) + (e.b[1] - e.a[1]) * (f.b[1] - f.a[1]) >= 0) continue;
+        if (std::fabs(offLine(e, f.a, len)) > tol || std::fabs(offLine(e, f.b, len)) > tol) continue;
+        if (std::fabs(offLine(f, e.a, flen)) > tol || std::fabs(offLine(f, e.b, flen)) > tol) continue;
+        const double s0 = along(e, f.a, len), s1 = along(e, f.b, len);
+        const double overlap = std::min(len, std::max(s0, s1)) - std::max(0.0, std::min(s0, s1));
+        if (overlap <= tol) continue;
+        out.push_back({e.leaf, e.k, f.leaf, f.k});
+      }
+    }
   }
   return out;
+}
+
+std::vector<std::vector<int>> Mesh::leafNeighbours() const {
+  std::vector<std::vector<int>> out(elementCount());
+  for (const EdgeMatch& m : matchLeafEdges()) {
+    out[m.leafA].push_back(m.leafB);
+    out[m.leafB].push_back(m.leafA);
+  }
+  for (auto& n : out) {
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+  }
+  return out;
+}
+
+const LeafBoundaries& Mesh::leafBoundaries() const {
+  std::lock_guard<std::mutex> lock(m_boundaryCache.mutex);
+  if (m_boundaryCache.elementCount == elementCount()) return m_boundaryCache.boundaries;
+  // T-vertices: the end points of a matched edge lying strictly inside the other edge.
+  const int n = elementCount();
+  std::vector<std::vector<std::pair<double, int>>> inside;  // per (leaf, edge) slot: (parameter, vertex)
+  std::vector<int> slot(n + 1, 0);
+  for (int e = 0; e < n; ++e) slot[e + 1] = slot[e] + (m_elements[e].isLeaf() ? m_elements[e].cornerCount : 0);
+  inside.resize(slot[n]);
+  auto addInside = [&](int leaf, int k, int v) {
+    const Element& el = m_elements[leaf];
+    const int a = el.corners[k], b = el.corners[(k + 1) % el.cornerCount];
+    if (v == a || v == b) return;
+    const Vec3 d = m_vertices[b] - m_vertices[a];
+    const double len2 = dot(d, d);
+    const double t = dot(m_vertices[v] - m_vertices[a], d) / len2;
+    // Strictly inside, by more than the matching tolerance's order (a shared end point is not a T-vertex).
+    if (t <= 1e-9 || t >= 1 - 1e-9) return;
+    inside[slot[leaf] + k].emplace_back(t, v);
+  };
+  for (const EdgeMatch& m : matchLeafEdges()) {
+    const Element& A = m_elements[m.leafA];
+    const Element& B = m_elements[m.leafB];
+    addInside(m.leafA, m.edgeA, B.corners[m.edgeB]);
+    addInside(m.leafA, m.edgeA, B.corners[(m.edgeB + 1) % B.cornerCount]);
+    addInside(m.leafB, m.edgeB, A.corners[m.edgeA]);
+    addInside(m.leafB, m.edgeB, A.corners[(m.edgeA + 1) % A.cornerCount]);
+  }
+  LeafBoundaries& lb = m_boundaryCache.boundaries;
+  lb.offsets.assign(n + 1, 0);
+  lb.vertices.clear();
+  for (int e = 0; e < n; ++e) {
+    const Element& el = m_elements[e];
+    if (el.isLeaf())
+      for (int k = 0; k < el.cornerCount; ++k) {
+        lb.vertices.push_back(el.corners[k]);
+        auto& in = inside[slot[e] + k];
+        std::sort(in.begin(), in.end());
+        for (size_t i = 0; i < in.size(); ++i)
+          if (i == 0 || in[i].second != in[i - 1].second) lb.vertices.push_back(in[i].second);
+      }
+    lb.offsets[e + 1] = static_cast<int>(lb.vertices.size());
+  }
+  m_boundaryCache.elementCount = n;
+  return lb;
+}
+
+void Mesh::boundaryWeights(int e, const Vec3& p, std::vector<double>& w) const {
+  const Element& el = m_elements[e];
+  const std::span<const int> ring = leafBoundaries().of(e);
+  w.assign(ring.size(), 0.0);
+  if (ring.empty()) return;
+  if (static_cast<int>(ring.size()) == el.cornerCount) {
+    std::array<double, 4> cw;
+    cornerWeights(e, p, cw);
+    for (int k = 0; k < el.cornerCount; ++k) w[k] = cw[k];
+    return;
+  }
+  // Mean value coordinates (Floater 2003) in the polygon's 2D frame; on an edge piece (or a vertex),
+  // linear interpolation along it.
+  const PlaneFrame frame(m_scene->polygons[el.polygon].normal);
+  const auto q = frame(p);
+  const size_t m = ring.size();
+  std::vector<std::array<double, 2>> s(m);
+  std::vector<double> r(m);
+  double scale = 0;
+  for (size_t i = 0; i < m; ++i) {
+    const auto v = frame(m_vertices[ring[i]]);
+    s[i] = {v[0] - q[0], v[1] - q[1]};
+    r[i] = std::hypot(s[i][0], s[i][1]);
+    scale = std::max(scale, r[i]);
+  }
+  const double eps = 1e-12 * scale;
+  for (size_t i = 0; i < m; ++i) {
+    if (r[i] <= eps) {
+      w[i] = 1;
+      return;
+    }
+    const size_t j = (i + 1) % m;
+    const double cr = s[i][0] * s[j][1] - s[i][1] * s[j][0];
+    const double dt = s[i][0] * s[j][0] + s[i][1] * s[j][1];
+    const double len = std::hypot(s[j][0] - s[i][0], s[j][1] - s[i][1]);
+    if (std::fabs(cr) <= eps * len && dt < 0) {  // on the piece from i to j
+      const double t = r[i] / (r[i] + r[j]);
+      w[i] = 1 - t;
+      w[j] = t;
+      return;
+    }
+  }
+  // tan(α_i / 2) = (r_i r_j − s_i·s_j) / (s_i × s_j) for the angle α_i between s_i and s_{i+1}.
+  std::vector<double> tanHalf(m);
+  for (size_t i = 0; i < m; ++i) {
+    const size_t j = (i + 1) % m;
+    const double cr = s[i][0] * s[j][1] - s[i][1] * s[j][0];
+    const double dt = s[i][0] * s[j][0] + s[i][1] * s[j][1];
+    tanHalf[i] = (r[i] * r[j] - dt) / cr;
+  }
+  double sum = 0;
+  for (size_t i = 0; i < m; ++i) {
+    w[i] = (tanHalf[(i + m - 1) % m] + tanHalf[i]) / r[i];
+    sum += w[i];
+  }
+  for (double& x : w) x /= sum;
 }
 
 std::vector<int> Mesh::leaves() const {

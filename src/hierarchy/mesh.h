@@ -11,6 +11,7 @@
 /// their midpoints, triangles into 4 by their edge midpoints). Area weights are always A_child / A_parent.
 #include <array>
 #include <cstdint>
+#include <mutex>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -27,6 +28,15 @@ enum class ElementShape : uint8_t {
   Cluster,   ///< a group of pre-built children with no shape of its own (discontinuity-mesh clusters)
 };
 
+/// Where an element comes from (pictures, statistics, tests): the regular quadtree or triangle split, or the
+/// discontinuity-mesh hierarchy builder (hierarchy/dm_hierarchy.h).
+enum class ElementOrigin : uint8_t {
+  Regular,  ///< a root, or made by a regular split (quadtree, triangle into 4, polygon fan)
+  DmFace,   ///< an initial triangle lying in a penumbra or umbra face of the discontinuity mesh
+  Fill,     ///< an initial triangle of the lit region between quadtree leaves and the shadow boundary
+  Cluster,  ///< an internal node grouping initial triangles (bottom-up clustering)
+};
+
 struct Element {
   int polygon = -1;      ///< input polygon this element belongs to
   int parent = -1;       ///< -1 for roots
@@ -34,6 +44,7 @@ struct Element {
   int childCount = 0;
   int depth = 0;
   ElementShape shape = ElementShape::Quad;
+  ElementOrigin origin = ElementOrigin::Regular;
   uint8_t cornerCount = 0;
   std::array<int, 4> corners{-1, -1, -1, -1};  ///< vertex indices, counter-clockwise about the normal
   double area = 0;
@@ -42,12 +53,30 @@ struct Element {
   bool isLeaf() const { return childCount == 0; }
 };
 
+/// The boundary of every leaf as drawn and interpolated: its corners, counter-clockwise, with the
+/// T-vertices (corners of neighbouring leaves lying inside one of its edges) inserted in order. CSR
+/// storage indexed by element id (inner nodes have an empty range).
+struct LeafBoundaries {
+  std::vector<int> offsets;   ///< size elementCount + 1
+  std::vector<int> vertices;  ///< mesh vertex ids
+  std::span<const int> of(int e) const {
+    return {vertices.data() + offsets[e], static_cast<size_t>(offsets[e + 1] - offsets[e])};
+  }
+};
+
+/// Two leaf edges of one polygon that share a piece of positive length (opposite directions).
+struct EdgeMatch {
+  int leafA = -1, edgeA = -1;  ///< edge k of a leaf runs from corner k to corner k+1
+  int leafB = -1, edgeB = -1;
+};
+
 class Mesh {
  public:
   /// One root per scene polygon: quads and triangles as they are, larger convex polygons as a Polygon
-  /// element whose first subdivision is a fan of triangles around the centroid. `minArea` is A_ε (see
-  /// canSubdivide). The scene must outlive the mesh.
-  static Mesh fromScene(const Scene& scene, double minArea);
+  /// element whose first subdivision is a fan of triangles around the centroid (made at once unless
+  /// `fanPolygons` is false: builders that pre-build hierarchies then call subdivide themselves).
+  /// `minArea` is A_ε (see canSubdivide). The scene must outlive the mesh.
+  static Mesh fromScene(const Scene& scene, double minArea, bool fanPolygons = true);
 
   const Scene& scene() const { return *m_scene; }
   int elementCount() const { return static_cast<int>(m_elements.size()); }
@@ -71,6 +100,18 @@ class Mesh {
   /// Makes sure e has children (splitting it regularly if it has none) and returns their id range start.
   /// Not thread-safe: the solver creates elements from one thread in a deterministic order.
   int subdivide(int e);
+
+  // --- For hierarchy builders (before the solver runs) ---
+  /// The children a regular split of `parent` would make (vertices and midpoints created and shared as
+  /// subdivide does), not added to the mesh; their parent and depth are left for attachChildren.
+  std::vector<Element> regularChildren(const Element& parent);
+  /// Makes `kids` the children of leaf e (one contiguous range), setting their parent, depth and polygon;
+  /// returns the first child id. Each kid's area must already be set (finish() for elements with corners).
+  int attachChildren(int e, std::vector<Element> kids);
+  /// A new vertex (not shared with anything yet).
+  int addVertex(const Vec3& p);
+  /// Area and centroid of an element from its corners.
+  void finish(Element& e) const { finishElement(e); }
 
   /// Corner positions of e (cornerCount of them). Clusters have none.
   std::vector<Vec3> cornerPositions(int e) const;
@@ -96,11 +137,25 @@ class Mesh {
   /// The vertex created at the midpoint of edge (a, b) by a split, or -1 if that edge was never split.
   int findMidpoint(int a, int b) const;
 
+  /// Every pair of leaf edges of one polygon sharing a piece of positive length: collinear to 1e-10 of the
+  /// polygon's extent, opposite directions, overlapping by more than that. Works on any mix of quads,
+  /// triangles and pre-built discontinuity-mesh triangles (no implicit structure needed). Each pair once.
+  /// O(edges × edges per grid cell).
+  std::vector<EdgeMatch> matchLeafEdges() const;
+
   /// Leaf neighbours: for every element id, the leaves of the same polygon sharing a piece of one of its
-  /// edges (empty for inner nodes). Implicit quadtree/triangle neighbours, found through the shared
-  /// midpoint vertices: an edge is matched with its reverse, descending into split halves (finer
-  /// neighbours) and climbing to the edge it is half of (a coarser neighbour). Symmetric. O(leaves).
+  /// edges (empty for inner nodes), from matchLeafEdges. Symmetric.
   std::vector<std::vector<int>> leafNeighbours() const;
+
+  /// The leaves' boundaries with T-vertices (see LeafBoundaries), computed once per mesh state
+  /// (recomputed after subdivisions). Thread-safe.
+  const LeafBoundaries& leafBoundaries() const;
+
+  /// Interpolation weights of p inside leaf e over its boundary vertices (leafBoundaries().of(e)): the
+  /// corner weights when it has no T-vertex, else mean value coordinates over the boundary polygon, which
+  /// are linear along every piece of its edges, so that interpolation is continuous across T-vertices.
+  /// Fills w (one weight per boundary vertex, summing to 1); empty when e has no corners.
+  void boundaryWeights(int e, const Vec3& p, std::vector<double>& w) const;
 
   /// Leaves, in element order.
   std::vector<int> leaves() const;
@@ -110,7 +165,6 @@ class Mesh {
   void validate() const;
 
  private:
-  int addVertex(const Vec3& p);
   int midpoint(int a, int b);
   int addElement(Element e);
   void finishElement(Element& e) const;
@@ -121,6 +175,18 @@ class Mesh {
   std::vector<Vec3> m_vertices;
   std::vector<int> m_roots;
   std::unordered_map<uint64_t, int> m_midpoints;  ///< (min vertex, max vertex) → midpoint vertex
+  struct BoundaryCache {
+    std::mutex mutex;
+    int elementCount = -1;
+    LeafBoundaries boundaries;
+    BoundaryCache() = default;
+    BoundaryCache(const BoundaryCache&) {}
+    BoundaryCache& operator=(const BoundaryCache&) {
+      elementCount = -1;
+      return *this;
+    }
+  };
+  mutable BoundaryCache m_boundaryCache;
 };
 
 }  // namespace penumbra

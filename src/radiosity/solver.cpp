@@ -465,43 +465,30 @@ std::vector<Rgb> Solver::vertexRadiosity() const {
   // Interpolated is the part of B the leaves hold as constants: B − E − ρ·(exact direct), i.e. all of
   // the reflected light with ray-cast visibility, the indirect part only when the direct part was
   // evaluated at the vertices. Emission and the exact direct part are added back per vertex.
+  // Every vertex takes the area-weighted mean of the leaves whose boundary it is on (T-vertices included:
+  // a T-vertex is a vertex of the coarse leaf too, see Mesh::leafBoundaries), so interpolation over the
+  // boundaries (radiosityAt) has no cracks.
   const int nv = m_mesh.vertexCount();
   const bool direct = directMode() && !m_vertexDirect.empty();
   std::vector<Rgb> sum(nv);
   std::vector<double> weight(nv, 0);
   std::vector<int> vertexPolygon(nv, -1);
-  std::vector<int> leaves = m_mesh.leaves();
-  for (int e : leaves) {
+  const LeafBoundaries& lb = m_mesh.leafBoundaries();
+  for (int e : m_mesh.leaves()) {
     const Element& el = m_mesh.element(e);
     const Rgb constant = m_radiosity[e] - m_emission[el.polygon] -
                          (direct ? m_reflectance[el.polygon] * m_leafDirect[e] : Rgb());
-    for (int k = 0; k < el.cornerCount; ++k) {
-      sum[el.corners[k]] += constant * el.area;
-      weight[el.corners[k]] += el.area;
-      vertexPolygon[el.corners[k]] = el.polygon;
+    for (int v : lb.of(e)) {
+      sum[v] += constant * el.area;
+      weight[v] += el.area;
+      vertexPolygon[v] = el.polygon;
     }
   }
   std::vector<Rgb> out(nv);
-  for (int v = 0; v < nv; ++v) out[v] = weight[v] > 0 ? sum[v] / weight[v] : Rgb();
-  // T-vertices: a midpoint on the edge of an unsplit leaf takes the linear interpolation along that edge
-  // (coarse leaves first, so chains over several levels resolve).
-  std::stable_sort(leaves.begin(), leaves.end(),
-                   [&](int a, int b) { return m_mesh.element(a).depth < m_mesh.element(b).depth; });
-  auto anchor = [&](auto&& self, int a, int b) -> void {
-    const int m = m_mesh.findMidpoint(a, b);
-    if (m < 0) return;
-    out[m] = (out[a] + out[b]) * 0.5;
-    self(self, a, m);
-    self(self, m, b);
-  };
-  for (int e : leaves) {
-    const Element& el = m_mesh.element(e);
-    for (int k = 0; k < el.cornerCount; ++k) anchor(anchor, el.corners[k], el.corners[(k + 1) % el.cornerCount]);
-  }
   for (int v = 0; v < nv; ++v) {
     const int poly = vertexPolygon[v];
     if (poly < 0) continue;
-    out[v] += m_emission[poly];
+    out[v] = sum[v] / weight[v] + m_emission[poly];
     if (direct && !m_isLight[poly]) out[v] += m_reflectance[poly] * m_vertexDirect[v];
   }
   return out;
@@ -509,11 +496,12 @@ std::vector<Rgb> Solver::vertexRadiosity() const {
 
 Rgb Solver::radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vertexValues) const {
   const int leaf = m_mesh.locateLeaf(polygon, p);
-  std::array<double, 4> w;
-  const int n = m_mesh.cornerWeights(leaf, p, w);
-  if (n == 0) return m_radiosity[leaf];
+  thread_local std::vector<double> w;
+  m_mesh.boundaryWeights(leaf, p, w);
+  if (w.empty()) return m_radiosity[leaf];
+  const std::span<const int> ring = m_mesh.leafBoundaries().of(leaf);
   Rgb b;
-  for (int k = 0; k < n; ++k) b += vertexValues[m_mesh.element(leaf).corners[k]] * w[k];
+  for (size_t k = 0; k < w.size(); ++k) b += vertexValues[ring[k]] * w[k];
   return b;
 }
 

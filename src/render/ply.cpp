@@ -21,19 +21,23 @@ void writeSolutionPly(const std::string& path, const Solver& solver, double expo
   const std::vector<Rgb> vertexValues = solver.vertexRadiosity();
   const double scale = std::exp2(exposure);
   std::vector<int> leaves = mesh.leaves();
+  // A face per leaf over its boundary (corners and T-vertices, so that the PLY has no cracks either);
+  // boundaries longer than a PLY list of uchar length are written as triangle fans.
+  const LeafBoundaries& lb = mesh.leafBoundaries();
   // Compact vertex numbering over the vertices the leaves use.
   std::vector<int> remap(mesh.vertexCount(), -1);
   std::vector<int> used;
+  size_t faces = 0;
   for (int e : leaves) {
-    const Element& el = mesh.element(e);
-    for (int k = 0; k < el.cornerCount; ++k)
-      if (remap[el.corners[k]] < 0) {
-        remap[el.corners[k]] = static_cast<int>(used.size());
-        used.push_back(el.corners[k]);
+    const auto ring = lb.of(e);
+    if (ring.size() < 3) continue;
+    faces += ring.size() <= 255 ? 1 : ring.size() - 2;
+    for (int v : ring)
+      if (remap[v] < 0) {
+        remap[v] = static_cast<int>(used.size());
+        used.push_back(v);
       }
   }
-  size_t faces = 0;
-  for (int e : leaves) faces += mesh.element(e).cornerCount >= 3 ? 1 : 0;
   std::ostringstream h;
   h << "ply\nformat binary_little_endian 1.0\ncomment penumbra radiosity solution: radiosity in W/m^2\n"
     << "element vertex " << used.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
@@ -56,14 +60,24 @@ void writeSolutionPly(const std::string& path, const Solver& solver, double expo
     put<uint8_t>(bytes, toneMapValue(b.b / M_PI, scale));
   }
   for (int e : leaves) {
-    const Element& el = mesh.element(e);
-    if (el.cornerCount < 3) continue;
-    put<uint8_t>(bytes, el.cornerCount);
-    for (int k = 0; k < el.cornerCount; ++k) put<int32_t>(bytes, remap[el.corners[k]]);
+    const auto ring = lb.of(e);
+    if (ring.size() < 3) continue;
     const Rgb& b = solver.radiosity(e);
-    put<float>(bytes, static_cast<float>(b.r));
-    put<float>(bytes, static_cast<float>(b.g));
-    put<float>(bytes, static_cast<float>(b.b));
+    auto face = [&](std::initializer_list<int> ids, std::span<const int> all) {
+      if (!all.empty()) {
+        put<uint8_t>(bytes, static_cast<uint8_t>(all.size()));
+        for (int v : all) put<int32_t>(bytes, remap[v]);
+      } else {
+        put<uint8_t>(bytes, static_cast<uint8_t>(ids.size()));
+        for (int v : ids) put<int32_t>(bytes, remap[v]);
+      }
+      put<float>(bytes, static_cast<float>(b.r));
+      put<float>(bytes, static_cast<float>(b.g));
+      put<float>(bytes, static_cast<float>(b.b));
+    };
+    if (ring.size() <= 255) face({}, ring);
+    else
+      for (size_t k = 1; k + 1 < ring.size(); ++k) face({ring[0], ring[k], ring[k + 1]}, {});
   }
   writeBinaryFile(path, bytes);
 }
