@@ -21,12 +21,19 @@ std::pair<Vec3, Vec3> edgeOf(const Scene& scene, const Feature& f) {
 
 }  // namespace
 
-Backprojection::LinePlane Backprojection::linePlane(const Scene& scene, const Feature& f) const {
+Backprojection::LinePlane Backprojection::linePlane(const Scene& scene, const Feature& f,
+                                                   const std::optional<BackprojectionReceiver>& receiver) const {
   LinePlane lp;
   switch (f.type) {
     case FType::kSourceEdge:
     case FType::kOccluderEdge: {
       auto [a, b] = edgeOf(scene, f);
+      // An edge in the receiver's plane: the plane through x and it is the tangent plane (see the header)
+      if (receiver && std::fabs(dot(receiver->normal, a) - receiver->offset) <= receiver->tolerance &&
+          std::fabs(dot(receiver->normal, b) - receiver->offset) <= receiver->tolerance) {
+        lp.kind = LinePlane::Kind::kTangent;
+        break;
+      }
       lp.kind = LinePlane::Kind::kThroughX;
       lp.a = a;
       lp.b = b;
@@ -48,7 +55,8 @@ Backprojection::LinePlane Backprojection::linePlane(const Scene& scene, const Fe
   return lp;
 }
 
-Backprojection::Backprojection(const Scene& scene, int light, const VisibleSource& structure)
+Backprojection::Backprojection(const Scene& scene, int light, const VisibleSource& structure,
+                               const std::optional<BackprojectionReceiver>& receiver)
     : m_structure(structure) {
   const Polygon& L = scene.polygons[light];
   m_lightNormal = L.normal;
@@ -75,11 +83,11 @@ Backprojection::Backprojection(const Scene& scene, int light, const VisibleSourc
           if (se && other->type == FType::kOccluderEdge) {
             ins.kind = Instruction::Kind::kSourceEdgeLine;
             std::tie(ins.si, ins.sj) = edgeOf(scene, *se);
-            ins.first = linePlane(scene, *other);
+            ins.first = linePlane(scene, *other, receiver);
           } else {
             ins.kind = Instruction::Kind::kTwoPlanes;
-            ins.first = linePlane(scene, label.a);
-            ins.second = linePlane(scene, label.b);
+            ins.first = linePlane(scene, label.a, receiver);
+            ins.second = linePlane(scene, label.b, receiver);
           }
         }
       }

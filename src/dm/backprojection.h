@@ -3,6 +3,7 @@
 /// discontinuity-mesh face, compiled so that the visible source and its exact form factor can be
 /// instantiated at any point of the face in time proportional to the structure's size.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "geometry/vec3.h"
@@ -11,11 +12,24 @@
 
 namespace penumbra {
 
+/// The plane n·y = offset of the receiver a backprojection serves (n unit), and a distance tolerance.
+struct BackprojectionReceiver {
+  Vec3 normal;
+  double offset = 0;
+  double tolerance = 0;  ///< an edge lies in the plane when both its ends are within this distance
+};
+
 class Backprojection {
  public:
   Backprojection() = default;
   /// Compiles `structure` (labelled, VisibleSourceDetail::kLabels) for light polygon `light` of `scene`.
-  Backprojection(const Scene& scene, int light, const VisibleSource& structure);
+  /// With `receiver`, a source or occluder edge lying in the receiver's plane (typically the receiver's
+  /// own boundary edge, named as the edge of a neighbouring polygon) is compiled as x's tangent plane:
+  /// that is the plane through x and the edge at every point x of the receiver, and it stays defined
+  /// where x lies on the edge's line (the receiver's boundary), where the plane through x and the edge
+  /// does not exist (its normal (a−x)×(b−x) vanishes: the answer would be lost at boundary vertices).
+  Backprojection(const Scene& scene, int light, const VisibleSource& structure,
+                 const std::optional<BackprojectionReceiver>& receiver = std::nullopt);
 
   /// The visible region's loops instantiated at x (with unit normal n): outer loops counter-clockwise
   /// about the light's normal, holes clockwise, in `loops` (cleared first). A vertex between two names
@@ -46,7 +60,7 @@ class Backprojection {
     Vec3 si, sj;           ///< kSourceEdgeLine: the source edge
     LinePlane first, second;
   };
-  LinePlane linePlane(const Scene& scene, const Feature& f) const;
+  LinePlane linePlane(const Scene& scene, const Feature& f, const std::optional<BackprojectionReceiver>& receiver) const;
   Vec3 evaluate(const Instruction& ins, const Vec3& x, const Vec3& n) const;
 
   VisibleSource m_structure;

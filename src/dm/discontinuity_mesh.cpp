@@ -164,7 +164,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       DmReceiver& rec = dl.receivers[jobs[j].first];
       DmFace& f = rec.faces[jobs[j].second];
       const VisibleSource vs = oracle.visibleSource(f.interior, rec.normal, rec.polygon, light, VisibleSourceDetail::kLabels);
-      f.backprojection = Backprojection(scene, light, vs);
+      f.backprojection = Backprojection(scene, light, vs, BackprojectionReceiver{rec.normal, rec.offset, dm::tol::kTouch * scale});
       f.visibleFraction = vs.visibleFraction;
       f.shade = vs.polygons.empty() ? DmShade::kUmbra : (vs.visibleFraction >= 1 - 1e-12 ? DmShade::kLit : DmShade::kPenumbra);
     });
