@@ -43,8 +43,11 @@ int DmReceiver::locate(const std::array<double, 2>& q) const {
   const int cy = static_cast<int>(std::floor((q[1] - gridLo[1]) / gridCell[1]));
   if (cx < -1 || cy < -1 || cx > gridW || cy > gridH) return -1;
   const auto& cell = grid[static_cast<size_t>(std::clamp(cx, 0, gridW - 1)) * gridH + std::clamp(cy, 0, gridH - 1)];
-  int best = -1;
-  double bestMin = -1e-9;  // relative barycentric slack for points on an edge (rounding)
+  // A point on an edge or a vertex lies in several triangles: the first one containing it wins, except
+  // that sliver faces (thinner than the weld tolerance, DmFace::sliver) only get the points no other
+  // face has: their structure is that of a gap below the arrangement's resolution, wrong beside it
+  int best = -1, bestSliver = -1;
+  double bestMin = -1e-9, bestSliverMin = -1e-9;  // relative barycentric slack for points on an edge (rounding)
   for (const auto& [f, t] : cell) {
     const auto& tri = faces[f].triangles[t];
     const double ax = tri[0][0], ay = tri[0][1];
@@ -54,10 +57,29 @@ int DmReceiver::locate(const std::array<double, 2>& q) const {
     const double px = q[0] - ax, py = q[1] - ay;
     const double b1 = (px * e2y - py * e2x) / det, b2 = (e1x * py - e1y * px) / det;
     const double m = std::min({b1, b2, 1 - b1 - b2});
+    if (faces[f].sliver) {
+      if (m > bestSliverMin) bestSliverMin = m, bestSliver = f;
+      continue;
+    }
     if (m >= 0) return f;
     if (m > bestMin) bestMin = m, best = f;
   }
-  return best;
+  return best >= 0 ? best : bestSliver;
+}
+
+bool DmReceiver::nearBoundary(const std::array<double, 2>& q) const {
+  const size_t n = boundary.size();
+  const double tol2 = boundaryTolerance * boundaryTolerance;
+  for (size_t i = 0; i < n; ++i) {
+    const auto& a = boundary[i];
+    const auto& b = boundary[(i + 1) % n];
+    const double ex = b[0] - a[0], ey = b[1] - a[1], px = q[0] - a[0], py = q[1] - a[1];
+    const double len2 = ex * ex + ey * ey;
+    const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
+    const double dx = px - t * ex, dy = py - t * ey;
+    if (dx * dx + dy * dy <= tol2) return true;
+  }
+  return false;
 }
 
 namespace {
@@ -131,6 +153,8 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       for (const Vec3& v : L.vertices) rec.straddles = rec.straddles || dot(R.normal, v) - rec.offset < -dm::tol::kTouch * scale;
       std::vector<std::array<double, 2>> boundary;
       for (const Vec3& v : R.vertices) boundary.push_back(rec.to2D(v));
+      rec.boundary = boundary;
+      rec.boundaryTolerance = dm::tol::kWeld * scale;
       std::vector<DmSegment2> segs;
       segs.reserve(dl.events.traces[i].size() + 1);
       for (const DmTrace& tr : dl.events.traces[i]) segs.push_back({rec.to2D(tr.a), rec.to2D(tr.b), tr.generator});
@@ -147,6 +171,16 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       for (DmFace2& f2 : ra.faces) {
         DmFace f;
         f.triangles = std::move(f2.triangles);
+        // Sliver: every triangle's height (2D) below the weld tolerance (as the completeness check's)
+        double width = 0;
+        for (const auto& t : f.triangles) {
+          double longest = 0;
+          for (int k = 0; k < 3; ++k)
+            longest = std::max(longest, std::hypot(t[(k + 1) % 3][0] - t[k][0], t[(k + 1) % 3][1] - t[k][1]));
+          const double a = std::fabs((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]));
+          if (longest > 0) width = std::max(width, a / longest);
+        }
+        f.sliver = width < dm::tol::kWeld * scale;
         f.area = f2.area * areaScale;
         f.interior = rec.to3D(f2.interior);
         rec.faces.push_back(std::move(f));
@@ -199,6 +233,12 @@ SourceSample DiscontinuityMesh::evaluate(const Vec3& x, const Vec3& n, int recei
   const DmFace* face = locate(x, receiver, light);
   if (!face) {
     m_fallbacks.fetch_add(1, std::memory_order_relaxed);
+    return m_oracle.evaluate(x, n, receiver, light, seed);
+  }
+  // On the receiver's boundary (see the header): the oracle
+  const DmReceiver& rec = m_lights[m_lightIndex[light]].receivers[m_lights[m_lightIndex[light]].receiverOf[receiver]];
+  if (rec.nearBoundary(rec.to2D(x))) {
+    m_boundaryQueries.fetch_add(1, std::memory_order_relaxed);
     return m_oracle.evaluate(x, n, receiver, light, seed);
   }
   SourceSample s;
@@ -269,6 +309,7 @@ nlohmann::json DiscontinuityMesh::statsJson() const {
                    {"backprojections", m_timings.backprojections},
                    {"total", m_timings.total}};
   out["fallbacks"] = fallbacks();
+  out["boundary_queries"] = boundaryQueries();
   return out;
 }
 

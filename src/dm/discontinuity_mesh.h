@@ -39,6 +39,10 @@ struct DmFace {
   Backprojection backprojection;
   DmShade shade = DmShade::kLit;
   double visibleFraction = 1;  ///< at `interior`
+  /// Thinner than the weld tolerance everywhere (every triangle's height below tol::kWeld × diagonal): a
+  /// gap between trace end points that should coincide; point location gives it only the points that no
+  /// other face has
+  bool sliver = false;
 };
 
 struct DmReceiver {
@@ -55,11 +59,15 @@ struct DmReceiver {
   std::array<double, 2> gridLo{}, gridCell{};
   int gridW = 0, gridH = 0;
   std::vector<std::vector<std::pair<int, int>>> grid;  ///< per cell: (face, triangle)
+  std::vector<std::array<double, 2>> boundary;  ///< the receiver polygon in the 2D frame
+  double boundaryTolerance = 0;                 ///< tol::kWeld × diagonal
 
   std::array<double, 2> to2D(const Vec3& p) const { return {p[(axis + 1) % 3], p[(axis + 2) % 3]}; }
   Vec3 to3D(const std::array<double, 2>& q) const;
   /// The face containing 2D point q (−1 when none within rounding). O(triangles per grid cell).
   int locate(const std::array<double, 2>& q) const;
+  /// True when q is within boundaryTolerance of the receiver polygon's boundary (2D distance).
+  bool nearBoundary(const std::array<double, 2>& q) const;
 };
 
 struct DmLight {
@@ -90,6 +98,13 @@ class DiscontinuityMesh : public SourceVisibility {
   /// The backprojection of the face of `receiver` containing x, evaluated at x: exact form factor,
   /// unoccluded form factor, visible fraction. Points off the mesh (receiver −1 or not meshed for this
   /// light, light not in Scene::lights, x in no face) go to the oracle and are counted (fallbacks()).
+  /// So do points within the weld tolerance of the receiver's boundary (boundaryQueries()), where the
+  /// receiver meets the polygons around it: contacts are closed only to rounding (the desk_chair
+  /// backrest's ends lie on the chair posts' faces, and the OBJ parser's doubles put its corners 7.5e-17
+  /// inside a post), so the discontinuities there are below the weld tolerance, merged into the
+  /// boundary, and the face a boundary point falls in cannot tell which side of them the point is on
+  /// (F = 0.029 against the oracle's exact 0 at those corners); the oracle can. The solver asks there for
+  /// the leaf vertices and element corners on polygon edges (~1/3 of its vertex queries on desk_chair).
   /// Thread-safe. Cost: point location + O(structure size).
   SourceSample evaluate(const Vec3& x, const Vec3& n, int receiver, int light, uint64_t seed) const override;
   bool exact() const override { return true; }
@@ -102,6 +117,7 @@ class DiscontinuityMesh : public SourceVisibility {
   const std::vector<DmLight>& lights() const { return m_lights; }
   const DmTimings& timings() const { return m_timings; }
   uint64_t fallbacks() const { return m_fallbacks.load(std::memory_order_relaxed); }
+  uint64_t boundaryQueries() const { return m_boundaryQueries.load(std::memory_order_relaxed); }
   size_t faceCount() const;
 
   /// dm_stats.json: events by type (surfaces and trace pieces), segments, faces and vertices per
@@ -121,6 +137,7 @@ class DiscontinuityMesh : public SourceVisibility {
   std::vector<int> m_lightIndex;  ///< per scene polygon: index into m_lights or −1
   DmTimings m_timings;
   mutable std::atomic<uint64_t> m_fallbacks{0};
+  mutable std::atomic<uint64_t> m_boundaryQueries{0};
 };
 
 /// Colour of an event type in drawings (RGB in [0, 1]).
