@@ -103,8 +103,9 @@ class DiscontinuityMesh : public SourceVisibility {
   /// backrest's ends lie on the chair posts' faces, and the OBJ parser's doubles put its corners 7.5e-17
   /// inside a post), so the discontinuities there are below the weld tolerance, merged into the
   /// boundary, and the face a boundary point falls in cannot tell which side of them the point is on
-  /// (F = 0.029 against the oracle's exact 0 at those corners); the oracle can. The solver asks there for
-  /// the leaf vertices and element corners on polygon edges (~1/3 of its vertex queries on desk_chair).
+  /// (F = 0.029 against the oracle's exact 0 at those corners); the oracle can. The solver asks there at
+  /// leaf vertices and element corners on polygon edges (3 % of its queries on desk_chair: 6 740 of
+  /// 220 641, but on the oracle's slow paths: QT/BP's solver time 0.65 → 1.5 s).
   /// Thread-safe. Cost: point location + O(structure size).
   SourceSample evaluate(const Vec3& x, const Vec3& n, int receiver, int light, uint64_t seed) const override;
   bool exact() const override { return true; }
