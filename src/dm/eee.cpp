@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <string>
 #include <cstdio>
 #include <cstdlib>
 
@@ -20,6 +21,7 @@ namespace {
 struct LineState {
   bool valid = false;
   int blocker = -1;   ///< when not valid: the occluder obstructing the line, if that is why
+  int reason = 0;     ///< diagnostics: why not valid (kReasonNames)
   Vec3 l, w;          ///< the line (light point, unit direction), when it exists
   int receiver = -1;  ///< index into LightContext::receivers
   Vec3 p;             ///< the line's point on the receiver
@@ -71,10 +73,12 @@ class EeeSurface {
     const Vec3 na = cross(da, m_edges[1].a - X), nb = cross(db, m_edges[2].a - X);
     Vec3 w = cross(na, nb);
     const double wl = length(w);
+    st.reason = 1;
     if (!(wl > 0)) return st;
     w = w / wl;
     if (dot(w, m_ctx.lightPlane.n) < 0) w = -w;
     const double wn = dot(w, m_ctx.lightPlane.n);
+    st.reason = 2;
     if (wn <= 1e-12) return st;  // parallel to the light
     // The points on the other two edges (within the segments)
     double lambda[3];
@@ -83,6 +87,7 @@ class EeeSurface {
       const Vec3 d = m_edges[k].b - m_edges[k].a;
       const Vec3 c = cross(d, w);
       const double cc = dot(c, c);
+      st.reason = 2 + k;
       if (cc == 0) return st;
       const double s = dot(cross(X - m_edges[k].a, w), c) / cc;
       if (s < 0 || s > 1) return st;
@@ -93,11 +98,14 @@ class EeeSurface {
     const Vec3 l = X + w * lx;
     st.l = l;
     st.w = w;
+    st.reason = 5;
     if (!insideLight(l)) return st;
     double far = 0;
     for (double lam : lambda) far = std::max(far, lam - lx);
+    st.reason = 6;
     for (double lam : lambda)
       if (lam - lx < -m_ctx.touch) return st;
+    st.reason = 7;
     // Unobstructed from the light to the last generator; the first polygon beyond it receives
     double hitT = INFINITY;
     int hitOcc = -1;
@@ -120,12 +128,16 @@ class EeeSurface {
       if (t <= far + m_ctx.touch && nearGenerator(q)) continue;
       if (t < hitT) hitT = t, hitOcc = o;
     }
+    st.reason = 8;
     if (hitOcc < 0) return st;
+    st.reason = 9;
     st.blocker = hitOcc;  // (the receiver: a change of receiver is a line grazing one of its edges)
     const int poly = m_ctx.occluders[hitOcc].polygon;
     for (int r = 0; r < static_cast<int>(m_ctx.receivers.size()); ++r)
       if (m_ctx.receivers[r].polygon == poly) {
+        st.reason = 10;
         if (m_ctx.receivers[r].plane.value(l) < -m_ctx.touch) return st;  // light point behind it
+        st.reason = 0;
         st.valid = true;
         st.receiver = r;
         st.p = l + w * hitT;
@@ -200,11 +212,29 @@ struct TripleResult {
   std::vector<std::pair<std::array<int, 3>, Seed>> tags;  ///< triples of lines grazing a fourth edge
 };
 
+/// Two occluder edges sharing a vertex or parallel: every line meeting both passes through the vertex
+/// (the EV surfaces of that vertex) or lies in their plane (the coplanar event), so the line through a
+/// parameter point is undefined or rounding noise. (Edges crossing at an interior point Q are kept: their
+/// surface is the pencil of lines through Q, an apparent vertex that no EV enumerates.)
+bool degenerateTriple(const LightContext& ctx, const std::array<int, 3>& triple) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j) {
+      if (triple[i] < 0 || triple[j] < 0) continue;
+      const Edge& a = ctx.edges[triple[i]];
+      const Edge& b = ctx.edges[triple[j]];
+      if (a.a == b.a || a.a == b.b || a.b == b.a || a.b == b.b) return true;
+      const Vec3 da = ctx.vertices[a.b] - ctx.vertices[a.a], db = ctx.vertices[b.b] - ctx.vertices[b.a];
+      if (length(cross(da, db)) <= 1e-12 * length(da) * length(db)) return true;  // parallel
+    }
+  return false;
+}
+
 TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& triple, const std::vector<Seed>& seeds,
                          double chord) {
   constexpr int kSamples = 128;
   constexpr int kMaxDepth = 24;
   TripleResult result;
+  if (degenerateTriple(ctx, triple)) return result;
   Seed current;
   auto tag = [&](int x, int y, int z) {
     if (x == y || y == z || x == z) return;
@@ -259,23 +289,68 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     const double u1 = j + 1 < states.size() ? bisect(us[j], us[j + 1]) : us[j];
     // Adaptive polyline: split a chord while the conic strays from it by more than the tolerance
     std::vector<Vec3> pts;
-    std::function<void(double, const Vec3&, double, const Vec3&, int)> refine =
-        [&](double ua, const Vec3& pa, double ub, const Vec3& pb, int depth) {
+    // The parametrisation by u can be far from uniform along the conic (a half of the u range may cover
+    // a few per cent of the arc), so the deviation is tested at the quarter points too, not only at the
+    // u midpoint; the midpoints found are passed to the halves.
+    std::function<void(double, const Vec3&, double, const Vec3&, const LineState&, int)> refine =
+        [&](double ua, const Vec3& pa, double ub, const Vec3& pb, const LineState& sm, int depth) {
           const double um = 0.5 * (ua + ub);
-          const LineState sm = surface.at(um);
-          if (sm == states[k] && depth < kMaxDepth && (distanceToLine(sm.p, pa, pb) > chord || depth < 1)) {
-            refine(ua, pa, um, sm.p, depth + 1);
-            refine(um, sm.p, ub, pb, depth + 1);
-            return;
+          if (sm == states[k] && depth < kMaxDepth) {
+            const LineState sq1 = surface.at(0.5 * (ua + um)), sq3 = surface.at(0.5 * (um + ub));
+            // Far from the middle of the chord in space: the u midpoint says little about the deviation
+            const double la = length(sm.p - pa), lb = length(sm.p - pb);
+            const bool skewed = std::max(la, lb) > 3 * std::min(la, lb) && la + lb > 16 * chord;
+            const bool far = depth < 1 || skewed || distanceToLine(sm.p, pa, pb) > chord ||
+                             (sq1 == states[k] && distanceToLine(sq1.p, pa, pb) > chord) ||
+                             (sq3 == states[k] && distanceToLine(sq3.p, pa, pb) > chord);
+            if (far) {
+              refine(ua, pa, um, sm.p, sq1, depth + 1);
+              refine(um, sm.p, ub, pb, sq3, depth + 1);
+              return;
+            }
           }
           pts.push_back(pb);
         };
     const LineState s0 = surface.at(u0), s1 = surface.at(u1);
     if (s0 == states[k] && s1 == states[k] && u1 > u0) {
       pts.push_back(s0.p);
-      refine(u0, s0.p, u1, s1.p, 0);
-      for (size_t i = 0; i + 1 < pts.size(); ++i)
-        if (pts[i] != pts[i + 1]) result.chords.push_back({states[k].receiver, pts[i], pts[i + 1]});
+      refine(u0, s0.p, u1, s1.p, surface.at(0.5 * (u0 + u1)), 0);
+      // A run ending inside the parameter range ends where its line starts passing an edge end or
+      // grazing a fourth edge: there it meets the traces of those events, but the tolerances of the
+      // validity test (kTouch at the blockers) move the bisected end by up to kTouch × the lever arm
+      // from the blocker to the receiver, short of the other trace. Extend the polyline along its end
+      // chord by the chord tolerance (conservative: it overshoots, a dangling end splits nothing).
+      // Every chord is clipped to the receiver's front part (convex): the lines' receiver points may be up
+      // to kTouch outside it (the hit test's tolerance), and a point a hair outside would be inserted into
+      // the boundary (T-junction) and push it out.
+      const Receiver& rc = ctx.receivers[states[k].receiver];
+      const auto& poly = rc.front;
+      Vec3 centre{};
+      for (const Vec3& v : poly) centre = centre + v;
+      centre = centre / static_cast<double>(poly.size());
+      std::vector<Plane> sides;
+      for (size_t q = 0; q < poly.size(); ++q) {
+        const Vec3 a = poly[q], b = poly[(q + 1) % poly.size()];
+        Vec3 inward = cross(rc.plane.n, b - a);
+        if (dot(inward, centre - a) < 0) inward = -inward;
+        inward = normalize(inward);
+        sides.push_back({inward, dot(inward, a)});
+      }
+      if (pts.size() >= 2) {
+        auto extend = [&](const Vec3& end, const Vec3& inner) {
+          const Vec3 d = end - inner;
+          const double l = length(d);
+          return l > 0 ? end + d * (chord / l) : end;
+        };
+        if (k > 0) pts.front() = extend(pts[0], pts[1]);
+        if (j + 1 < states.size()) pts.back() = extend(pts[pts.size() - 1], pts[pts.size() - 2]);
+      }
+      for (size_t i = 0; i + 1 < pts.size(); ++i) {
+        Vec3 A = pts[i], B = pts[i + 1];
+        bool inside = true;
+        for (const Plane& side : sides) inside = inside && clipSegment(A, B, side, 0.0);
+        if (inside && A != B) result.chords.push_back({states[k].receiver, A, B});
+      }
     }
     k = j + 1;
   }
@@ -300,6 +375,7 @@ void traceEeeEvents(const LightContext& ctx, EventSet& out) {
     for (size_t i = 0; i < round.size(); ++i) {
       ++out.counts.eeeTriples;
       const TripleResult& r = results[i];
+      ctx.eeeTraced[round[i]] = static_cast<int>(r.chords.size());
       if (!r.chords.empty()) {
         const int genId = static_cast<int>(out.generators.size());
         out.generators.push_back({DmEventType::kEEE, round[i][0], round[i][1], round[i][2]});
@@ -323,6 +399,79 @@ void traceEeeEvents(const LightContext& ctx, EventSet& out) {
     pending.clear();
     round.swap(next);
   }
+}
+
+static const char* kReasonNames[] = {"",           "degenerate", "parallel",     "off edge 1",     "off edge 2",     "off light",
+                                     "light beyond", "obstructed", "no hit",      "not a receiver", "behind receiver"};
+
+std::string describeTriple(const LightContext& ctx, const std::array<int, 3>& triple, int samples, const Vec3* x) {
+  std::string out;
+  char buf[256];
+  EeeSurface surface(ctx, triple);
+  auto it = ctx.eeeTags.find(triple);
+  auto tr = ctx.eeeTraced.find(triple);
+  std::snprintf(buf, sizeof buf, "triple (%d %d %d): tagged %s, traced %s (%d chords)\n", triple[0], triple[1], triple[2],
+                it != ctx.eeeTags.end() ? "yes" : "no", tr != ctx.eeeTraced.end() ? "yes" : "no",
+                tr != ctx.eeeTraced.end() ? tr->second : 0);
+  out += buf;
+  if (it != ctx.eeeTags.end())
+    for (const Seed& sd : it->second) {
+      std::snprintf(buf, sizeof buf, "  seed u = %.17g\n", surface.parameterOf(sd.first, sd.second));
+      out += buf;
+    }
+  LineState prev;
+  double start = 0;
+  double nearest = INFINITY, nearestU = -1;
+  for (int k = 0; k <= samples; ++k) {
+    const double u = static_cast<double>(k) / samples;
+    const LineState st = surface.at(u);
+    if (x && st.valid && length(st.p - *x) < nearest) nearest = length(st.p - *x), nearestU = u;
+    if (k > 0 && (st == prev) && st.blocker == prev.blocker && st.reason == prev.reason && k < samples) continue;
+    if (k > 0) {
+      const LineState sa = surface.at(start), sb = surface.at(static_cast<double>(k - 1) / samples);
+      if (prev.valid) {
+        std::snprintf(buf, sizeof buf, "    from p (%.9f %.9f %.9f) to p (%.9f %.9f %.9f)\n", sa.p.x, sa.p.y, sa.p.z, sb.p.x, sb.p.y, sb.p.z);
+        out += buf;
+        auto refineEnd = [&](double good, double bad) {
+          for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
+            const double m = 0.5 * (good + bad);
+            (surface.at(m) == prev ? good : bad) = m;
+          }
+          const LineState sg = surface.at(good), sbad = surface.at(bad);
+          std::snprintf(buf, sizeof buf, "    end u %.17g p (%.12f %.12f %.12f), beyond: %s\n", good, sg.p.x, sg.p.y, sg.p.z,
+                        kReasonNames[sbad.reason]);
+          out += buf;
+        };
+        if (start > 0) refineEnd(start, start - 1.0 / samples);
+        if (k < samples || !(st == prev)) refineEnd(static_cast<double>(k - 1) / samples, u);
+      }
+      std::snprintf(buf, sizeof buf, "  u [%.9f, %.9f]: %s %s receiver %d blocker %d\n", start, u, prev.valid ? "VALID" : "invalid",
+                    kReasonNames[prev.reason],
+                    prev.receiver >= 0 ? ctx.receivers[prev.receiver].polygon : -1,
+                    prev.blocker >= 0 ? ctx.occluders[prev.blocker].polygon : -1);
+      out += buf;
+    }
+    prev = st;
+    start = u;
+  }
+  if (x && nearestU >= 0) {
+    double lo = std::max(0.0, nearestU - 2.0 / samples), hi = std::min(1.0, nearestU + 2.0 / samples);
+    auto dist = [&](double u) {
+      const LineState st = surface.at(u);
+      return st.valid ? length(st.p - *x) : INFINITY;
+    };
+    for (int it = 0; it < 200; ++it) {
+      const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
+      (dist(a) < dist(b) ? hi : lo) = (dist(a) < dist(b) ? b : a);
+    }
+    nearest = dist(0.5 * (lo + hi));
+    nearestU = 0.5 * (lo + hi);
+  }
+  if (x) {
+    std::snprintf(buf, sizeof buf, "  nearest valid line's point to x: %.3g at u = %.9f\n", nearest, nearestU);
+    out += buf;
+  }
+  return out;
 }
 
 }  // namespace penumbra::dm

@@ -725,12 +725,55 @@ void traceReceiverCuts(const LightContext& ctx, EventSet& out) {
   }
 }
 
+/// Contact (D0) without visibility: every occluder edge lying in a receiver's plane bounds the region
+/// the occluder rests on (dark on one side, possibly lit on the other from some part of the light even
+/// where every line from a light vertex to it is blocked, so the VE traces miss it). Conservative: the
+/// whole edge, clipped to the receiver's front part, no visibility test.
+void traceContactEdges(const LightContext& ctx, EventSet& out) {
+  const double touch = ctx.touch;
+  for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
+    const Receiver& rc = ctx.receivers[ri];
+    const auto& poly = rc.front;
+    const Vec3 centre = polygonCentroid(poly);
+    int genId = -1;
+    for (int e = 0; e < static_cast<int>(ctx.edges.size()); ++e) {
+      const Edge& edge = ctx.edges[e];
+      Vec3 A = ctx.vertices[edge.a], B = ctx.vertices[edge.b];
+      if (std::fabs(rc.plane.value(A)) > touch || std::fabs(rc.plane.value(B)) > touch) continue;
+      bool other = false;
+      for (int o : edge.occluders) other = other || ctx.occluders[o].polygon != rc.polygon;
+      if (!other) continue;
+      bool inside = true;
+      for (size_t k = 0; k < poly.size() && inside; ++k) {
+        const Vec3 a = poly[k], b = poly[(k + 1) % poly.size()];
+        Vec3 inward = cross(rc.plane.n, b - a);
+        if (dot(inward, centre - a) < 0) inward = -inward;
+        inward = normalize(inward);
+        inside = clipSegment(A, B, {inward, dot(inward, a)}, 0.0);
+      }
+      if (!inside || lengthSquared(B - A) <= touch * touch) continue;
+      if (genId < 0) {
+        genId = static_cast<int>(out.generators.size());
+        out.generators.push_back({DmEventType::kDegenerate, -1, -1, -4});
+        out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
+      }
+      out.traces[ri].push_back({A, B, genId});
+      out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+    }
+  }
+}
+
 }  // namespace dm
 
 EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& options) {
+  const dm::LightContext ctx(scene, light);
+  return dm::computeEvents(ctx, options);
+}
+
+EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& options) {
   using namespace dm;
   Timer timer;
-  LightContext ctx(scene, light);
+  const int light = ctx.light;
   EventSet out;
   out.light = light;
   for (const Receiver& r : ctx.receivers) out.receivers.push_back(r.polygon);
@@ -826,6 +869,7 @@ EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& opti
   timer.reset();
   traceInPlane(ctx, out);
   traceReceiverCuts(ctx, out);
+  traceContactEdges(ctx, out);
   out.counts.secondsInPlane = timer.seconds();
   timer.reset();
   out.eeeChord = tol::kEeeChord * ctx.scale;

@@ -91,9 +91,15 @@ struct LightContext {
   static constexpr size_t kMaxSeeds = 8;
   mutable std::map<std::array<int, 3>, std::vector<std::pair<Vec3, Vec3>>> eeeTags;
 
+  /// Every EEE triple traced, with its number of chords (diagnostics)
+  mutable std::map<std::array<int, 3>, int> eeeTraced;
+
   void blockersInPlane(const Plane& pi, std::vector<Blocker>& out) const;
   int tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0, const Vec3& g1, const Vec3* sigma,
                   DmGenerator gen, EventSet& out, std::vector<Blocker>& blockers) const;
 };
+
+/// computeEvents on a context built by the caller (diagnostics: the context keeps the EEE tags).
+EventSet computeEvents(const LightContext& ctx, const DmEventOptions& options);
 
 }  // namespace penumbra::dm
