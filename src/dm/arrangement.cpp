@@ -288,11 +288,15 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
     return true;
   };
   int component = 0;
+  auto toP2 = [](const EP2& p) { return P2{CGAL::to_double(p.x()), CGAL::to_double(p.y())}; };
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (f->info() >= 0) continue;
     DmFace2 face;
-    K::FT area = 0, bestArea = -1;
-    EP2 best;
+    K::FT area = 0;
+    // The face's boundary edges (constrained) and candidate interior points: the triangles' centroids
+    // and the midpoints of the edges inside the face (exact points strictly inside)
+    std::vector<std::array<P2, 2>> rim;
+    std::vector<std::pair<Cdt::Face_handle, int>> inner;  // (triangle, −1: centroid; i: edge opposite i)
     stack.assign(1, f);
     f->info() = component;
     while (!stack.empty()) {
@@ -301,20 +305,51 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
       const EP2& p0 = h->vertex(0)->point();
       const EP2& p1 = h->vertex(1)->point();
       const EP2& p2 = h->vertex(2)->point();
-      const K::FT a = CGAL::area(p0, p1, p2);
-      area += a;
-      if (a > bestArea) bestArea = a, best = CGAL::centroid(p0, p1, p2);
-      face.triangles.push_back({P2{CGAL::to_double(p0.x()), CGAL::to_double(p0.y())},
-                                P2{CGAL::to_double(p1.x()), CGAL::to_double(p1.y())},
-                                P2{CGAL::to_double(p2.x()), CGAL::to_double(p2.y())}});
+      area += CGAL::area(p0, p1, p2);
+      face.triangles.push_back({toP2(p0), toP2(p1), toP2(p2)});
+      inner.push_back({h, -1});
       for (int i = 0; i < 3; ++i) {
         Cdt::Face_handle n = h->neighbor(i);
-        if (cdt.is_infinite(n) || n->info() >= 0 || cdt.is_constrained({h, i})) continue;
+        if (cdt.is_infinite(n) || cdt.is_constrained({h, i})) {
+          rim.push_back({toP2(h->vertex(Cdt::cw(i))->point()), toP2(h->vertex(Cdt::ccw(i))->point())});
+          continue;
+        }
+        if (n->info() >= 0) continue;
+        inner.push_back({h, i});
         n->info() = component;
         stack.push_back(n);
       }
     }
     ++component;
+    // The interior point: the candidate farthest from the face's boundary (the oracle labels the face
+    // there; a point close to an edge, e.g. within the chord tolerance of an EEE polyline in a thin face
+    // along it, may be on the wrong side of the exact curve)
+    auto candidate = [&](const std::pair<Cdt::Face_handle, int>& c) {
+      const Cdt::Face_handle h = c.first;
+      if (c.second < 0) return CGAL::centroid(h->vertex(0)->point(), h->vertex(1)->point(), h->vertex(2)->point());
+      return CGAL::midpoint(h->vertex(Cdt::cw(c.second))->point(), h->vertex(Cdt::ccw(c.second))->point());
+    };
+    auto clearance = [&](const P2& q) {
+      double best = INFINITY;
+      for (const auto& e : rim) {
+        const double dx = e[1][0] - e[0][0], dy = e[1][1] - e[0][1];
+        const double l2 = dx * dx + dy * dy;
+        const double t = l2 > 0 ? std::clamp(((q[0] - e[0][0]) * dx + (q[1] - e[0][1]) * dy) / l2, 0.0, 1.0) : 0.0;
+        best = std::min(best, std::hypot(e[0][0] + t * dx - q[0], e[0][1] + t * dy - q[1]));
+      }
+      return best;
+    };
+    // Bounded work on huge faces: every stride-th candidate
+    constexpr size_t kMaxWork = 4000000;
+    size_t stride = 1;
+    while (inner.size() / stride * rim.size() > kMaxWork) stride *= 2;
+    EP2 best = candidate(inner[0]);
+    double bestClearance = -1;
+    for (size_t k = 0; k < inner.size(); k += stride) {
+      const EP2 q = candidate(inner[k]);
+      const double c = clearance(toP2(q));
+      if (c > bestClearance) bestClearance = c, best = q;
+    }
     if (!insideBoundary(best)) continue;
     face.area = CGAL::to_double(area);
     face.interior = {CGAL::to_double(best.x()), CGAL::to_double(best.y())};

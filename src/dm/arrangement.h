@@ -14,7 +14,8 @@ struct DmSegment2 {
 };
 
 /// One face: its triangles (double, from the exact triangulation), exact area converted to double, and
-/// a point strictly inside (the centroid of its largest triangle).
+/// a point strictly inside (of the triangles' centroids and the midpoints of the edges inside the face,
+/// the one farthest from the face's boundary).
 struct DmFace2 {
   std::vector<std::array<std::array<double, 2>, 3>> triangles;
   double area = 0;
