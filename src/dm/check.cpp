@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 
 #include "core/rng.h"
@@ -36,49 +37,97 @@ double segmentDistance(const std::array<double, 2>& q, const std::array<double, 
   return std::hypot(a[0] + t * dx - q[0], a[1] + t * dy - q[1]);
 }
 
-/// Labels with every occluder edge lying in the receiver's plane replaced by the horizon (from a point
-/// of that plane such an edge projects onto the horizon line: the two are one line, and which name the
-/// oracle gives a vertex on it is a tie-break decided by rounding), vertices between two such lines
-/// dropped (collinear), occluder vertices in the plane dropped (on the horizon line), each loop rotated to start at its smallest label, loops and polygons sorted.
-using LabelLoops = std::vector<std::vector<std::vector<VertexLabel>>>;
+/// The structure up to the naming of the horizon line (receivers whose plane cuts the light). From a
+/// point of the receiver's plane, an occluder edge lying in that plane projects onto the horizon line,
+/// and so does every occluder vertex in the plane: the oracle names a vertex on that line by any of
+/// them, by rounding (the query point is a hair off the plane). Normalised form of a loop: each vertex on
+/// the horizon line gets a name independent of that choice (the light edge it is on, the in-plane
+/// occluder vertex it is, which is also where an occluder edge ending in the plane crosses the horizon,
+/// or the occluder edge crossing the horizon there); each maximal run of consecutive vertices on the
+/// horizon line is one straight piece of boundary along it, so only its first and last vertices are
+/// kept (the others are collinear, or the tips of zero-width spikes along the line: slivers of width
+/// ~1e-16 that the rounded point sees); a loop with every vertex on the horizon line has zero area for
+/// a point in the plane and is dropped. Loops are rotated to start at their smallest name, holes and
+/// polygons sorted.
+using LabelLoops = std::vector<std::vector<std::vector<std::string>>>;
 LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const DmReceiver& r, double touch) {
+  auto onPlane = [&](const Vec3& p) { return std::fabs(dot(r.normal, p) - r.offset) <= touch; };
+  auto edgeEnds = [&](const Feature& f) {
+    const auto& v = scene.polygons[f.polygon].vertices;
+    return std::array<Vec3, 2>{v[f.index], v[(f.index + 1) % v.size()]};
+  };
   auto inPlane = [&](const Feature& f) {
     if (f.type == Feature::Type::kHorizon) return true;
     if (f.type != Feature::Type::kOccluderEdge) return false;
-    const auto& v = scene.polygons[f.polygon].vertices;
-    const Vec3 a = v[f.index], b = v[(f.index + 1) % v.size()];
-    return std::fabs(dot(r.normal, a) - r.offset) <= touch && std::fabs(dot(r.normal, b) - r.offset) <= touch;
+    const auto e = edgeEnds(f);
+    return onPlane(e[0]) && onPlane(e[1]);
   };
-  const Feature horizon{Feature::Type::kHorizon, -1, -1};
-  auto loop = [&](const VisibleLoop& l) {
-    std::vector<VertexLabel> out;
-    for (const VertexLabel& lb : l.labels) {
-      if (lb.kind == VertexLabel::Kind::kOccluderVertex) {
-        // An occluder vertex in the receiver's plane projects onto the horizon line: a collinear vertex
-        const Vec3 v = scene.polygons[lb.a.polygon].vertices[lb.a.index];
-        if (std::fabs(dot(r.normal, v) - r.offset) > touch) out.push_back(lb);
-        continue;
-      }
-      if (lb.kind == VertexLabel::Kind::kSourceVertex) {
-        out.push_back(lb);
-        continue;
-      }
-      const bool ia = inPlane(lb.a), ib = inPlane(lb.b);
-      if (ia && ib) continue;
-      if (!ia && !ib) {
-        out.push_back(lb);
-        continue;
-      }
-      out.push_back(VertexLabel::lines(ia ? horizon : lb.a, ib ? horizon : lb.b));
+  auto point = [](const Vec3& p) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "H@(%.17g %.17g %.17g)", p.x, p.y, p.z);
+    return std::string(buf);
+  };
+  // The name of a vertex on the horizon line ("" for a vertex off it, "*" for one between two lines of
+  // the horizon: a collinear vertex of no position)
+  auto horizonName = [&](const VertexLabel& lb) -> std::string {
+    if (lb.kind == VertexLabel::Kind::kSourceVertex) return "";
+    if (lb.kind == VertexLabel::Kind::kOccluderVertex) {
+      const Vec3 v = scene.polygons[lb.a.polygon].vertices[lb.a.index];
+      return onPlane(v) ? point(v) : "";
     }
-    if (!out.empty()) std::rotate(out.begin(), std::min_element(out.begin(), out.end()), out.end());
+    const bool ia = inPlane(lb.a), ib = inPlane(lb.b);
+    if (ia && ib) return "*";
+    if (!ia && !ib) return "";
+    const Feature& other = ia ? lb.b : lb.a;
+    if (other.type == Feature::Type::kOccluderEdge) {
+      const auto e = edgeEnds(other);
+      if (onPlane(e[0])) return point(e[0]);
+      if (onPlane(e[1])) return point(e[1]);
+      auto key = [](const Vec3& p) { return std::array<double, 3>{p.x, p.y, p.z}; };
+      const Vec3 a = key(e[0]) < key(e[1]) ? e[0] : e[1], b = key(e[0]) < key(e[1]) ? e[1] : e[0];
+      return "Hx" + point(a) + point(b);
+    }
+    return "Hx" + toString(other);
+  };
+  auto loop = [&](const VisibleLoop& l) {
+    const size_t n = l.labels.size();
+    std::vector<std::string> name(n);
+    bool offHorizon = false;
+    for (size_t i = 0; i < n; ++i) {
+      name[i] = horizonName(l.labels[i]);
+      offHorizon = offHorizon || name[i].empty();
+    }
+    std::vector<std::string> out;
+    if (!offHorizon) return out;  // zero area
+    // Start after an off-horizon vertex so that no run wraps around
+    size_t start = 0;
+    while (!name[start].empty()) ++start;
+    for (size_t k = 1; k <= n; ++k) {
+      const size_t i = (start + k) % n;
+      if (name[i].empty()) {
+        out.push_back(toString(l.labels[i]));
+        continue;
+      }
+      // A run of vertices on the horizon line: its first and last named vertices
+      std::vector<std::string> run;
+      while (k <= n && !name[(start + k) % n].empty()) {
+        if (name[(start + k) % n] != "*") run.push_back(name[(start + k) % n]);
+        ++k;
+      }
+      --k;
+      if (!run.empty()) out.push_back(run.front());
+      if (run.size() > 1 && run.back() != run.front()) out.push_back(run.back());
+    }
+    std::rotate(out.begin(), std::min_element(out.begin(), out.end()), out.end());
     return out;
   };
   LabelLoops polys;
   for (const VisiblePolygon& p : vs.polygons) {
-    std::vector<std::vector<VertexLabel>> loops{loop(p.outer)};
-    std::vector<std::vector<VertexLabel>> holes;
-    for (const VisibleLoop& h : p.holes) holes.push_back(loop(h));
+    std::vector<std::vector<std::string>> loops{loop(p.outer)};
+    if (loops[0].empty()) continue;  // zero area
+    std::vector<std::vector<std::string>> holes;
+    for (const VisibleLoop& h : p.holes)
+      if (auto hl = loop(h); !hl.empty()) holes.push_back(std::move(hl));
     std::sort(holes.begin(), holes.end());
     loops.insert(loops.end(), holes.begin(), holes.end());
     polys.push_back(std::move(loops));
