@@ -66,12 +66,9 @@ TEST(DmScenes, CornellBox) { expectComplete("cornell_box", 8); }
 
 namespace penumbra {
 namespace {
-// Not complete yet: some EEE surfaces of three bar edges are still missed (docs/dm.md). The test pins
-// what holds: EEE events are found and traced, and the mismatching area stays below 0.5 %.
+// Complete (three-occluder-edge EEE surfaces and light edge + two edges), and EEE events are traced.
 TEST(DmScenes, EeeTest) {
-  const DmCheckResult r = runCheck("eee_test", 8);
-  EXPECT_LT(r.mismatchedAreaFraction(), 0.005);
-  EXPECT_LT(r.maxRelativeFormFactorDiff, 1e-9);
+  expectComplete("eee_test", 8);
   auto b = build("eee_test");
   const auto stats = b->dm->statsJson();
   EXPECT_GT(stats["events"]["EEE"]["surfaces"].get<int>(), 0);

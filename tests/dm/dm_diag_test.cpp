@@ -1,0 +1,245 @@
+// Diagnostics of the completeness check (disabled; run with --gtest_also_run_disabled_tests and
+// DM_DIAG_SCENE=name [DM_DIAG_K=16]): for every mismatching face, the labels that differ between the face's
+// structure and the oracle's, and the EEE triples of the features involved (tagged? traced? runs).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <set>
+#include <string>
+
+#include "dm/built_dm.h"
+#include "dm/check.h"
+#include "dm/eee.h"
+#include "dm/events_internal.h"
+#include "geometry/polygon.h"
+
+namespace penumbra {
+namespace {
+
+TEST(DmDiag, DISABLED_Mismatches) {
+  const char* name = std::getenv("DM_DIAG_SCENE");
+  if (!name) GTEST_SKIP();
+  const int k = std::getenv("DM_DIAG_K") ? std::atoi(std::getenv("DM_DIAG_K")) : 16;
+  Built b;
+  b.scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  b.build();
+  DmCheckOptions co;
+  co.samplesPerFace = k;
+  co.maxReported = 100000;
+  const DmCheckResult r = checkDiscontinuityMesh(*b.dm, co);
+  std::printf("%s: faces %llu mismatched faces %llu points %llu area %.4g%%\n", name, (unsigned long long)r.faces,
+              (unsigned long long)r.mismatchedFaces, (unsigned long long)r.mismatchedPoints, 100 * r.mismatchedAreaFraction());
+  const int light = b.scene.lights[0];
+  dm::LightContext ctx(b.scene, light);
+  dm::computeEvents(ctx, {});
+  auto canonical = [&](const Feature& f) -> int {
+    if (f.type == Feature::Type::kSourceEdge) return -1 - f.index;
+    if (f.type != Feature::Type::kOccluderEdge) return 1 << 30;
+    for (size_t o = 0; o < ctx.occluders.size(); ++o)
+      if (ctx.occluders[o].polygon == f.polygon) return ctx.occluderEdges[o][f.index];
+    return 1 << 30;
+  };
+  const bool triples = std::getenv("DM_DIAG_TRIPLES") != nullptr;
+  const char* only = std::getenv("DM_DIAG_ONLY");  // "receiver:face"
+  for (const DmCheckMismatch& m : r.mismatches) {
+    if (only && std::to_string(m.receiver) + ":" + std::to_string(m.face) != only) continue;
+    const Vec3 n = b.scene.polygons[m.receiver].normal;
+    const DmFace* face = b.dm->locate(m.point, m.receiver, light);
+    const VisibleSource vs = b.oracle->visibleSource(m.point, n, m.receiver, light, VisibleSourceDetail::kLabels);
+    std::set<VertexLabel> fl, ol;
+    auto collect = [](const VisibleSource& s, std::set<VertexLabel>& out) {
+      for (const VisiblePolygon& p : s.polygons) {
+        out.insert(p.outer.labels.begin(), p.outer.labels.end());
+        for (const VisibleLoop& h : p.holes) out.insert(h.labels.begin(), h.labels.end());
+      }
+    };
+    if (face) collect(face->backprojection.structure(), fl);
+    collect(vs, ol);
+    std::string onlyFace, onlyOracle;
+    std::set<int> feats;
+    for (const VertexLabel& l : fl)
+      if (!ol.count(l)) onlyFace += " " + toString(l);
+    for (const VertexLabel& l : ol)
+      if (!fl.count(l)) onlyOracle += " " + toString(l);
+    auto addFeatures = [&](const VertexLabel& l) {
+      for (const Feature& f : {l.a, l.b}) {
+        const int c = canonical(f);
+        if (c != (1 << 30)) feats.insert(c);
+      }
+    };
+    for (const VertexLabel& l : fl)
+      if (!ol.count(l)) addFeatures(l);
+    for (const VertexLabel& l : ol)
+      if (!fl.count(l)) addFeatures(l);
+    if (std::getenv("DM_DIAG_FULL") && face)
+      std::printf("  FACE:   %s\n  ORACLE: %s\n", structureString(face->backprojection.structure()).c_str(), structureString(vs).c_str());
+    std::printf("receiver %d face %d area %.3g at (%.9f %.9f %.9f)\n  face only:%s\n  oracle only:%s\n  features:", m.receiver,
+                m.face, m.area, m.point.x, m.point.y, m.point.z, onlyFace.c_str(), onlyOracle.c_str());
+    for (int f : feats) {
+      std::printf(" %d", f);
+      if (f >= 0) {
+        const Vec3 a = ctx.vertices[ctx.edges[f].a], c = ctx.vertices[ctx.edges[f].b];
+        std::printf("[(%.4f %.4f %.4f)-(%.4f %.4f %.4f)]", a.x, a.y, a.z, c.x, c.y, c.z);
+      }
+    }
+    std::printf("\n");
+    // Walk from the face's interior point to the mismatching point: where does the oracle's structure
+    // first change (the missing event)?
+    if (face) {
+      const DmReceiver& rec = b.dm->lights()[0].receivers[b.dm->lights()[0].receiverOf[m.receiver]];
+      auto structAt = [&](const Vec3& p) { return b.oracle->visibleSource(p, n, m.receiver, light, VisibleSourceDetail::kLabels); };
+      const VisibleSource& want = face->backprojection.structure();
+      const Vec3 I = face->interior;
+      double good = 0, bad = 1;
+      constexpr int kSteps = 64;
+      bool leaves = false;
+      for (int s = 1; s <= kSteps; ++s) {
+        const double t = static_cast<double>(s) / kSteps;
+        const Vec3 p = I + (m.point - I) * t;
+        if (b.dm->locate(p, m.receiver, light) != face) leaves = true;
+        if (!sameStructure(structAt(p), want)) {
+          bad = t;
+          break;
+        }
+        good = t;
+      }
+      for (int it = 0; it < 50; ++it) {
+        const double mid = 0.5 * (good + bad);
+        (sameStructure(structAt(I + (m.point - I) * mid), want) ? good : bad) = mid;
+      }
+      const Vec3 P = I + (m.point - I) * good;
+      std::set<VertexLabel> before, after;
+      collect(structAt(P), before);
+      collect(structAt(I + (m.point - I) * bad), after);
+      std::string gone, added;
+      feats.clear();
+      for (const VertexLabel& l : before)
+        if (!after.count(l)) gone += " " + toString(l), addFeatures(l);
+      for (const VertexLabel& l : after)
+        if (!before.count(l)) added += " " + toString(l), addFeatures(l);
+      if (std::getenv("DM_DIAG_FULL"))
+        std::printf("  before: %s\n  after:  %s\n", structureString(structAt(P)).c_str(),
+                    structureString(structAt(I + (m.point - I) * bad)).c_str());
+      std::printf("  path from interior (%.9f %.9f %.9f)%s: change at (%.12f %.12f %.12f)\n    gone:%s\n    added:%s\n", I.x,
+                  I.y, I.z, leaves ? " (leaves the face)" : "", P.x, P.y, P.z, gone.c_str(), added.c_str());
+      const Vec3 at = std::getenv("DM_DIAG_AT") ? Vec3{std::atof(std::getenv("DM_DIAG_AT")), 0, std::atof(std::strchr(std::getenv("DM_DIAG_AT"), ',') + 1)} : P;
+      const auto q = rec.to2D(at);
+      for (const DmEdge2& e : rec.edges) {
+        const double dx = e.b[0] - e.a[0], dy = e.b[1] - e.a[1];
+        const double l2 = dx * dx + dy * dy;
+        const double t = l2 > 0 ? std::clamp(((q[0] - e.a[0]) * dx + (q[1] - e.a[1]) * dy) / l2, 0.0, 1.0) : 0;
+        const double d = std::hypot(e.a[0] + t * dx - q[0], e.a[1] + t * dy - q[1]);
+        if (d > (std::getenv("DM_DIAG_RADIUS") ? std::atof(std::getenv("DM_DIAG_RADIUS")) : 1e-3)) continue;
+        std::printf("    DM edge at %.3g: (%.9f %.9f)-(%.9f %.9f)", d, e.a[0], e.a[1], e.b[0], e.b[1]);
+        for (int g : e.generators) {
+          if (g < 0) {
+            std::printf(" boundary");
+            continue;
+          }
+          const DmGenerator& gen = b.dm->lights()[0].events.generators[g];
+          std::printf(" %s(%d %d %d)", toString(gen.type), gen.a, gen.b, gen.c);
+        }
+        std::printf("\n");
+      }
+    }
+    if (const char* sc = std::getenv("DM_DIAG_SCAN")) {
+      double x0, x1, z;
+      int steps;
+      std::sscanf(sc, "%lf,%lf,%lf,%d", &x0, &x1, &z, &steps);
+      for (int i = 0; i <= steps; ++i) {
+        Vec3 p = m.point;
+        p.x = x0 + (x1 - x0) * i / steps;
+        p.z = z;
+        const DmFace* f = b.dm->locate(p, m.receiver, light);
+        std::printf("    scan x=%.9f face %ld: %s\n", p.x, f ? static_cast<long>(f - b.dm->lights()[0].receivers[b.dm->lights()[0].receiverOf[m.receiver]].faces.data()) : -1L,
+                    structureString(b.oracle->visibleSource(p, n, m.receiver, light, VisibleSourceDetail::kLabels)).c_str());
+      }
+    }
+    if (const char* g = std::getenv("DM_DIAG_GEN")) {
+      const DmLight& L = b.dm->lights()[0];
+      const DmReceiver& rec = L.receivers[L.receiverOf[m.receiver]];
+      int ga, gb, gc;
+      std::sscanf(g, "%d,%d,%d", &ga, &gb, &gc);
+      for (const DmEdge2& e : rec.edges)
+        for (int gi : e.generators)
+          if (gi >= 0 && L.events.generators[gi].a == ga && L.events.generators[gi].b == gb && L.events.generators[gi].c == gc)
+            std::printf("    gen edge (%.9f %.9f)-(%.9f %.9f)\n", e.a[0], e.a[1], e.b[0], e.b[1]);
+      const auto& tr = L.events.traces[L.receiverOf[m.receiver]];
+      for (const DmTrace& t : tr) {
+        const DmGenerator& G = L.events.generators[t.generator];
+        if (G.a == ga && G.b == gb && G.c == gc)
+          std::printf("    trace (%.9f %.9f %.9f)-(%.9f %.9f %.9f)\n", t.a.x, t.a.y, t.a.z, t.b.x, t.b.y, t.b.z);
+      }
+    }
+    if (!triples) continue;
+    std::vector<int> fv(feats.begin(), feats.end());
+    for (size_t i = 0; i < fv.size(); ++i)
+      for (size_t j = i + 1; j < fv.size(); ++j)
+        for (size_t l = j + 1; l < fv.size(); ++l) {
+          if (fv[j] < 0) continue;  // at most one light edge
+          std::printf("  %s", dm::describeTriple(ctx, {fv[i], fv[j], fv[l]}, 20000, &m.point).c_str());
+        }
+  }
+}
+
+}  // namespace
+}  // namespace penumbra
+
+namespace penumbra {
+namespace {
+TEST(DmDiag, DISABLED_Areas) {
+  const char* name = std::getenv("DM_DIAG_SCENE");
+  if (!name) GTEST_SKIP();
+  const int which = std::getenv("DM_DIAG_RECEIVER") ? std::atoi(std::getenv("DM_DIAG_RECEIVER")) : -1;
+  Built b;
+  b.scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  b.build();
+  for (const DmLight& l : b.dm->lights())
+    for (const DmReceiver& r : l.receivers) {
+      if (which >= 0 && r.polygon != which) continue;
+      double sum = 0;
+      for (const DmFace& f : r.faces) sum += f.area;
+      std::printf("receiver %d: faces %zu sum %.17g area %.17g\n", r.polygon, r.faces.size(), sum,
+                  polygonArea(b.scene.polygons[r.polygon].vertices));
+      for (const Vec3& v : b.scene.polygons[r.polygon].vertices) std::printf("  vertex %.17g %.17g %.17g\n", v.x, v.y, v.z);
+      if (which >= 0) {
+        std::map<int, int> perGen;
+        for (const DmTrace& t : l.events.traces[l.receiverOf[r.polygon]]) perGen[t.generator]++;
+        for (const auto& [g, c] : perGen)
+          if (c > 20)
+            std::printf("  generator %d %s(%d %d %d): %d traces\n", g, toString(l.events.generators[g].type), l.events.generators[g].a,
+                        l.events.generators[g].b, l.events.generators[g].c, c);
+      }
+      if (which >= 0) {
+        const auto& P = b.scene.polygons[r.polygon];
+        const Vec3 c = polygonCentroid(P.vertices);
+        for (const DmTrace& t : l.events.traces[l.receiverOf[r.polygon]])
+          for (const Vec3& e : {t.a, t.b}) {
+            double worst = INFINITY;
+            for (size_t q = 0; q < P.vertices.size(); ++q) {
+              const Vec3 a = P.vertices[q], bb = P.vertices[(q + 1) % P.vertices.size()];
+              Vec3 in = cross(P.normal, bb - a);
+              if (dot(in, c - a) < 0) in = -in;
+              in = normalize(in);
+              worst = std::min(worst, dot(in, e - a));
+            }
+            if (worst < 1e-9)
+              std::printf("  trace end %.3g from the boundary (%s %d %d %d)\n", worst,
+                          toString(l.events.generators[t.generator].type), l.events.generators[t.generator].a,
+                          l.events.generators[t.generator].b, l.events.generators[t.generator].c);
+          }
+      }
+      if (which >= 0)
+        for (size_t k = 0; k < r.faces.size(); ++k)
+          if (r.faces[k].area < 1e-9)
+            std::printf("  face %zu area %.3g interior %.17g %.17g %.17g\n", k, r.faces[k].area, r.faces[k].interior.x,
+                        r.faces[k].interior.y, r.faces[k].interior.z);
+    }
+}
+}  // namespace
+}  // namespace penumbra
