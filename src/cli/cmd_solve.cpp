@@ -30,6 +30,7 @@ struct Options {
   int quadrature = 4;
   uint64_t seed = 1;
   int samples = 3;
+  DmHierarchyOptions hierarchy;
 };
 
 }  // namespace
@@ -38,7 +39,14 @@ Command addSolveCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("solve", "Hierarchical radiosity solution with images, mesh and statistics");
   sub->add_option("scene", opt->scene, "Scene file (.json or .obj)")->required();
-  sub->add_option("--mesh", opt->mesh, "Element mesh: quadtree")->check(CLI::IsMember({"quadtree"}))->capture_default_str();
+  sub->add_option("--mesh", opt->mesh,
+                  "Element mesh: quadtree (regular), or dm (the mixed hierarchy: quadtrees where the receivers are "
+                  "unoccluded, the complete discontinuity mesh's triangles around shadows)")
+      ->check(CLI::IsMember({"quadtree", "dm"}))->capture_default_str();
+  sub->add_option("--dm-depth", opt->hierarchy.maxDepth,
+                  "Mixed hierarchy: maximum quadtree depth around shadows (default: the deepest whose cells are at "
+                  "least 16 A_eps)")
+      ->check(CLI::Range(0, 12));
   sub->add_option("--visibility", opt->visibility,
                   "Visibility to the light sources: rays (sampled), exact (the oracle: exact form factors at "
                   "quadrature points, exact direct irradiance at vertices) or bp (the same from the "
@@ -65,7 +73,18 @@ Command addSolveCommand(CLI::App& app) {
             // Solve
             RayCaster caster(scene);
             const Configuration config{opt->mesh, opt->visibility};
-            ConfiguredRun run(scene, caster, config, so);
+            ConfiguredRun run(scene, caster, config, so, nullptr, opt->hierarchy);
+            // The initial mixed hierarchy, per receiver with shadows, before the solver refines it.
+            const int initialElements = run.mesh().elementCount();
+            if (opt->mesh == "dm") {
+              std::vector<char> mixed(scene.polygons.size(), 0);
+              for (const Element& el : run.mesh().elements()) mixed[el.polygon] |= el.origin != ElementOrigin::Regular;
+              prepareOutputDir(dir + "/hierarchy");
+              for (size_t p = 0; p < mixed.size(); ++p)
+                if (mixed[p] && !writeHierarchySvg(dir + "/hierarchy/receiver_" + std::to_string(p) + ".svg", run.mesh(),
+                                                   static_cast<int>(p)))
+                  throw InputError(dir + "/hierarchy", 0, "cannot write the hierarchy drawings");
+            }
             run.run();
             const Mesh& mesh = run.mesh();
             const Solver& solver = run.solver();
@@ -83,6 +102,9 @@ Command addSolveCommand(CLI::App& app) {
               writePng(dir + "/" + cameraFile("image", k, cam.name, ".png"), img, scene.exposure);
               writePng(dir + "/" + cameraFile("mesh", k, cam.name, ".png"),
                        meshImage(scene, caster, mesh, cam, img, scene.exposure), scene.exposure);
+              if (opt->mesh == "dm")
+                writePng(dir + "/" + cameraFile("mesh_initial", k, cam.name, ".png"),
+                         meshImage(scene, caster, mesh, cam, img, scene.exposure, initialElements), scene.exposure);
             }
             const double imageSeconds = phase.seconds();
             writeSolutionPly(dir + "/solution.ply", solver, scene.exposure);
@@ -96,6 +118,14 @@ Command addSolveCommand(CLI::App& app) {
             stats["n_init"] = run.initialLeaves();
             stats["t_dm_s"] = run.dmSeconds();
             stats["t_c_s"] = run.hierarchySeconds();
+            if (opt->mesh == "dm") {
+              const DmHierarchyStats& h = run.hierarchyStats();
+              stats["dm_hierarchy"] = {{"receivers", h.receivers},         {"max_depth", h.maxDepth},
+                                       {"region_cells", h.regionCells},    {"lit_leaves", h.litLeaves},
+                                       {"dm_triangles", h.dmTriangles},    {"fill_triangles", h.fillTriangles},
+                                       {"clusters", h.clusters},           {"slivers_dropped", h.slivers},
+                                       {"sliver_area", h.sliverArea}};
+            }
             stats["time_s"]["total_T"] = run.totalSeconds();
             stats["time_s"]["dm"] = run.dmSeconds();
             stats["time_s"]["hierarchy"] = run.hierarchySeconds();

@@ -192,6 +192,11 @@ std::vector<Vec3> Mesh::cornerPositions(int e) const {
   const Element& el = m_elements[e];
   std::vector<Vec3> out;
   if (el.shape == ElementShape::Polygon && el.cornerCount == 0) return m_scene->polygons[el.polygon].vertices;
+  if (el.shape == ElementShape::Cluster) {
+    if (auto it = m_outlines.find(e); it != m_outlines.end())
+      for (int v : it->second) out.push_back(m_vertices[v]);
+    return out;
+  }
   for (int k = 0; k < el.cornerCount; ++k) out.push_back(m_vertices[el.corners[k]]);
   return out;
 }
@@ -244,40 +249,59 @@ Vec3 Mesh::samplePoint(int e, double u, double v) const {
 int Mesh::locateLeaf(int polygon, const Vec3& p) const {
   const PlaneFrame frame(m_scene->polygons[polygon].normal);
   const auto q = frame(p);
-  // How far p lies outside element e (<= 0 inside), in 2D plane units × edge length.
-  auto outside = [&](auto&& self, int e) -> double {
-    const Element& el = m_elements[e];
-    if (el.cornerCount == 0) {
-      if (el.childCount == 0) return 0;  // unsplit polygon root: the point is on the polygon
-      double best = INFINITY;
-      for (int k = 0; k < el.childCount; ++k) best = std::min(best, self(self, el.firstChild + k));
-      return best;
-    }
+  // How far q lies outside the convex polygon of vertex ids `ids` (<= 0 inside), in plane units.
+  auto outsideOf = [&](auto begin, size_t n) {
     double worst = -INFINITY;
-    for (int k = 0; k < el.cornerCount; ++k) {
-      auto a = frame(m_vertices[el.corners[k]]);
-      auto b = frame(m_vertices[el.corners[(k + 1) % el.cornerCount]]);
+    for (size_t k = 0; k < n; ++k) {
+      auto a = frame(m_vertices[begin[k]]);
+      auto b = frame(m_vertices[begin[(k + 1) % n]]);
       double len = std::hypot(b[0] - a[0], b[1] - a[1]);
       worst = std::max(worst, -cross2(a, b, q) / (len > 0 ? len : 1));
     }
     return worst;
   };
-  int e = m_roots[polygon];
-  while (m_elements[e].childCount > 0) {
+  // A lower bound of the distance outside e: exact for elements with corners, the outline for clusters,
+  // none (−∞) for an unsplit polygon root.
+  auto bound = [&](int e) -> double {
     const Element& el = m_elements[e];
-    int best = el.firstChild;
-    double bestOut = INFINITY;
-    for (int k = 0; k < el.childCount; ++k) {
-      double o = outside(outside, el.firstChild + k);
+    if (el.cornerCount > 0) return outsideOf(el.corners.begin(), el.cornerCount);
+    if (auto it = m_outlines.find(e); it != m_outlines.end() && it->second.size() >= 3)
+      return outsideOf(it->second.begin(), it->second.size());
+    return -INFINITY;
+  };
+  // Depth-first, pruned by the bounds: the first leaf containing q, else the leaf q is least outside of.
+  int best = m_roots[polygon];
+  double bestOut = INFINITY;
+  auto search = [&](auto&& self, int e) -> bool {
+    const double b = bound(e);
+    if (b >= bestOut) return false;
+    const Element& el = m_elements[e];
+    if (el.isLeaf()) {
+      const double o = el.cornerCount > 0 ? b : 0;
       if (o < bestOut) {
         bestOut = o;
-        best = el.firstChild + k;
+        best = e;
       }
-      if (o <= 0) break;
+      return o <= 0;
     }
-    e = best;
-  }
-  return e;
+    // Children nearest first (most are far outside and pruned at once).
+    std::array<std::pair<double, int>, 8> small;
+    std::vector<std::pair<double, int>> large;
+    std::pair<double, int>* order = small.data();
+    if (el.childCount > static_cast<int>(small.size())) {
+      large.resize(el.childCount);
+      order = large.data();
+    }
+    for (int k = 0; k < el.childCount; ++k) order[k] = {bound(el.firstChild + k), el.firstChild + k};
+    std::sort(order, order + el.childCount);
+    for (int k = 0; k < el.childCount; ++k) {
+      if (order[k].first >= bestOut) break;
+      if (self(self, order[k].second)) return true;
+    }
+    return false;
+  };
+  search(search, m_roots[polygon]);
+  return best;
 }
 
 int Mesh::cornerWeights(int e, const Vec3& p, std::array<double, 4>& w) const {

@@ -110,10 +110,14 @@ class Mesh {
   int attachChildren(int e, std::vector<Element> kids);
   /// A new vertex (not shared with anything yet).
   int addVertex(const Vec3& p);
+  /// For builders: the outline of a cluster (vertex ids of a convex polygon containing it, in order),
+  /// which cornerPositions then returns (exact link classification by shafts needs a convex outline).
+  void setOutline(int e, std::vector<int> vertices) { m_outlines[e] = std::move(vertices); }
   /// Area and centroid of an element from its corners.
   void finish(Element& e) const { finishElement(e); }
 
-  /// Corner positions of e (cornerCount of them). Clusters have none.
+  /// Corner positions of e (cornerCount of them); a cluster's outline (setOutline), if it has one; an
+  /// unsplit Polygon root's polygon.
   std::vector<Vec3> cornerPositions(int e) const;
 
   /// The point of e at parameters (u, v) in [0,1)²: bilinear for quads, the square-to-triangle map
@@ -175,6 +179,7 @@ class Mesh {
   std::vector<Vec3> m_vertices;
   std::vector<int> m_roots;
   std::unordered_map<uint64_t, int> m_midpoints;  ///< (min vertex, max vertex) → midpoint vertex
+  std::unordered_map<int, std::vector<int>> m_outlines;  ///< cluster → convex outline (vertex ids)
   struct BoundaryCache {
     std::mutex mutex;
     int elementCount = -1;

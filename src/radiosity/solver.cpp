@@ -116,9 +116,10 @@ Link Solver::estimateSourceLink(int receiver, int source, long* evaluations) con
   link.cls = full == counted ? LinkClass::Unoccluded : (none == counted ? LinkClass::Occluded : LinkClass::Partial);
   // With exact visibility the class is proven on the shaft between the element and the source: samples
   // (even the corners) can all miss light falling between them, and an "occluded" link is never refined.
-  if (m_options.sources->exact() && p.cornerCount >= 3) {
-    const std::vector<Vec3> corners = m_mesh.cornerPositions(receiver);
-    switch (classifyShaft(scene, corners, p.polygon, q.polygon)) {
+  // Clusters of the discontinuity-mesh hierarchy are classified on their convex outline.
+  const std::vector<Vec3> outline = m_options.sources->exact() ? m_mesh.cornerPositions(receiver) : std::vector<Vec3>{};
+  if (outline.size() >= 3) {
+    switch (classifyShaft(scene, outline, p.polygon, q.polygon)) {
       case ShaftClass::kUnoccluded: link.cls = LinkClass::Unoccluded; break;
       case ShaftClass::kOccluded: link.cls = LinkClass::Occluded; break;
       case ShaftClass::kPartial: link.cls = LinkClass::Partial; break;

@@ -34,8 +34,7 @@ std::optional<Configuration> parseConfiguration(const std::string& name) {
 }
 
 bool isAvailable(const Configuration& c) {
-  // The discontinuity-mesh hierarchy (DM/RT, DM/BP) joins here when it lands.
-  return c.mesh == "quadtree";
+  return (c.mesh == "quadtree" || c.mesh == "dm") && (c.visibility == "rays" || c.visibility == "exact" || c.visibility == "bp");
 }
 
 std::vector<Configuration> availableConfigurations() {
@@ -64,24 +63,30 @@ const DiscontinuityMesh& VisibilityCache::discontinuityMesh() {
 }
 
 ConfiguredRun::ConfiguredRun(const Scene& scene, const RayCaster& caster, const Configuration& config,
-                             SolverOptions options, VisibilityCache* shared)
+                             SolverOptions options, VisibilityCache* shared, const DmHierarchyOptions& hierarchy)
     : m_config(config) {
   PENUMBRA_CHECK(isAvailable(config), "configuration " + config.name() + " is not available in this build");
-  if (!shared && config.visibility != "rays") {
+  if (!shared && (config.visibility != "rays" || config.mesh == "dm")) {
     m_ownCache = std::make_unique<VisibilityCache>(scene, caster);
     shared = m_ownCache.get();
   }
   // Visibility to the sources: the oracle, or the backprojections of the discontinuity mesh (t_DM).
   if (config.visibility == "exact") m_sources = &shared->oracle();
-  if (config.visibility == "bp") {
+  // The discontinuity mesh: for the backprojections, and for the mixed hierarchy (t_DM either way).
+  if (config.visibility == "bp" || config.mesh == "dm") {
     m_dm = &shared->discontinuityMesh();
     m_dmSeconds = shared->dmSeconds();
-    m_sources = m_dm;
   }
+  if (config.visibility == "bp") m_sources = m_dm;
   options.sources = m_sources;
   Timer t;
   // Hierarchy
-  m_mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, options.minArea));
+  if (config.mesh == "dm") {
+    m_mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, options.minArea, false));
+    m_hierarchyStats = buildDmHierarchy(*m_mesh, *m_dm, hierarchy);
+  } else {
+    m_mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, options.minArea));
+  }
   m_hierarchySeconds = t.seconds();
   m_initialLeaves = m_mesh->leafCount();
   m_solver = std::make_unique<Solver>(*m_mesh, caster, options);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hierarchy/dm_hierarchy.h"
 #include "hierarchy/mesh.h"
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
@@ -62,8 +63,9 @@ class ConfiguredRun {
  public:
   /// Builds the visibility and the hierarchy (timed). Precondition: isAvailable(config). `scene` and
   /// `caster` must outlive the run.
+  /// `hierarchy` tunes the mixed hierarchy (mesh "dm").
   ConfiguredRun(const Scene& scene, const RayCaster& caster, const Configuration& config, SolverOptions options,
-                VisibilityCache* shared = nullptr);
+                VisibilityCache* shared = nullptr, const DmHierarchyOptions& hierarchy = {});
   ~ConfiguredRun();
 
   /// Solves; `onIteration` as Solver::run (its time excluded).
@@ -73,9 +75,12 @@ class ConfiguredRun {
   Mesh& mesh() { return *m_mesh; }
   const Solver& solver() const { return *m_solver; }
   const SourceVisibility* sources() const { return m_sources; }
-  /// The discontinuity mesh with its backprojections (visibility "bp"), else nullptr.
+  /// The mixed hierarchy's construction figures (mesh "dm"; zeros otherwise).
+  const DmHierarchyStats& hierarchyStats() const { return m_hierarchyStats; }
+  /// The discontinuity mesh with its backprojections (visibility "bp" or mesh "dm"), else nullptr.
   const DiscontinuityMesh* discontinuityMesh() const { return m_dm; }
-  /// t_DM: building the discontinuity mesh and its backprojections (also when a shared cache built it).
+  /// t_DM: building the discontinuity mesh and its backprojections (also when a shared cache built it), for
+  /// visibility "bp" and for mesh "dm" (DM/RT needs the mesh and its face shades, i.e. the same build).
   double dmSeconds() const { return m_dmSeconds; }
   double hierarchySeconds() const { return m_hierarchySeconds; }  ///< t_C: building the initial hierarchy
   int initialLeaves() const { return m_initialLeaves; }     ///< N_init
@@ -91,6 +96,7 @@ class ConfiguredRun {
   std::unique_ptr<Solver> m_solver;
   double m_dmSeconds = 0, m_hierarchySeconds = 0;
   int m_initialLeaves = 0;
+  DmHierarchyStats m_hierarchyStats;
 };
 
 }  // namespace penumbra

@@ -15,7 +15,7 @@ for f in table.md table.csv study.json convergence.svg convergence.png report.ht
 done
 configs=$(tail -n +2 "$work/s/table.csv" | cut -d, -f1)
 n=$(echo "$configs" | wc -l)
-[ "$n" -ge 2 ] || { echo "FAIL: $n rows in table.csv"; fail=1; }
+[ "$n" -eq 5 ] || { echo "FAIL: $n rows in table.csv (QT/RT, QT/exact, QT/BP, DM/RT, DM/BP expected)"; fail=1; }
 [ "$(echo "$configs" | sort -u | wc -l)" -eq "$n" ] || { echo "FAIL: repeated configurations"; fail=1; }
 head -1 "$work/s/table.csv" | grep -qx "config,T_s,t_dm_s,t_c_s,N_init,N,links,rays,iterations,E" || { echo "FAIL: header"; fail=1; }
 for c in $configs; do

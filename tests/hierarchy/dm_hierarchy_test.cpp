@@ -1,0 +1,186 @@
+// The mixed discontinuity-mesh hierarchy: a partition of every receiver into quadtree cells and
+// triangles that follows the shadows, with consistent areas, neighbours and coverage.
+#include "hierarchy/dm_hierarchy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "dm/discontinuity_mesh.h"
+#include "geometry/polygon.h"
+#include "raycast/ray_caster.h"
+#include "scene/scene.h"
+#include "visibility/exact_visibility.h"
+
+using namespace penumbra;
+
+namespace {
+
+using P2 = std::array<double, 2>;
+
+struct Fixture {
+  Scene scene;
+  std::unique_ptr<RayCaster> caster;
+  std::unique_ptr<ExactVisibility> oracle;
+  std::unique_ptr<DiscontinuityMesh> dm;
+  std::unique_ptr<Mesh> mesh;
+  DmHierarchyStats stats;
+  explicit Fixture(const std::string& name, double minArea = 0) {
+    scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+    caster = std::make_unique<RayCaster>(scene);
+    oracle = std::make_unique<ExactVisibility>(scene, *caster);
+    dm = std::make_unique<DiscontinuityMesh>(scene, *oracle);
+    double maxArea = 0;
+    for (const Polygon& p : scene.polygons) maxArea = std::max(maxArea, p.area);
+    mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, minArea > 0 ? minArea : maxArea / 4096, false));
+    stats = buildDmHierarchy(*mesh, *dm);
+  }
+};
+
+double cross2(const P2& a, const P2& b, const P2& c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+double area2(const std::vector<P2>& p) {
+  double a = 0;
+  for (size_t i = 0; i < p.size(); ++i) a += cross2({0, 0}, p[i], p[(i + 1) % p.size()]);
+  return 0.5 * a;
+}
+
+/// Sutherland–Hodgman: convex `subject` clipped by convex counter-clockwise `clip`.
+std::vector<P2> clipConvex(std::vector<P2> subject, const std::vector<P2>& clip) {
+  for (size_t i = 0; i < clip.size() && !subject.empty(); ++i) {
+    const P2& a = clip[i];
+    const P2& b = clip[(i + 1) % clip.size()];
+    std::vector<P2> out;
+    for (size_t k = 0; k < subject.size(); ++k) {
+      const P2& p = subject[k];
+      const P2& q = subject[(k + 1) % subject.size()];
+      const double sp = cross2(a, b, p), sq = cross2(a, b, q);
+      if (sp >= 0) out.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) {
+        const double t = sp / (sp - sq);
+        out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+      }
+    }
+    subject = std::move(out);
+  }
+  return subject;
+}
+
+std::vector<P2> ccw(std::vector<P2> p) {
+  if (area2(p) < 0) std::reverse(p.begin(), p.end());
+  return p;
+}
+
+void checkStructure(const Fixture& f) {
+  const Mesh& mesh = *f.mesh;
+  mesh.validate();  // children areas sum to the parent's (1e-9), depths, parents: aborts otherwise
+  // Children's areas sum to their parent's, here with the test's own tolerance.
+  for (int e = 0; e < mesh.elementCount(); ++e) {
+    const Element& el = mesh.element(e);
+    if (el.isLeaf()) continue;
+    double sum = 0;
+    for (const Element& c : mesh.childElements(e)) sum += c.area;
+    EXPECT_NEAR(sum, el.area, 1e-9 * el.area) << "element " << e;
+  }
+  // Leaves tile every polygon: their areas sum to it (slivers dropped by the builder are rounding-sized).
+  std::vector<double> leafArea(f.scene.polygons.size(), 0);
+  for (int e : mesh.leaves()) leafArea[mesh.element(e).polygon] += mesh.element(e).area;
+  for (size_t p = 0; p < f.scene.polygons.size(); ++p)
+    EXPECT_NEAR(leafArea[p], f.scene.polygons[p].area, 1e-9 * f.scene.polygons[p].area) << "polygon " << p;
+  // Neighbours are symmetric.
+  const auto nb = mesh.leafNeighbours();
+  long pairs = 0;
+  for (int e = 0; e < mesh.elementCount(); ++e)
+    for (int n : nb[e]) {
+      EXPECT_TRUE(std::binary_search(nb[n].begin(), nb[n].end(), e)) << e << " → " << n;
+      ++pairs;
+    }
+  EXPECT_GT(pairs, 0);
+}
+
+/// Every penumbra/umbra triangle of the discontinuity mesh is covered exactly once by the initial leaves:
+/// the areas of its intersections with the leaves sum to its area (the leaves do not overlap and leave
+/// no gap inside it).
+void checkCoverage(const Fixture& f) {
+  const Mesh& mesh = *f.mesh;
+  int checked = 0;
+  for (const DmLight& l : f.dm->lights())
+    for (const DmReceiver& rec : l.receivers) {
+      std::vector<std::vector<P2>> leaves;
+      for (int e : mesh.leaves()) {
+        if (mesh.element(e).polygon != rec.polygon) continue;
+        std::vector<P2> p;
+        for (const Vec3& v : mesh.cornerPositions(e)) p.push_back(rec.to2D(v));
+        leaves.push_back(ccw(p));
+      }
+      for (const DmFace& face : rec.faces) {
+        if (face.shade == DmShade::kLit) continue;
+        for (const auto& t : face.triangles) {
+          const std::vector<P2> tri = ccw({t[0], t[1], t[2]});
+          const double a = area2(tri);
+          if (a <= 1e-12 * face.area + 1e-300) continue;  // slivers: their area is the rounding itself
+          double covered = 0;
+          for (const auto& leaf : leaves) {
+            const std::vector<P2> c = clipConvex(tri, leaf);
+            if (c.size() >= 3) covered += area2(c);
+          }
+          // Relative to the receiver: the tolerance is the rounding of the leaves' corners.
+          EXPECT_NEAR(covered, a, 1e-9 * std::sqrt(a) * std::sqrt(f.scene.polygons[rec.polygon].area) + 1e-15)
+              << "receiver " << rec.polygon;
+          ++checked;
+        }
+      }
+    }
+  EXPECT_GT(checked, 0);
+}
+
+TEST(DmHierarchy, OccluderScene) {
+  Fixture f("occluder");
+  EXPECT_EQ(f.stats.receivers, 1);
+  EXPECT_GT(f.stats.dmTriangles, 0);
+  EXPECT_GT(f.stats.litLeaves, 0);
+  checkStructure(f);
+  checkCoverage(f);
+  // Quadtree cells and triangles live in one hierarchy; every triangle below a quadtree root.
+  int triangles = 0;
+  for (int e : f.mesh->leaves()) {
+    const Element& el = f.mesh->element(e);
+    if (el.origin == ElementOrigin::DmFace || el.origin == ElementOrigin::Fill) {
+      ++triangles;
+      EXPECT_EQ(el.shape, ElementShape::Triangle);
+      EXPECT_GT(el.depth, 0);
+    }
+  }
+  EXPECT_EQ(triangles, f.stats.dmTriangles + f.stats.fillTriangles);
+}
+
+TEST(DmHierarchy, ContactAndParallelDegenerateScenes) {
+  for (const char* name : {"degenerate_contact", "degenerate_parallel", "degenerate_coplanar"}) {
+    SCOPED_TRACE(name);
+    Fixture f(name);
+    EXPECT_GT(f.stats.receivers, 0);
+    checkStructure(f);
+    checkCoverage(f);
+  }
+}
+
+TEST(DmHierarchy, TrianglesFollowTheShadowBoundary) {
+  // Every initial triangle marked as lying in penumbra/umbra has its centroid in a penumbra/umbra face,
+  // and fill triangles in lit faces (checked against the discontinuity mesh's point location).
+  Fixture f("occluder");
+  int dmTriangles = 0;
+  for (int e = 0; e < f.mesh->elementCount(); ++e) {
+    const Element& el = f.mesh->element(e);
+    if (el.origin != ElementOrigin::DmFace && el.origin != ElementOrigin::Fill) continue;
+    const DmFace* face = f.dm->locate(el.centroid, el.polygon, f.scene.lights[0]);
+    ASSERT_NE(face, nullptr);
+    EXPECT_EQ(face->shade != DmShade::kLit, el.origin == ElementOrigin::DmFace);
+    dmTriangles += el.origin == ElementOrigin::DmFace;
+  }
+  EXPECT_EQ(dmTriangles, f.stats.dmTriangles);
+}
+
+}  // namespace
