@@ -1,0 +1,148 @@
+// Hierarchical radiosity on the mixed discontinuity-mesh hierarchy (DM/RT, DM/BP): exact direct light at
+// the vertices, crack-free interpolation, energy balance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "dm/discontinuity_mesh.h"
+#include "hierarchy/dm_hierarchy.h"
+#include "radiosity/solver.h"
+#include "raycast/ray_caster.h"
+#include "scene/scene.h"
+#include "support/build_scene.h"
+#include "visibility/exact_visibility.h"
+
+using namespace penumbra;
+using namespace penumbra::testing;
+
+namespace {
+
+struct DmRun {
+  Scene scene;
+  std::unique_ptr<RayCaster> caster;
+  std::unique_ptr<ExactVisibility> oracle;
+  std::unique_ptr<DiscontinuityMesh> dm;
+  std::unique_ptr<Mesh> mesh;
+  std::unique_ptr<Solver> solver;
+  void build(SolverOptions o, bool backprojections) {
+    caster = std::make_unique<RayCaster>(scene);
+    oracle = std::make_unique<ExactVisibility>(scene, *caster);
+    dm = std::make_unique<DiscontinuityMesh>(scene, *oracle);
+    mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, o.minArea, false));
+    buildDmHierarchy(*mesh, *dm);
+    o.progress = false;
+    o.sources = backprojections ? dm.get() : nullptr;
+    solver = std::make_unique<Solver>(*mesh, *caster, o);
+    solver->run();
+  }
+};
+
+Scene occluderScene() {
+  return loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/occluder/occluder.json");
+}
+
+TEST(DmSolver, OccluderDirectIrradianceAtVerticesIsTheExactProbe) {
+  // DM/BP: the direct irradiance the solver holds at every leaf vertex of the receiver is the exact
+  // oracle's Ke·F there (backprojections are exact; 1e-9 is rounding of Lambert's sum).
+  DmRun r;
+  r.scene = occluderScene();
+  r.build(sceneSolverOptions(r.scene), true);
+  const int light = r.scene.lights.at(0);
+  const Rgb ke = r.scene.materials[r.scene.polygons[light].material].emission;
+  int checked = 0;
+  std::vector<char> seen(r.mesh->vertexCount(), 0);
+  for (int e : r.mesh->leaves()) {
+    const Element& el = r.mesh->element(e);
+    if (r.scene.materials[r.scene.polygons[el.polygon].material].isEmitter()) continue;
+    for (int k = 0; k < el.cornerCount; ++k) {
+      const int v = el.corners[k];
+      if (seen[v]) continue;
+      seen[v] = 1;
+      const Vec3& x = r.mesh->vertex(v);
+      const double f = r.oracle->evaluate(x, r.scene.polygons[el.polygon].normal, el.polygon, light, 0).formFactor;
+      EXPECT_NEAR(r.solver->vertexDirect(v).g, ke.g * f, 1e-9 * ke.g * std::max(f, 1e-3)) << "vertex " << v;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_EQ(r.dm->fallbacks(), 0u);
+}
+
+TEST(DmSolver, InterpolatedRadiosityIsContinuousAcrossEveryEdge) {
+  // Points just inside and just outside every leaf edge (away from the polygon's outline) interpolate to
+  // the same radiosity: no cracks between triangles and quads, or at T-vertices.
+  DmRun r;
+  r.scene = occluderScene();
+  SolverOptions o = sceneSolverOptions(r.scene);
+  r.build(o, true);
+  const std::vector<Rgb> vv = r.solver->vertexRadiosity();
+  int checked = 0;
+  for (int e : r.mesh->leaves()) {
+    const Element& el = r.mesh->element(e);
+    const Polygon& poly = r.scene.polygons[el.polygon];
+    for (int k = 0; k < el.cornerCount; ++k) {
+      const Vec3 a = r.mesh->vertex(el.corners[k]), b = r.mesh->vertex(el.corners[(k + 1) % el.cornerCount]);
+      const double len = length(b - a);
+      const Vec3 inward = normalize(cross(poly.normal, b - a));  // corners are counter-clockwise
+      for (double t : {0.31, 0.67}) {
+        const Vec3 x = lerp(a, b, t);
+        const double h = 1e-9 * std::max(len, 1e-3);
+        if (r.mesh->locateLeaf(el.polygon, x - inward * h) == e) continue;  // the outline: nothing outside
+        bool onPolygon = true;  // the outward point must lie on the polygon
+        for (size_t i = 0; i < poly.vertices.size(); ++i) {
+          const Vec3& p = poly.vertices[i];
+          const Vec3& q = poly.vertices[(i + 1) % poly.vertices.size()];
+          onPolygon = onPolygon && dot(cross(q - p, (x - inward * h) - p), poly.normal) > 0;
+        }
+        if (!onPolygon) continue;
+        const Rgb in = r.solver->radiosityAt(el.polygon, x + inward * h, vv);
+        const Rgb out = r.solver->radiosityAt(el.polygon, x - inward * h, vv);
+        // The radiosity varies by at most its gradient × 2h across the edge: 1e-6 relative is rounding.
+        EXPECT_NEAR(in.g, out.g, 1e-6 * (1e-3 + std::fabs(in.g))) << "leaf " << e << " edge " << k;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 200);
+}
+
+/// The closed unit box of build_scene.h with a floating cube inside (the same reflectance): a closed
+/// environment with shadows on the floor and walls.
+Scene boxWithOccluder(double rho, double ke) {
+  Scene s = closedBox(rho, ke);
+  const int m = addMaterial(s, Rgb(rho));
+  const double x0 = 0.35, x1 = 0.65, y0 = 0.35, y1 = 0.65, z0 = 0.3, z1 = 0.5;
+  addRectZ(s, x0, x1, y0, y1, z1, true, m);   // top, facing up
+  addRectZ(s, x0, x1, y0, y1, z0, false, m);  // bottom, facing down
+  addPolygon(s, {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}, m);  // y = y0, facing −y
+  addPolygon(s, {{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}}, m);  // y = y1, facing +y
+  addPolygon(s, {{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}}, m);  // x = x0, facing −x
+  addPolygon(s, {{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}}, m);  // x = x1, facing +x
+  return s;
+}
+
+TEST(DmSolver, ClosedBoxWithOccluderBalancesEnergy) {
+  // Σ A B = Φ_e / (1 − ρ) in a closed environment of uniform reflectance, on the mixed hierarchy, with
+  // both visibilities (3%: the solver's tolerance and the form-factor quadrature).
+  const double rho = 0.5, ke = 9.0;
+  for (bool bp : {false, true}) {
+    SCOPED_TRACE(bp ? "DM/BP" : "DM/RT");
+    DmRun r;
+    r.scene = boxWithOccluder(rho, ke);
+    SolverOptions o = sceneSolverOptions(r.scene);
+    o.minArea = 1e-3;
+    o.bfEps = 2e-3;
+    o.tolerance = 1e-4;
+    o.maxIterations = 20;
+    r.build(o, bp);
+    int triangles = 0;
+    for (int e : r.mesh->leaves()) triangles += r.mesh->element(e).shape == ElementShape::Triangle;
+    EXPECT_GT(triangles, 50);  // the hierarchy did follow shadows
+    const double emitted = ke / 9.0;
+    EXPECT_NEAR(r.solver->emittedPower().g, emitted, 1e-12);
+    EXPECT_NEAR(r.solver->totalPower().g, emitted / (1 - rho), 0.03 * emitted / (1 - rho));
+  }
+}
+
+}  // namespace
