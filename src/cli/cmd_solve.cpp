@@ -31,6 +31,7 @@ struct Options {
   uint64_t seed = 1;
   int samples = 3;
   DmHierarchyOptions hierarchy;
+  std::string directVertices = "all";
 };
 
 }  // namespace
@@ -47,6 +48,11 @@ Command addSolveCommand(CLI::App& app) {
                   "Mixed hierarchy: maximum quadtree depth around shadows (default: the deepest whose cells are at "
                   "least 16 A_eps)")
       ->check(CLI::Range(0, 12));
+  sub->add_option("--direct-vertices", opt->directVertices,
+                  "With exact or bp visibility, the vertices with the exact direct irradiance: all (every leaf vertex, "
+                  "as the paper) or dm (the discontinuity-mesh vertices and the vertices of leaves linked to a "
+                  "light; the others interpolate)")
+      ->check(CLI::IsMember({"all", "dm"}))->capture_default_str();
   sub->add_option("--visibility", opt->visibility,
                   "Visibility to the light sources: rays (sampled), exact (the oracle: exact form factors at "
                   "quadrature points, exact direct irradiance at vertices) or bp (the same from the "
@@ -67,6 +73,8 @@ Command addSolveCommand(CLI::App& app) {
             SolverOptions so = solverOptionsFor(scene, opt->solver);
             so.seed = opt->seed;
             so.sourceQuadrature = opt->quadrature;
+            so.directVertices = opt->directVertices == "dm" ? SolverOptions::DirectVertices::kDmAndLinked
+                                                            : SolverOptions::DirectVertices::kAll;
             const std::string dir = prepareOutputDir(opt->out);
             Timer total;
 
@@ -115,6 +123,7 @@ Command addSolveCommand(CLI::App& app) {
             stats["config"] = config.name();
             stats["mesh"] = opt->mesh;
             stats["visibility"] = opt->visibility;
+            stats["direct_vertices"] = opt->directVertices;
             stats["n_init"] = run.initialLeaves();
             stats["t_dm_s"] = run.dmSeconds();
             stats["t_c_s"] = run.hierarchySeconds();

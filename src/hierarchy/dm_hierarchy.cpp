@@ -241,6 +241,7 @@ class Builder {
       }
       t.origin = shadowed ? ElementOrigin::DmFace : ElementOrigin::Fill;
       ++(shadowed ? m_stats.dmTriangles : m_stats.fillTriangles);
+      for (int k = 0; k < 3; ++k) m_mesh.markDmVertex(t.corners[k]);
       Tri tri{t, Convex{{p[0], p[1], p[2]}}};
       tri.shape.orient();
       m_tris.push_back(tri);

@@ -113,6 +113,13 @@ class Mesh {
   /// For builders: the outline of a cluster (vertex ids of a convex polygon containing it, in order),
   /// which cornerPositions then returns (exact link classification by shafts needs a convex outline).
   void setOutline(int e, std::vector<int> vertices) { m_outlines[e] = std::move(vertices); }
+  /// For builders: marks vertex v as a vertex of the initial discontinuity-mesh triangles.
+  void markDmVertex(int v) {
+    if (static_cast<int>(m_dmVertex.size()) <= v) m_dmVertex.resize(v + 1, 0);
+    m_dmVertex[v] = 1;
+  }
+  /// True for the vertices of the initial discontinuity-mesh triangles (see markDmVertex).
+  bool isDmVertex(int v) const { return v < static_cast<int>(m_dmVertex.size()) && m_dmVertex[v]; }
   /// Area and centroid of an element from its corners.
   void finish(Element& e) const { finishElement(e); }
 
@@ -180,6 +187,7 @@ class Mesh {
   std::vector<int> m_roots;
   std::unordered_map<uint64_t, int> m_midpoints;  ///< (min vertex, max vertex) → midpoint vertex
   std::unordered_map<int, std::vector<int>> m_outlines;  ///< cluster → convex outline (vertex ids)
+  std::vector<uint8_t> m_dmVertex;                       ///< per vertex: of an initial DM triangle
   struct BoundaryCache {
     std::mutex mutex;
     int elementCount = -1;

@@ -308,11 +308,18 @@ void Solver::updateVertexDirect() {
   m_vertexDone.resize(m_mesh.vertexCount(), 0);
   m_leafDirect.assign(m_mesh.elementCount(), Rgb());
   std::vector<std::pair<int, int>> pending;  // (vertex, polygon)
+  const bool all = m_options.directVertices == SolverOptions::DirectVertices::kAll;
+  std::vector<uint8_t> linked;  // per element: receives a link from a light source
+  if (!all) {
+    linked.assign(m_mesh.elementCount(), 0);
+    for (const Link& l : m_links)
+      if (isLightElement(l.source)) linked[l.receiver] = 1;
+  }
   for (int e = 0; e < m_mesh.elementCount(); ++e) {
     const Element& el = m_mesh.element(e);
     if (!el.isLeaf() || m_isLight[el.polygon] || m_reflectance[el.polygon].maxComponent() == 0) continue;
     for (int k = 0; k < el.cornerCount; ++k)
-      if (!m_vertexDone[el.corners[k]]) {
+      if (!m_vertexDone[el.corners[k]] && (all || linked[e] || m_mesh.isDmVertex(el.corners[k]))) {
         m_vertexDone[el.corners[k]] = 1;
         pending.emplace_back(el.corners[k], el.polygon);
       }
@@ -471,16 +478,18 @@ std::vector<Rgb> Solver::vertexRadiosity() const {
   // boundaries (radiosityAt) has no cracks.
   const int nv = m_mesh.vertexCount();
   const bool direct = directMode() && !m_vertexDirect.empty();
-  std::vector<Rgb> sum(nv);
+  // Vertices without an exact value (DirectVertices::kDmAndLinked) average the leaves' direct part too.
+  std::vector<Rgb> sum(nv), sumDirect(nv);
   std::vector<double> weight(nv, 0);
   std::vector<int> vertexPolygon(nv, -1);
   const LeafBoundaries& lb = m_mesh.leafBoundaries();
   for (int e : m_mesh.leaves()) {
     const Element& el = m_mesh.element(e);
-    const Rgb constant = m_radiosity[e] - m_emission[el.polygon] -
-                         (direct ? m_reflectance[el.polygon] * m_leafDirect[e] : Rgb());
+    const Rgb reflectedDirect = direct ? m_reflectance[el.polygon] * m_leafDirect[e] : Rgb();
+    const Rgb constant = m_radiosity[e] - m_emission[el.polygon] - reflectedDirect;
     for (int v : lb.of(e)) {
       sum[v] += constant * el.area;
+      sumDirect[v] += reflectedDirect * el.area;
       weight[v] += el.area;
       vertexPolygon[v] = el.polygon;
     }
@@ -490,7 +499,9 @@ std::vector<Rgb> Solver::vertexRadiosity() const {
     const int poly = vertexPolygon[v];
     if (poly < 0) continue;
     out[v] = sum[v] / weight[v] + m_emission[poly];
-    if (direct && !m_isLight[poly]) out[v] += m_reflectance[poly] * m_vertexDirect[v];
+    if (!direct || m_isLight[poly]) continue;
+    const bool exactHere = v < static_cast<int>(m_vertexDone.size()) && m_vertexDone[v];
+    out[v] += exactHere ? m_reflectance[poly] * m_vertexDirect[v] : sumDirect[v] / weight[v];
   }
   return out;
 }

@@ -52,6 +52,12 @@ struct SolverOptions {
   /// variant; on coarse leaves four corners misjudge the mean, e.g. a wall whose top corners see
   /// nothing of a ceiling light — measured in docs/results.md).
   bool vertexMeanLeaves = false;
+  /// With directAtVertices, which vertices get the exact direct irradiance. kAll (default; the paper
+  /// does so): every leaf vertex. kDmAndLinked: the vertices of the initial discontinuity-mesh triangles
+  /// (Mesh::isDmVertex) and the vertices of leaves that have a link of their own to a light source; the
+  /// other vertices interpolate the direct light like the indirect (area-weighted mean of their leaves).
+  enum class DirectVertices : uint8_t { kAll, kDmAndLinked };
+  DirectVertices directVertices = DirectVertices::kAll;
 };
 
 /// The options a scene suggests (its JSON "solver" block) over the built-in defaults: ε_BF = 2e-4 × the
@@ -161,7 +167,7 @@ class Solver {
   std::vector<Rgb> m_reflectance; ///< per polygon
   std::vector<bool> m_isLight;    ///< per polygon
   std::vector<Rgb> m_vertexDirect;     ///< per mesh vertex: exact direct irradiance (directAtVertices)
-  std::vector<uint8_t> m_vertexDone;   ///< per mesh vertex: m_vertexDirect computed
+  std::vector<uint8_t> m_vertexDone;   ///< per mesh vertex: m_vertexDirect computed (exactly)
   std::vector<Rgb> m_leafDirect;       ///< per element: the leaf's direct irradiance (see vertexMeanLeaves)
   std::vector<Rgb> m_gatheredDirect;   ///< per element: irradiance gathered from the sources' emission
   SolverStats m_stats;
