@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <unordered_map>
 
 #include "core/error.h"
 #include "core/timer.h"
@@ -81,6 +82,38 @@ bool overlaps(const Convex& a, const Convex& b, double tol) {
   };
   return !separated(a, b) && !separated(b, a);
 }
+
+/// Snaps 2D points to the first point registered within `tol` (a hash grid of cell `tol`).
+class Snapper {
+ public:
+  explicit Snapper(double tol) : m_tol(tol) {}
+  void add(const P2& q) {
+    if (m_tol > 0) m_cells[key(cell(q[0]), cell(q[1]))].push_back(q);
+  }
+  P2 snap(const P2& q) {
+    const int64_t cx = cell(q[0]), cy = cell(q[1]);
+    const P2* best = nullptr;
+    double bestD = m_tol;
+    for (int64_t dy = -1; dy <= 1; ++dy)
+      for (int64_t dx = -1; dx <= 1; ++dx) {
+        auto it = m_cells.find(key(cx + dx, cy + dy));
+        if (it == m_cells.end()) continue;
+        for (const P2& p : it->second) {
+          const double d = std::hypot(p[0] - q[0], p[1] - q[1]);
+          if (d <= bestD) bestD = d, best = &p;
+        }
+      }
+    if (best) return *best;
+    add(q);
+    return q;
+  }
+
+ private:
+  int64_t cell(double x) const { return static_cast<int64_t>(std::floor(x / m_tol)); }
+  static uint64_t key(int64_t x, int64_t y) { return (static_cast<uint64_t>(x) << 32) ^ static_cast<uint64_t>(y & 0xffffffff); }
+  double m_tol;
+  std::unordered_map<uint64_t, std::vector<P2>> m_cells;
+};
 
 /// A node of the initial quadtree of one receiver.
 struct Cell {
@@ -204,8 +237,22 @@ class Builder {
       for (size_t k = 0; k < ring.size(); ++k) cdt.insert_constraint(ring[k], ring[(k + 1) % ring.size()]);
     }
     for (const auto& [a, b] : boundary) cdt.insert_constraint(vertexHandle(a), vertexHandle(b));
-    for (const auto& [a, b] : meshingEdges(poly))
+    // Meshing edges with their end points snapped together (and onto the region's corners) within
+    // `snapTolerance` × √A_ε: features closer than that are one vertex of the hierarchy.
+    const double snap = m_options.snapTolerance * std::sqrt(m_mesh.minArea());
+    Snapper snapper(snap);
+    for (const auto& [v, h] : handleOf) {
+      const P2 q = frame->to2D(m_mesh.vertex(v));
+      snapper.add(q);
+    }
+    for (auto [a, b] : meshingEdges(poly)) {
+      if (snap > 0) {
+        a = snapper.snap(a);
+        b = snapper.snap(b);
+        if (a == b) continue;
+      }
       cdt.insert_constraint(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]));
+    }
 
     // Triangles inside the region become elements.
     const Vec3 normal = scene.polygons[poly].normal;
