@@ -1,8 +1,9 @@
 // Discontinuity mesh: construction time by phase on desk_chair and books (and the small scenes), and
 // backprojection evaluations per second against oracle evaluations per second at random receiver points.
 //
-// Run: dm_bench --benchmark_counters_tabular=true
-// Counters of BM_BuildDm: seconds per phase (events, arrangements, backprojections), faces, segments.
+// Run: dm_bench --benchmark_counters_tabular=true --benchmark_report_aggregates_only=true
+// Counters of BM_BuildDm: seconds per phase (events, arrangements, backprojections; events by family),
+// faces, segments.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -68,11 +69,13 @@ Fixture& fixture(int index) {
 void BM_BuildDm(benchmark::State& state) {
   Fixture& f = fixture(static_cast<int>(state.range(0)));
   DmTimings t;
+  DmEventCounts c;
   size_t faces = 0;
   double segments = 0;
   for (auto _ : state) {
     DiscontinuityMesh dm(f.scene, *f.oracle);
     t = dm.timings();
+    c = dm.lights()[0].events.counts;
     faces = dm.faceCount();
     segments = dm.statsJson()["segments"].get<double>();
   }
@@ -81,10 +84,17 @@ void BM_BuildDm(benchmark::State& state) {
   state.counters["t_arrangements_s"] = t.arrangements;
   state.counters["t_backprojections_s"] = t.backprojections;
   state.counters["t_total_s"] = t.total;
+  // Events by family: planar pencils (VE, EV, non-source EV), coplanar planes, in-plane and contact, EEE
+  state.counters["t_pencils_s"] = c.secondsPencils;
+  state.counters["t_coplanar_s"] = c.secondsCoplanar;
+  state.counters["t_inplane_s"] = c.secondsInPlane;
+  state.counters["t_eee_s"] = c.secondsEee;
+  state.counters["eee_triples"] = static_cast<double>(c.eeeTriples);
   state.counters["faces"] = static_cast<double>(faces);
   state.counters["segments"] = segments;
 }
-BENCHMARK(BM_BuildDm)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+// Five one-shot builds per scene; --benchmark_report_aggregates_only=true gives the medians
+BENCHMARK(BM_BuildDm)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->UseRealTime();
 
 void BM_EvaluateBackprojection(benchmark::State& state) {
   Fixture& f = fixture(static_cast<int>(state.range(0)));

@@ -46,6 +46,10 @@ Intervals intersect(const Intervals& a, const Intervals& b) {
 
 void subtractOpen(Intervals& a, double lo, double hi) {
   if (!(lo < hi)) return;
+  // Most removals miss every interval: no allocation then
+  bool overlaps = false;
+  for (const auto& [alo, ahi] : a) overlaps = overlaps || !(ahi <= lo || alo >= hi);
+  if (!overlaps) return;
   Intervals out;
   for (const auto& [alo, ahi] : a) {
     if (ahi <= lo || alo >= hi) {
