@@ -184,3 +184,19 @@ TEST(DmHierarchy, TrianglesFollowTheShadowBoundary) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(DmHierarchy, DeskChairPartitionsEveryReceiver) {
+  // The paper-like scene at its own A_ε: areas, neighbours and coverage of the DM's penumbra/umbra
+  // triangles by the initial leaves, and an initial mesh of the paper's size (N_init 3 365 there).
+  Fixture f("desk_chair", 0.002);
+  EXPECT_GT(f.stats.receivers, 10);
+  EXPECT_GT(f.stats.dmTriangles, 500);
+  EXPECT_GT(f.stats.clusters, 10);
+  EXPECT_LT(f.mesh->leafCount(), 10000);
+  checkStructure(f);
+  checkCoverage(f);
+}
+
+}  // namespace
