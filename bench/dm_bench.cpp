@@ -33,6 +33,9 @@ struct Fixture {
     int receiver;
   };
   std::vector<Query> queries;
+  /// The queries the faces answer themselves: not within the weld tolerance of the receiver's boundary
+  /// (those go to the oracle, DiscontinuityMesh::boundaryQueries)
+  std::vector<Query> interiorQueries;
 };
 
 Fixture& fixture(int index) {
@@ -60,6 +63,7 @@ Fixture& fixture(int index) {
       const std::array<double, 2> p{t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]),
                                     t[0][1] + u * (t[1][1] - t[0][1]) + v * (t[2][1] - t[0][1])};
       f->queries.push_back({rec.to3D(p), rec.normal, rec.polygon});
+      if (!rec.nearBoundary(p)) f->interiorQueries.push_back(f->queries.back());
     }
     cache[index] = std::move(f);
   }
@@ -108,8 +112,26 @@ void BM_EvaluateBackprojection(benchmark::State& state) {
   benchmark::DoNotOptimize(sum);
   state.SetLabel(kScenes[state.range(0)]);
   state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  // Queries answered by the oracle instead (off the mesh, or within the weld tolerance of the boundary)
+  state.counters["oracle_queries"] = static_cast<double>(f.dm->fallbacks() + f.dm->boundaryQueries());
 }
 BENCHMARK(BM_EvaluateBackprojection)->DenseRange(0, 3);
+
+void BM_EvaluateBackprojectionInterior(benchmark::State& state) {
+  Fixture& f = fixture(static_cast<int>(state.range(0)));
+  const int light = f.scene.lights[0];
+  size_t k = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const auto& q = f.interiorQueries[k++ % f.interiorQueries.size()];
+    sum += f.dm->evaluate(q.x, q.n, q.receiver, light, 0).formFactor;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(kScenes[state.range(0)]);
+  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["queries"] = static_cast<double>(f.interiorQueries.size());
+}
+BENCHMARK(BM_EvaluateBackprojectionInterior)->DenseRange(0, 3);
 
 void BM_EvaluateOracle(benchmark::State& state) {
   Fixture& f = fixture(static_cast<int>(state.range(0)));
