@@ -65,12 +65,16 @@ void subtractOpen(Intervals& a, double lo, double hi) {
 Intervals Pencil::seen(const Vec3& A, const Vec3& B) const {
   const Vec3 a = A - c, b = B - c;
   const double ax = dot(a, e0), ay = dot(a, e1), bx = dot(b, e0), by = dot(b, e1);
-  const double len = std::hypot(bx - ax, by - ay);
+  const double len = std::sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay));
   if (len <= touch) return {};
   // Lines through c on the segment's own line meet it in more than a point only along that line
   if (std::fabs(ax * by - ay * bx) / len <= touch) return {};
   const double ta = std::atan2(ay, ax), tb = std::atan2(by, bx);
-  const double arc = std::fabs(std::remainder(tb - ta, 2 * std::numbers::pi));
+  // The angle the segment subtends: tb − ta wrapped to [−π, π] (both in [−π, π])
+  double wrapped = tb - ta;
+  if (wrapped > std::numbers::pi) wrapped -= 2 * std::numbers::pi;
+  else if (wrapped < -std::numbers::pi) wrapped += 2 * std::numbers::pi;
+  const double arc = std::fabs(wrapped);
   auto undirected = [](double t) {
     if (t > kHalfPi) return t - std::numbers::pi;
     if (t <= -kHalfPi) return t + std::numbers::pi;
