@@ -48,6 +48,12 @@ Command addSolveCommand(CLI::App& app) {
                   "Mixed hierarchy: maximum quadtree depth around shadows (default: the deepest whose cells are at "
                   "least 16 A_eps)")
       ->check(CLI::Range(0, 12));
+  sub->add_option("--dm-snap", opt->hierarchy.snapTolerance,
+                  "Mixed hierarchy: discontinuity-mesh vertices closer than this × sqrt(A_eps) are merged for meshing")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  sub->add_option("--dm-eee-tolerance", opt->hierarchy.eeeTolerance,
+                  "Mixed hierarchy: EEE polylines are meshed within this × sqrt(A_eps)")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
   sub->add_option("--direct-vertices", opt->directVertices,
                   "With exact or bp visibility, the vertices with the exact direct irradiance: all (every leaf vertex, "
                   "as the paper) or dm (the discontinuity-mesh vertices and the vertices of leaves linked to a "

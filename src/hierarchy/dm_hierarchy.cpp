@@ -171,6 +171,7 @@ class Builder {
       return;
     }
     m_frame = frame;
+    m_poly = poly;
     ++m_stats.receivers;
     const double rootArea = m_mesh.element(root).area;
     int depth = m_options.maxDepth;
@@ -591,6 +592,15 @@ class Builder {
     h.resize(k - 1);
     std::vector<int> out;
     for (const auto& p : h) out.push_back(p.second);
+    // Counter-clockwise about the polygon's normal, like every element's corners (the 2D frame may be
+    // mirrored with respect to it).
+    if (out.size() >= 3) {
+      Vec3 n;
+      const Vec3& o = m_mesh.vertex(out[0]);
+      for (size_t i = 1; i + 1 < out.size(); ++i) n += cross(m_mesh.vertex(out[i]) - o, m_mesh.vertex(out[i + 1]) - o);
+      if (dot(n, m_mesh.scene().polygons[m_mesh.element(m_mesh.root(m_poly)).polygon].normal) < 0)
+        std::reverse(out.begin(), out.end());
+    }
     return out;
   }
 
@@ -600,6 +610,7 @@ class Builder {
   DmHierarchyStats& m_stats;
   const DmReceiver* m_frame = nullptr;
   int m_maxDepth = 0;
+  int m_poly = -1;
   double m_tol = 0;
   std::vector<Convex> m_shadow;
   std::vector<char> m_umbra;  ///< per shadow triangle: in an umbra face

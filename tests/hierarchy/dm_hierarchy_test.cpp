@@ -74,6 +74,23 @@ std::vector<P2> ccw(std::vector<P2> p) {
   return p;
 }
 
+/// Point location finds every leaf at its centroid (leaves thinner than rounding excepted): clusters'
+/// outlines and the pruning must agree with the elements' orientation, whatever the normal's direction.
+void checkLocation(const Fixture& f) {
+  const Mesh& mesh = *f.mesh;
+  int checked = 0;
+  for (int e : mesh.leaves()) {
+    const Element& el = mesh.element(e);
+    const std::vector<Vec3> c = mesh.cornerPositions(e);
+    double longest = 0;
+    for (size_t k = 0; k < c.size(); ++k) longest = std::max(longest, length(c[(k + 1) % c.size()] - c[k]));
+    if (el.area / longest < 1e-7 * std::sqrt(f.scene.polygons[el.polygon].area)) continue;
+    EXPECT_EQ(mesh.locateLeaf(el.polygon, el.centroid), e) << "polygon " << el.polygon;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
 void checkStructure(const Fixture& f) {
   const Mesh& mesh = *f.mesh;
   mesh.validate();  // children areas sum to the parent's (1e-9), depths, parents: aborts otherwise
@@ -99,6 +116,7 @@ void checkStructure(const Fixture& f) {
       ++pairs;
     }
   EXPECT_GT(pairs, 0);
+  checkLocation(f);
 }
 
 /// Every penumbra/umbra triangle of the discontinuity mesh is covered exactly once by the initial leaves:
@@ -197,6 +215,19 @@ TEST(DmHierarchy, DeskChairPartitionsEveryReceiver) {
   EXPECT_LT(f.mesh->leafCount(), 10000);
   checkStructure(f);
   checkCoverage(f);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(DmHierarchy, BooksLocatesEveryLeaf) {
+  // books has shadowed receivers facing −x and −z (a mirrored 2D frame): point location must find every
+  // leaf there too (a cluster outline oriented against the normal once made whole walls unlocatable).
+  Fixture f("books", 0.001);
+  EXPECT_GT(f.stats.receivers, 50);
+  f.mesh->validate();
+  checkLocation(f);
 }
 
 }  // namespace
