@@ -32,11 +32,11 @@ struct DmHierarchyOptions {
   int maxDepth = -1;
   /// The EEE conics are meshed as polylines within this fraction of √A_ε (0: as the discontinuity mesh
   /// traced them, to 1e-6 of the scene). See meshing edges in dm_hierarchy.cpp.
-  double eeeTolerance = 0.05;
+  double eeeTolerance = 0.2;
   /// End points of the meshing edges closer than this fraction of √A_ε are merged (and onto the region's
   /// corners): tiny faces and slivers of the discontinuity mesh, much smaller than any element the solver
   /// may make, do not become elements (0: keep every vertex).
-  double snapTolerance = 0.05;
+  double snapTolerance = 0.2;
 };
 
 struct DmHierarchyStats {
