@@ -243,3 +243,27 @@ TEST(DmDiag, DISABLED_Areas) {
 }
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+TEST(DmDiag, DISABLED_CoplanarTraces) {
+  const char* name = std::getenv("DM_DIAG_SCENE");
+  if (!name) GTEST_SKIP();
+  Scene scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  const EventSet ev = computeEvents(scene, scene.lights[0], {false});
+  for (size_t r = 0; r < ev.traces.size(); ++r) {
+    double total = 0;
+    int n = 0;
+    for (const DmTrace& t : ev.traces[r])
+      if (ev.generators[t.generator].type == DmEventType::kDegenerate && ev.generators[t.generator].c == -2) {
+        total += length(t.b - t.a);
+        ++n;
+        if (std::getenv("DM_DIAG_LIST"))
+          std::printf("T %d %d %d %.12f %.12f %.12f %.12f %.12f %.12f\n", ev.receivers[r], ev.generators[t.generator].a,
+                      ev.generators[t.generator].b, t.a.x, t.a.y, t.a.z, t.b.x, t.b.y, t.b.z);
+      }
+    std::printf("receiver %d: %d coplanar pieces, length %.9f\n", ev.receivers[r], n, total);
+  }
+}
+}  // namespace
+}  // namespace penumbra
