@@ -97,9 +97,15 @@ Link Solver::estimateSourceLink(int receiver, int source, long* evaluations) con
       ++counted;
     }
   }
-  // Classification also looks at the element's corners: a shadow boundary crossing the element between
-  // the quadrature points must still make the link partial.
-  for (int k = 0; k < p.cornerCount; ++k) {
+  // With exact visibility the class is proven on the shaft between the element (clusters: their convex
+  // outline) and the source: samples (even the corners) can all miss light falling between them, and an
+  // "occluded" link is never refined.
+  const std::vector<Vec3> outline = m_options.sources->exact() ? m_mesh.cornerPositions(receiver) : std::vector<Vec3>{};
+  const bool shaftClassifies = outline.size() >= 3;
+  // Otherwise classification also looks at the element's corners: a shadow boundary crossing the element
+  // between the quadrature points must still make the link partial.
+  const int corners = shaftClassifies ? 0 : p.cornerCount;
+  for (int k = 0; k < corners; ++k) {
     const SourceSample ss = m_options.sources->evaluate(m_mesh.vertex(p.corners[k]), np, p.polygon, q.polygon,
                                                         mixSeed(m_options.seed, receiver, 100 + k));
     if (ss.unoccludedFormFactor <= 0) continue;  // the corner does not face the light: says nothing
@@ -107,18 +113,14 @@ Link Solver::estimateSourceLink(int receiver, int source, long* evaluations) con
     none += ss.formFactor <= 0 ? 1 : 0;
     ++counted;
   }
-  if (evaluations) *evaluations += m + p.cornerCount;
+  if (evaluations) *evaluations += m + corners;
   Link link;
   link.receiver = receiver;
   link.source = source;
   link.formFactor = f / m;
   link.unoccluded = fu / m;
   link.cls = full == counted ? LinkClass::Unoccluded : (none == counted ? LinkClass::Occluded : LinkClass::Partial);
-  // With exact visibility the class is proven on the shaft between the element and the source: samples
-  // (even the corners) can all miss light falling between them, and an "occluded" link is never refined.
-  // Clusters of the discontinuity-mesh hierarchy are classified on their convex outline.
-  const std::vector<Vec3> outline = m_options.sources->exact() ? m_mesh.cornerPositions(receiver) : std::vector<Vec3>{};
-  if (outline.size() >= 3) {
+  if (shaftClassifies) {
     switch (classifyShaft(scene, outline, p.polygon, q.polygon)) {
       case ShaftClass::kUnoccluded: link.cls = LinkClass::Unoccluded; break;
       case ShaftClass::kOccluded: link.cls = LinkClass::Occluded; break;
