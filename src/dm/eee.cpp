@@ -408,14 +408,14 @@ std::string describeTriple(const LightContext& ctx, const std::array<int, 3>& tr
   std::string out;
   char buf[256];
   EeeSurface surface(ctx, triple);
-  auto it = ctx.eeeTags.find(triple);
+  auto tag = ctx.eeeTags.find(triple);
   auto tr = ctx.eeeTraced.find(triple);
   std::snprintf(buf, sizeof buf, "triple (%d %d %d): tagged %s, traced %s (%d chords)\n", triple[0], triple[1], triple[2],
-                it != ctx.eeeTags.end() ? "yes" : "no", tr != ctx.eeeTraced.end() ? "yes" : "no",
+                tag != ctx.eeeTags.end() ? "yes" : "no", tr != ctx.eeeTraced.end() ? "yes" : "no",
                 tr != ctx.eeeTraced.end() ? tr->second : 0);
   out += buf;
-  if (it != ctx.eeeTags.end())
-    for (const Seed& sd : it->second) {
+  if (tag != ctx.eeeTags.end())
+    for (const Seed& sd : tag->second) {
       std::snprintf(buf, sizeof buf, "  seed u = %.17g\n", surface.parameterOf(sd.first, sd.second));
       out += buf;
     }
