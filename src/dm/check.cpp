@@ -17,10 +17,16 @@ std::string structureString(const VisibleSource& s) {
   std::string out;
   for (const VisiblePolygon& p : s.polygons) {
     out += "[";
-    for (size_t i = 0; i < p.outer.labels.size(); ++i) out += (i ? " " : "") + toString(p.outer.labels[i]);
+    for (size_t i = 0; i < p.outer.labels.size(); ++i) {
+      if (i) out += ' ';
+      out += toString(p.outer.labels[i]);
+    }
     for (const VisibleLoop& h : p.holes) {
       out += " | hole:";
-      for (const VertexLabel& l : h.labels) out += " " + toString(l);
+      for (const VertexLabel& l : h.labels) {
+        out += ' ';
+        out += toString(l);
+      }
     }
     out += "]";
   }

@@ -173,12 +173,13 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
         f.triangles = std::move(f2.triangles);
         // Sliver: every triangle's height (2D) below the weld tolerance (as the completeness check's)
         double width = 0;
-        for (const auto& t : f.triangles) {
+        for (const auto& tri : f.triangles) {
           double longest = 0;
           for (int k = 0; k < 3; ++k)
-            longest = std::max(longest, std::hypot(t[(k + 1) % 3][0] - t[k][0], t[(k + 1) % 3][1] - t[k][1]));
-          const double a = std::fabs((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]));
-          if (longest > 0) width = std::max(width, a / longest);
+            longest = std::max(longest, std::hypot(tri[(k + 1) % 3][0] - tri[k][0], tri[(k + 1) % 3][1] - tri[k][1]));
+          const double twiceArea = std::fabs((tri[1][0] - tri[0][0]) * (tri[2][1] - tri[0][1]) -
+                                             (tri[1][1] - tri[0][1]) * (tri[2][0] - tri[0][0]));
+          if (longest > 0) width = std::max(width, twiceArea / longest);
         }
         f.sliver = width < dm::tol::kWeld * scale;
         f.area = f2.area * areaScale;

@@ -175,7 +175,9 @@ TEST(BpExact, DeskChairBackprojectionsAnswerAsTheOracleWhereTheSolverAsks) {
   auto expectSame = [](double bp, double ex, double fu, const std::string& what) {
     const double d = std::fabs(bp - ex);
     EXPECT_LE(d, 1e-9 * fu) << what << ": " << bp << " against " << ex << " (unoccluded " << fu << ")";
-    if (ex >= 1e-6 * fu) EXPECT_LE(d, 1e-9 * ex) << what << ": " << bp << " against " << ex;
+    if (ex >= 1e-6 * fu) {
+      EXPECT_LE(d, 1e-9 * ex) << what << ": " << bp << " against " << ex;
+    }
   };
   std::set<int> seen;
   int vertices = 0;
