@@ -152,12 +152,16 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
     << fixed(r.seconds, 1) << " s.</p>\n<table><tr><th>Solution</th><th>T (s)</th><th>t<sub>DM</sub> (s)</th>"
     << "<th>t<sub>C</sub> (s)</th><th>N<sub>init</sub></th><th>N</th><th>E</th><th>links</th><th>rays</th>"
     << "<th>iterations</th><th>ε<sub>BF</sub></th></tr>\n";
-  for (const ConfigResult& c : r.configs)
+  for (const ConfigResult& c : r.configs) {
+    // t_DM for the configurations that build the discontinuity mesh, t_C and N_init for the mixed hierarchy
+    const bool dm = c.config.mesh == "dm", bp = c.config.visibility == "bp";
     h << "<tr><td>" << c.config.name() << (c.matched ? "" : " (unmatched)") << "</td><td>" << fixed(c.totalSeconds, 2)
-      << "</td><td>" << fixed(c.dmSeconds, 2) << "</td><td>" << fixed(c.hierarchySeconds, 3) << "</td><td>"
-      << c.initialLeaves << "</td><td>" << c.leaves << "</td><td><b>" << fixed(c.error, 2) << "</b></td><td>"
+      << "</td><td>" << (bp || dm ? fixed(c.dmSeconds, 2) : "") << "</td><td>"
+      << (dm ? fixed(c.hierarchySeconds, 3) : "") << "</td><td>" << (dm ? std::to_string(c.initialLeaves) : "")
+      << "</td><td>" << c.leaves << "</td><td><b>" << fixed(c.error, 2) << "</b></td><td>"
       << c.links << "</td><td>" << c.rays << "</td><td>" << c.iterations << "</td><td>" << fmt(c.bfEps, 3)
       << "</td></tr>\n";
+  }
   h << "</table>\n<h2>Error per iteration</h2>\n<img src=\"convergence.svg\" alt=\"convergence plot\" width=\"720\">\n"
     << "<h2>Images</h2>\n<figure><img src=\"reference.png\" alt=\"reference\"><figcaption>reference (exact, "
     << ref.leavesExact << " leaves)</figcaption></figure>\n<figure><img src=\"reference_rays.png\" alt=\"reference rays\">"
