@@ -63,9 +63,9 @@ TEST(DmDiag, DISABLED_Mismatches) {
     std::string onlyFace, onlyOracle;
     std::set<int> feats;
     for (const VertexLabel& l : fl)
-      if (!ol.count(l)) onlyFace += " " + toString(l);
+      if (!ol.count(l)) onlyFace += ' ' + toString(l);
     for (const VertexLabel& l : ol)
-      if (!fl.count(l)) onlyOracle += " " + toString(l);
+      if (!fl.count(l)) onlyOracle += ' ' + toString(l);
     auto addFeatures = [&](const VertexLabel& l) {
       for (const Feature& f : {l.a, l.b}) {
         const int c = canonical(f);
@@ -119,9 +119,9 @@ TEST(DmDiag, DISABLED_Mismatches) {
       std::string gone, added;
       feats.clear();
       for (const VertexLabel& l : before)
-        if (!after.count(l)) gone += " " + toString(l), addFeatures(l);
+        if (!after.count(l)) gone += ' ' + toString(l), addFeatures(l);
       for (const VertexLabel& l : after)
-        if (!before.count(l)) added += " " + toString(l), addFeatures(l);
+        if (!before.count(l)) added += ' ' + toString(l), addFeatures(l);
       if (std::getenv("DM_DIAG_FULL"))
         std::printf("  before: %s\n  after:  %s\n", structureString(structAt(P)).c_str(),
                     structureString(structAt(I + (m.point - I) * bad)).c_str());
