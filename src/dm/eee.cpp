@@ -323,19 +323,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       // Every chord is clipped to the receiver's front part (convex): the lines' receiver points may be up
       // to kTouch outside it (the hit test's tolerance), and a point a hair outside would be inserted into
       // the boundary (T-junction) and push it out.
-      const Receiver& rc = ctx.receivers[states[k].receiver];
-      const auto& poly = rc.front;
-      Vec3 centre{};
-      for (const Vec3& v : poly) centre = centre + v;
-      centre = centre / static_cast<double>(poly.size());
-      std::vector<Plane> sides;
-      for (size_t q = 0; q < poly.size(); ++q) {
-        const Vec3 a = poly[q], b = poly[(q + 1) % poly.size()];
-        Vec3 inward = cross(rc.plane.n, b - a);
-        if (dot(inward, centre - a) < 0) inward = -inward;
-        inward = normalize(inward);
-        sides.push_back({inward, dot(inward, a)});
-      }
+      const std::vector<Plane> sides = frontSides(ctx.receivers[states[k].receiver]);
       if (pts.size() >= 2) {
         auto extend = [&](const Vec3& end, const Vec3& inner) {
           const Vec3 d = end - inner;

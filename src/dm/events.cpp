@@ -155,6 +155,20 @@ bool clipSegment(Vec3& A, Vec3& B, const Plane& plane, double tol) {
   return true;
 }
 
+std::vector<Plane> frontSides(const Receiver& rc) {
+  const auto& poly = rc.front;
+  const Vec3 centre = polygonCentroid(poly);
+  std::vector<Plane> sides;
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const Vec3 a = poly[k], b = poly[(k + 1) % poly.size()];
+    Vec3 inward = cross(rc.plane.n, b - a);
+    if (dot(inward, centre - a) < 0) inward = -inward;
+    inward = normalize(inward);
+    sides.push_back({inward, dot(inward, a)});
+  }
+  return sides;
+}
+
 double distanceToLine(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 d = b - a;
   const double l = length(d);
@@ -587,6 +601,25 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
   for (const EventSet& part : parts) mergeInto(result, part);
 }
 
+/// Clips segment AB to convex sides (frontSides); false when nothing is left.
+static bool clipToSides(Vec3& A, Vec3& B, const std::vector<Plane>& sides) {
+  for (const Plane& side : sides)
+    if (!clipSegment(A, B, side, 0.0)) return false;
+  return true;
+}
+
+/// Adds trace AB on receiver `receiver` under one degenerate generator per receiver and kind (`tag`),
+/// created on first use (genId −1 until then).
+static void addDegenerateTrace(EventSet& out, int receiver, int& genId, int tag, const Vec3& A, const Vec3& B) {
+  if (genId < 0) {
+    genId = static_cast<int>(out.generators.size());
+    out.generators.push_back({DmEventType::kDegenerate, -1, -1, tag});
+    out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
+  }
+  out.traces[receiver].push_back({A, B, genId});
+  out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+}
+
 /// Receivers whose plane cuts or touches the light: S' has vertices h on the receiver's plane (a light
 /// edge crossing it, or light vertices lying in it), and occluder features in the receiver's plane (vertices on it, edges piercing it at q) project
 /// onto the horizon line from any receiver point. Their events are lines in the receiver's plane: from q
@@ -661,13 +694,7 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
         else t1 = std::min(t1, t);
       }
       if (!(t1 > t0) || !std::isfinite(t1)) return;
-      if (genId < 0) {
-        genId = static_cast<int>(out.generators.size());
-        out.generators.push_back({DmEventType::kDegenerate, -1, -1, -1});
-        out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
-      }
-      out.traces[ri].push_back({from + dir * t0, from + dir * t1, genId});
-      out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+      addDegenerateTrace(out, ri, genId, -1, from + dir * t0, from + dir * t1);
     };
     auto clearBetween = [&](const Vec3& from, const Vec3& to) {
       // No occluder cut crosses the open segment (from, to) away from its ends
@@ -704,31 +731,15 @@ void traceReceiverCuts(const LightContext& ctx, EventSet& out) {
   const double touch = ctx.touch;
   for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
     const Receiver& rc = ctx.receivers[ri];
-    const auto& poly = rc.front;
-    const Vec3 centre = polygonCentroid(poly);
+    const std::vector<Plane> sides = frontSides(rc);
     int genId = -1;
     for (const Occluder& o : ctx.occluders) {
       if (o.polygon == rc.polygon) continue;
       Vec3 A, B;
       bool crosses = false;
       if (!cutPolygon(o.vertices, rc.plane, touch, A, B, &crosses) || !crosses) continue;
-      // Clip to the receiver's front part (convex, in its plane)
-      bool inside = true;
-      for (size_t k = 0; k < poly.size() && inside; ++k) {
-        const Vec3 a = poly[k], b = poly[(k + 1) % poly.size()];
-        Vec3 inward = cross(rc.plane.n, b - a);
-        if (dot(inward, centre - a) < 0) inward = -inward;
-        inward = normalize(inward);
-        inside = clipSegment(A, B, {inward, dot(inward, a)}, 0.0);
-      }
-      if (!inside || lengthSquared(B - A) <= touch * touch) continue;
-      if (genId < 0) {
-        genId = static_cast<int>(out.generators.size());
-        out.generators.push_back({DmEventType::kDegenerate, -1, -1, -3});
-        out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
-      }
-      out.traces[ri].push_back({A, B, genId});
-      out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+      if (!clipToSides(A, B, sides) || lengthSquared(B - A) <= touch * touch) continue;
+      addDegenerateTrace(out, ri, genId, -3, A, B);
     }
   }
 }
@@ -741,8 +752,7 @@ void traceContactEdges(const LightContext& ctx, EventSet& out) {
   const double touch = ctx.touch;
   for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
     const Receiver& rc = ctx.receivers[ri];
-    const auto& poly = rc.front;
-    const Vec3 centre = polygonCentroid(poly);
+    const std::vector<Plane> sides = frontSides(rc);
     int genId = -1;
     for (int e = 0; e < static_cast<int>(ctx.edges.size()); ++e) {
       const Edge& edge = ctx.edges[e];
@@ -751,22 +761,8 @@ void traceContactEdges(const LightContext& ctx, EventSet& out) {
       bool other = false;
       for (int o : edge.occluders) other = other || ctx.occluders[o].polygon != rc.polygon;
       if (!other) continue;
-      bool inside = true;
-      for (size_t k = 0; k < poly.size() && inside; ++k) {
-        const Vec3 a = poly[k], b = poly[(k + 1) % poly.size()];
-        Vec3 inward = cross(rc.plane.n, b - a);
-        if (dot(inward, centre - a) < 0) inward = -inward;
-        inward = normalize(inward);
-        inside = clipSegment(A, B, {inward, dot(inward, a)}, 0.0);
-      }
-      if (!inside || lengthSquared(B - A) <= touch * touch) continue;
-      if (genId < 0) {
-        genId = static_cast<int>(out.generators.size());
-        out.generators.push_back({DmEventType::kDegenerate, -1, -1, -4});
-        out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
-      }
-      out.traces[ri].push_back({A, B, genId});
-      out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+      if (!clipToSides(A, B, sides) || lengthSquared(B - A) <= touch * touch) continue;
+      addDegenerateTrace(out, ri, genId, -4, A, B);
     }
   }
 }

@@ -57,6 +57,10 @@ struct Receiver {
   bool straddles = false;    ///< the light has vertices behind the receiver's plane
 };
 
+/// The sides of a receiver's front part (convex, in its plane) as planes with unit normals pointing
+/// inside: a point p is inside when every side's value(p) ≥ 0.
+std::vector<Plane> frontSides(const Receiver& rc);
+
 struct Edge {
   int a = -1, b = -1;            ///< canonical vertex ids
   std::vector<int> occluders;    ///< occluders having this edge

@@ -38,9 +38,7 @@ double cross2(const P2& a, const P2& b, const P2& c) {
 struct Convex {
   std::vector<P2> v;
   void orient() {
-    double a = 0;
-    for (size_t i = 0; i < v.size(); ++i) a += cross2({0, 0}, v[i], v[(i + 1) % v.size()]);
-    if (a < 0) std::reverse(v.begin(), v.end());
+    if (area() < 0) std::reverse(v.begin(), v.end());
   }
   double area() const {
     double a = 0;
@@ -557,13 +555,14 @@ class Builder {
     const int first = m_mesh.attachChildren(e, els);
     for (size_t k = 0; k < kids.size(); ++k) {
       if (kids[k].cell < 0) continue;
-      std::vector<Item> sub = m_pending.at(kids[k].cell);
+      std::vector<Item> sub = std::move(m_pending.at(kids[k].cell));  // emitted once; nested cells stay
       if (kids[k].el.shape == ElementShape::Cluster) m_mesh.setOutline(first + static_cast<int>(k), hull(sub));
       emit(first + static_cast<int>(k), std::move(sub));
     }
   }
 
-  /// Convex hull (vertex ids, counter-clockwise in 2D) of the corners of everything under `items`.
+  /// Convex hull (vertex ids, counter-clockwise about the polygon's normal) of the corners of everything
+  /// under `its`.
   std::vector<int> hull(const std::vector<Item>& its) {
     std::vector<int> ids;
     auto collect = [&](auto&& self, const std::vector<Item>& list) -> void {

@@ -446,8 +446,10 @@ std::vector<std::vector<int>> Mesh::leafNeighbours() const {
 }
 
 const LeafBoundaries& Mesh::leafBoundaries() const {
+  // Fast path without the lock (every pixel sample asks): the mesh is not split while it is read.
+  if (m_boundaryCache.elementCount.load(std::memory_order_acquire) == elementCount()) return m_boundaryCache.boundaries;
   std::lock_guard<std::mutex> lock(m_boundaryCache.mutex);
-  if (m_boundaryCache.elementCount == elementCount()) return m_boundaryCache.boundaries;
+  if (m_boundaryCache.elementCount.load(std::memory_order_relaxed) == elementCount()) return m_boundaryCache.boundaries;
   // T-vertices: the end points of a matched edge lying strictly inside the other edge.
   const int n = elementCount();
   std::vector<std::vector<std::pair<double, int>>> inside;  // per (leaf, edge) slot: (parameter, vertex)
@@ -488,20 +490,20 @@ const LeafBoundaries& Mesh::leafBoundaries() const {
       }
     lb.offsets[e + 1] = static_cast<int>(lb.vertices.size());
   }
-  m_boundaryCache.elementCount = n;
+  m_boundaryCache.elementCount.store(n, std::memory_order_release);
   return lb;
 }
 
-void Mesh::boundaryWeights(int e, const Vec3& p, std::vector<double>& w) const {
+std::span<const int> Mesh::boundaryWeights(int e, const Vec3& p, std::vector<double>& w) const {
   const Element& el = m_elements[e];
   const std::span<const int> ring = leafBoundaries().of(e);
   w.assign(ring.size(), 0.0);
-  if (ring.empty()) return;
+  if (ring.empty()) return ring;
   if (static_cast<int>(ring.size()) == el.cornerCount) {
     std::array<double, 4> cw;
     cornerWeights(e, p, cw);
     for (int k = 0; k < el.cornerCount; ++k) w[k] = cw[k];
-    return;
+    return ring;
   }
   // Mean value coordinates (Floater 2003) in the polygon's 2D frame; on an edge piece (or a vertex),
   // linear interpolation along it.
@@ -521,7 +523,7 @@ void Mesh::boundaryWeights(int e, const Vec3& p, std::vector<double>& w) const {
   for (size_t i = 0; i < m; ++i) {
     if (r[i] <= eps) {
       w[i] = 1;
-      return;
+      return ring;
     }
     const size_t j = (i + 1) % m;
     const double cr = s[i][0] * s[j][1] - s[i][1] * s[j][0];
@@ -531,7 +533,7 @@ void Mesh::boundaryWeights(int e, const Vec3& p, std::vector<double>& w) const {
       const double t = r[i] / (r[i] + r[j]);
       w[i] = 1 - t;
       w[j] = t;
-      return;
+      return ring;
     }
   }
   // tan(α_i / 2) = (r_i r_j − s_i·s_j) / (s_i × s_j) for the angle α_i between s_i and s_{i+1}.
@@ -548,6 +550,7 @@ void Mesh::boundaryWeights(int e, const Vec3& p, std::vector<double>& w) const {
     sum += w[i];
   }
   for (double& x : w) x /= sum;
+  return ring;
 }
 
 std::vector<int> Mesh::leaves() const {

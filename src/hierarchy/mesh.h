@@ -10,6 +10,7 @@
 /// builder) is "subdivided" by descending to them; one without is split regularly (quads into 4 by
 /// their midpoints, triangles into 4 by their edge midpoints). Area weights are always A_child / A_parent.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <mutex>
 #include <span>
@@ -165,8 +166,9 @@ class Mesh {
   /// Interpolation weights of p inside leaf e over its boundary vertices (leafBoundaries().of(e)): the
   /// corner weights when it has no T-vertex, else mean value coordinates over the boundary polygon, which
   /// are linear along every piece of its edges, so that interpolation is continuous across T-vertices.
-  /// Fills w (one weight per boundary vertex, summing to 1); empty when e has no corners.
-  void boundaryWeights(int e, const Vec3& p, std::vector<double>& w) const;
+  /// Fills w (one weight per boundary vertex, summing to 1; empty when e has no corners) and returns the
+  /// boundary vertices they weigh.
+  std::span<const int> boundaryWeights(int e, const Vec3& p, std::vector<double>& w) const;
 
   /// Leaves, in element order.
   std::vector<int> leaves() const;
@@ -189,8 +191,8 @@ class Mesh {
   std::unordered_map<int, std::vector<int>> m_outlines;  ///< cluster → convex outline (vertex ids)
   std::vector<uint8_t> m_dmVertex;                       ///< per vertex: of an initial DM triangle
   struct BoundaryCache {
-    std::mutex mutex;
-    int elementCount = -1;
+    std::mutex mutex;                  ///< taken only to recompute
+    std::atomic<int> elementCount{-1};  ///< the mesh state the boundaries are of (published last)
     LeafBoundaries boundaries;
     BoundaryCache() = default;
     BoundaryCache(const BoundaryCache&) {}

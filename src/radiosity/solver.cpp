@@ -511,9 +511,8 @@ std::vector<Rgb> Solver::vertexRadiosity() const {
 Rgb Solver::radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vertexValues) const {
   const int leaf = m_mesh.locateLeaf(polygon, p);
   thread_local std::vector<double> w;
-  m_mesh.boundaryWeights(leaf, p, w);
+  const std::span<const int> ring = m_mesh.boundaryWeights(leaf, p, w);
   if (w.empty()) return m_radiosity[leaf];
-  const std::span<const int> ring = m_mesh.leafBoundaries().of(leaf);
   Rgb b;
   for (size_t k = 0; k < w.size(); ++k) b += vertexValues[ring[k]] * w[k];
   return b;

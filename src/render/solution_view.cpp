@@ -80,10 +80,11 @@ bool writeHierarchySvg(const std::string& path, const Mesh& mesh, int polygon, d
   for (int e : mesh.leaves()) {
     const Element& el = mesh.element(e);
     if (el.polygon != polygon || el.cornerCount < 3) continue;
-    // The element's origin is its own or, for refined pieces, that of its first non-regular ancestor.
-    ElementOrigin origin = el.origin;
+    // A leaf's origin: that of the initial triangle it lies in (itself or an ancestor), else regular.
+    ElementOrigin origin = ElementOrigin::Regular;
     for (int a = e; a >= 0 && origin == ElementOrigin::Regular; a = mesh.element(a).parent)
-      origin = mesh.element(a).origin == ElementOrigin::Cluster ? ElementOrigin::Regular : mesh.element(a).origin;
+      if (mesh.element(a).origin == ElementOrigin::DmFace || mesh.element(a).origin == ElementOrigin::Fill)
+        origin = mesh.element(a).origin;
     switch (origin) {
       case ElementOrigin::DmFace: cairo_set_source_rgb(cr, 0.98, 0.62, 0.25); break;
       case ElementOrigin::Fill: cairo_set_source_rgb(cr, 0.55, 0.85, 0.55); break;

@@ -12,7 +12,7 @@
 
 #include "core/rng.h"
 #include "core/timer.h"
-#include "dm/built_dm.h"
+#include "support/built_dm.h"
 #include "dm/check.h"
 #include "geometry/polygon.h"
 
@@ -21,7 +21,7 @@ namespace {
 
 void expectComplete(const std::string& name, int k, int pointsPerReceiver) {
   Built b;
-  b.scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  b.scene = shippedScene(name);
   b.build();
   const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {k, 3, 10});
   std::printf("%s: DM %.2f s (events %.2f, arrangements %.2f, backprojections %.2f); check K=%d: faces %llu points %llu "

@@ -12,7 +12,7 @@
 #include <set>
 #include <string>
 
-#include "dm/built_dm.h"
+#include "support/built_dm.h"
 #include "dm/check.h"
 #include "dm/eee.h"
 #include "dm/events_internal.h"
@@ -26,7 +26,7 @@ TEST(DmDiag, DISABLED_Mismatches) {
   if (!name) GTEST_SKIP();
   const int k = std::getenv("DM_DIAG_K") ? std::atoi(std::getenv("DM_DIAG_K")) : 16;
   Built b;
-  b.scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  b.scene = shippedScene(name);
   b.build();
   DmCheckOptions co;
   co.samplesPerFace = k;
@@ -197,7 +197,7 @@ TEST(DmDiag, DISABLED_Areas) {
   if (!name) GTEST_SKIP();
   const int which = std::getenv("DM_DIAG_RECEIVER") ? std::atoi(std::getenv("DM_DIAG_RECEIVER")) : -1;
   Built b;
-  b.scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  b.scene = shippedScene(name);
   b.build();
   for (const DmLight& l : b.dm->lights())
     for (const DmReceiver& r : l.receivers) {
@@ -249,7 +249,7 @@ namespace {
 TEST(DmDiag, DISABLED_CoplanarTraces) {
   const char* name = std::getenv("DM_DIAG_SCENE");
   if (!name) GTEST_SKIP();
-  Scene scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  Scene scene = shippedScene(name);
   const EventSet ev = computeEvents(scene, scene.lights[0], {false});
   for (size_t r = 0; r < ev.traces.size(); ++r) {
     double total = 0;

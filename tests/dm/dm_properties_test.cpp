@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "core/rng.h"
-#include "dm/built_dm.h"
+#include "support/built_dm.h"
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
 #include "geometry/polygon.h"
@@ -18,20 +18,13 @@
 namespace penumbra {
 namespace {
 
-
-Built shipped(const std::string& name) {
-  Built b;
-  b.scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
-  b.build();
-  return b;
-}
-
 // Face areas are exact (CGAL) areas converted to double and divided by |n_axis|: rounding only.
 constexpr double kAreaTolerance = 1e-12;
 
 TEST(DmProperties, FaceAreasSumToReceiverArea) {
   for (const char* name : {"occluder", "degenerate_contact", "degenerate_parallel", "cornell_box"}) {
-    Built b = shipped(name);
+    const auto built = shipped(name);
+    Built& b = *built;
     for (const DmLight& l : b.dm->lights())
       for (const DmReceiver& r : l.receivers) {
         double sum = 0;
@@ -75,21 +68,24 @@ void expectBackprojectionMatchesOracle(Built& b, int pointsPerReceiver, uint64_t
 TEST(DmProperties, BackprojectionFormFactorEqualsOracle) {
   for (const char* name : {"occluder", "degenerate_contact", "degenerate_coplanar", "degenerate_parallel", "cornell_box"}) {
     SCOPED_TRACE(name);
-    Built b = shipped(name);
+    const auto built = shipped(name);
+    Built& b = *built;
     expectBackprojectionMatchesOracle(b, 40, 11);
   }
 }
 
 TEST(DmProperties, OccluderOracleValues) {
   // ARCHITECTURE §7: source [−1,1]² at z=2, occluder [−0.25,0.25]² at z=1
-  Built b = shipped("occluder");
+  const auto built = shipped("occluder");
+    Built& b = *built;
   const int floor = 2, light = b.scene.lights[0];
   EXPECT_NEAR(b.dm->evaluate({0, 0, 0}, {0, 0, 1}, floor, light, 0).formFactor, 0.165979, 1e-6);
   EXPECT_NEAR(b.dm->evaluate({0.6, 0.3, 0}, {0, 0, 1}, floor, light, 0).formFactor, 0.175585, 1e-6);
 }
 
 TEST(DmProperties, ConcurrentEvaluationIsDeterministic) {
-  Built b = shipped("cornell_box");
+  const auto built = shipped("cornell_box");
+    Built& b = *built;
   const Polygon& floor = b.scene.polygons[0];
   std::vector<Vec3> xs;
   Rng rng(5);
@@ -103,7 +99,8 @@ TEST(DmProperties, ConcurrentEvaluationIsDeterministic) {
 }
 
 TEST(DmProperties, OffMeshQueriesFallBackToTheOracle) {
-  Built b = shipped("occluder");
+  const auto built = shipped("occluder");
+    Built& b = *built;
   const int light = b.scene.lights[0];
   const SourceSample s = b.dm->evaluate({0, 0, 0.5}, {0, 0, 1}, -1, light, 0);
   EXPECT_EQ(b.dm->fallbacks(), 1u);
@@ -171,7 +168,8 @@ namespace penumbra {
 namespace {
 
 TEST(DmOutputs, StatsSvgAndEdges) {
-  Built b = shipped("occluder");
+  const auto built = shipped("occluder");
+    Built& b = *built;
   const nlohmann::json stats = b.dm->statsJson();
   EXPECT_EQ(stats["faces"].get<size_t>(), b.dm->faceCount());
   EXPECT_GT(stats["events"]["VE"]["surfaces"].get<int>(), 0);

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "dm/built_dm.h"
+#include "support/built_dm.h"
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
 #include "raycast/ray_caster.h"
@@ -15,15 +15,8 @@ namespace penumbra {
 namespace {
 
 
-std::unique_ptr<Built> build(const std::string& name) {
-  auto b = std::make_unique<Built>();
-  b->scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
-  b->build();
-  return b;
-}
-
 DmCheckResult runCheck(const std::string& name, int k) {
-  auto b = build(name);
+  auto b = shipped(name);
   const DmCheckResult r = checkDiscontinuityMesh(*b->dm, {k, 7, 10});
   std::printf("%s: %s\n", name.c_str(), b->dm->statsJson()["events"].dump().c_str());
   std::printf("%s: faces %llu points %llu mismatched points %llu faces %llu (area fraction %.3g) excused %llu max dF %.3g; "
@@ -69,7 +62,7 @@ namespace {
 // Complete (three-occluder-edge EEE surfaces and light edge + two edges), and EEE events are traced.
 TEST(DmScenes, EeeTest) {
   expectComplete("eee_test", 8);
-  auto b = build("eee_test");
+  auto b = shipped("eee_test");
   const auto stats = b->dm->statsJson();
   EXPECT_GT(stats["events"]["EEE"]["surfaces"].get<int>(), 0);
   EXPECT_GT(stats["events"]["EEE"]["traces"].get<int>(), 0);

@@ -11,6 +11,7 @@
 #include "geometry/polygon.h"
 #include "raycast/ray_caster.h"
 #include "scene/scene.h"
+#include "support/built_dm.h"
 #include "visibility/exact_visibility.h"
 
 using namespace penumbra;
@@ -19,18 +20,13 @@ namespace {
 
 using P2 = std::array<double, 2>;
 
-struct Fixture {
-  Scene scene;
-  std::unique_ptr<RayCaster> caster;
-  std::unique_ptr<ExactVisibility> oracle;
-  std::unique_ptr<DiscontinuityMesh> dm;
+/// A shipped scene's discontinuity mesh and the mixed hierarchy on it.
+struct Fixture : Built {
   std::unique_ptr<Mesh> mesh;
   DmHierarchyStats stats;
   explicit Fixture(const std::string& name, double minArea = 0) {
-    scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
-    caster = std::make_unique<RayCaster>(scene);
-    oracle = std::make_unique<ExactVisibility>(scene, *caster);
-    dm = std::make_unique<DiscontinuityMesh>(scene, *oracle);
+    scene = shippedScene(name);
+    build();
     double maxArea = 0;
     for (const Polygon& p : scene.polygons) maxArea = std::max(maxArea, p.area);
     mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, minArea > 0 ? minArea : maxArea / 4096, false));

@@ -11,6 +11,7 @@
 #include "raycast/ray_caster.h"
 #include "scene/scene.h"
 #include "support/build_scene.h"
+#include "support/built_dm.h"
 #include "visibility/exact_visibility.h"
 
 using namespace penumbra;
@@ -18,17 +19,12 @@ using namespace penumbra::testing;
 
 namespace {
 
-struct DmRun {
-  Scene scene;
-  std::unique_ptr<RayCaster> caster;
-  std::unique_ptr<ExactVisibility> oracle;
-  std::unique_ptr<DiscontinuityMesh> dm;
+/// `scene` (set first), its discontinuity mesh, the mixed hierarchy and a solved DM/RT or DM/BP run.
+struct DmRun : Built {
   std::unique_ptr<Mesh> mesh;
   std::unique_ptr<Solver> solver;
-  void build(SolverOptions o, bool backprojections) {
-    caster = std::make_unique<RayCaster>(scene);
-    oracle = std::make_unique<ExactVisibility>(scene, *caster);
-    dm = std::make_unique<DiscontinuityMesh>(scene, *oracle);
+  void solve(SolverOptions o, bool backprojections) {
+    build();
     mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, o.minArea, false));
     buildDmHierarchy(*mesh, *dm);
     o.progress = false;
@@ -38,16 +34,12 @@ struct DmRun {
   }
 };
 
-Scene occluderScene() {
-  return loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/occluder/occluder.json");
-}
-
 TEST(DmSolver, OccluderDirectIrradianceAtVerticesIsTheExactProbe) {
   // DM/BP: the direct irradiance the solver holds at every leaf vertex of the receiver is the exact
   // oracle's Ke·F there (backprojections are exact; 1e-9 is rounding of Lambert's sum).
   DmRun r;
-  r.scene = occluderScene();
-  r.build(sceneSolverOptions(r.scene), true);
+  r.scene = shippedScene("occluder");
+  r.solve(sceneSolverOptions(r.scene), true);
   const int light = r.scene.lights.at(0);
   const Rgb ke = r.scene.materials[r.scene.polygons[light].material].emission;
   int checked = 0;
@@ -73,9 +65,9 @@ TEST(DmSolver, InterpolatedRadiosityIsContinuousAcrossEveryEdge) {
   // Points just inside and just outside every leaf edge (away from the polygon's outline) interpolate to
   // the same radiosity: no cracks between triangles and quads, or at T-vertices.
   DmRun r;
-  r.scene = occluderScene();
+  r.scene = shippedScene("occluder");
   SolverOptions o = sceneSolverOptions(r.scene);
-  r.build(o, true);
+  r.solve(o, true);
   const std::vector<Rgb> vv = r.solver->vertexRadiosity();
   int checked = 0;
   for (int e : r.mesh->leaves()) {
@@ -135,7 +127,7 @@ TEST(DmSolver, ClosedBoxWithOccluderBalancesEnergy) {
     o.bfEps = 2e-3;
     o.tolerance = 1e-4;
     o.maxIterations = 20;
-    r.build(o, bp);
+    r.solve(o, bp);
     int triangles = 0;
     for (int e : r.mesh->leaves()) triangles += r.mesh->element(e).shape == ElementShape::Triangle;
     EXPECT_GT(triangles, 50);  // the hierarchy did follow shadows

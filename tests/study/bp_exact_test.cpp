@@ -14,6 +14,7 @@
 #include "dm/discontinuity_mesh.h"
 #include "scene/scene.h"
 #include "study/configuration.h"
+#include "support/built_dm.h"
 #include "visibility/exact_visibility.h"
 
 using namespace penumbra;
@@ -29,7 +30,7 @@ struct Diff {
 };
 
 void diagnose(const std::string& name) {
-  const Scene scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  const Scene scene = shippedScene(name);
   const RayCaster caster(scene);
   VisibilityCache cache(scene, caster);
   const ExactVisibility& oracle = cache.oracle();
@@ -135,7 +136,7 @@ TEST(BpExact, DISABLED_Walk) {
   int poly;
   double p[6];
   ASSERT_EQ(std::sscanf(spec, "%63[^,],%d,%lf,%lf,%lf,%lf,%lf,%lf", name, &poly, &p[0], &p[1], &p[2], &p[3], &p[4], &p[5]), 8);
-  const Scene scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  const Scene scene = shippedScene(name);
   const RayCaster caster(scene);
   VisibilityCache cache(scene, caster);
   const ExactVisibility& oracle = cache.oracle();
