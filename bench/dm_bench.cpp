@@ -100,18 +100,24 @@ void BM_BuildDm(benchmark::State& state) {
 // Five one-shot builds per scene; --benchmark_report_aggregates_only=true gives the medians
 BENCHMARK(BM_BuildDm)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->UseRealTime();
 
-void BM_EvaluateBackprojection(benchmark::State& state) {
-  Fixture& f = fixture(static_cast<int>(state.range(0)));
+/// Evaluations of `v` over `queries` of scene `state.range(0)`, round robin, as a rate.
+void evaluateQueries(benchmark::State& state, const Fixture& f, const SourceVisibility& v,
+                     const std::vector<Fixture::Query>& queries) {
   const int light = f.scene.lights[0];
   size_t k = 0;
   double sum = 0;
   for (auto _ : state) {
-    const auto& q = f.queries[k++ % f.queries.size()];
-    sum += f.dm->evaluate(q.x, q.n, q.receiver, light, 0).formFactor;
+    const auto& q = queries[k++ % queries.size()];
+    sum += v.evaluate(q.x, q.n, q.receiver, light, 0).formFactor;
   }
   benchmark::DoNotOptimize(sum);
   state.SetLabel(kScenes[state.range(0)]);
   state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_EvaluateBackprojection(benchmark::State& state) {
+  Fixture& f = fixture(static_cast<int>(state.range(0)));
+  evaluateQueries(state, f, *f.dm, f.queries);
   // Queries answered by the oracle instead (off the mesh, or within the weld tolerance of the boundary)
   state.counters["oracle_queries"] = static_cast<double>(f.dm->fallbacks() + f.dm->boundaryQueries());
 }
@@ -119,32 +125,14 @@ BENCHMARK(BM_EvaluateBackprojection)->DenseRange(0, 3);
 
 void BM_EvaluateBackprojectionInterior(benchmark::State& state) {
   Fixture& f = fixture(static_cast<int>(state.range(0)));
-  const int light = f.scene.lights[0];
-  size_t k = 0;
-  double sum = 0;
-  for (auto _ : state) {
-    const auto& q = f.interiorQueries[k++ % f.interiorQueries.size()];
-    sum += f.dm->evaluate(q.x, q.n, q.receiver, light, 0).formFactor;
-  }
-  benchmark::DoNotOptimize(sum);
-  state.SetLabel(kScenes[state.range(0)]);
-  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  evaluateQueries(state, f, *f.dm, f.interiorQueries);
   state.counters["queries"] = static_cast<double>(f.interiorQueries.size());
 }
 BENCHMARK(BM_EvaluateBackprojectionInterior)->DenseRange(0, 3);
 
 void BM_EvaluateOracle(benchmark::State& state) {
   Fixture& f = fixture(static_cast<int>(state.range(0)));
-  const int light = f.scene.lights[0];
-  size_t k = 0;
-  double sum = 0;
-  for (auto _ : state) {
-    const auto& q = f.queries[k++ % f.queries.size()];
-    sum += f.oracle->evaluate(q.x, q.n, q.receiver, light, 0).formFactor;
-  }
-  benchmark::DoNotOptimize(sum);
-  state.SetLabel(kScenes[state.range(0)]);
-  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  evaluateQueries(state, f, *f.oracle, f.queries);
 }
 BENCHMARK(BM_EvaluateOracle)->DenseRange(0, 3);
 
