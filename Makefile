@@ -3,11 +3,12 @@
 #   make test   install dependencies, build, run every test through ctest
 #   make asan   the same tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench  build and run the benchmarks
+#   make stress the discontinuity mesh and DM/BP solver on 1000 seeded degenerate scenes (STRESS_COUNT=N)
 JOBS ?= $(shell nproc)
 BUILD := build/release
 PENUMBRA := $(BUILD)/src/cli/penumbra
 
-.PHONY: all deps build demo test asan bench clean
+.PHONY: all deps build demo test asan bench stress clean
 
 all: build
 
@@ -37,6 +38,10 @@ asan: deps
 
 bench: build
 	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b --benchmark_repetitions=3 --benchmark_report_aggregates_only=true; done
+
+STRESS_COUNT ?= 1000
+stress: build
+	scripts/stress/run.py --penumbra $(PENUMBRA) --count $(STRESS_COUNT) --jobs $(JOBS) --out out/stress
 
 clean:
 	rm -rf build out

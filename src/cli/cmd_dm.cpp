@@ -74,6 +74,11 @@ Command addDmCommand(CLI::App& app) {
             std::printf("  mismatching points %llu in %llu faces (%.3g%% of the area)\n",
                         static_cast<unsigned long long>(r.mismatchedPoints), static_cast<unsigned long long>(r.mismatchedFaces),
                         100 * r.mismatchedAreaFraction());
+            std::printf("  of which form factor wrong %llu, label only %llu (largest |dF| / F_unoccluded %.3g); "
+                        "within the resolution of a DM edge %llu\n",
+                        static_cast<unsigned long long>(r.formFactorWrongPoints),
+                        static_cast<unsigned long long>(r.labelOnlyPoints), r.maxMismatchFormFactorDiff,
+                        static_cast<unsigned long long>(r.withinResolutionPoints));
             std::printf("  excused (within the EEE chord tolerance) %llu, horizon-equivalent %llu, slivers %llu\n",
                         static_cast<unsigned long long>(r.excusedPoints),
                         static_cast<unsigned long long>(r.horizonEquivalentPoints),
@@ -81,8 +86,11 @@ Command addDmCommand(CLI::App& app) {
             std::printf("  largest relative form-factor difference backprojection/oracle %.3g\n",
                         r.maxRelativeFormFactorDiff);
             for (const DmCheckMismatch& m : r.mismatches)
-              std::printf("  mismatch: receiver %d face %d at (%g, %g, %g): face %s, oracle %s\n", m.receiver, m.face,
-                          m.point.x, m.point.y, m.point.z, m.expected.c_str(), m.found.c_str());
+              std::printf("  mismatch (%s): receiver %d face %d at (%.17g, %.17g, %.17g), %.3g diagonals from a DM "
+                          "edge: F face %.6g, oracle %.6g (unoccluded %.6g); face %s, oracle %s\n",
+                          m.formFactorWrong ? "form factor" : "label only", m.receiver, m.face, m.point.x, m.point.y,
+                          m.point.z, m.edgeDistance, m.formFactorFace, m.formFactorOracle, m.unoccluded, m.expected.c_str(),
+                          m.found.c_str());
             if (!dir.empty()) writeTextFile(dir + "/dm_check.json", r.toJson().dump(2) + "\n");
             std::printf("%s\n", r.passed() ? "PASSED: every sampled point has its face's structure" : "FAILED");
             return r.passed() ? 0 : 1;

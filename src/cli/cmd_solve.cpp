@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "dm/discontinuity_mesh.h"
 #include "cli/output_dir.h"
 #include "cli/solver_setup.h"
 #include "core/timer.h"
@@ -133,6 +134,10 @@ Command addSolveCommand(CLI::App& app) {
             stats["n_init"] = run.initialLeaves();
             stats["t_dm_s"] = run.dmSeconds();
             stats["t_c_s"] = run.hierarchySeconds();
+            if (const DiscontinuityMesh* dm = run.discontinuityMesh())
+              stats["dm_queries"] = {{"fallbacks", dm->fallbacks()},
+                                     {"boundary", dm->boundaryQueries()},
+                                     {"inconsistent", dm->inconsistentQueries()}};
             if (opt->mesh == "dm") {
               const DmHierarchyStats& h = run.hierarchyStats();
               stats["dm_hierarchy"] = {{"receivers", h.receivers},         {"max_depth", h.maxDepth},

@@ -78,6 +78,13 @@ struct WeldedSegment {
 ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, std::vector<DmSegment2> segments,
                                              double weld) {
   ReceiverArrangement out;
+  // Nothing non-finite reaches the exact kernel (GMP traps on NaN/inf): such segments are dropped and
+  // counted (dm_stats.json), and the completeness check then shows what they would have split
+  std::erase_if(segments, [&](const DmSegment2& s) {
+    const bool bad = !(std::isfinite(s.a[0]) && std::isfinite(s.a[1]) && std::isfinite(s.b[0]) && std::isfinite(s.b[1]));
+    out.droppedNonFinite += bad;
+    return bad;
+  });
   for (size_t i = 0; i < boundary.size(); ++i) segments.push_back({boundary[i], boundary[(i + 1) % boundary.size()], -1});
 
   // Weld end points (boundary first, so that traces snap onto the boundary's corners)

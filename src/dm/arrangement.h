@@ -35,6 +35,8 @@ struct ReceiverArrangement {
   int weldedPoints = 0;    ///< end points moved by the weld
   int tJunctions = 0;      ///< end points inserted into another segment
   int droppedAlongBoundary = 0;  ///< traces lying along the boundary (within the weld), redundant
+  int droppedNonFinite = 0;      ///< segments with a NaN or infinite end point (a bug upstream; never
+                                 ///< given to the exact kernel)
 };
 
 /// Builds the arrangement of the convex `boundary` (2D, either orientation) and `segments`. End points

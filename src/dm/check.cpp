@@ -151,6 +151,10 @@ nlohmann::json DmCheckResult::toJson() const {
   j["mismatched_points"] = mismatchedPoints;
   j["mismatched_faces"] = mismatchedFaces;
   j["mismatched_area_fraction"] = mismatchedAreaFraction();
+  j["form_factor_wrong_points"] = formFactorWrongPoints;
+  j["label_only_points"] = labelOnlyPoints;
+  j["within_resolution_points"] = withinResolutionPoints;
+  j["max_mismatch_form_factor_difference_of_unoccluded"] = maxMismatchFormFactorDiff;
   j["excused_points_near_eee"] = excusedPoints;
   j["max_relative_form_factor_difference"] = maxRelativeFormFactorDiff;
   j["max_form_factor_difference_of_unoccluded"] = maxFormFactorDiffOfUnoccluded;
@@ -162,7 +166,10 @@ nlohmann::json DmCheckResult::toJson() const {
   nlohmann::json list = nlohmann::json::array();
   for (const DmCheckMismatch& m : mismatches)
     list.push_back({{"light", m.light}, {"receiver", m.receiver}, {"face", m.face}, {"area", m.area},
-                    {"point", {m.point.x, m.point.y, m.point.z}}, {"expected", m.expected}, {"found", m.found}});
+                    {"point", {m.point.x, m.point.y, m.point.z}}, {"expected", m.expected}, {"found", m.found},
+                    {"form_factor_face", m.formFactorFace}, {"form_factor_oracle", m.formFactorOracle},
+                    {"form_factor_unoccluded", m.unoccluded}, {"form_factor_wrong", m.formFactorWrong},
+                    {"edge_distance_over_diagonal", m.edgeDistance}});
   j["mismatches"] = list;
   return j;
 }
@@ -172,7 +179,8 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
   DmCheckResult result;
   std::mutex mutex;
   const Scene& scene = dm.scene();
-  const double sliverWidth = dm::tol::kWeld * length(scene.bounds().diagonal());
+  const double diagonal = length(scene.bounds().diagonal());
+  const double sliverWidth = dm::tol::kWeld * diagonal;
   const double touch = dm::tol::kTouch * length(scene.bounds().diagonal());
   for (const DmLight& l : dm.lights()) {
     for (const DmReceiver& r : l.receivers) {
@@ -194,7 +202,8 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
           total += a;
           cum.push_back(total);
         }
-        uint64_t points = 0, bad = 0, excused = 0, horizon = 0;
+        uint64_t points = 0, bad = 0, excused = 0, horizon = 0, ffWrong = 0, labelOnly = 0, withinResolution = 0;
+        double maxMismatchDiff = 0;
         double maxDiff = 0, maxDiffUnoccluded = 0;
         Vec3 maxAt;
         double width = 0;
@@ -234,9 +243,19 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
               ++excused;
               continue;
             }
-            if (bad++ == 0) {
+            // Is it only the labels, or the form factor too?
+            const double fFace = face.backprojection.formFactor(x, r.normal);
+            const double diff = std::fabs(fFace - vs.formFactor) / std::max(vs.unoccludedFormFactor, 1e-300);
+            const bool wrong = !(diff <= kLabelOnlyTolerance);
+            (wrong ? ffWrong : labelOnly)++;
+            double edgeDistance = INFINITY;
+            for (const DmEdge2& e : r.edges) edgeDistance = std::min(edgeDistance, segmentDistance(q, e.a, e.b));
+            if (edgeDistance <= sliverWidth) ++withinResolution;
+            maxMismatchDiff = std::max(maxMismatchDiff, std::isfinite(diff) ? diff : 1e300);
+            if (bad++ == 0 || (wrong && !first.formFactorWrong)) {
               first = {l.light, r.polygon, static_cast<int>(fi), face.area, x,
-                       structureString(face.backprojection.structure()), structureString(vs)};
+                       structureString(face.backprojection.structure()), structureString(vs),
+                       fFace, vs.formFactor, vs.unoccludedFormFactor, wrong, edgeDistance / diagonal};
             }
             continue;
           }
@@ -261,6 +280,10 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
         result.totalArea += face.area;
         if (bad > 0) {
           result.mismatchedPoints += bad;
+          result.formFactorWrongPoints += ffWrong;
+          result.labelOnlyPoints += labelOnly;
+          result.withinResolutionPoints += withinResolution;
+          result.maxMismatchFormFactorDiff = std::max(result.maxMismatchFormFactorDiff, maxMismatchDiff);
           result.mismatchedFaces++;
           result.mismatchedArea += face.area;
           if (static_cast<int>(result.mismatches.size()) < options.maxReported) result.mismatches.push_back(first);

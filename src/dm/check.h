@@ -12,6 +12,10 @@
 
 namespace penumbra {
 
+/// Relative to the unoccluded form factor: below this a mismatching structure gives the same form factor
+/// (Lambert's terms, of size F_unoccluded, agree to their rounding, ~1e-12 in the shipped scenes).
+inline constexpr double kLabelOnlyTolerance = 1e-9;
+
 struct DmCheckOptions {
   int samplesPerFace = 16;  ///< K
   uint64_t seed = 1;
@@ -23,11 +27,25 @@ struct DmCheckMismatch {
   double area = 0;
   Vec3 point;
   std::string expected, found;  ///< the face's structure / the oracle's at `point` (outer loops' labels)
+  double formFactorFace = 0, formFactorOracle = 0, unoccluded = 0;  ///< at `point`
+  bool formFactorWrong = false;  ///< |F_face − F_oracle| > kLabelOnlyTolerance × F_unoccluded
+  double edgeDistance = 0;       ///< to the nearest DM edge of the receiver / (scene diagonal)
 };
 
 struct DmCheckResult {
   uint64_t faces = 0, points = 0;
   uint64_t mismatchedPoints = 0, mismatchedFaces = 0;
+  /// Mismatching points split by what the face's backprojection answers there: a form factor that differs
+  /// from the oracle's by more than kLabelOnlyTolerance × F_unoccluded (a real error: a missing or wrong
+  /// event), or the same form factor under other labels (the same region named differently, or a
+  /// difference of measure zero). Both are failures; the report says which.
+  uint64_t formFactorWrongPoints = 0, labelOnlyPoints = 0;
+  /// Mismatching points within the DM's resolution (tol::kWeld × diagonal) of one of the receiver's DM
+  /// edges: the weld moves trace end points by up to that much, so a discontinuity is only placed to
+  /// within it. Failures too, counted apart (the rest are missing or misplaced events).
+  uint64_t withinResolutionPoints = 0;
+  /// The largest |F_face − F_oracle| / F_unoccluded over the mismatching points
+  double maxMismatchFormFactorDiff = 0;
   uint64_t excusedPoints = 0;          ///< mismatches within the EEE chord tolerance of an EEE polyline
   double mismatchedArea = 0, totalArea = 0;
   /// max |F_bp − F_oracle| / F_oracle over the points where the structures agree and F_oracle ≥ 1e-6

@@ -166,6 +166,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       ReceiverArrangement ra = buildReceiverArrangement(boundary, std::move(segs), dm::tol::kWeld * scale);
       rec.edges = std::move(ra.edges);
       rec.segments = ra.inputSegments;
+      rec.droppedNonFinite = ra.droppedNonFinite;
       rec.vertices = ra.vertices;
       const double areaScale = 1 / std::fabs(R.normal[rec.axis]);
       for (DmFace2& f2 : ra.faces) {
@@ -249,6 +250,15 @@ SourceSample DiscontinuityMesh::evaluate(const Vec3& x, const Vec3& n, int recei
   if (front.size() < 3) return s;
   s.unoccludedFormFactor = pointPolygonFormFactor(x, n, front);
   s.formFactor = face->backprojection.formFactor(x, n);
+  // The invariant 0 ≤ F ≤ F_unoccluded, checked on every answer: a face whose structure does not hold at
+  // x (a missing event the check would report) cannot hand out a negative or excessive form factor; the
+  // oracle answers instead, and the query is counted (inconsistentQueries(), dm_stats.json)
+  const double slack = kFormFactorSlack * s.unoccludedFormFactor;
+  if (!(s.formFactor >= -slack && s.formFactor <= s.unoccludedFormFactor + slack)) {
+    m_inconsistent.fetch_add(1, std::memory_order_relaxed);
+    return m_oracle.evaluate(x, n, receiver, light, seed);
+  }
+  s.formFactor = std::clamp(s.formFactor, 0.0, s.unoccludedFormFactor);
   const double frontArea = polygonArea(front);
   if (frontArea > 0) s.visibleFraction = std::clamp(face->backprojection.visibleArea(x, n) / frontArea, 0.0, 1.0);
   return s;
@@ -259,7 +269,7 @@ nlohmann::json DiscontinuityMesh::statsJson() const {
   json out;
   json lights = json::array();
   uint64_t surfaces[kDmEventTypes] = {}, traces[kDmEventTypes] = {};
-  uint64_t totalSegments = 0, totalFaces = 0, totalEdges = 0;
+  uint64_t totalSegments = 0, totalFaces = 0, totalEdges = 0, totalNonFinite = 0;
   for (const DmLight& l : m_lights) {
     json jl;
     jl["light"] = l.light;
@@ -284,6 +294,7 @@ nlohmann::json DiscontinuityMesh::statsJson() const {
       recs.push_back({{"polygon", r.polygon},
                       {"object", m_scene.polygons[r.polygon].object},
                       {"segments", r.segments},
+                      {"dropped_non_finite_segments", r.droppedNonFinite},
                       {"edges", r.edges.size()},
                       {"vertices", r.vertices},
                       {"faces", r.faces.size()},
@@ -291,6 +302,7 @@ nlohmann::json DiscontinuityMesh::statsJson() const {
                       {"penumbra_faces", shades[1]},
                       {"umbra_faces", shades[2]}});
       totalSegments += r.segments;
+      totalNonFinite += r.droppedNonFinite;
       totalFaces += r.faces.size();
       totalEdges += r.edges.size();
     }
@@ -303,6 +315,7 @@ nlohmann::json DiscontinuityMesh::statsJson() const {
     ev[toString(static_cast<DmEventType>(t))] = {{"surfaces", surfaces[t]}, {"traces", traces[t]}};
   out["events"] = ev;
   out["segments"] = totalSegments;
+  out["dropped_non_finite_segments"] = totalNonFinite;
   out["edges"] = totalEdges;
   out["faces"] = totalFaces;
   out["time_s"] = {{"events", m_timings.events},
@@ -311,6 +324,7 @@ nlohmann::json DiscontinuityMesh::statsJson() const {
                    {"total", m_timings.total}};
   out["fallbacks"] = fallbacks();
   out["boundary_queries"] = boundaryQueries();
+  out["inconsistent_queries"] = inconsistentQueries();
   return out;
 }
 

@@ -53,6 +53,7 @@ struct DmReceiver {
   std::vector<DmFace> faces;
   std::vector<DmEdge2> edges;  ///< arrangement edges, generator ids into DmLight::events.generators
   int segments = 0;            ///< trace segments fed to the arrangement (after welding)
+  int droppedNonFinite = 0;    ///< trace segments with a non-finite end point (dropped; a bug upstream)
   int vertices = 0;
   bool straddles = false;  ///< the receiver's plane cuts the light
   // Point location: a uniform grid over the faces' triangles
@@ -119,6 +120,12 @@ class DiscontinuityMesh : public SourceVisibility {
   const DmTimings& timings() const { return m_timings; }
   uint64_t fallbacks() const { return m_fallbacks.load(std::memory_order_relaxed); }
   uint64_t boundaryQueries() const { return m_boundaryQueries.load(std::memory_order_relaxed); }
+  /// Queries whose backprojected form factor broke 0 ≤ F ≤ F_unoccluded (beyond kFormFactorSlack) and
+  /// went to the oracle: a face whose structure does not hold everywhere in it.
+  uint64_t inconsistentQueries() const { return m_inconsistent.load(std::memory_order_relaxed); }
+  /// Relative to F_unoccluded: the rounding of Lambert's terms (each of size F_unoccluded) allowed outside
+  /// [0, F_unoccluded] before an answer counts as inconsistent; answers within it are clamped.
+  static constexpr double kFormFactorSlack = 1e-9;
   size_t faceCount() const;
 
   /// dm_stats.json: events by type (surfaces and trace pieces), segments, faces and vertices per
@@ -139,6 +146,7 @@ class DiscontinuityMesh : public SourceVisibility {
   DmTimings m_timings;
   mutable std::atomic<uint64_t> m_fallbacks{0};
   mutable std::atomic<uint64_t> m_boundaryQueries{0};
+  mutable std::atomic<uint64_t> m_inconsistent{0};
 };
 
 /// Colour of an event type in drawings (RGB in [0, 1]).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <span>
 
 #include <tbb/parallel_for.h>
 
@@ -176,6 +177,32 @@ double distanceToLine(const Vec3& p, const Vec3& a, const Vec3& b) {
   return length(cross(p - a, d)) / l;
 }
 
+std::vector<Vec3> LightContext::clipToLightFront(const std::vector<Vec3>& v) const {
+  const size_t n = v.size();
+  auto side = [&](const Vec3& p) {
+    const double f = lightPlane.value(p);
+    return f < -touch ? -1 : (f > touch ? 1 : 0);
+  };
+  bool behind = false;
+  for (const Vec3& p : v) behind = behind || side(p) < 0;
+  if (!behind) return v;
+  std::vector<Vec3> out;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3& a = v[(i + n - 1) % n];
+    const Vec3& b = v[i];
+    const int sa = side(a), sb = side(b);
+    if (sa * sb < 0) {
+      const bool aFirst = std::array{a.x, a.y, a.z} < std::array{b.x, b.y, b.z};
+      const Vec3& p = aFirst ? a : b;
+      const Vec3& q = aFirst ? b : a;
+      const double fp = lightPlane.value(p), fq = lightPlane.value(q);
+      out.push_back(lerp(p, q, fp / (fp - fq)));
+    }
+    if (sb >= 0) out.push_back(b);
+  }
+  return out;
+}
+
 LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), light(light_) {
   const Polygon& L = scene.polygons[light];
   lightVertices = L.vertices;
@@ -197,7 +224,12 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
     if (!off || !front) continue;
     Occluder o;
     o.polygon = p;
-    o.vertices = P.vertices;
+    // Only the part in front of the light occludes a line from it. A polygon crossing the light's plane
+    // (a wall through the light, a box set into the ceiling) is clipped to that part: the cut along the
+    // light's plane is an edge of the occluder as the light sees it, which generates events as any
+    // other edge does (the oracle names it by the occluder's trace on the light). The crossing point is
+    // computed from the lexicographically smaller end so that faces sharing an edge get the same double.
+    o.vertices = clipToLightFront(P.vertices);
     o.plane = {P.normal, dot(P.normal, P.vertices[0])};
     for (const Vec3& v : P.vertices) o.box.extend(v);
     occluders.push_back(std::move(o));
@@ -454,6 +486,82 @@ void mergeInto(EventSet& out, const EventSet& part) {
   out.counts.candidates += part.counts.candidates;
 }
 
+/// 2D visibility in a critical plane (unit normal n) through receiver rc: the parameter ranges of
+/// [lo, hi] along rho0 + rd·t (the receiver's chord in the plane) of the points p from which some line
+/// in the plane meets the light chord [s0, s1] and every segment of `through` without crossing a
+/// blocker (the occluders' cuts with the plane; polygon `skipPolygon`, the plane's own, excluded).
+/// Exact up to rounding: validity along the chord changes only where p is on a line through two end
+/// points (of the chord, the segments, the blockers), so it is tested once between consecutive such
+/// lines. Cost O(m² log m + m·k) for m end points and k blockers near the region.
+static std::vector<std::pair<double, double>> visibleAlongChord(const LightContext& ctx, const Receiver& rc,
+                                                                const Vec3& n, const Vec3& s0, const Vec3& s1,
+                                                                std::span<const std::array<Vec3, 2>> through,
+                                                                const std::vector<Blocker>& blockers, const Vec3& rho0,
+                                                                const Vec3& rd, double lo, double hi, int skipPolygon) {
+  const double touch = ctx.touch;
+  std::vector<std::array<Vec3, 2>> bl;
+  {
+    // Blockers that can matter: near the region spanned by the chord, the segments and the trace
+    Bounds3 hull;
+    for (const Vec3& v : {s0, s1, rho0 + rd * lo, rho0 + rd * hi}) hull.extend(v);
+    for (const auto& seg : through) hull.extend(seg[0]), hull.extend(seg[1]);
+    for (const Blocker& b : blockers) {
+      const int poly = ctx.occluders[b.occluder].polygon;
+      if (poly == rc.polygon || poly == skipPolygon) continue;
+      Vec3 A = b.a, B = b.b;
+      if (!clipSegment(A, B, rc.plane, touch)) continue;
+      if (std::fabs(rc.plane.value(A)) <= touch && std::fabs(rc.plane.value(B)) <= touch) continue;
+      bool generator = false;
+      for (const auto& seg : through)
+        generator = generator || (distanceToLine(A, seg[0], seg[1]) <= touch && distanceToLine(B, seg[0], seg[1]) <= touch);
+      if (generator) continue;
+      Bounds3 bb;
+      bb.extend(A);
+      bb.extend(B);
+      bool overlaps = true;
+      for (int k = 0; k < 3; ++k) overlaps = overlaps && bb.lo[k] <= hull.hi[k] + touch && bb.hi[k] >= hull.lo[k] - touch;
+      if (overlaps) bl.push_back({A, B});
+    }
+  }
+  std::vector<Vec3> ends{s0, s1};
+  for (const auto& seg : through) ends.push_back(seg[0]), ends.push_back(seg[1]);
+  for (const auto& b : bl) ends.push_back(b[0]), ends.push_back(b[1]);
+  std::vector<double> cuts{lo, hi};
+  for (size_t u = 0; u < ends.size(); ++u)
+    for (size_t v = u + 1; v < ends.size(); ++v) {
+      const Vec3 dq = ends[v] - ends[u];
+      const double den = dot(cross(rd, dq), n);
+      if (std::fabs(den) <= 1e-300) continue;
+      const double t = dot(cross(ends[u] - rho0, dq), n) / den;
+      if (t > lo && t < hi) cuts.push_back(t);
+    }
+  std::sort(cuts.begin(), cuts.end());
+  auto validAt = [&](double t) {
+    Pencil pc;
+    pc.c = rho0 + rd * t;
+    pc.touch = touch;
+    const Vec3 toward = (s0 + s1) * 0.5 - pc.c;
+    if (length(toward) <= touch) return false;
+    pc.e0 = normalize(toward);
+    pc.e1 = cross(n, pc.e0);
+    Intervals d = pc.seen(s0, s1);
+    for (const auto& seg : through) d = intersect(d, pc.seen(seg[0], seg[1]));
+    for (const auto& b : bl) {
+      if (d.empty()) break;
+      for (const auto& [blo, bhi] : pc.seen(b[0], b[1])) subtractOpen(d, blo + tol::kAngleMargin, bhi - tol::kAngleMargin);
+    }
+    return !d.empty();
+  };
+  std::vector<std::pair<double, double>> pieces;
+  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+    if (!(cuts[k + 1] > cuts[k])) continue;
+    if (!validAt(0.5 * (cuts[k] + cuts[k + 1]))) continue;
+    if (!pieces.empty() && pieces.back().second == cuts[k]) pieces.back().second = cuts[k + 1];
+    else pieces.push_back({cuts[k], cuts[k + 1]});
+  }
+  return pieces;
+}
+
 void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Vec3, 2>>& clipped,
                         const std::vector<bool>& usable, EventSet& result) {
   const double touch = ctx.touch;
@@ -525,65 +633,8 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
           ctx.blockersInPlane(pi, blockers);
           haveBlockers = true;
         }
-        // Exact-up-to-rounding 2D visibility in the plane: the lines through p meeting the light chord
-        // and both edges, minus those crossing an occluder. Validity along the chord only changes where p
-        // is on a line through two end points (of the chord, the edges, the blockers): test between them.
-        std::vector<std::array<Vec3, 2>> bl;
-        {
-          // Blockers that can matter: near the region spanned by the chord, the edges and the trace
-          Bounds3 hull;
-          for (const Vec3& v : {s0, s1, e[0][0], e[0][1], e[1][0], e[1][1], rho0 + rd * lo, rho0 + rd * hi}) hull.extend(v);
-          for (const Blocker& b : blockers) {
-            if (ctx.occluders[b.occluder].polygon == rc.polygon) continue;
-            Vec3 A = b.a, B = b.b;
-            if (!clipSegment(A, B, rc.plane, touch)) continue;
-            if (std::fabs(rc.plane.value(A)) <= touch && std::fabs(rc.plane.value(B)) <= touch) continue;
-            bool generator = false;
-            for (int k = 0; k < 2; ++k)
-              generator = generator || (distanceToLine(A, e[k][0], e[k][1]) <= touch && distanceToLine(B, e[k][0], e[k][1]) <= touch);
-            if (generator) continue;
-            Bounds3 bb;
-            bb.extend(A);
-            bb.extend(B);
-            bool overlaps = true;
-            for (int k = 0; k < 3; ++k) overlaps = overlaps && bb.lo[k] <= hull.hi[k] + touch && bb.hi[k] >= hull.lo[k] - touch;
-            if (overlaps) bl.push_back({A, B});
-          }
-        }
-        std::vector<Vec3> ends{s0, s1, e[0][0], e[0][1], e[1][0], e[1][1]};
-        for (const auto& b : bl) ends.push_back(b[0]), ends.push_back(b[1]);
-        std::vector<double> cuts{lo, hi};
-        for (size_t u = 0; u < ends.size(); ++u)
-          for (size_t v = u + 1; v < ends.size(); ++v) {
-            const Vec3 dq = ends[v] - ends[u];
-            const double den = dot(cross(rd, dq), n);
-            if (std::fabs(den) <= 1e-300) continue;
-            const double t = dot(cross(ends[u] - rho0, dq), n) / den;
-            if (t > lo && t < hi) cuts.push_back(t);
-          }
-        std::sort(cuts.begin(), cuts.end());
-        auto validAt = [&](double t) {
-          Pencil pc;
-          pc.c = rho0 + rd * t;
-          pc.touch = touch;
-          const Vec3 toward = (s0 + s1) * 0.5 - pc.c;
-          if (length(toward) <= touch) return false;
-          pc.e0 = normalize(toward);
-          pc.e1 = cross(n, pc.e0);
-          Intervals d = intersect(intersect(pc.seen(s0, s1), pc.seen(e[0][0], e[0][1])), pc.seen(e[1][0], e[1][1]));
-          for (const auto& b : bl) {
-            if (d.empty()) break;
-            for (const auto& [blo, bhi] : pc.seen(b[0], b[1])) subtractOpen(d, blo + tol::kAngleMargin, bhi - tol::kAngleMargin);
-          }
-          return !d.empty();
-        };
-        std::vector<std::pair<double, double>> pieces;
-        for (size_t k = 0; k + 1 < cuts.size(); ++k) {
-          if (!(cuts[k + 1] > cuts[k])) continue;
-          if (!validAt(0.5 * (cuts[k] + cuts[k + 1]))) continue;
-          if (!pieces.empty() && pieces.back().second == cuts[k]) pieces.back().second = cuts[k + 1];
-          else pieces.push_back({cuts[k], cuts[k + 1]});
-        }
+        const std::array<std::array<Vec3, 2>, 2> through{{{e[0][0], e[0][1]}, {e[1][0], e[1][1]}}};
+        const auto pieces = visibleAlongChord(ctx, rc, n, s0, s1, through, blockers, rho0, rd, lo, hi, -1);
         if (pieces.empty()) continue;
         if (genId < 0) {
           genId = static_cast<int>(out.generators.size());
@@ -599,6 +650,55 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
   }
   });
   for (const EventSet& part : parts) mergeInto(result, part);
+}
+
+/// An occluder whose plane cuts the light (a wall through the light or under it, a box against it):
+/// from a point of that plane the occluder is seen edge-on along the light's chord σ in the plane, and
+/// the part of the light on the point's side is visible up to σ, so crossing the plane exchanges the
+/// two parts (the oracle's loops bounded by the occluder's trace T on the light swap sides). The whole
+/// plane is critical wherever a line in it from the receiver point reaches σ without crossing another
+/// occluder (the occluder itself is edge-on). Generator: degenerate (polygon, −1, −5).
+void traceOccluderPlanes(const LightContext& ctx, EventSet& out) {
+  const double touch = ctx.touch;
+  std::vector<Blocker> blockers;
+  for (const Occluder& o : ctx.occluders) {
+    const Plane pi{normalize(o.plane.n), dot(normalize(o.plane.n), o.vertices[0])};
+    bool pos = false, neg = false;
+    for (const Vec3& v : ctx.lightVertices) {
+      pos = pos || pi.value(v) > touch;
+      neg = neg || pi.value(v) < -touch;
+    }
+    if (!pos || !neg) continue;
+    Vec3 sigma[2];
+    if (!cutPolygon(ctx.lightVertices, pi, touch, sigma[0], sigma[1]) || lengthSquared(sigma[1] - sigma[0]) == 0) continue;
+    ++out.counts.candidates;
+    bool haveBlockers = false;
+    int genId = -1;
+    for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
+      const Receiver& rc = ctx.receivers[ri];
+      if (rc.polygon == o.polygon) continue;
+      Vec3 rho0, rho1;
+      if (!cutPolygon(rc.front, pi, touch, rho0, rho1)) continue;
+      const Vec3 rd = rho1 - rho0;
+      if (lengthSquared(rd) <= touch * touch) continue;
+      Vec3 s0 = sigma[0], s1 = sigma[1];
+      if (!clipSegment(s0, s1, rc.plane, touch) || lengthSquared(s1 - s0) <= touch * touch) continue;
+      if (!haveBlockers) {
+        ctx.blockersInPlane(pi, blockers);
+        haveBlockers = true;
+      }
+      const auto pieces = visibleAlongChord(ctx, rc, pi.n, s0, s1, {}, blockers, rho0, rd, 0, 1, o.polygon);
+      for (const auto& [plo, phi] : pieces) {
+        if (genId < 0) {
+          genId = static_cast<int>(out.generators.size());
+          out.generators.push_back({DmEventType::kDegenerate, o.polygon, -1, -5});
+          out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
+        }
+        out.traces[ri].push_back({rho0 + rd * plo, rho0 + rd * phi, genId});
+        out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
+      }
+    }
+  }
 }
 
 /// Clips segment AB to convex sides (frontSides); false when nothing is left.
@@ -769,6 +869,18 @@ void traceContactEdges(const LightContext& ctx, EventSet& out) {
 
 }  // namespace dm
 
+/// True when p (on the plane of convex polygon v, counter-clockwise about n) is inside it or within tol
+/// of its boundary.
+static bool pointInConvexPolygon(const Vec3& p, const std::vector<Vec3>& v, const Vec3& n, double tol) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    const Vec3& a = v[i];
+    const Vec3& b = v[(i + 1) % v.size()];
+    const double l = length(b - a);
+    if (l > 0 && dot(cross(b - a, p - a), n) < -tol * l) return false;
+  }
+  return true;
+}
+
 EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& options) {
   const dm::LightContext ctx(scene, light);
   return dm::computeEvents(ctx, options);
@@ -803,6 +915,24 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
   std::vector<bool> vertexUsable(ctx.vertices.size());
   for (size_t v = 0; v < ctx.vertices.size(); ++v)
     vertexUsable[v] = ctx.vertexPotential[v] && ctx.lightPlane.value(ctx.vertices[v]) > ctx.touch;
+  // Occluder features lying in the light's plane, on the light: where an occluder crosses or touches the
+  // light (a wall through it, a box against it, clipped to the light's front by LightContext), its cut
+  // is an edge of the part of the light a receiver point can see, and the cut's end points on the light
+  // are vertices of that part. They generate events as the light's own edges and vertices do: an edge
+  // in the light's plane with an occluder vertex (non-source EV below, its light chord is the edge's
+  // part on the light), a vertex on the light with an occluder edge (a pencil centred on the light, as
+  // VE). The oracle names them by the occluder's trace on the light.
+  auto onLightPlane = [&](const Vec3& p) { return std::fabs(ctx.lightPlane.value(p)) <= ctx.touch; };
+  std::vector<bool> edgeOnLight(ctx.edges.size(), false);
+  for (size_t e = 0; e < ctx.edges.size(); ++e) {
+    const Vec3 a = ctx.vertices[ctx.edges[e].a], b = ctx.vertices[ctx.edges[e].b];
+    if (!ctx.edges[e].potential || !onLightPlane(a) || !onLightPlane(b)) continue;
+    edgeOnLight[e] = true;
+    clipped[e] = {a, b};
+  }
+  std::vector<bool> vertexOnLight(ctx.vertices.size(), false);
+  for (size_t v = 0; v < ctx.vertices.size(); ++v)
+    vertexOnLight[v] = onLightPlane(ctx.vertices[v]) && pointInConvexPolygon(ctx.vertices[v], L, ctx.lightPlane.n, ctx.touch);
 
   // VE: light vertex + occluder edge
   for (int i = 0; i < nl; ++i)
@@ -822,9 +952,19 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
                       {DmEventType::kEV, i, static_cast<int>(v), -1}, out, blockers);
     }
   }
+  // A vertex of an occluder's cut on the light + occluder edge (lines from a point of the light)
+  for (size_t v = 0; v < ctx.vertices.size(); ++v) {
+    if (!vertexOnLight[v]) continue;
+    for (size_t e = 0; e < ctx.edges.size(); ++e) {
+      if (!usable[e] || static_cast<int>(v) == ctx.edges[e].a || static_cast<int>(v) == ctx.edges[e].b) continue;
+      ++out.counts.candidates;
+      ctx.tracePencil(ctx.vertices[v], true, clipped[e][0], clipped[e][1], nullptr,
+                      {DmEventType::kEVNonSource, static_cast<int>(e), static_cast<int>(v), -1}, out, blockers);
+    }
+  }
   // Non-source EV: occluder edge + occluder vertex, lines through the vertex and the edge stabbing the light
   for (size_t e = 0; e < ctx.edges.size(); ++e) {
-    if (!usable[e]) continue;
+    if (!usable[e] && !edgeOnLight[e]) continue;
     const Vec3 g0 = clipped[e][0], g1 = clipped[e][1];
     for (size_t v = 0; v < ctx.vertices.size(); ++v) {
       if (!vertexUsable[v] || static_cast<int>(v) == ctx.edges[e].a || static_cast<int>(v) == ctx.edges[e].b) continue;
@@ -872,6 +1012,7 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
   out.counts.secondsCoplanar = timer.seconds();
   timer.reset();
   traceInPlane(ctx, out);
+  traceOccluderPlanes(ctx, out);
   traceReceiverCuts(ctx, out);
   traceContactEdges(ctx, out);
   out.counts.secondsInPlane = timer.seconds();

@@ -98,6 +98,9 @@ struct LightContext {
   /// Every EEE triple traced, with its number of chords (diagnostics)
   mutable std::map<std::array<int, 3>, int> eeeTraced;
 
+  /// The part of polygon v in front of the light's plane (vertices within `touch` of it kept as they
+  /// are), as the light sees it; v itself when nothing is behind.
+  std::vector<Vec3> clipToLightFront(const std::vector<Vec3>& v) const;
   void blockersInPlane(const Plane& pi, std::vector<Blocker>& out) const;
   int tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0, const Vec3& g1, const Vec3* sigma,
                   DmGenerator gen, EventSet& out, std::vector<Blocker>& blockers) const;

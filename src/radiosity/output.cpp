@@ -56,6 +56,12 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                  {"direct_at_vertices", st.directSeconds}};
   j["emitted_power"] = rgbJson(solver.emittedPower());
   j["total_power"] = rgbJson(solver.totalPower());
+  const SolutionInvariants inv = solver.invariants();
+  j["invariants"] = {{"ok", inv.ok()},
+                     {"min_radiosity", inv.minRadiosity},
+                     {"non_finite", inv.nonFinite},
+                     {"rho_max", inv.rhoMax},
+                     {"violations", inv.violations}};
   j["options"] = {{"bf_eps", o.bfEps},     {"min_area", o.minArea},         {"rays", o.rays},
                   {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed},
                   {"source_quadrature", o.sources ? o.sourceQuadrature : 0},

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "core/error.h"
@@ -469,6 +470,8 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
     }
   }
   m_stats.totalSeconds = total.seconds() - callbackSeconds;
+  // The physical invariants are code: say so when a solution breaks them (stats.json has the details)
+  for (const std::string& v : invariants().violations) logWarning("solution invariant violated: " + v);
 }
 
 std::vector<Rgb> Solver::vertexRadiosity() const {
@@ -546,6 +549,41 @@ Rgb Solver::emittedPower() const {
   const Scene& scene = m_mesh.scene();
   for (size_t i = 0; i < scene.polygons.size(); ++i) p += m_emission[i] * scene.polygons[i].area;
   return p;
+}
+
+SolutionInvariants Solver::invariants() const {
+  SolutionInvariants inv;
+  inv.power = totalPower();
+  inv.emitted = emittedPower();
+  double lo = 0;
+  auto visit = [&](const Rgb& b) {
+    for (double c : {b.r, b.g, b.b}) {
+      if (!std::isfinite(c)) ++inv.nonFinite;
+      else lo = std::min(lo, c);
+    }
+  };
+  for (int e = 0; e < m_mesh.elementCount(); ++e)
+    if (m_mesh.element(e).isLeaf()) visit(m_radiosity[e]);
+  const std::vector<Rgb> vertices = vertexRadiosity();
+  for (const Rgb& b : vertices) visit(b);
+  inv.minRadiosity = lo;
+  for (const Rgb& r : m_reflectance) inv.rhoMax = std::max(inv.rhoMax, r.maxComponent());
+  char buf[160];
+  if (inv.nonFinite > 0) inv.violations.push_back(std::to_string(inv.nonFinite) + " non-finite radiosity values");
+  if (lo < 0) {
+    std::snprintf(buf, sizeof buf, "negative radiosity %.6g W/m^2", lo);
+    inv.violations.push_back(buf);
+  }
+  const double pe[3] = {inv.emitted.r, inv.emitted.g, inv.emitted.b}, pt[3] = {inv.power.r, inv.power.g, inv.power.b};
+  for (int c = 0; c < 3; ++c) {
+    const double upper = inv.rhoMax < 1 ? pe[c] / (1 - inv.rhoMax) : INFINITY;
+    if (!(pt[c] >= pe[c] * (1 - SolutionInvariants::kPowerSlack) &&
+          pt[c] <= upper * (1 + SolutionInvariants::kPowerSlack))) {
+      std::snprintf(buf, sizeof buf, "power %.9g W outside [%.9g, %.9g] (channel %d)", pt[c], pe[c], upper, c);
+      inv.violations.push_back(buf);
+    }
+  }
+  return inv;
 }
 
 long Solver::linkCount(LinkClass c) const {

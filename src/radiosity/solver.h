@@ -4,6 +4,7 @@
 /// docs/algorithms.md describes the algorithm as implemented; the formulas are quoted below.
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "core/rgb.h"
@@ -102,6 +103,21 @@ struct SolverStats {
   double directSeconds = 0;    ///< time spent evaluating the direct irradiance at vertices
 };
 
+/// The physical invariants of a solution (Solver::invariants), checked after every run and reported in
+/// stats.json: every radiosity (leaf values and the interpolated vertex values) finite and ≥ 0, and the
+/// power Σ_leaves A·B per channel within [Σ A·E, Σ A·E / (1 − ρ_max)]: B ≥ E on emitters and ≥ 0
+/// elsewhere gives the lower bound; a closed scene of reflectance ρ_max reflects the geometric series,
+/// the upper bound. kPowerSlack (relative) allows for the float sums and the solve's convergence tolerance.
+struct SolutionInvariants {
+  static constexpr double kPowerSlack = 1e-6;
+  double minRadiosity = 0;   ///< over leaves and vertices, every channel (W/m²)
+  long nonFinite = 0;        ///< leaf or vertex values that are NaN or infinite
+  Rgb power, emitted;        ///< Σ A·B over the leaves, Σ A·E (W)
+  double rhoMax = 0;         ///< the largest reflectance of any channel of any polygon
+  std::vector<std::string> violations;  ///< human-readable, empty when all hold
+  bool ok() const { return violations.empty(); }
+};
+
 class Solver {
  public:
   /// `mesh` must outlive the solver; the solver subdivides it. `caster` answers the visibility queries.
@@ -135,6 +151,8 @@ class Solver {
   /// Σ_leaves A·B (W), per channel, and Σ over emitters of A·Ke.
   Rgb totalPower() const;
   Rgb emittedPower() const;
+  /// Checks the SolutionInvariants of the current solution. O(elements + vertices).
+  SolutionInvariants invariants() const;
   long linkCount(LinkClass c) const;
 
   /// The estimate of link receiver ← source, as refinement computes it (deterministic in the pair).

@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Reduces a failing stress scene to a minimal one: removes polygons (OBJ `o` blocks, the light kept)
+one at a time while `penumbra dm SCENE --check K` still fails, until no single removal keeps the
+failure. Writes DIR/reduced/scene.{obj,mtl,json} and prints the remaining polygons.
+
+  scripts/stress/reduce.py --penumbra build/release/src/cli/penumbra out/stress/seed_17 [--check 4]
+      [--seed S] [--command "solve ..."]
+Standard library only.
+"""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+
+
+def parse(obj_path):
+    header, blocks, cur = [], [], None
+    for line in open(obj_path):
+        if line.startswith("o "):
+            cur = [line]
+            blocks.append(cur)
+        elif cur is None:
+            header.append(line)
+        else:
+            cur.append(line)
+    return header, blocks
+
+
+def write(directory, src, header, blocks):
+    os.makedirs(directory, exist_ok=True)
+    out, n = list(header), 0
+    for b in blocks:
+        verts = [l for l in b if l.startswith("v ")]
+        for l in b:
+            if l.startswith("f "):
+                out.append("f " + " ".join(str(n + 1 + i) for i in range(len(verts))) + "\n")
+            else:
+                out.append(l)
+        n += len(verts)
+    open(os.path.join(directory, "scene.obj"), "w").writelines(out)
+    for f in ("scene.mtl", "scene.json"):
+        shutil.copy(os.path.join(src, f), os.path.join(directory, f))
+
+
+def fails(args, directory):
+    cmd = [args.penumbra, "--threads", "2", "dm", os.path.join(directory, "scene.json"), "--check", str(args.check),
+           "--seed", str(args.seed)]
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=args.timeout)
+    except subprocess.TimeoutExpired:
+        return True
+    return p.returncode not in (0, 2)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--penumbra", required=True)
+    ap.add_argument("dir")
+    ap.add_argument("--check", type=int, default=4)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--timeout", type=float, default=120)
+    args = ap.parse_args()
+    header, blocks = parse(os.path.join(args.dir, "scene.obj"))
+    work = os.path.join(args.dir, "reduced")
+    write(work, args.dir, header, blocks)
+    if not fails(args, work):
+        print("the scene does not fail")
+        return 1
+    changed = True
+    while changed:
+        changed = False
+        i = 0
+        while i < len(blocks):
+            if blocks[i][0].strip() == "o light":
+                i += 1
+                continue
+            trial = blocks[:i] + blocks[i + 1:]
+            write(work, args.dir, header, trial)
+            if fails(args, work):
+                blocks = trial
+                changed = True
+                print("removed; %d polygons left" % len(blocks), file=sys.stderr)
+            else:
+                i += 1
+    write(work, args.dir, header, blocks)
+    print("".join("".join(b) for b in blocks))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,216 @@
+#!/usr/bin/env python3
+"""make stress: the discontinuity mesh and the DM/BP solver on seeded degenerate scenes (issue 11).
+
+For each seed, scripts/stress/scenes.py writes a scene; then
+  penumbra dm SCENE --check 4                                  (completeness check)
+  penumbra solve SCENE --mesh dm --visibility bp --out DIR     (DM/BP solve)
+run under a timeout, and the outcome of each is classified:
+  ok, mismatch (check failed: label-only or form factor, as the check reports), resolution (a mismatch
+  whose every point is within the DM's resolution, tol::kWeld x diagonal, of a DM edge), crash (a signal or an
+  unexpected exit code), timeout, input (exit 2: the generator wrote something the loader refuses),
+  nonsense (negative or non-finite radiosity in solution.ply, or energy outside
+  [emitted, emitted / (1 - rho_max)]).
+Prints a table of outcomes by command and by scene feature, and every failure with the command that
+reproduces it. Exit code 1 when anything failed.
+
+  scripts/stress/run.py --penumbra build/release/src/cli/penumbra --count 1000 [--start 0] [--jobs 2]
+  scripts/stress/run.py --penumbra ... --seed 17 --keep       (one scene, outputs kept in --out)
+Standard library only.
+"""
+import argparse
+import collections
+import concurrent.futures
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import struct
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scenes  # noqa: E402
+
+RHO_MAX = 0.7  # the largest reflectance scenes.py writes (the walls)
+
+
+def read_ply_radiosity(path):
+    """(min, all finite) over the vertex and face radiosity of a Penumbra solution.ply."""
+    with open(path, "rb") as f:
+        data = f.read()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode("ascii")
+    nv = int(re.search(r"element vertex (\d+)", header).group(1))
+    nf = int(re.search(r"element face (\d+)", header).group(1))
+    lo, finite = math.inf, True
+    off = end
+    for _ in range(nv):
+        x, y, z, r, g, b = struct.unpack_from("<6f", data, off)
+        off += 27
+        for v in (r, g, b):
+            finite = finite and math.isfinite(v)
+            lo = min(lo, v)
+    for _ in range(nf):
+        n = data[off]
+        off += 1 + 4 * n
+        r, g, b = struct.unpack_from("<3f", data, off)
+        off += 12
+        for v in (r, g, b):
+            finite = finite and math.isfinite(v)
+            lo = min(lo, v)
+    return lo, finite
+
+
+def run(cmd, timeout):
+    t = time.monotonic()
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=timeout,
+                           start_new_session=True)
+        return p.returncode, p.stdout.decode(errors="replace"), p.stderr.decode(errors="replace"), \
+            time.monotonic() - t
+    except subprocess.TimeoutExpired as e:
+        return None, (e.stdout or b"").decode(errors="replace"), (e.stderr or b"").decode(errors="replace"), \
+            time.monotonic() - t
+
+
+def classify_exit(rc):
+    if rc is None:
+        return "timeout"
+    if rc < 0:
+        return "crash"
+    if rc == 2:
+        return "input"
+    if rc not in (0, 1):
+        return "crash"
+    return None
+
+
+def one_seed(args, seed):
+    scene = scenes.generate(seed)
+    d = os.path.join(args.out, "seed_%d" % seed)
+    shutil.rmtree(d, ignore_errors=True)
+    scenes.write(scene, d)
+    path = os.path.join(d, "scene.json")
+    results = {}
+    base = [args.penumbra, "--threads", str(args.threads)]
+    if "dm" in args.commands:
+        cmd = base + ["dm", path, "--check", str(args.check)]
+        rc, out, err, secs = run(cmd, args.timeout)
+        outcome = classify_exit(rc) or ("ok" if rc == 0 else "mismatch")
+        detail = ""
+        if outcome == "mismatch":
+            m = re.search(r"mismatching points (\d+) in (\d+) faces \(([^)]*)\)", out)
+            kinds = re.search(r"form factor wrong (\d+), label only (\d+).*resolution of a DM edge (\d+)", out)
+            detail = m.group(0) if m else out.strip().splitlines()[-1:]
+            if kinds:
+                detail = "%s; form factor wrong %s, label only %s, within the resolution %s" % (
+                    detail, kinds.group(1), kinds.group(2), kinds.group(3))
+                if m and int(kinds.group(3)) == int(m.group(1)):
+                    outcome = "resolution"  # every mismatching point within the DM's resolution of an edge
+        elif outcome in ("crash", "input"):
+            detail = (err.strip().splitlines() or ["rc %s" % rc])[-1][:200] + " (rc %s)" % rc
+        if outcome != "ok":
+            with open(os.path.join(d, "dm_check.txt"), "w") as f:
+                f.write(out + err)
+        results["dm"] = (outcome, secs, detail, " ".join(cmd))
+    if "solve" in args.commands:
+        sol = os.path.join(d, "solve")
+        cmd = base + ["solve", path, "--mesh", "dm", "--visibility", "bp", "--samples", "1", "--out", sol]
+        rc, out, err, secs = run(cmd, args.timeout)
+        outcome = classify_exit(rc) or ("ok" if rc == 0 else "crash")
+        detail = ""
+        if outcome == "ok":
+            try:
+                lo, finite = read_ply_radiosity(os.path.join(sol, "solution.ply"))
+                stats = json.load(open(os.path.join(sol, "stats.json")))
+                emitted = stats["emitted_power"]
+                total = stats["total_power"]
+                bad = []
+                if not finite:
+                    bad.append("non-finite radiosity")
+                if lo < 0:
+                    bad.append("negative radiosity %.3g" % lo)
+                for c in range(3):
+                    e, t = emitted[c], total[c]
+                    # Σ A·B ≥ emitted (B ≥ E on lights, ≥ 0 elsewhere), ≤ emitted / (1 − ρ_max); 1e-6 for
+                    # the float sums.
+                    if not (t >= e * (1 - 1e-6) and t <= e / (1 - RHO_MAX) * (1 + 1e-6)):
+                        bad.append("energy %.6g outside [%.6g, %.6g]" % (t, e, e / (1 - RHO_MAX)))
+                        break
+                inv = stats.get("invariants")
+                if inv is not None and not inv.get("ok", True):
+                    bad.append("solver invariants: %s" % inv.get("violations"))
+                if bad:
+                    outcome, detail = "nonsense", "; ".join(bad)
+            except Exception as ex:  # a missing or unreadable output is a failure too
+                outcome, detail = "crash", "outputs unreadable: %s" % ex
+        elif outcome in ("crash", "input"):
+            detail = (err.strip().splitlines() or ["rc %s" % rc])[-1][:200] + " (rc %s)" % rc
+        results["solve"] = (outcome, secs, detail, " ".join(cmd))
+    ok = all(r[0] == "ok" for r in results.values())
+    if ok and not args.keep:
+        shutil.rmtree(d, ignore_errors=True)
+    return seed, scene.features, results
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--penumbra", required=True)
+    ap.add_argument("--count", type=int, default=1000)
+    ap.add_argument("--start", type=int, default=0)
+    ap.add_argument("--seed", type=int, action="append", help="only these seeds")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--threads", type=int, default=1, help="--threads of each penumbra run")
+    ap.add_argument("--timeout", type=float, default=60)
+    ap.add_argument("--check", type=int, default=4, help="points per face of dm --check")
+    ap.add_argument("--commands", default="dm,solve")
+    ap.add_argument("--out", default="out/stress")
+    ap.add_argument("--keep", action="store_true", help="keep the outputs of passing seeds too")
+    args = ap.parse_args()
+    args.commands = args.commands.split(",")
+    args.penumbra = os.path.abspath(args.penumbra)
+    os.makedirs(args.out, exist_ok=True)
+    seeds = args.seed or list(range(args.start, args.start + args.count))
+    t0 = time.monotonic()
+    table = collections.OrderedDict((c, collections.Counter()) for c in args.commands)
+    by_feature = collections.defaultdict(collections.Counter)
+    failures = []
+    times = collections.defaultdict(list)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        for seed, features, results in pool.map(lambda s: one_seed(args, s), seeds):
+            failed = False
+            for c, (outcome, secs, detail, cmd) in results.items():
+                table[c][outcome] += 1
+                times[c].append(secs)
+                if outcome != "ok":
+                    failed = True
+                    failures.append((seed, c, outcome, detail, cmd))
+            for f in features:
+                by_feature[f]["scenes"] += 1
+                by_feature[f]["failed"] += failed
+    wall = time.monotonic() - t0
+    kinds = ["ok", "mismatch", "resolution", "crash", "timeout", "nonsense", "input"]
+    print("stress: %d scenes (seeds %s), %.0f s wall with %d jobs" %
+          (len(seeds), "%d..%d" % (seeds[0], seeds[-1]) if not args.seed else seeds, wall, args.jobs))
+    print("| command | scenes | " + " | ".join(kinds) + " | median s | max s |")
+    print("|---|---:|" + "---:|" * len(kinds) + "---:|---:|")
+    for c, counts in table.items():
+        ts = sorted(times[c])
+        print("| %s | %d | %s | %.2f | %.1f |" % (c, sum(counts.values()), " | ".join(str(counts[k]) for k in kinds),
+                                                   ts[len(ts) // 2] if ts else 0, ts[-1] if ts else 0))
+    print("\n| feature | scenes | failed |\n|---|---:|---:|")
+    for f in sorted(by_feature):
+        print("| %s | %d | %d |" % (f, by_feature[f]["scenes"], by_feature[f]["failed"]))
+    if failures:
+        print("\nfailures (reproduce: scripts/stress/run.py --penumbra P --seed S --keep, outputs in %s/seed_S):"
+              % args.out)
+        for seed, c, outcome, detail, cmd in sorted(failures):
+            print("  seed %d %s: %s: %s\n    %s" % (seed, c, outcome, detail, cmd))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
