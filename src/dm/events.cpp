@@ -669,6 +669,11 @@ void traceOccluderPlanes(const LightContext& ctx, EventSet& out) {
       neg = neg || pi.value(v) < -touch;
     }
     if (!pos || !neg) continue;
+    // Only an occluder reaching the light's plane is seen edge-on along its trace on the light (an
+    // occluder below it is a pair of coplanar edges, traceCoplanarPairs)
+    int onLight = 0;
+    for (const Vec3& v : o.vertices) onLight += std::fabs(ctx.lightPlane.value(v)) <= touch;
+    if (onLight < 2) continue;
     Vec3 sigma[2];
     if (!cutPolygon(ctx.lightVertices, pi, touch, sigma[0], sigma[1]) || lengthSquared(sigma[1] - sigma[0]) == 0) continue;
     ++out.counts.candidates;
@@ -961,6 +966,42 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
       ctx.tracePencil(ctx.vertices[v], true, clipped[e][0], clipped[e][1], nullptr,
                       {DmEventType::kEVNonSource, static_cast<int>(e), static_cast<int>(v), -1}, out, blockers);
     }
+  }
+  // The other vertices of the visible part of the light that lie on neither polygon's vertex: where an
+  // occluder edge in the light's plane crosses a light edge or another such edge, inside the light.
+  // Pencils centred there, with every occluder edge (generator degenerate (edge, −1, −6))
+  {
+    const Vec3& nL = ctx.lightPlane.n;
+    std::vector<Vec3> centres;
+    auto crossing = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+      const Vec3 ab = b - a, cd = d - c;
+      const double den = dot(cross(ab, cd), nL);
+      if (std::fabs(den) <= 1e-12 * length(ab) * length(cd)) return;  // parallel: no single point
+      const double t = dot(cross(c - a, cd), nL) / den, u = dot(cross(c - a, ab), nL) / den;
+      const double slackT = ctx.touch / length(ab), slackU = ctx.touch / length(cd);
+      if (t < -slackT || t > 1 + slackT || u < -slackU || u > 1 + slackU) return;
+      centres.push_back(a + ab * std::clamp(t, 0.0, 1.0));
+    };
+    std::vector<int> onLight;
+    for (size_t e = 0; e < ctx.edges.size(); ++e)
+      if (edgeOnLight[e]) onLight.push_back(static_cast<int>(e));
+    for (size_t i = 0; i < onLight.size(); ++i) {
+      const Vec3 a = clipped[onLight[i]][0], b = clipped[onLight[i]][1];
+      for (int k = 0; k < nl; ++k) crossing(a, b, L[k], L[(k + 1) % nl]);
+      for (size_t j = i + 1; j < onLight.size(); ++j) {
+        const Vec3 c = clipped[onLight[j]][0], d = clipped[onLight[j]][1];
+        const size_t before = centres.size();
+        crossing(a, b, c, d);
+        if (centres.size() > before && !pointInConvexPolygon(centres.back(), L, nL, ctx.touch)) centres.pop_back();
+      }
+    }
+    for (const Vec3& c : centres)
+      for (size_t e = 0; e < ctx.edges.size(); ++e) {
+        if (!usable[e]) continue;
+        ++out.counts.candidates;
+        ctx.tracePencil(c, true, clipped[e][0], clipped[e][1], nullptr, {DmEventType::kDegenerate, static_cast<int>(e), -1, -6},
+                        out, blockers);
+      }
   }
   // Non-source EV: occluder edge + occluder vertex, lines through the vertex and the edge stabbing the light
   for (size_t e = 0; e < ctx.edges.size(); ++e) {

@@ -42,5 +42,58 @@ TEST(DmDegenerate, QuadEdgeInWallPlaneHiddenBehindWall) {
   expectComplete(b, 8);
 }
 
+// A partition wall through the light (its plane cuts the light, its top above it) on a rotated grid:
+// crossing the wall's plane beyond its end exchanges the two parts of the light that a point sees (the
+// loops bounded by the wall's trace on the light swap sides). The plane was no event (stress seed 11,
+// form factor 2.4× the oracle's over 6 % of the floor).
+TEST(DmDegenerate, WallThroughLightPlaneExchangesLightParts) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.6));
+  addPolygon(s, {{-2.1813043669932402, -1.0037610564951305, 1}, {-2.2933609134808117, -1.2272411012178723, 1},
+                 {-2.7403210029262954, -1.0031280082427283, 1}, {-2.628264456438723, -0.77964796351998644, 1}}, lamp);
+  addPolygon(s, {{3.1875976164979796, 1.0585232332341117, 0}, {-1.0585232332341117, 3.1875976164979796, 0},
+                 {-3.1875976164979796, -1.0585232332341117, 0}, {1.0585232332341117, -3.1875976164979796, 0}}, grey);
+  addPolygon(s, {{-1.8445016792781217, 0.22569571360614971, 0}, {-2.5728692314473394, -1.226924577091671, 0},
+                 {-2.5728692314473394, -1.226924577091671, 1.5}, {-1.8445016792781217, 0.22569571360614971, 1.5}}, grey);
+  expectComplete(b, 16);
+}
+
+// A partition whose top edge lies in the light's plane and crosses the light: where that edge crosses
+// the light's edges are vertices of the visible part of the light, and pencils of lines from them are
+// critical (a tilted plate's shadow edge passing them); they were no event (stress seed 49, a face with
+// a negative form factor, −0.00036 against the oracle's 0).
+TEST(DmDegenerate, EdgeInLightPlaneCrossingLightEdges) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.6));
+  addPolygon(s, {{-112.5, -212.5, 137.5}, {-112.5, -175, 137.5}, {-12.5, -175, 137.5}, {-12.5, -212.5, 137.5}}, lamp);
+  addPolygon(s, {{-250, 250, 0}, {250, 250, 0}, {250, 250, 150}, {-250, 250, 150}}, grey);
+  addPolygon(s, {{-100, -250, 0}, {-100, 25, 0}, {-100, 25, 137.5}, {-100, -250, 137.5}}, grey);
+  addPolygon(s, {{10.792526080555504, 3.0664014513944182, 6.4365385781117999},
+                 {24.425501186084279, 24.022116418248508, 6.4365385781117999},
+                 {-10.792526080555504, 46.93359854860558, 68.563461421888206},
+                 {-24.425501186084279, 25.977883581751488, 68.563461421888206}}, grey);
+  expectComplete(b, 16);
+}
+
+// A screen standing on the floor with its top edge in the light's plane beside the light, a wall whose
+// plane cuts the light (stress seed 214 at millimetre scale: 19 % of a wall's area mismatched).
+TEST(DmDegenerate, ScreenTopInLightPlaneMillimetres) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.7));
+  const double h = 0.021250000000000002, w = 0.021250000000000002;
+  addPolygon(s, {{0.0074999999999999997, 0, h}, {0.0074999999999999997, 0.0062500000000000003, h},
+                 {0.014999999999999999, 0.0062500000000000003, h}, {0.014999999999999999, 0, h}}, lamp);
+  addPolygon(s, {{w, -w, 0}, {-w, -w, 0}, {-w, -w, h}, {w, -w, h}}, grey);
+  addPolygon(s, {{0.01125, -w, h}, {0.01125, w, h}, {0.01125, w, 0}, {0.01125, -w, 0}}, grey);
+  addPolygon(s, {{0.005, 0.0037499999999999999, 0}, {0.005, 0, 0}, {0.005, 0, h}, {0.005, 0.0037499999999999999, h}}, grey);
+  expectComplete(b, 16);
+}
+
 }  // namespace
 }  // namespace penumbra
