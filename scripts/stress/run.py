@@ -5,7 +5,8 @@ For each seed, scripts/stress/scenes.py writes a scene; then
   penumbra dm SCENE --check 4                                  (completeness check)
   penumbra solve SCENE --mesh dm --visibility bp --out DIR     (DM/BP solve)
 run under a timeout, and the outcome of each is classified:
-  ok, mismatch (check failed: label-only or form factor, as the check reports), resolution (a mismatch
+  ok, ok_guarded (a solve that needed DiscontinuityMesh::evaluate's invariant check: backprojected form
+  factors outside [0, F_unoccluded] answered by the oracle instead), mismatch (check failed: label-only or form factor, as the check reports), resolution (a mismatch
   whose every point is within the DM's resolution, tol::kWeld x diagonal, of a DM edge), crash (a signal or an
   unexpected exit code), timeout, input (exit 2: the generator wrote something the loader refuses),
   nonsense (negative or non-finite radiosity in solution.ply, or energy outside
@@ -140,6 +141,9 @@ def one_seed(args, seed):
                     if not (t >= e * (1 - 1e-6) and t <= e / (1 - RHO_MAX) * (1 + 1e-6)):
                         bad.append("energy %.6g outside [%.6g, %.6g]" % (t, e, e / (1 - RHO_MAX)))
                         break
+                guarded = stats.get("dm_queries", {}).get("inconsistent", 0)
+                if guarded:
+                    detail = "%d backprojection answers outside [0, F_unoccluded] went to the oracle" % guarded
                 inv = stats.get("invariants")
                 if inv is not None and not inv.get("ok", True):
                     bad.append("solver invariants: %s" % inv.get("violations"))
@@ -149,8 +153,10 @@ def one_seed(args, seed):
                 outcome, detail = "crash", "outputs unreadable: %s" % ex
         elif outcome in ("crash", "input"):
             detail = (err.strip().splitlines() or ["rc %s" % rc])[-1][:200] + " (rc %s)" % rc
+        if outcome == "ok" and detail:
+            outcome = "ok_guarded"
         results["solve"] = (outcome, secs, detail, " ".join(cmd))
-    ok = all(r[0] == "ok" for r in results.values())
+    ok = all(r[0] in ("ok", "ok_guarded") for r in results.values())
     if ok and not args.keep:
         shutil.rmtree(d, ignore_errors=True)
     return seed, scene.features, results
@@ -169,6 +175,9 @@ def main():
     ap.add_argument("--commands", default="dm,solve")
     ap.add_argument("--out", default="out/stress")
     ap.add_argument("--keep", action="store_true", help="keep the outputs of passing seeds too")
+    ap.add_argument("--max-mismatching", type=int, default=None,
+                    help="ratchet: pass when nothing crashes, times out or is nonsense and at most this many "
+                         "scenes fail the completeness check")
     args = ap.parse_args()
     args.commands = args.commands.split(",")
     args.penumbra = os.path.abspath(args.penumbra)
@@ -178,6 +187,7 @@ def main():
     table = collections.OrderedDict((c, collections.Counter()) for c in args.commands)
     by_feature = collections.defaultdict(collections.Counter)
     failures = []
+    guarded = []
     times = collections.defaultdict(list)
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         for seed, features, results in pool.map(lambda s: one_seed(args, s), seeds):
@@ -185,14 +195,16 @@ def main():
             for c, (outcome, secs, detail, cmd) in results.items():
                 table[c][outcome] += 1
                 times[c].append(secs)
-                if outcome != "ok":
+                if outcome == "ok_guarded":
+                    guarded.append((seed, detail))
+                elif outcome != "ok":
                     failed = True
                     failures.append((seed, c, outcome, detail, cmd))
             for f in features:
                 by_feature[f]["scenes"] += 1
                 by_feature[f]["failed"] += failed
     wall = time.monotonic() - t0
-    kinds = ["ok", "mismatch", "resolution", "crash", "timeout", "nonsense", "input"]
+    kinds = ["ok", "ok_guarded", "mismatch", "resolution", "crash", "timeout", "nonsense", "input"]
     print("stress: %d scenes (seeds %s), %.0f s wall with %d jobs" %
           (len(seeds), "%d..%d" % (seeds[0], seeds[-1]) if not args.seed else seeds, wall, args.jobs))
     print("| command | scenes | " + " | ".join(kinds) + " | median s | max s |")
@@ -204,11 +216,23 @@ def main():
     print("\n| feature | scenes | failed |\n|---|---:|---:|")
     for f in sorted(by_feature):
         print("| %s | %d | %d |" % (f, by_feature[f]["scenes"], by_feature[f]["failed"]))
+    if guarded:
+        print("\nsolves that passed only because DiscontinuityMesh::evaluate sent inconsistent answers to the oracle:")
+        for seed, detail in guarded:
+            print("  seed %d: %s" % (seed, detail))
     if failures:
         print("\nfailures (reproduce: scripts/stress/run.py --penumbra P --seed S --keep, outputs in %s/seed_S):"
               % args.out)
         for seed, c, outcome, detail, cmd in sorted(failures):
             print("  seed %d %s: %s: %s\n    %s" % (seed, c, outcome, detail, cmd))
+    if args.max_mismatching is not None:
+        # A ratchet (CI): no crash, timeout, nonsense or refused input at all, and no more scenes whose
+        # discontinuity mesh fails the check than the limit (the count when the limit was last lowered)
+        mismatching = sum(1 for f in failures if f[2] in ("mismatch", "resolution"))
+        others = [f for f in failures if f[2] not in ("mismatch", "resolution")]
+        print("\nratchet: %d scenes with a mismatching discontinuity mesh (limit %d), %d other failures"
+              % (mismatching, args.max_mismatching, len(others)))
+        return 1 if others or mismatching > args.max_mismatching else 0
     return 1 if failures else 0
 
 

@@ -76,7 +76,12 @@ LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const 
   // The name of a vertex on the horizon line ("" for a vertex off it, "*" for one between two lines of
   // the horizon: a collinear vertex of no position)
   auto horizonName = [&](const VertexLabel& lb) -> std::string {
-    if (lb.kind == VertexLabel::Kind::kSourceVertex) return "";
+    // A light vertex on the receiver's plane is on the horizon line: the oracle's rounded query point
+    // sees it either as itself or clipped into the two crossings of its edges with the horizon
+    if (lb.kind == VertexLabel::Kind::kSourceVertex) {
+      const Vec3 v = scene.polygons[lb.a.polygon].vertices[lb.a.index];
+      return onPlane(v) ? toString(lb) : "";
+    }
     if (lb.kind == VertexLabel::Kind::kOccluderVertex) {
       const Vec3 v = scene.polygons[lb.a.polygon].vertices[lb.a.index];
       return onPlane(v) ? point(v) : "";
@@ -92,6 +97,13 @@ LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const 
       auto key = [](const Vec3& p) { return std::array<double, 3>{p.x, p.y, p.z}; };
       const Vec3 a = key(e[0]) < key(e[1]) ? e[0] : e[1], b = key(e[0]) < key(e[1]) ? e[1] : e[0];
       return "Hx" + point(a) + point(b);
+    }
+    // A light edge crossing the horizon at its end point on the receiver's plane crosses it at that vertex
+    if (other.type == Feature::Type::kSourceEdge) {
+      const auto e = edgeEnds(other);
+      const size_t n = scene.polygons[other.polygon].vertices.size();
+      if (onPlane(e[0]) != onPlane(e[1]))
+        return toString(Feature{Feature::Type::kSourceVertex, other.polygon, onPlane(e[0]) ? other.index : static_cast<int>((other.index + 1) % n)});
     }
     return "Hx" + toString(other);
   };
@@ -192,6 +204,12 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
             eee.push_back(&e);
             break;
           }
+      // A receiver whose plane passes through a light vertex (within kTouch) sees the light clipped by a
+      // sliver or not, by the rounding of the query point: the horizon equivalence applies as for
+      // receivers whose plane cuts the light
+      bool touchesLight = false;
+      for (const Vec3& v : scene.polygons[l.light].vertices)
+        touchesLight = touchesLight || std::fabs(dot(r.normal, v) - r.offset) <= touch;
       tbb::parallel_for(size_t(0), r.faces.size(), [&](size_t fi) {
         const DmFace& face = r.faces[fi];
         Rng rng(mixSeed(options.seed, static_cast<uint64_t>(l.light), static_cast<uint64_t>(r.polygon) * 1000003u + fi));
@@ -233,10 +251,16 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
           const Vec3 x = r.to3D(q);
           ++points;
           const VisibleSource vs = dm.oracle().visibleSource(x, r.normal, r.polygon, l.light, VisibleSourceDetail::kLabels);
-          if (!sameStructure(vs, face.backprojection.structure()) && r.straddles &&
-              horizonNormalised(vs, scene, r, touch) == horizonNormalised(face.backprojection.structure(), scene, r, touch)) {
+          const bool same = sameStructure(vs, face.backprojection.structure());
+          // Horizon-equivalent: the same region up to measure zero, and never a different form factor
+          const bool equivalent =
+              !same && (r.straddles || touchesLight) &&
+              horizonNormalised(vs, scene, r, touch) == horizonNormalised(face.backprojection.structure(), scene, r, touch) &&
+              std::fabs(face.backprojection.formFactor(x, r.normal) - vs.formFactor) <=
+                  kLabelOnlyTolerance * vs.unoccludedFormFactor;
+          if (equivalent) {
             ++horizon;
-          } else if (!sameStructure(vs, face.backprojection.structure())) {
+          } else if (!same) {
             bool nearEee = false;
             for (const DmEdge2* e : eee) nearEee = nearEee || segmentDistance(q, e->a, e->b) <= l.events.eeeChord;
             if (nearEee) {
