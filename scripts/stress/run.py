@@ -6,11 +6,13 @@ For each seed, scripts/stress/scenes.py writes a scene; then
   penumbra solve SCENE --mesh dm --visibility bp --out DIR     (DM/BP solve)
 run under a timeout, and the outcome of each is classified:
   ok, ok_guarded (a solve that needed DiscontinuityMesh::evaluate's invariant check: backprojected form
-  factors outside [0, F_unoccluded] answered by the oracle instead), mismatch (check failed: label-only or form factor, as the check reports), resolution (a mismatch
-  whose every point is within the DM's resolution, tol::kWeld x diagonal, of a DM edge), crash (a signal or an
-  unexpected exit code), timeout, input (exit 2: the generator wrote something the loader refuses),
+  factors outside [0, F_unoccluded] answered by the oracle instead), mismatch (check failed: label-only
+  or form factor, as the check reports), resolution (a mismatch whose every point is within the DM's
+  resolution, tol::kWeld x diagonal, of a DM edge), crash (a signal or an unexpected exit code), timeout,
+  input (exit 2: the generator wrote something the loader refuses),
   nonsense (negative or non-finite radiosity in solution.ply, or energy outside
-  [emitted, emitted / (1 - rho_max)]).
+  [emitted, emitted / (1 - rho_max)]), slow (every --exact-every-th seed is also solved with QT/exact: a
+  DM/BP solve over 1 s taking more than SLOW_FACTOR times as long).
 Prints a table of outcomes by command and by scene feature, and every failure with the command that
 reproduces it. Exit code 1 when anything failed.
 
@@ -36,6 +38,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scenes  # noqa: E402
 
 RHO_MAX = 0.7  # the largest reflectance scenes.py writes (the walls)
+SLOW_FACTOR = 4.0  # a DM/BP solve (over 1 s) slower than QT/exact by more than this is a failure
 
 
 def read_ply_radiosity(path):
@@ -156,6 +159,17 @@ def one_seed(args, seed):
         if outcome == "ok" and detail:
             outcome = "ok_guarded"
         results["solve"] = (outcome, secs, detail, " ".join(cmd))
+    if args.exact_every and seed % args.exact_every == 0 and "solve" in results and results["solve"][0].startswith("ok"):
+        # The same scene with QT/exact: a DM/BP solve must not be more than SLOW_FACTOR slower
+        sol = os.path.join(d, "solve_exact")
+        cmd = base + ["solve", path, "--mesh", "quadtree", "--visibility", "exact", "--samples", "1", "--out", sol]
+        rc, out, err, secs = run(cmd, args.timeout)
+        outcome = classify_exit(rc) or ("ok" if rc == 0 else "crash")
+        ratio = results["solve"][1] / max(secs, 1e-3)
+        detail = "DM/BP %.2f s, QT/exact %.2f s: x%.2f" % (results["solve"][1], secs, ratio)
+        if outcome == "ok" and ratio > SLOW_FACTOR and results["solve"][1] > 1.0:
+            outcome = "slow"
+        results["exact"] = (outcome, secs, detail, " ".join(cmd), ratio)
     ok = all(r[0] in ("ok", "ok_guarded") for r in results.values())
     if ok and not args.keep:
         shutil.rmtree(d, ignore_errors=True)
@@ -175,6 +189,8 @@ def main():
     ap.add_argument("--commands", default="dm,solve")
     ap.add_argument("--out", default="out/stress")
     ap.add_argument("--keep", action="store_true", help="keep the outputs of passing seeds too")
+    ap.add_argument("--exact-every", type=int, default=10,
+                    help="also solve every K-th seed with QT/exact and compare the times (0: never)")
     ap.add_argument("--max-mismatching", type=int, default=None,
                     help="ratchet: pass when nothing crashes, times out or is nonsense and at most this many "
                          "scenes fail the completeness check")
@@ -188,11 +204,15 @@ def main():
     by_feature = collections.defaultdict(collections.Counter)
     failures = []
     guarded = []
+    ratios = []
     times = collections.defaultdict(list)
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         for seed, features, results in pool.map(lambda s: one_seed(args, s), seeds):
             failed = False
-            for c, (outcome, secs, detail, cmd) in results.items():
+            for c, (outcome, secs, detail, cmd, *extra) in results.items():
+                if c == "exact":
+                    ratios.append(extra[0])
+                table.setdefault(c, collections.Counter())
                 table[c][outcome] += 1
                 times[c].append(secs)
                 if outcome == "ok_guarded":
@@ -204,7 +224,7 @@ def main():
                 by_feature[f]["scenes"] += 1
                 by_feature[f]["failed"] += failed
     wall = time.monotonic() - t0
-    kinds = ["ok", "ok_guarded", "mismatch", "resolution", "crash", "timeout", "nonsense", "input"]
+    kinds = ["ok", "ok_guarded", "mismatch", "resolution", "crash", "timeout", "nonsense", "slow", "input"]
     print("stress: %d scenes (seeds %s), %.0f s wall with %d jobs" %
           (len(seeds), "%d..%d" % (seeds[0], seeds[-1]) if not args.seed else seeds, wall, args.jobs))
     print("| command | scenes | " + " | ".join(kinds) + " | median s | max s |")
@@ -216,6 +236,10 @@ def main():
     print("\n| feature | scenes | failed |\n|---|---:|---:|")
     for f in sorted(by_feature):
         print("| %s | %d | %d |" % (f, by_feature[f]["scenes"], by_feature[f]["failed"]))
+    if ratios:
+        ratios.sort()
+        print("\nDM/BP time / QT/exact time over %d scenes: median %.2f, max %.2f" %
+              (len(ratios), ratios[len(ratios) // 2], ratios[-1]))
     if guarded:
         print("\nsolves that passed only because DiscontinuityMesh::evaluate sent inconsistent answers to the oracle:")
         for seed, detail in guarded:
