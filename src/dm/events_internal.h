@@ -89,7 +89,9 @@ struct LightContext {
   std::vector<Edge> edges;
   std::vector<std::vector<int>> vertexEdges;
   std::vector<bool> vertexPotential;
-  std::vector<std::vector<int>> occluderEdges;  ///< per occluder, per polygon edge: canonical edge id
+  /// per occluder, per edge of Occluder::vertices (the polygon clipped to the light's front, whose edges
+  /// are numbered on their own): canonical edge id
+  std::vector<std::vector<int>> occluderEdges;
   /// EEE candidate triples tagged while tracing planar pencils (sorted; a light edge i is −1 − i), each
   /// with the seed lines (point, direction) that tagged it (at most kMaxSeeds)
   static constexpr size_t kMaxSeeds = 8;

@@ -40,8 +40,13 @@ TEST(DmDiag, DISABLED_Mismatches) {
   auto canonical = [&](const Feature& f) -> int {
     if (f.type == Feature::Type::kSourceEdge) return -1 - f.index;
     if (f.type != Feature::Type::kOccluderEdge) return 1 << 30;
-    for (size_t o = 0; o < ctx.occluders.size(); ++o)
-      if (ctx.occluders[o].polygon == f.polygon) return ctx.occluderEdges[o][f.index];
+    // By position: occluders clipped to the light's front have their own edge numbering
+    const auto& v = b.scene.polygons[f.polygon].vertices;
+    const Vec3 p = v[f.index], q = v[(f.index + 1) % v.size()];
+    for (size_t e = 0; e < ctx.edges.size(); ++e) {
+      const Vec3 a = ctx.vertices[ctx.edges[e].a], c = ctx.vertices[ctx.edges[e].b];
+      if ((a == p && c == q) || (a == q && c == p)) return static_cast<int>(e);
+    }
     return 1 << 30;
   };
   const bool triples = std::getenv("DM_DIAG_TRIPLES") != nullptr;
