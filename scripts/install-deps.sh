@@ -10,6 +10,7 @@ packages=(
   libtinyobjloader-dev nlohmann-json3-dev libcli11-dev libstb-dev
   libopenexr-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  assimp-testmodels
 )
 
 missing=()

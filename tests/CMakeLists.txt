@@ -33,4 +33,6 @@ foreach(script ${cli_scripts})
   endif()
   add_test(NAME cli.${name} COMMAND ${interpreter} ${script} $<TARGET_FILE:penumbra> ${PROJECT_SOURCE_DIR}
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  # A script exits with 77 when test data it needs is absent (a Debian package install-deps.sh installs).
+  set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()

@@ -10,7 +10,7 @@
 
 namespace penumbra::cli {
 
-Command addCompareCommand(CLI::App& app) {
+Command addCompareCommand(CLI::App& app, const LoadOptions& /*load: no scene*/) {
   struct Options {
     std::string a, b;
     double exposure = 0;

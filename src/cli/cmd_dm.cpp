@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/scene_input.h"
 #include "cli/output_dir.h"
 #include "core/timer.h"
 #include "dm/check.h"
@@ -19,7 +20,7 @@
 
 namespace penumbra::cli {
 
-Command addDmCommand(CLI::App& app) {
+Command addDmCommand(CLI::App& app, const LoadOptions& load) {
   struct Options {
     std::string scene;
     std::string out;
@@ -35,8 +36,8 @@ Command addDmCommand(CLI::App& app) {
                   "Completeness check: K random points per face, the oracle's structure must equal the face's")
       ->check(CLI::Range(1, 100000));
   sub->add_option("--seed", opt->seed, "Random seed of the check")->capture_default_str();
-  return {sub, [opt]() {
-            Scene scene = loadScene(opt->scene);
+  return {sub, [opt, &load]() {
+            Scene scene = loadInput(opt->scene, load);
             const std::string dir = opt->out.empty() ? "" : prepareOutputDir(opt->out);
             RayCaster caster(scene);
             ExactVisibility oracle(scene, caster);

@@ -3,11 +3,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/scene_input.h"
 #include "scene/scene.h"
 
 namespace penumbra::cli {
 
-Command addInfoCommand(CLI::App& app) {
+Command addInfoCommand(CLI::App& app, const LoadOptions& load) {
   struct Options {
     std::string scene;
     bool json = false;
@@ -16,8 +17,8 @@ Command addInfoCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("info", "Polygons, distinct edges, light sources, bounds, area, warnings");
   sub->add_option("scene", opt->scene, "Scene file (.json or .obj)")->required();
   sub->add_flag("--json", opt->json, "Print as JSON");
-  return {sub, [opt]() {
-    Scene scene = loadScene(opt->scene);
+  return {sub, [opt, &load]() {
+    Scene scene = loadInput(opt->scene, load, false);
     Bounds3 b = scene.bounds();
     double lightArea = 0;
     for (int l : scene.lights) lightArea += scene.polygons[l].area;
@@ -32,7 +33,7 @@ Command addInfoCommand(CLI::App& app) {
       j["cameras"] = scene.cameras.size();
       j["bounds"] = {{"min", {b.lo.x, b.lo.y, b.lo.z}}, {"max", {b.hi.x, b.hi.y, b.hi.z}}};
       j["total_area"] = scene.totalArea();
-      j["warnings"] = scene.warnings;
+      j["warnings"] = warningsJson(scene);
       std::printf("%s\n", j.dump(2).c_str());
       return 0;
     }
@@ -51,7 +52,7 @@ Command addInfoCommand(CLI::App& app) {
                 b.hi.y, b.hi.z);
     std::printf("total area      %.6g\n", scene.totalArea());
     std::printf("warnings        %zu\n", scene.warnings.size());
-    for (const std::string& w : scene.warnings) std::printf("  %s\n", w.c_str());
+    for (const LoadWarning& w : scene.warnings) std::printf("  %s\n", w.text().c_str());
     return 0;
   }};
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/scene_input.h"
 #include "cli/solver_setup.h"
 #include "core/error.h"
 #include "core/rng.h"
@@ -116,7 +117,7 @@ double luminanceWeighted(const Rgb& e) { return 0.2126 * e.r + 0.7152 * e.g + 0.
 
 }  // namespace
 
-Command addProbeCommand(CLI::App& app) {
+Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
   struct Options {
     std::string scene;
     std::string points;
@@ -140,10 +141,10 @@ Command addProbeCommand(CLI::App& app) {
   sub->add_option("--out", opt->out, "Write the CSV here instead of stdout");
   sub->add_flag("--solve", opt->solve, "Also solve the scene (QT, same visibility) and add the total irradiance");
   sub->add_option("--seed", opt->seed, "Random seed")->capture_default_str();
-  return {sub, [opt, points, grid]() {
+  return {sub, [opt, points, grid, &load]() {
             if (!*points && !*grid) throw CLI::RequiredError("--points or --grid");
             if (*grid && opt->spacing <= 0) throw CLI::RequiredError("--spacing");
-            Scene scene = loadScene(opt->scene);
+            Scene scene = loadInput(opt->scene, load);
             RayCaster caster(scene);
             std::vector<ProbePoint> pts = *points ? readPoints(opt->points) : gridPoints(scene, opt->grid, opt->spacing);
             for (ProbePoint& p : pts)

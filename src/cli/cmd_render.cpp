@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "cli/scene_input.h"
 #include "cli/output_dir.h"
 #include "core/timer.h"
 #include "raycast/ray_caster.h"
@@ -13,7 +14,7 @@
 
 namespace penumbra::cli {
 
-Command addRenderCommand(CLI::App& app) {
+Command addRenderCommand(CLI::App& app, const LoadOptions& load) {
   struct Options {
     std::string scene;
     std::string out = "out/render";
@@ -32,8 +33,8 @@ Command addRenderCommand(CLI::App& app) {
   sub->add_option("--shadow-samples", opt->shadowSamples, "Shadow rays per axis per light and pixel sample")
       ->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--seed", opt->seed, "Random seed")->capture_default_str();
-  return {sub, [opt]() {
-            Scene scene = loadScene(opt->scene);
+  return {sub, [opt, &load]() {
+            Scene scene = loadInput(opt->scene, load);
             const std::string dir = prepareOutputDir(opt->out);
             Timer t;
             RayCaster caster(scene);

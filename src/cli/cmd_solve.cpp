@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/scene_input.h"
 #include "cli/output_dir.h"
 #include "cli/solver_setup.h"
 #include "core/timer.h"
@@ -36,7 +37,7 @@ struct Options {
 
 }  // namespace
 
-Command addSolveCommand(CLI::App& app) {
+Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("solve", "Hierarchical radiosity solution with images, mesh and statistics");
   sub->add_option("scene", opt->scene, "Scene file (.json or .obj)")->required();
@@ -74,8 +75,8 @@ Command addSolveCommand(CLI::App& app) {
   sub->add_option("--seed", opt->seed, "Random seed (same seed, same images and mesh)")->capture_default_str();
   sub->add_option("--samples", opt->samples, "Pixel samples per axis for the images")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--out", opt->out, "Output folder")->capture_default_str();
-  return {sub, [opt]() {
-            Scene scene = loadScene(opt->scene);
+  return {sub, [opt, &load]() {
+            Scene scene = loadInput(opt->scene, load);
             SolverOptions so = solverOptionsFor(scene, opt->solver);
             so.seed = opt->seed;
             so.sourceQuadrature = opt->quadrature;
@@ -126,6 +127,7 @@ Command addSolveCommand(CLI::App& app) {
 
             nlohmann::json stats = solverStatsJson(solver);
             stats["scene"] = scene.name;
+            stats["load_warnings"] = warningsJson(scene);
             stats["config"] = config.name();
             stats["mesh"] = opt->mesh;
             stats["visibility"] = opt->visibility;

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/scene_input.h"
 #include "cli/output_dir.h"
 #include "core/error.h"
 #include "scene/scene.h"
@@ -11,7 +12,7 @@
 
 namespace penumbra::cli {
 
-Command addStudyCommand(CLI::App& app) {
+Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   struct Options {
     std::string scene;
     std::string out = "out/study";
@@ -37,8 +38,8 @@ Command addStudyCommand(CLI::App& app) {
       ->check(CLI::Range(1, 100))->capture_default_str();
   sub->add_option("--cache", opt->study.cacheDir, "Folder of cached reference solutions")->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
-  return {sub, [opt]() {
-            Scene scene = loadScene(opt->scene);
+  return {sub, [opt, &load]() {
+            Scene scene = loadInput(opt->scene, load);
             StudyOptions so = opt->study;
             so.targetLeaves = opt->targetLeaves;
             std::stringstream ss(opt->configs);

@@ -1,8 +1,11 @@
 #pragma once
 /// The `penumbra` subcommands. Each registers its options on the CLI11 app and returns the function that
-/// runs it; main() parses, runs the chosen one, and turns InputError into exit code 2.
+/// runs it; main() parses, runs the chosen one, and turns InputError into exit code 2. `load` holds the
+/// global loader options (--strict); it outlives the commands.
 #include <CLI/CLI.hpp>
 #include <functional>
+
+#include "scene/scene.h"
 
 namespace penumbra::cli {
 
@@ -14,12 +17,12 @@ struct Command {
   Run run;
 };
 
-Command addInfoCommand(CLI::App& app);
-Command addRenderCommand(CLI::App& app);
-Command addSolveCommand(CLI::App& app);
-Command addCompareCommand(CLI::App& app);
-Command addProbeCommand(CLI::App& app);
-Command addStudyCommand(CLI::App& app);
-Command addDmCommand(CLI::App& app);
+Command addInfoCommand(CLI::App& app, const LoadOptions& load);
+Command addRenderCommand(CLI::App& app, const LoadOptions& load);
+Command addSolveCommand(CLI::App& app, const LoadOptions& load);
+Command addCompareCommand(CLI::App& app, const LoadOptions& load);
+Command addProbeCommand(CLI::App& app, const LoadOptions& load);
+Command addStudyCommand(CLI::App& app, const LoadOptions& load);
+Command addDmCommand(CLI::App& app, const LoadOptions& load);
 
 }  // namespace penumbra::cli

@@ -1,11 +1,53 @@
 // penumbra: the command-line program. Thin: parse, run the subcommand, report. The one top-level catch.
 #include <tbb/global_control.h>
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "cli/commands.h"
 #include "core/error.h"
+
+namespace {
+
+/// Every numeric option must hold a number its type can represent: CLI11's range checks let NaN through
+/// and its integer conversion saturates on overflow.
+void requireRepresentableNumbers(CLI::App& app) {
+  static const CLI::Validator kFinite(
+      [](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (end == s.c_str() || *end != '\0') return "'" + s + "' is not a number";
+        if (!std::isfinite(v)) return "'" + s + "' is not a finite number";
+        return {};
+      },
+      "FINITE");
+  auto integer = [](auto type) {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+          decltype(type) v{};
+          const char* end = s.data() + s.size();
+          const auto r = std::from_chars(s.data(), end, v);
+          if (r.ec == std::errc::result_out_of_range) return "'" + s + "' is out of range";
+          if (r.ec != std::errc() || r.ptr != end) return "'" + s + "' is not an integer";
+          return {};
+        },
+        "");
+  };
+  static const CLI::Validator kInt = integer(int32_t{});
+  static const CLI::Validator kUint = integer(uint64_t{});
+  for (CLI::Option* o : app.get_options()) {
+    const std::string type = o->get_type_name().substr(0, o->get_type_name().find(':'));
+    if (type == "FLOAT") o->check(kFinite);
+    else if (type == "INT") o->check(kInt);
+    else if (type == "UINT") o->check(kUint);
+  }
+  for (CLI::App* sub : app.get_subcommands({})) requireRepresentableNumbers(*sub);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"penumbra: hierarchical radiosity with exact visibility and discontinuity meshes"};
@@ -13,15 +55,20 @@ int main(int argc, char** argv) {
   int threads = 0;
   app.add_option("--threads", threads, "Worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));
+  penumbra::LoadOptions load;
+  app.add_flag("--strict", load.strict,
+               "Refuse imperfect input that is otherwise repaired with a warning (repeated vertices, zero-area, "
+               "non-planar or self-intersecting faces, undefined materials, a missing mtllib, Kd >= 1)");
   const std::vector<penumbra::cli::Command> commands = {
-      penumbra::cli::addInfoCommand(app),
-      penumbra::cli::addRenderCommand(app),
-      penumbra::cli::addSolveCommand(app),
-      penumbra::cli::addCompareCommand(app),
-      penumbra::cli::addProbeCommand(app),
-      penumbra::cli::addStudyCommand(app),
-      penumbra::cli::addDmCommand(app),
+      penumbra::cli::addInfoCommand(app, load),
+      penumbra::cli::addRenderCommand(app, load),
+      penumbra::cli::addSolveCommand(app, load),
+      penumbra::cli::addCompareCommand(app, load),
+      penumbra::cli::addProbeCommand(app, load),
+      penumbra::cli::addStudyCommand(app, load),
+      penumbra::cli::addDmCommand(app, load),
   };
+  requireRepresentableNumbers(app);
 
   try {
     app.parse(argc, argv);

@@ -94,7 +94,9 @@ std::optional<std::vector<std::array<int, 3>>> triangulatePolygon(const std::vec
       if (cross2(i, j, k) <= 0) continue;  // reflex or flat corner: not an ear
       bool inside = false;
       for (int q : idx) {
-        if (q == i || q == j || q == k) continue;
+        // Copies of the corners (a polygon with a hole joined by a bridge visits the bridge ends twice)
+        // lie on the ear, not inside it.
+        if (q == i || q == j || q == k || v[q] == v[i] || v[q] == v[j] || v[q] == v[k]) continue;
         if (cross2(i, j, q) >= 0 && cross2(j, k, q) >= 0 && cross2(k, i, q) >= 0) {
           inside = true;
           break;

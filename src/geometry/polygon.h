@@ -26,7 +26,8 @@ double planarityDeviation(const std::vector<Vec3>& v);
 /// True when the polygon, projected along its normal, is strictly convex (collinear vertices allowed).
 bool isConvex(const std::vector<Vec3>& v);
 
-/// Ear-clipping triangulation of a simple planar polygon (any orientation). Returns index triples into v,
+/// Ear-clipping triangulation of a simple (or weakly simple: a hole joined by a bridge whose ends are
+/// repeated positions) planar polygon (any orientation). Returns index triples into v,
 /// with the input orientation, or nullopt if the loop is not simple enough to clip. O(n³) worst case;
 /// input faces are small.
 std::optional<std::vector<std::array<int, 3>>> triangulatePolygon(const std::vector<Vec3>& v);

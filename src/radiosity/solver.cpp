@@ -430,6 +430,12 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   m_radiosity.assign(m_mesh.elementCount(), Rgb());
   m_gathered.assign(m_mesh.elementCount(), Rgb());
   for (int r = 0; r < m_mesh.rootCount(); ++r) m_radiosity[m_mesh.root(r)] = m_emission[m_mesh.element(m_mesh.root(r)).polygon];
+  // No light source: the solution is zero everywhere; linking every pair would only cost time.
+  if (std::none_of(m_isLight.begin(), m_isLight.end(), [](auto l) { return bool(l); })) {
+    m_stats.converged = true;
+    m_stats.totalSeconds = total.seconds();
+    return;
+  }
 
   Timer phase;
   initialLinks();

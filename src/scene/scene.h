@@ -48,6 +48,35 @@ struct SolverDefaults {
   std::optional<double> tolerance;      ///< τ: solve until max |ΔB| < τ max B
 };
 
+/// One kind of finding or repair of the loader (docs/user-guide.md lists them), counted: the loader
+/// reports each kind once, with how often it occurred and where it was first seen.
+struct LoadWarning {
+  std::string kind;     ///< stable identifier, e.g. "repeated_vertex", "zero_area_face"
+  int count = 0;        ///< occurrences (faces, materials, statements: the message says which)
+  std::string file;     ///< the file of the first occurrence
+  int line = 0;         ///< its 1-based line, 0 if not tied to one
+  std::string message;  ///< one line, starting with the count: "3 faces repeat a vertex: ..."
+  /// "file:line: warning: message" (no ":line" when line is 0).
+  std::string text() const;
+};
+
+/// How the loader treats imperfect input. Malformed input (a number that is not one, an index that
+/// does not exist, absurd magnitudes) is an error either way.
+struct LoadOptions {
+  /// true: refuse what the tolerant loader repairs (repeated vertices, zero-area, non-planar or
+  /// self-intersecting faces, faces of fewer than 3 or more than 255 vertices, undefined materials, a
+  /// missing mtllib, Kd >= 1), each an InputError naming its line.
+  bool strict = false;
+};
+
+/// Largest diffuse reflectance channel the tolerant loader keeps: a Kd channel >= 1 (no energy
+/// conservation) is clamped to this (a warning says so).
+inline constexpr double kMaxReflectance = 0.95;
+/// Largest accepted magnitude of a coordinate (scene units) and of an emitted radiosity (W/m²): larger
+/// values are errors, since areas, powers and form factors of such scenes leave double range.
+inline constexpr double kMaxCoordinate = 1e12;
+inline constexpr double kMaxEmission = 1e12;
+
 struct Scene {
   std::string name;              ///< scene name (file stem of the JSON or OBJ)
   std::string path;              ///< the file the user named
@@ -57,7 +86,7 @@ struct Scene {
   std::vector<CameraDesc> cameras;
   double exposure = 0;           ///< image scale 2^exposure applied to radiance before tone mapping
   SolverDefaults solver;
-  std::vector<std::string> warnings;  ///< non-fatal findings of the loader, for `penumbra info`
+  std::vector<LoadWarning> warnings;  ///< the loader's findings and repairs, one per kind
 
   bool isLight(int polygon) const { return materials[polygons[polygon].material].isEmitter(); }
   const Material& materialOf(int polygon) const { return materials[polygons[polygon].material]; }
@@ -68,9 +97,10 @@ struct Scene {
 };
 
 /// Loads a scene from a JSON scene file (.json) or an OBJ/MTL file (.obj). Throws InputError naming the
-/// file and line on any bad input (docs/user-guide.md lists the checks). An OBJ without a JSON file gets
-/// a default camera framing the scene.
-Scene loadScene(const std::string& path);
+/// file and line on any bad input (docs/user-guide.md lists the checks); imperfect input is repaired
+/// and reported in Scene::warnings unless options.strict. An OBJ without a JSON file gets a default
+/// camera framing the scene.
+Scene loadScene(const std::string& path, const LoadOptions& options = {});
 
 /// A camera that frames the scene's bounding box from the -z side (looking along +z), 512×512, 45°.
 CameraDesc defaultCamera(const Scene& scene);

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Every bad input of scenes/bad/ gives one line naming file:line, exit code 2, and writes nothing.
+# Every bad input of scenes/bad/ gives one line naming file:line, exit code 2, and writes nothing. The
+# imperfect ones (non-planar, zero area, repeated vertex, Kd >= 1) are refused with --strict; without it
+# they load repaired (tests/cli/tolerant_inputs.sh).
 # Usage: bad_inputs.sh PENUMBRA SOURCE_DIR
 set -u
 penumbra=$1
@@ -8,26 +10,27 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail=0
 
-# input | file:line the message must start with | word the message must contain
+# input | file:line the message must start with | word the message must contain | global options
 cases=(
-  "nonplanar.obj|nonplanar.obj:19|not planar"
-  "zero_area.obj|zero_area.obj:18|zero area"
-  "repeated_vertex.obj|repeated_vertex.obj:18|repeats a vertex"
-  "nan_coordinate.obj|nan_coordinate.obj:16|not finite"
-  "inf_coordinate.obj|inf_coordinate.obj:15|not finite"
-  "bad_kd.obj|bad_kd.mtl:10|Kd"
-  "unknown_key.json|unknown_key.json:8|exposre"
-  "bad_json.json|bad_json.json:7|invalid JSON"
-  "missing_obj.json|missing_obj.json:3|does_not_exist.obj"
+  "nonplanar.obj|nonplanar.obj:19|not planar|--strict"
+  "zero_area.obj|zero_area.obj:18|zero area|--strict"
+  "repeated_vertex.obj|repeated_vertex.obj:18|repeats a vertex|--strict"
+  "nan_coordinate.obj|nan_coordinate.obj:16|not finite|"
+  "inf_coordinate.obj|inf_coordinate.obj:15|not finite|"
+  "bad_kd.obj|bad_kd.mtl:10|Kd|--strict"
+  "unknown_key.json|unknown_key.json:8|exposre|"
+  "bad_json.json|bad_json.json:7|invalid JSON|"
+  "missing_obj.json|missing_obj.json:3|does_not_exist.obj|"
+  "nan_coordinate.obj|nan_coordinate.obj:16|not finite|--strict"
 )
 for c in "${cases[@]}"; do
-  IFS='|' read -r input where word <<<"$c"
+  IFS='|' read -r input where word global <<<"$c"
   for cmd in info "render --direct" solve; do
     out="$work/out_${input}_${cmd%% *}"
     extra=()
     [ "$cmd" = info ] || extra=(--out "$out")
     # shellcheck disable=SC2086
-    "$penumbra" $cmd "$src/scenes/bad/$input" "${extra[@]}" >"$work/stdout" 2>"$work/stderr"
+    "$penumbra" $global $cmd "$src/scenes/bad/$input" "${extra[@]}" >"$work/stdout" 2>"$work/stderr"
     rc=$?
     lines=$(wc -l <"$work/stderr")
     msg=$(cat "$work/stderr")

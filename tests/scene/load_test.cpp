@@ -2,10 +2,12 @@
 // right file and line. Inputs are written to a fresh temporary folder so each line number is known here.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
+#include "geometry/polygon.h"
 #include "scene/scene.h"
 
 namespace fs = std::filesystem;
@@ -37,9 +39,10 @@ class LoadTest : public ::testing::Test {
   }
 
   /// Expects loadScene(path) to throw InputError at `line` of `file` with `fragment` in its message.
-  void expectError(const std::string& path, const std::string& file, int line, const std::string& fragment) {
+  void expectError(const std::string& path, const std::string& file, int line, const std::string& fragment,
+                   LoadOptions options = {}) {
     try {
-      loadScene(path);
+      loadScene(path, options);
       FAIL() << "no InputError for " << path;
     } catch (const InputError& e) {
       EXPECT_EQ(fs::path(e.file()).filename().string(), file) << e.what();
@@ -50,6 +53,8 @@ class LoadTest : public ::testing::Test {
 
   fs::path m_dir;
 };
+
+const LoadOptions kStrict{true};
 
 const char* kGoodObj =
     "# a floor and a light\n"
@@ -136,9 +141,9 @@ TEST_F(LoadTest, JsonSceneWithCameraAndSolver) {
 
 // --- bad OBJ input: each names the line of the offending statement
 
-TEST_F(LoadTest, NonPlanarFace) {
+TEST_F(LoadTest, NonPlanarFaceIsRefusedWhenStrict) {
   expectError(write("bad.obj", "# quad with a lifted corner\nv 0 0 0\nv 1 0 0\nv 1 0.01 1\nv 0 0 1\n\nf 1 4 3 2\n"),
-              "bad.obj", 7, "not planar");
+              "bad.obj", 7, "not planar", kStrict);
 }
 
 TEST_F(LoadTest, SlightlyNonPlanarWithinToleranceIsAccepted) {
@@ -146,16 +151,16 @@ TEST_F(LoadTest, SlightlyNonPlanarWithinToleranceIsAccepted) {
   EXPECT_NO_THROW(loadScene(write("ok.obj", "v 0 0 0\nv 1 0 0\nv 1 1e-9 1\nv 0 0 1\nf 1 4 3 2\n")));
 }
 
-TEST_F(LoadTest, ZeroAreaFace) {
-  expectError(write("bad.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\n# collinear\nf 1 2 3\n"), "bad.obj", 5, "zero area");
+TEST_F(LoadTest, ZeroAreaFaceIsRefusedWhenStrict) {
+  expectError(write("bad.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\n# collinear\nf 1 2 3\n"), "bad.obj", 5, "zero area", kStrict);
 }
 
-TEST_F(LoadTest, RepeatedVertexIndex) {
-  expectError(write("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\nf 1 2 2 3\n"), "bad.obj", 5, "repeats a vertex");
+TEST_F(LoadTest, RepeatedVertexIndexIsRefusedWhenStrict) {
+  expectError(write("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\nf 1 2 2 3\n"), "bad.obj", 5, "repeats a vertex", kStrict);
 }
 
-TEST_F(LoadTest, RepeatedVertexPosition) {
-  expectError(write("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 1 0 0\nf 1 2 3 4\n"), "bad.obj", 5, "repeats a vertex");
+TEST_F(LoadTest, RepeatedVertexPositionIsRefusedWhenStrict) {
+  expectError(write("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 1 0 0\nf 1 2 3 4\n"), "bad.obj", 5, "repeats a vertex", kStrict);
 }
 
 TEST_F(LoadTest, NanCoordinate) {
@@ -170,17 +175,17 @@ TEST_F(LoadTest, NotANumberCoordinate) {
   expectError(write("bad.obj", "v 0 0 0\nv 1 x 0\nv 1 0 1\nf 1 2 3\n"), "bad.obj", 2, "not a number");
 }
 
-TEST_F(LoadTest, FaceWithTwoVertices) {
-  expectError(write("bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n"), "bad.obj", 3, "at least three");
+TEST_F(LoadTest, FaceWithTwoVerticesIsRefusedWhenStrict) {
+  expectError(write("bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n"), "bad.obj", 3, "at least three", kStrict);
 }
 
 TEST_F(LoadTest, VertexIndexOutOfRange) {
   expectError(write("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 0 1\nf 1 2 7\n"), "bad.obj", 4, "does not exist");
 }
 
-TEST_F(LoadTest, ReflectanceOfOneIsRejectedInTheMtl) {
+TEST_F(LoadTest, ReflectanceOfOneIsRejectedInTheMtlIsRefusedWhenStrict) {
   write("k.mtl", "newmtl a\n# too bright\nKd 1.0 0.5 0.5\n");
-  expectError(write("bad.obj", "mtllib k.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 1\nusemtl a\nf 1 3 2\n"), "k.mtl", 3, "Kd");
+  expectError(write("bad.obj", "mtllib k.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 1\nusemtl a\nf 1 3 2\n"), "k.mtl", 3, "Kd", kStrict);
 }
 
 TEST_F(LoadTest, NegativeEmission) {
@@ -188,19 +193,19 @@ TEST_F(LoadTest, NegativeEmission) {
   expectError(write("bad.obj", "mtllib k.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 1\nusemtl a\nf 1 3 2\n"), "k.mtl", 3, "negative");
 }
 
-TEST_F(LoadTest, MissingMaterialLibrary) {
+TEST_F(LoadTest, MissingMaterialLibraryIsRefusedWhenStrict) {
   expectError(write("bad.obj", "# no such library\nmtllib nothere.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 1\nf 1 3 2\n"),
-              "bad.obj", 2, "not found");
+              "bad.obj", 2, "not found", kStrict);
 }
 
-TEST_F(LoadTest, UnknownMaterial) {
+TEST_F(LoadTest, UnknownMaterialIsRefusedWhenStrict) {
   expectError(write("bad.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 1\nusemtl nosuch\nf 1 3 2\n"), "bad.obj", 5,
-              "not defined");
+              "not defined", kStrict);
 }
 
-TEST_F(LoadTest, SelfIntersectingFace) {
+TEST_F(LoadTest, SelfIntersectingFaceIsRefusedWhenStrict) {
   // A bow tie: non-convex and not simple.
-  expectError(write("bad.obj", "v 0 0 0\nv 1 0 1\nv 1 0 0\nv 0 0 1\nf 1 2 3 4\n"), "bad.obj", 5, "");
+  expectError(write("bad.obj", "v 0 0 0\nv 1 0 1\nv 1 0 0\nv 0 0 1\nf 1 2 3 4\n"), "bad.obj", 5, "", kStrict);
 }
 
 // --- bad JSON input
@@ -241,12 +246,227 @@ TEST_F(LoadTest, JsonCameraUpParallelToView) {
               "s.json", 4, "parallel");
 }
 
-TEST_F(LoadTest, ErrorInObjNamedByJsonNamesTheObj) {
+TEST_F(LoadTest, ErrorInObjNamedByJsonNamesTheObjIsRefusedWhenStrict) {
   write("bad.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
-  expectError(write("s.json", "{\"obj\": \"bad.obj\"}\n"), "bad.obj", 4, "zero area");
+  expectError(write("s.json", "{\"obj\": \"bad.obj\"}\n"), "bad.obj", 4, "zero area", kStrict);
 }
 
 TEST_F(LoadTest, MissingFile) { expectError((m_dir / "none.json").string(), "none.json", 0, "no such file"); }
+
+// --- tolerant loading: imperfect input is repaired, one warning per kind with a count
+
+/// The warning of `kind`, or nullptr.
+const LoadWarning* findWarning(const Scene& s, const std::string& kind) {
+  for (const LoadWarning& w : s.warnings)
+    if (w.kind == kind) return &w;
+  return nullptr;
+}
+
+const char* kFloorAndLight =  // lines 1-9: a light quad at y = 1 facing down, vertices 1-4
+    "mtllib m.mtl\n"
+    "v 0 1 0\nv 1 1 0\nv 1 1 1\nv 0 1 1\n"
+    "usemtl light\n"
+    "f 1 2 3 4\n"
+    "usemtl white\n"
+    "# below: the faces of each test\n";
+
+TEST_F(LoadTest, RepeatedVerticesAreRemovedAndCountedOnce) {
+  Scene s = loadScene(write("r.obj", std::string(kFloorAndLight) +
+                                         "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\n"  // lines 10-13, vertices 5-8
+                                         "f 5 8 8 7\n"                            // line 14: a triangle
+                                         "f 5 5 7 6 6\n"));                       // line 15: a triangle
+  ASSERT_EQ(s.polygons.size(), 3u);
+  EXPECT_EQ(s.polygons[1].vertices.size(), 3u);
+  EXPECT_NEAR(s.polygons[1].area + s.polygons[2].area, 1.0, 1e-15);
+  const LoadWarning* w = findWarning(s, "repeated_vertex");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->count, 2);
+  EXPECT_EQ(w->line, 14);
+  EXPECT_EQ(s.warnings.size(), 1u) << s.warnings[0].text();
+  EXPECT_EQ(w->message.substr(0, 23), "2 faces repeat a vertex");
+  EXPECT_NE(w->text().find("r.obj:14: warning: 2 faces repeat a vertex"), std::string::npos) << w->text();
+}
+
+TEST_F(LoadTest, ZeroAreaAndTwoVertexFacesAreDropped) {
+  Scene s = loadScene(write("z.obj", std::string(kFloorAndLight) +
+                                         "v 0 0 0\nv 0.5 0 0\nv 1 0 0\nv 0 0 1\n"
+                                         "f 5 8 6\n"      // line 14: kept
+                                         "f 5 6 7\n"      // line 15: collinear
+                                         "f 5 6\n"));     // line 16: two vertices
+  ASSERT_EQ(s.polygons.size(), 2u);
+  const LoadWarning* z = findWarning(s, "zero_area_face");
+  ASSERT_NE(z, nullptr);
+  EXPECT_EQ(z->count, 1);
+  EXPECT_EQ(z->line, 15);
+  const LoadWarning* d = findWarning(s, "degenerate_face");
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->line, 16);
+}
+
+TEST_F(LoadTest, NonPlanarFaceIsSplitIntoTriangles) {
+  // The quad of LoadTest.NonPlanarFace, 0.01 off over a unit side.
+  Scene s = loadScene(write("n.obj", std::string(kFloorAndLight) +
+                                         "v 0 0 0\nv 1 0 0\nv 1 0.01 1\nv 0 0 1\nf 5 8 7 6\n"));
+  ASSERT_EQ(s.polygons.size(), 3u);
+  double area = 0;
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_EQ(s.polygons[i].vertices.size(), 3u);
+    EXPECT_GT(s.polygons[i].normal.y, 0.99);  // orientation kept (counter-clockwise seen from +y)
+    EXPECT_EQ(s.polygons[i].sourceLine, 14);
+    // Each triangle is planar by construction: its normal is its own.
+    EXPECT_LT(planarityDeviation(s.polygons[i].vertices), 1e-15);
+    area += s.polygons[i].area;
+  }
+  EXPECT_GT(area, 1.0);
+  EXPECT_LT(area, 1.0001);
+  const LoadWarning* w = findWarning(s, "non_planar_face");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->line, 14);
+  EXPECT_NE(w->message.find("largest deviation"), std::string::npos) << w->message;
+}
+
+TEST_F(LoadTest, UndefinedMaterialsAndMissingLibraryGetTheDefault) {
+  Scene s = loadScene(write("u.obj",
+                            "mtllib m.mtl nothere.mtl\n"
+                            "v 0 1 0\nv 1 1 0\nv 1 1 1\nv 0 1 1\n"
+                            "usemtl light\nf 1 2 3 4\n"
+                            "usemtl My material with spaces\n"  // line 8
+                            "f 1 3 2\nf 1 4 3\n"));
+  ASSERT_EQ(s.polygons.size(), 3u);
+  EXPECT_EQ(s.materialOf(1).name, "(default grey)");
+  EXPECT_DOUBLE_EQ(s.materialOf(1).reflectance.g, 0.5);
+  const LoadWarning* u = findWarning(s, "undefined_material");
+  ASSERT_NE(u, nullptr);
+  EXPECT_EQ(u->count, 2);
+  EXPECT_EQ(u->line, 9);
+  EXPECT_NE(u->message.find("'My material with spaces'"), std::string::npos) << u->message;
+  const LoadWarning* m = findWarning(s, "missing_mtllib");
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->line, 1);
+}
+
+TEST_F(LoadTest, ReflectanceOfOneIsClampedToTheStatedMaximum) {
+  write("k.mtl", "newmtl a\n# too bright\nKd 1.0 0.5 1.7\nnewmtl b\nKd 0.25\n");
+  Scene s = loadScene(write("k.obj", "mtllib k.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 1\nusemtl a\nf 1 3 2\nusemtl b\nf 1 3 2\n"));
+  EXPECT_DOUBLE_EQ(s.materialOf(0).reflectance.r, kMaxReflectance);
+  EXPECT_DOUBLE_EQ(s.materialOf(0).reflectance.g, 0.5);
+  EXPECT_DOUBLE_EQ(s.materialOf(0).reflectance.b, kMaxReflectance);
+  EXPECT_DOUBLE_EQ(s.materialOf(1).reflectance.b, 0.25);  // one value: grey
+  const LoadWarning* w = findWarning(s, "reflectance_clamped");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(fs::path(w->file).filename(), "k.mtl");
+  EXPECT_EQ(w->line, 3);
+  EXPECT_NE(w->message.find("clamped to 0.95"), std::string::npos) << w->message;
+}
+
+TEST_F(LoadTest, BridgedHoleAndRepeatedTraversalAreRepaired) {
+  // A unit square (1-4) with a square hole (5-8, 0.5 wide) joined by a bridge 1-5: corners 1 and 5 are
+  // visited twice. Area 1 - 0.25, one face, triangulated whole. Then the square traversed three times.
+  Scene s = loadScene(write("hole.obj",
+                            "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\n"
+                            "v 0.25 0 0.25\nv 0.25 0 0.75\nv 0.75 0 0.75\nv 0.75 0 0.25\n"
+                            "f 1 4 3 2 1 5 8 7 6 5\n"
+                            "f 1 4 3 2 1 4 3 2 1 4 3 2\n"));
+  double holed = 0, square = 0;
+  for (const Polygon& p : s.polygons) {
+    EXPECT_GT(p.normal.y, 0.99);
+    (p.sourceLine == 9 ? holed : square) += p.area;
+  }
+  EXPECT_NEAR(holed, 0.75, 1e-14);
+  EXPECT_NEAR(square, 1.0, 1e-14);
+  const LoadWarning* w = findWarning(s, "repeated_vertex");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->count, 2);
+}
+
+TEST_F(LoadTest, FaceOfAnyVertexCount) {
+  // A regular 300-gon of radius 1 in the plane y = 0: one convex polygon.
+  std::string obj;
+  const int n = 300;
+  for (int i = 0; i < n; ++i) {
+    const double a = -2 * M_PI * i / n;
+    obj += "v " + std::to_string(std::cos(a)) + " 0 " + std::to_string(std::sin(a)) + "\n";
+  }
+  obj += "f";
+  for (int i = 1; i <= n; ++i) obj.append(" ").append(std::to_string(i));  // (char* + string: -Wrestrict noise)
+  obj += "\n";
+  Scene s = loadScene(write("big.obj", obj));
+  ASSERT_EQ(s.polygons.size(), 1u);
+  EXPECT_EQ(s.polygons[0].vertices.size(), 300u);
+  EXPECT_NEAR(s.polygons[0].area, 0.5 * n * std::sin(2 * M_PI / n), 1e-5);
+  expectError(write("big2.obj", obj), "big2.obj", n + 1, "more than 255", kStrict);
+}
+
+// Issue 11, reproduction 3: an OBJ with old-Mac CR-only line ends aborted every command with
+// "internal error: CHECK(...) failed at src/scene/load.cpp:221" (tinyobjloader saw one line, our pre-scan
+// none of its statements). CR, CRLF and LF files, with or without a UTF-8 BOM, load identically.
+TEST_F(LoadTest, Issue11OldMacCrOnlyLineEndsAbortedWithAnInternalCheck) {
+  auto withEnds = [](std::string text, const std::string& end) {
+    std::string out;
+    for (char c : text) out += c == '\n' ? end : std::string(1, c);
+    return out;
+  };
+  const Scene lf = loadScene(write("lf.obj", kGoodObj));
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"cr.obj", withEnds(kGoodObj, "\r")},
+           {"crlf.obj", withEnds(kGoodObj, "\r\n")},
+           {"bom.obj", "\xEF\xBB\xBF" + withEnds(kGoodObj, "\r")},
+       }) {
+    Scene s = loadScene(write(name, text), kStrict);
+    ASSERT_EQ(s.polygons.size(), lf.polygons.size()) << name;
+    for (size_t i = 0; i < s.polygons.size(); ++i) {
+      EXPECT_EQ(s.polygons[i].vertices, lf.polygons[i].vertices) << name;
+      EXPECT_EQ(s.polygons[i].sourceLine, lf.polygons[i].sourceLine) << name;
+    }
+    EXPECT_EQ(s.lights, lf.lights) << name;
+    EXPECT_TRUE(s.warnings.empty()) << name;
+  }
+  // Errors in a CR-only file name the right line too.
+  expectError(write("crbad.obj", withEnds("v 0 0 0\nv 1 0 0\n# x\nv 1 nan 1\nf 1 2 3\n", "\r")), "crbad.obj", 4,
+              "not finite");
+}
+
+// --- numbers that overflow, absurd magnitudes: errors in both modes
+
+TEST_F(LoadTest, VertexIndexThatWouldWrapIsAnError) {
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\nv 0 1 0\nv 1 1 0\nv 1 1 1\n";
+  // 4294967301 = 2^32 + 5 wrapped to 5 in 32 bits.
+  expectError(write("a.obj", v + "f 5 6 7 4294967301\n"), "a.obj", 8, "does not exist");
+  expectError(write("b.obj", v + "f 5 6 99999999999999999999999\n"), "b.obj", 8, "out of range");
+  expectError(write("c.obj", v + "f 5 6 8.5\n"), "c.obj", 8, "not an integer");
+  expectError(write("d.obj", v + "f 5 6 0\n"), "d.obj", 8, "start at 1");
+  expectError(write("e.obj", v + "f 1 2 -9\n"), "e.obj", 8, "before the first vertex");
+  Scene s = loadScene(write("f.obj", v + "f -3 -2 -1\n"));  // relative indices: vertices 5, 6, 7
+  EXPECT_EQ(s.polygons[0].vertices[0], (Vec3{0, 1, 0}));
+}
+
+TEST_F(LoadTest, AbsurdMagnitudesAreErrors) {
+  write("k.mtl", "newmtl a\nKd 0.5 0.5 0.5\nKe 1e308 1 1\n");
+  expectError(write("k.obj", "mtllib k.mtl\nv 0 0 0\nv 1 0 0\nv 1 0 1\nusemtl a\nf 1 3 2\n"), "k.mtl", 3, "absurd");
+  expectError(write("big.obj", "v 0 0 0\nv 1e150 0 0\nv 1 0 1\nf 1 3 2\n"), "big.obj", 2, "absurd");
+  expectError(write("ovf.obj", "v 0 0 0\nv 1e400 0 0\nv 1 0 1\nf 1 3 2\n"), "ovf.obj", 2, "not finite");
+}
+
+TEST_F(LoadTest, NoFacesNamesTheBestLine) {
+  expectError(write("nf.obj", "# just vertices\nv 0 0 0\nv 1 0 0\n"), "nf.obj", 3, "no faces");
+  expectError(write("pl.obj", "v 0 0 0\nv 1 0 0\n\nl 1 2\np 1\n"), "pl.obj", 4, "only points and lines");
+  expectError(write("dg.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\n\nf 1 2 3\nf 1 1 2\n"), "dg.obj", 5, "degenerate");
+}
+
+TEST_F(LoadTest, JsonNumberBeyondDoubleRangeNamesItsLine) {
+  write("good.obj", kGoodObj);
+  expectError(write("s.json", "{\n  \"obj\": \"good.obj\",\n  \"exposure\": 1e400\n}\n"), "s.json", 3, "1e400");
+  expectError(write("t.json", "{\n  \"obj\": \"good.obj\",\n  \"exposure\": 1e300\n}\n"), "t.json", 3, "beyond");
+  expectError(write("w.json",
+                    "{\n  \"obj\": \"good.obj\",\n  \"cameras\": [{\"position\": [0,0,-1], \"look_at\": [0,0,0],\n"
+                    "    \"width\": 4294967808}]\n}\n"),
+              "w.json", 4, "out of range");
+}
+
+TEST_F(LoadTest, DeeplyNestedJsonIsRejectedEarly) {
+  const std::string deep = "{\n\"obj\": " + std::string(30000, '[') + std::string(30000, ']') + "\n}\n";
+  expectError(write("deep.json", deep), "deep.json", 2, "nested deeper");
+}
 
 // --- the shipped scenes load without warnings
 
