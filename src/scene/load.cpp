@@ -193,6 +193,103 @@ CameraDesc readCamera(const JsonReader& r, const nlohmann::json& j, const std::s
   return cam;
 }
 
+/// A scene file's change to a material or to the materials of an OBJ object: reflectance, emission.
+struct MaterialOverride {
+  std::string pointer;  ///< "/materials/<name>" or "/objects/<name>"
+  std::string name;
+  std::optional<Rgb> reflectance;
+  enum class Emission { kNone, kRadiosity, kPower, kFlux } emission = Emission::kNone;
+  Rgb radiosity;        ///< kRadiosity: W/m²
+  double amount = 0;    ///< kPower: W; kFlux: lm
+  double efficacy = kDefaultLuminousEfficacy;  ///< kFlux: lm/W
+  Rgb colour{1, 1, 1};  ///< kPower/kFlux: relative spectrum, normalised to luminance 1
+};
+
+/// A colour: one number (grey) or [r, g, b], each in [lo, hi].
+Rgb readColour(const JsonReader& r, const nlohmann::json& v, const std::string& p, double lo, double hi,
+               bool hiExclusive) {
+  Rgb c;
+  if (v.is_number()) {
+    c = Rgb(r.number(v, p));
+  } else {
+    const Vec3 x = r.vec3(v, p);
+    c = Rgb(x.x, x.y, x.z);
+  }
+  for (int k = 0; k < 3; ++k)
+    if (c[k] < lo || (hiExclusive ? c[k] >= hi : c[k] > hi)) {
+      std::ostringstream s;
+      s << "'" << p << "' must be in [" << lo << ", " << hi << (hiExclusive ? ")" : "]");
+      r.fail(p, s.str());
+    }
+  return c;
+}
+
+MaterialOverride readOverride(const JsonReader& r, const nlohmann::json& j, const std::string& p,
+                              const std::string& name) {
+  r.allowOnly(j, p, {"reflectance", "radiosity", "power", "flux", "efficacy", "colour", "color"});
+  MaterialOverride o;
+  o.pointer = p;
+  o.name = name;
+  if (j.contains("reflectance")) o.reflectance = readColour(r, j["reflectance"], p + "/reflectance", 0, 1, true);
+  int kinds = 0;
+  if (j.contains("radiosity")) {
+    o.emission = MaterialOverride::Emission::kRadiosity;
+    o.radiosity = readColour(r, j["radiosity"], p + "/radiosity", 0, kMaxEmission, false);
+    ++kinds;
+  }
+  auto positive = [&](const char* key, double limit) {
+    const std::string q = p + "/" + key;
+    const double x = r.bounded(j[key], q, limit);
+    if (!(x >= 0)) r.fail(q, "'" + q + "' must not be negative");
+    return x;
+  };
+  if (j.contains("power")) {
+    o.emission = MaterialOverride::Emission::kPower;
+    o.amount = positive("power", 1e15);
+    ++kinds;
+  }
+  if (j.contains("flux")) {
+    o.emission = MaterialOverride::Emission::kFlux;
+    o.amount = positive("flux", 1e17);
+    ++kinds;
+  }
+  if (kinds > 1) r.fail(p, "'" + p + "' gives more than one of radiosity, power and flux");
+  if (j.contains("efficacy")) {
+    if (o.emission != MaterialOverride::Emission::kFlux) r.fail(p + "/efficacy", "'efficacy' applies to 'flux' only");
+    o.efficacy = positive("efficacy", 683);
+    if (!(o.efficacy > 0)) r.fail(p + "/efficacy", "'efficacy' must be positive (lm/W, at most 683)");
+  }
+  for (const char* key : {"colour", "color"})
+    if (j.contains(key)) {
+      const std::string q = p + "/" + key;
+      if (o.emission != MaterialOverride::Emission::kPower && o.emission != MaterialOverride::Emission::kFlux)
+        r.fail(q, "'" + std::string(key) + "' applies to 'power' and 'flux' only");
+      o.colour = readColour(r, j[key], q, 0, 1e6, false);
+      const double y = 0.2126 * o.colour.r + 0.7152 * o.colour.g + 0.0722 * o.colour.b;
+      if (!(y > 0)) r.fail(q, "'" + q + "' has zero luminance");
+      o.colour = o.colour / y;
+    }
+  return o;
+}
+
+/// Applies an override to material m; `area` is the area the emitted power is spread over (m²).
+void applyOverride(const JsonReader& r, const MaterialOverride& o, Material& m, double area) {
+  if (o.reflectance) m.reflectance = *o.reflectance;
+  switch (o.emission) {
+    case MaterialOverride::Emission::kNone: break;
+    case MaterialOverride::Emission::kRadiosity: m.emission = o.radiosity; break;
+    case MaterialOverride::Emission::kPower:
+    case MaterialOverride::Emission::kFlux: {
+      if (!(area > 0)) r.fail(o.pointer, "'" + o.name + "' has no faces to spread its power over");
+      const double watts = o.emission == MaterialOverride::Emission::kPower ? o.amount : o.amount / o.efficacy;
+      m.emission = o.colour * (watts / area);
+      if (m.emission.maxComponent() > kMaxEmission)
+        r.fail(o.pointer, "'" + o.name + "' would emit more than 1e12 W/m² (power over a tiny area)");
+      break;
+    }
+  }
+}
+
 Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink& warnings) {
   const std::string text = detail::readText(path);
   checkJsonDepth(path, text);
@@ -219,7 +316,7 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
     throw InputError(path, line, "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
   JsonReader r(path, text);
-  r.allowOnly(j, "", {"description", "obj", "cameras", "exposure", "solver"});
+  r.allowOnly(j, "", {"description", "obj", "cameras", "exposure", "solver", "materials", "objects"});
   if (!j.contains("obj")) throw InputError(path, 0, "scene file needs 'obj' (the OBJ file, relative to the scene file)");
   if (j.contains("description")) r.string(j["description"], "/description");
   const std::string objName = r.string(j["obj"], "/obj");
@@ -266,7 +363,50 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
     solver.maxIterations = atLeastOne("max_iterations");
   }
 
+  std::vector<MaterialOverride> materialOverrides, objectOverrides;
+  for (const char* block : {"materials", "objects"}) {
+    if (!j.contains(block)) continue;
+    const std::string p = std::string("/") + block;
+    if (!j[block].is_object()) r.fail(p, "'" + p + "' must be an object (names to settings)");
+    for (const auto& [name, value] : j[block].items()) {
+      std::string escaped;
+      for (char c : name) escaped += c == '~' ? "~0" : (c == '/' ? "~1" : std::string(1, c));
+      (block[0] == 'm' ? materialOverrides : objectOverrides).push_back(readOverride(r, value, p + "/" + escaped, name));
+    }
+  }
+
   Scene scene = detail::loadObj(objPath.string(), options, warnings);
+
+  // Materials named in the scene file: reflectance, emission spread over all faces of the material.
+  for (const MaterialOverride& o : materialOverrides) {
+    int m = -1;
+    for (size_t k = 0; k < scene.materials.size(); ++k)
+      if (scene.materials[k].name == o.name) m = static_cast<int>(k);
+    if (m < 0) r.fail(o.pointer, "material '" + o.name + "' is not defined in the OBJ's libraries");
+    double area = 0;
+    for (const Polygon& poly : scene.polygons) area += poly.material == m ? poly.area : 0;
+    applyOverride(r, o, scene.materials[m], area);
+  }
+  // Objects: each (object, material) pair gets its own copy of the material, changed.
+  for (const MaterialOverride& o : objectOverrides) {
+    double area = 0;
+    std::map<int, int> copies;  // material -> its copy for this object
+    for (const Polygon& poly : scene.polygons)
+      if (poly.object == o.name) {
+        area += poly.area;
+        copies.emplace(poly.material, -1);
+      }
+    if (copies.empty()) r.fail(o.pointer, "no face belongs to an OBJ object or group named '" + o.name + "'");
+    for (auto& [original, copy] : copies) {
+      Material m = scene.materials[original];
+      m.name += "@" + o.name;
+      applyOverride(r, o, m, area);
+      copy = static_cast<int>(scene.materials.size());
+      scene.materials.push_back(m);
+    }
+    for (Polygon& poly : scene.polygons)
+      if (poly.object == o.name) poly.material = copies.at(poly.material);
+  }
   scene.path = path;
   scene.name = fs::path(path).stem().string();
   scene.cameras = cameras.empty() ? std::vector<CameraDesc>{defaultCamera(scene)} : cameras;

@@ -76,6 +76,10 @@ inline constexpr double kMaxReflectance = 0.95;
 /// values are errors, since areas, powers and form factors of such scenes leave double range.
 inline constexpr double kMaxCoordinate = 1e12;
 inline constexpr double kMaxEmission = 1e12;
+/// Luminous efficacy (lm/W) the scene file's `flux` is converted with unless it states its own
+/// `efficacy`: 179 lm/W, that of equal-energy white light over the visible spectrum (the constant
+/// Radiance uses). It is the efficacy of the radiation, not a lamp's electrical efficacy.
+inline constexpr double kDefaultLuminousEfficacy = 179;
 
 struct Scene {
   std::string name;              ///< scene name (file stem of the JSON or OBJ)

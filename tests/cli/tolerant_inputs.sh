@@ -81,5 +81,20 @@ grep -q "no light source" "$work/stderr" || say "no 'no light source' message: $
 /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); sys.exit(0 if s['links']==0 else 1)" \
   "$work/dark/stats.json" || say "solve without light made links"
 
+# 6. The scene file lights it without editing any MTL: 1790 lm at 179 lm/W is 10 W (emitted_power), and
+# the floor below receives light.
+printf 'o lamp\nv 0 1 0\nv 1 1 0\nv 1 1 1\nv 0 1 1\nf 1 2 3 4\no floor\nv 0 0 0\nv 0 0 1\nv 1 0 1\nv 1 0 0\nf 5 6 7 8\n' >"$work/lamp.obj"
+printf '{\n  "obj": "lamp.obj",\n  "objects": {"lamp": {"flux": 1790}},\n  "materials": {"(default grey)": {"reflectance": 0.8}}\n}\n' >"$work/lamp.json"
+"$penumbra" solve "$work/lamp.json" --samples 1 --out "$work/lamp" >/dev/null 2>"$work/stderr" || say "solve lamp.json failed: $(cat "$work/stderr")"
+grep -q "warning" "$work/stderr" && grep -q "no light" "$work/stderr" && say "lamp.json: still no light: $(cat "$work/stderr")"
+/usr/bin/python3 - "$work/lamp/stats.json" <<'PY' || fail=1
+import json, sys
+s = json.load(open(sys.argv[1]))
+e, t = s["emitted_power"], s["total_power"]
+# Emitted 10 W per channel; the floor (Kd 0.8, form factor ~0.2 to the lamp) adds ~1.6 W reflected.
+if abs(e[0] - 10) > 1e-9 or not (t[0] - e[0] > 0.5):
+    print("FAIL lamp.json: emitted_power", e, "total_power", t); sys.exit(1)
+PY
+
 [ $fail -eq 0 ] && echo "tolerant loading: repairs warned once per kind, malformed numbers refused, --strict refuses"
 exit $fail

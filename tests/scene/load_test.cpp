@@ -468,6 +468,61 @@ TEST_F(LoadTest, DeeplyNestedJsonIsRejectedEarly) {
   expectError(write("deep.json", deep), "deep.json", 2, "nested deeper");
 }
 
+// --- lights and materials from the scene file
+
+TEST_F(LoadTest, SceneFileMakesEmittersByRadiosityPowerAndFlux) {
+  write("good.obj", kGoodObj);  // floor (white, area 1) and light (area 1, Ke 10)
+  // The floor becomes a 5 W emitter (B = 5 W/m² on its 1 m²); the light gets a reflectance and 179 lm:
+  // 1 W at the default efficacy of 179 lm/W.
+  Scene s = loadScene(write("s.json",
+                            "{\n  \"obj\": \"good.obj\",\n"
+                            "  \"objects\": {\"floor\": {\"power\": 5}},\n"
+                            "  \"materials\": {\"light\": {\"flux\": 179, \"reflectance\": 0.25}}\n}\n"));
+  EXPECT_EQ(s.lights, (std::vector<int>{0, 1}));
+  EXPECT_DOUBLE_EQ(s.materialOf(0).emission.g, 5.0);
+  EXPECT_DOUBLE_EQ(s.materialOf(0).reflectance.g, 0.5);  // the copy keeps white's Kd
+  EXPECT_EQ(s.materialOf(0).name, "white@floor");
+  EXPECT_DOUBLE_EQ(s.materialOf(1).emission.r, 1.0);
+  EXPECT_DOUBLE_EQ(s.materialOf(1).reflectance.b, 0.25);
+  // A coloured 10 W: luminance-normalised, so 0.2126 R + 0.7152 G + 0.0722 B carries the 10 W/m².
+  Scene c = loadScene(write("c.json",
+                            "{\n  \"obj\": \"good.obj\",\n"
+                            "  \"materials\": {\"light\": {\"power\": 10, \"colour\": [1, 0.5, 0]},\n"
+                            "                \"white\": {\"radiosity\": [0, 0, 0], \"reflectance\": [0.1, 0.2, 0.3]}}\n}\n"));
+  const Rgb e = c.materialOf(1).emission;
+  EXPECT_NEAR(0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b, 10.0, 1e-12);
+  EXPECT_NEAR(e.g / e.r, 0.5, 1e-15);
+  EXPECT_DOUBLE_EQ(c.materialOf(0).reflectance.b, 0.3);
+  // Efficacy given: 683 lm at 683 lm/W is 1 W.
+  Scene f = loadScene(write("f.json", "{\"obj\": \"good.obj\", \"materials\": {\"light\": {\"flux\": 683, \"efficacy\": 683}}}"));
+  EXPECT_DOUBLE_EQ(f.materialOf(1).emission.r, 1.0);
+}
+
+TEST_F(LoadTest, SceneFileLightsOnAnUnlitModel) {
+  // An OBJ with no light: the scene file names one, so there is no no_light warning.
+  write("dark.obj", "o lamp\nv 0 1 0\nv 1 1 0\nv 1 1 1\nv 0 1 1\nf 1 2 3 4\no floor\nv 0 0 0\nv 0 0 1\nv 1 0 1\nv 1 0 0\nf 5 6 7 8\n");
+  Scene s = loadScene(write("s.json", "{\"obj\": \"dark.obj\", \"objects\": {\"lamp\": {\"radiosity\": 20}}}"));
+  EXPECT_EQ(s.lights, std::vector<int>{0});
+  EXPECT_EQ(findWarning(s, "no_light"), nullptr);
+  EXPECT_DOUBLE_EQ(s.materialOf(1).reflectance.r, 0.5);  // the default grey
+}
+
+TEST_F(LoadTest, SceneFileMaterialErrorsNameTheirLine) {
+  write("good.obj", kGoodObj);
+  expectError(write("a.json", "{\n  \"obj\": \"good.obj\",\n  \"materials\": {\n    \"nosuch\": {\"power\": 1}\n  }\n}\n"),
+              "a.json", 4, "not defined");
+  expectError(write("b.json", "{\n  \"obj\": \"good.obj\",\n  \"objects\": {\n    \"nosuch\": {\"power\": 1}\n  }\n}\n"),
+              "b.json", 4, "no face");
+  expectError(write("c.json", "{\n  \"obj\": \"good.obj\",\n  \"materials\": {\n    \"light\": {\"power\": 1, \"flux\": 3}\n  }\n}\n"),
+              "c.json", 4, "more than one");
+  expectError(write("d.json", "{\n  \"obj\": \"good.obj\",\n  \"materials\": {\n    \"light\": {\n      \"reflectance\": 1.0}\n  }\n}\n"),
+              "d.json", 5, "[0, 1)");
+  expectError(write("e.json", "{\n  \"obj\": \"good.obj\",\n  \"materials\": {\n    \"light\": {\n      \"power\": -1}\n  }\n}\n"),
+              "e.json", 5, "negative");
+  expectError(write("g.json", "{\n  \"obj\": \"good.obj\",\n  \"materials\": {\n    \"light\": {\n      \"watts\": 1}\n  }\n}\n"),
+              "g.json", 5, "unknown key 'watts'");
+}
+
 // --- the shipped scenes load without warnings
 
 TEST(ShippedScenes, LoadCleanly) {
