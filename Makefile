@@ -26,6 +26,7 @@ demo: build
 	@echo "demo: the study's report is out/demo/study/report.html (tables: out/demo/study/table.md)"
 
 test: build
+	@scripts/install-npm-tools.sh
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 asan: deps

@@ -13,6 +13,7 @@
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
 #include "render/image.h"
+#include "render/glb.h"
 #include "render/ply.h"
 #include "render/renderer.h"
 #include "render/solution_view.h"
@@ -123,6 +124,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
             }
             const double imageSeconds = phase.seconds();
             writeSolutionPly(dir + "/solution.ply", solver, scene.exposure);
+            writeSolutionGlb(dir + "/solution.glb", solver, scene.exposure);
             writeConvergenceCsv(dir + "/convergence.csv", solver);
 
             nlohmann::json stats = solverStatsJson(solver);

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# solve writes solution.glb beside solution.ply: read back by an independent GLB reader (Python standard
+# library), its vertices are the PLY's (same order, same positions), _COLOR_SRGB equals the PLY's
+# red green blue, COLOR_0 is linear in [0, 1] and its sRGB encoding matches those bytes, _RADIOSITY equals
+# the PLY's radiosity; every index names a vertex.
+# Usage: gltf_export.sh PENUMBRA SOURCE_DIR
+set -u
+penumbra=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$penumbra" solve "$src/scenes/cornell_box/cornell_box.json" --max-iterations 3 --samples 1 --out "$work/s" \
+  >/dev/null 2>"$work/stderr" || { echo "FAIL solve: $(cat "$work/stderr")"; exit 1; }
+/usr/bin/python3 - "$work/s/solution.glb" "$work/s/solution.ply" <<'PY'
+import json, struct, sys
+
+glb = open(sys.argv[1], "rb").read()
+magic, version, length = struct.unpack_from("<III", glb, 0)
+assert magic == 0x46546C67 and version == 2 and length == len(glb), (hex(magic), version, length, len(glb))
+jlen, jtype = struct.unpack_from("<II", glb, 12)
+assert jtype == 0x4E4F534A and jlen % 4 == 0
+g = json.loads(glb[20:20 + jlen])
+blen, btype = struct.unpack_from("<II", glb, 20 + jlen)
+assert btype == 0x004E4942
+bin_ = glb[28 + jlen:28 + jlen + blen]
+assert g["asset"]["version"] == "2.0"
+prim = g["meshes"][0]["primitives"][0]
+assert prim["mode"] == 4
+
+def read(name):
+    a = g["accessors"][prim["attributes"][name] if name != "indices" else prim["indices"]]
+    v = g["bufferViews"][a["bufferView"]]
+    comps = {"SCALAR": 1, "VEC3": 3, "VEC4": 4}[a["type"]]
+    fmt = {5126: "f", 5121: "B", 5125: "I"}[a["componentType"]]
+    size = struct.calcsize(fmt)
+    assert v["byteOffset"] % 4 == 0 and v["byteLength"] == a["count"] * comps * size
+    flat = struct.unpack_from("<%d%s" % (a["count"] * comps, fmt), bin_, v["byteOffset"])
+    return [flat[i:i + comps] for i in range(0, len(flat), comps)]
+
+pos, col, srgb, rad, idx = read("POSITION"), read("COLOR_0"), read("_COLOR_SRGB"), read("_RADIOSITY"), read("indices")
+
+# The PLY (binary little endian: float x y z, float radiosity r g b, uchar red green blue)
+ply = open(sys.argv[2], "rb").read()
+end = ply.index(b"end_header\n") + len(b"end_header\n")
+header = ply[:end].decode()
+nv = int(header.split("element vertex ")[1].split()[0])
+assert nv == len(pos), (nv, len(pos))
+rec = struct.Struct("<6f3B")
+for i in range(nv):
+    x, y, z, r, gg, b, R, G, B = rec.unpack_from(ply, end + i * rec.size)
+    assert (x, y, z) == pos[i], (i, (x, y, z), pos[i])
+    assert (r, gg, b) == rad[i], (i, (r, gg, b), rad[i])
+    assert (R, G, B, 255) == srgb[i], (i, (R, G, B), srgb[i])
+
+def enc(c):  # linear -> 8-bit sRGB
+    s = 12.92 * c if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055
+    return int(round(255 * s))
+
+bad = 0
+for c, s in zip(col, srgb):
+    assert all(0 <= x <= 1 for x in c)
+    bad += any(abs(enc(c[k]) - s[k]) > 1 for k in range(3))
+assert bad == 0, "%d vertices whose COLOR_0 does not encode to _COLOR_SRGB" % bad
+assert len(idx) % 3 == 0 and all(0 <= i[0] < nv for i in idx)
+lit = sum(1 for s in srgb if max(s[:3]) > 0)
+assert lit > nv // 2, "only %d of %d vertices lit" % (lit, nv)
+print("solution.glb: %d vertices, %d triangles, matches solution.ply" % (nv, len(idx) // 3))
+PY
