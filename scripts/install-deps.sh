@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libembree-dev libtbb-dev
-  libtinyobjloader-dev nlohmann-json3-dev libcli11-dev libstb-dev
+  libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev libstb-dev
   libopenexr-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   assimp-testmodels

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/polygon.h"
+#include "geometry/tolerances.h"
 #include "radiosity/output.h"
 #include "render/tonemap.h"
 
@@ -46,7 +47,10 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
       }
     for (size_t k = 1; k + 1 < ring.size(); ++k) {
       const std::vector<Vec3> tri{mesh.vertex(ring[0]), mesh.vertex(ring[k]), mesh.vertex(ring[k + 1])};
-      if (!(polygonArea(tri) > 0)) continue;  // T-vertices on a fan's edge: nothing to cover
+      // T-vertices on a fan's edge: nothing to cover (the loader's zero-area test, so that reading the
+      // file back drops nothing)
+      const double d = polygonDiameter(tri);
+      if (!(polygonArea(tri) > 4 * tol::kDegenerateArea * d * d)) continue;
       for (int v : {ring[0], ring[k], ring[k + 1]}) indices.push_back(static_cast<uint32_t>(remap[v]));
     }
   }

@@ -290,6 +290,14 @@ void applyOverride(const JsonReader& r, const MaterialOverride& o, Material& m, 
   }
 }
 
+/// The model a scene names, by extension: OBJ or glTF.
+Scene loadModel(const std::string& path, const LoadOptions& options, WarningSink& warnings) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".gltf" || ext == ".glb") return detail::loadGltf(path, options, warnings);
+  return detail::loadObj(path, options, warnings);
+}
+
 Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink& warnings) {
   const std::string text = detail::readText(path);
   checkJsonDepth(path, text);
@@ -375,7 +383,7 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
     }
   }
 
-  Scene scene = detail::loadObj(objPath.string(), options, warnings);
+  Scene scene = loadModel(objPath.string(), options, warnings);
 
   // Materials named in the scene file: reflectance, emission spread over all faces of the material.
   for (const MaterialOverride& o : materialOverrides) {
@@ -417,6 +425,21 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
 
 }  // namespace
 
+void detail::checkJsonText(const std::string& path, const std::string& text) {
+  checkJsonDepth(path, text);
+  try {
+    const nlohmann::json parsed = nlohmann::json::parse(text);
+    (void)parsed;
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    size_t pos = what.find("syntax error");
+    throw InputError(path, lineOfByte(text, e.byte > 0 ? e.byte - 1 : 0),
+                     "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, 0, std::string("invalid JSON: ") + e.what());
+  }
+}
+
 CameraDesc defaultCamera(const Scene& scene) {
   // Look along +z at the centre of the bounding box, far enough back that its bounding sphere fits.
   Bounds3 b = scene.bounds();
@@ -440,11 +463,11 @@ Scene loadScene(const std::string& path, const LoadOptions& options) {
   Scene scene;
   if (ext == ".json") {
     scene = loadJson(path, options, warnings);
-  } else if (ext == ".obj") {
-    scene = detail::loadObj(path, options, warnings);
+  } else if (ext == ".obj" || ext == ".gltf" || ext == ".glb") {
+    scene = loadModel(path, options, warnings);
     scene.cameras = {defaultCamera(scene)};
   } else {
-    throw InputError(path, 0, "unknown scene file type '" + ext + "' (expected .json or .obj)");
+    throw InputError(path, 0, "unknown scene file type '" + ext + "' (expected .json, .obj, .gltf or .glb)");
   }
   // Light sources, once every material is final
   for (int i = 0; i < static_cast<int>(scene.polygons.size()); ++i)

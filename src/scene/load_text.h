@@ -67,4 +67,16 @@ class WarningSink {
 /// list. Repairs are recorded in `warnings` (errors instead when options.strict).
 Scene loadObj(const std::string& path, const LoadOptions& options, WarningSink& warnings);
 
+/// Repairs (or, strict, refuses) one face of a model as the OBJ loader does and appends its polygon(s).
+void addModelFace(const std::string& path, int line, std::vector<Vec3> v, int material, const std::string& object,
+                  const LoadOptions& options, WarningSink& warnings, std::vector<Polygon>& out);
+
+/// Loads a glTF 2.0 file (.gltf or .glb; gltf_load.cpp, through tinygltf): the triangles of every mesh
+/// of the default scene under their node transforms, base colours as reflectances, emissive materials as
+/// light sources. No cameras, no lights list.
+Scene loadGltf(const std::string& path, const LoadOptions& options, WarningSink& warnings);
+
+/// Validates the text of a JSON file (depth, syntax) with errors naming the line (load.cpp).
+void checkJsonText(const std::string& path, const std::string& text);
+
 }  // namespace penumbra::detail

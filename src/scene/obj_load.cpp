@@ -316,6 +316,12 @@ void addFace(FaceContext& ctx, int line, std::vector<Vec3> v, int material, cons
 
 }  // namespace
 
+void addModelFace(const std::string& path, int line, std::vector<Vec3> v, int material, const std::string& object,
+                  const LoadOptions& options, WarningSink& warnings, std::vector<Polygon>& out) {
+  FaceContext ctx{path, options, warnings};
+  addFace(ctx, line, std::move(v), material, object, out);
+}
+
 Scene loadObj(const std::string& path, const LoadOptions& options, WarningSink& warnings) {
   Scene scene;
   scene.path = path;

@@ -66,3 +66,22 @@ lit = sum(1 for s in srgb if max(s[:3]) > 0)
 assert lit > nv // 2, "only %d of %d vertices lit" % (lit, nv)
 print("solution.glb: %d vertices, %d triangles, matches solution.ply" % (nv, len(idx) // 3))
 PY
+[ $? -eq 0 ] || exit 1
+# Read back by penumbra itself (glTF import): the same surface, every triangle kept.
+"$penumbra" info --json "$work/s/solution.glb" >"$work/glb.json" 2>/dev/null || { echo "FAIL info solution.glb"; exit 1; }
+"$penumbra" info --json "$src/scenes/cornell_box/cornell_box.json" >"$work/obj.json" 2>/dev/null
+/usr/bin/python3 - "$work/glb.json" "$work/obj.json" "$work/s/solution.glb" <<'PY'
+import json, struct, sys
+g, o = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+glb = open(sys.argv[3], "rb").read()
+jlen = struct.unpack_from("<I", glb, 12)[0]
+gl = json.loads(glb[20:20 + jlen])
+triangles = gl["accessors"][gl["meshes"][0]["primitives"][0]["indices"]]["count"] // 3
+kinds = [w["kind"] for w in g["warnings"]]
+assert g["polygons"] == triangles, (g["polygons"], triangles, g["warnings"])
+assert abs(g["total_area"] - o["total_area"]) < 1e-6 * o["total_area"], (g["total_area"], o["total_area"])
+assert "zero_area_face" not in kinds, g["warnings"]
+for a, b in zip(g["bounds"]["min"] + g["bounds"]["max"], o["bounds"]["min"] + o["bounds"]["max"]):
+    assert abs(a - b) < 1e-6, (g["bounds"], o["bounds"])
+print("solution.glb read back: %d triangles, total area %.6g as the scene's" % (triangles, g["total_area"]))
+PY

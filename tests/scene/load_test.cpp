@@ -523,6 +523,59 @@ TEST_F(LoadTest, SceneFileMaterialErrorsNameTheirLine) {
               "g.json", 5, "unknown key 'watts'");
 }
 
+// --- glTF 2.0 import
+
+TEST_F(LoadTest, GltfMeshesUnderNodeTransformsWithMaterialsAndEmission) {
+  // One unit quad in y = 0, counter-clockwise seen from +y (two triangles, 16-bit indices), used twice:
+  // node "floor" as is (base colour 0.5), node "lamp" moved up 2 and scaled by (2, -1, 2): a mirroring
+  // transform, so the winding is reversed and the lamp faces down; emissive 1 × strength 5.
+  std::string bin;
+  for (float x : {0.f, 0.f, 0.f, 0.f, 0.f, 1.f, 1.f, 0.f, 1.f, 1.f, 0.f, 0.f}) bin.append(reinterpret_cast<char*>(&x), 4);
+  for (uint16_t i : {0, 1, 2, 0, 2, 3}) bin.append(reinterpret_cast<char*>(&i), 2);
+  std::ofstream(m_dir / "quad.bin", std::ios::binary) << bin;
+  const std::string gltf = R"({
+  "asset": {"version": "2.0"},
+  "scene": 0,
+  "scenes": [{"nodes": [0, 1]}],
+  "nodes": [{"name": "floor", "mesh": 0},
+            {"name": "lamp", "mesh": 1, "translation": [0, 2, 0], "scale": [2, -1, 2]}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]},
+             {"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 1}]}],
+  "materials": [{"name": "white", "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1]}},
+                {"name": "light", "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1]},
+                 "emissiveFactor": [1, 1, 1], "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 5}}}],
+  "extensionsUsed": ["KHR_materials_emissive_strength"],
+  "buffers": [{"uri": "quad.bin", "byteLength": 60}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 0, 1]},
+                {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}]
+})";
+  Scene s = loadScene(write("two.gltf", gltf));
+  ASSERT_EQ(s.polygons.size(), 4u);
+  EXPECT_EQ(s.lights, (std::vector<int>{2, 3}));
+  double floorArea = 0, lampArea = 0;
+  for (int i = 0; i < 4; ++i) {
+    const Polygon& p = s.polygons[i];
+    (i < 2 ? floorArea : lampArea) += p.area;
+    EXPECT_NEAR(p.normal.y, i < 2 ? 1.0 : -1.0, 1e-15) << i;
+    EXPECT_EQ(p.object, i < 2 ? "floor" : "lamp");
+    for (const Vec3& v : p.vertices) EXPECT_EQ(v.y, i < 2 ? 0.0 : 2.0);
+  }
+  EXPECT_NEAR(floorArea, 1.0, 1e-15);
+  EXPECT_NEAR(lampArea, 4.0, 1e-15);
+  EXPECT_DOUBLE_EQ(s.materialOf(0).reflectance.g, 0.5);
+  EXPECT_DOUBLE_EQ(s.materialOf(2).emission.b, 5.0);
+  EXPECT_TRUE(s.warnings.empty()) << s.warnings[0].text();
+  // The same through a scene file, which sets the lamp's power instead: 8 W over 4 m² is 2 W/m².
+  Scene j = loadScene(write("two.json", "{\"obj\": \"two.gltf\", \"objects\": {\"lamp\": {\"power\": 8}}}"));
+  EXPECT_DOUBLE_EQ(j.materialOf(2).emission.r, 2.0);
+  // A broken glTF names the line of its syntax error; an index beyond the vertices is an error.
+  expectError(write("bad.gltf", "{\n  \"asset\": {\"version\": \"2.0\"},,\n}\n"), "bad.gltf", 2, "invalid JSON");
+  std::string wrong = gltf;
+  wrong.replace(wrong.find("\"count\": 6"), 10, "\"count\": 7");
+  EXPECT_THROW(loadScene(write("wrong.gltf", wrong)), InputError);
+}
+
 // --- the shipped scenes load without warnings
 
 TEST(ShippedScenes, LoadCleanly) {
