@@ -425,6 +425,44 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
 
 }  // namespace
 
+namespace {
+
+/// Faces are one-sided: a room modelled as a box with outward normals receives nothing inside. Seen from
+/// inside the scene's bounding box — from the largest light source (just in front of it) and from every
+/// camera — most of a room's surface must face the viewer; warns when more than half of the area faces
+/// away from such a point.
+void checkOrientation(const Scene& scene, WarningSink& warnings) {
+  const Bounds3 b = scene.bounds();
+  const double eps = 1e-6 * length(b.diagonal());
+  std::vector<std::pair<Vec3, std::string>> points;
+  int largest = -1;
+  for (int l : scene.lights)
+    if (largest < 0 || scene.polygons[l].area > scene.polygons[largest].area) largest = l;
+  if (largest >= 0) {
+    const Polygon& p = scene.polygons[largest];
+    points.emplace_back(polygonCentroid(p.vertices) + p.normal * (1e3 * eps), "the largest light source");
+  }
+  for (const CameraDesc& c : scene.cameras) points.emplace_back(c.position, "camera '" + c.name + "'");
+  const double total = scene.totalArea();
+  for (const auto& [x, what] : points) {
+    const bool inside = x.x > b.lo.x + eps && x.x < b.hi.x - eps && x.y > b.lo.y + eps && x.y < b.hi.y - eps &&
+                        x.z > b.lo.z + eps && x.z < b.hi.z - eps;
+    if (!inside) continue;
+    double away = 0;
+    for (const Polygon& p : scene.polygons)
+      if (dot(x - polygonCentroid(p.vertices), p.normal) < 0) away += p.area;
+    if (away > 0.5 * total) {
+      std::ostringstream msg;
+      msg << "most of the surface (" << std::lround(100 * away / total) << "% of the area) faces away from " << what
+          << ", inside the scene: a room modelled with outward normals? Faces receive and emit on their front only";
+      warnings.add("faces_outward", scene.path, 0, "", "", msg.str());
+      return;
+    }
+  }
+}
+
+}  // namespace
+
 void detail::checkJsonText(const std::string& path, const std::string& text) {
   checkJsonDepth(path, text);
   try {
@@ -475,6 +513,7 @@ Scene loadScene(const std::string& path, const LoadOptions& options) {
   if (scene.lights.empty())
     warnings.add("no_light", scene.path, 0, "", "",
                  "no light source (no material with Ke > 0): the solution is black, solve stops early");
+  checkOrientation(scene, warnings);
   scene.warnings = warnings.finish();
   return scene;
 }

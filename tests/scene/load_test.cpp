@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "core/error.h"
 #include "geometry/polygon.h"
@@ -521,6 +522,35 @@ TEST_F(LoadTest, SceneFileMaterialErrorsNameTheirLine) {
               "e.json", 5, "negative");
   expectError(write("g.json", "{\n  \"obj\": \"good.obj\",\n  \"materials\": {\n    \"light\": {\n      \"watts\": 1}\n  }\n}\n"),
               "g.json", 5, "unknown key 'watts'");
+}
+
+// --- one-sided faces: a room with outward normals is found and named
+
+TEST_F(LoadTest, RoomWithOutwardNormalsIsWarnedAbout) {
+  const fs::path box = fs::path(PENUMBRA_SOURCE_DIR) / "tests/data/closed_box";
+  Scene inward = loadScene((box / "closed_box.json").string());
+  EXPECT_EQ(findWarning(inward, "faces_outward"), nullptr);
+  // The same box with every face reversed (the lamp then faces up, out of the box).
+  std::ifstream in(box / "closed_box.obj");
+  std::string line, obj;
+  while (std::getline(in, line)) {
+    if (line.rfind("f ", 0) == 0) {
+      std::istringstream ss(line.substr(2));
+      std::vector<std::string> ids;
+      for (std::string t; ss >> t;) ids.push_back(t);
+      line = "f";
+      for (auto it = ids.rbegin(); it != ids.rend(); ++it) line += " " + *it;
+    }
+    obj += line + "\n";
+  }
+  fs::copy_file(box / "closed_box.mtl", m_dir / "closed_box.mtl");
+  fs::copy_file(box / "closed_box.json", m_dir / "closed_box.json");
+  write("closed_box.obj", obj);
+  Scene outward = loadScene((m_dir / "closed_box.json").string());
+  const LoadWarning* w = findWarning(outward, "faces_outward");
+  ASSERT_NE(w, nullptr);
+  EXPECT_NE(w->message.find("camera 'main'"), std::string::npos) << w->message;
+  EXPECT_NE(w->message.find("100% of the area"), std::string::npos) << w->message;
 }
 
 // --- glTF 2.0 import
