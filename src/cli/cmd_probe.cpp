@@ -208,6 +208,11 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
                           opt->visibility.c_str());
               std::printf("average    %.6g\nminimum    %.6g\nmaximum    %.6g\nuniformity %.4f (min/avg)\n", avg, lo,
                           hi, avg > 0 ? lo / avg : 0.0);
+              // Illuminance: the luminance-weighted irradiance at the luminous efficacy the scene file's
+              // `flux` uses (kDefaultLuminousEfficacy, lm/W).
+              std::printf("illuminance average %.6g lux, minimum %.6g lux, maximum %.6g lux (%g lm/W)\n",
+                          avg * kDefaultLuminousEfficacy, lo * kDefaultLuminousEfficacy, hi * kDefaultLuminousEfficacy,
+                          kDefaultLuminousEfficacy);
             }
             return 0;
           }};

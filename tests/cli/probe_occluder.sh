@@ -17,6 +17,11 @@ header=$(echo "$out" | head -1)
 [ "$header" = "x,y,z,nx,ny,nz,light,form_factor,visible_fraction,E_r,E_g,E_b" ] || { echo "FAIL: header $header"; fail=1; }
 grid=$("$penumbra" probe "$src/scenes/occluder/occluder.json" --grid floor --spacing 0.5 --visibility exact) || fail=1
 echo "$grid" | grep -q '^uniformity' || { echo "FAIL: no uniformity in grid summary: $grid"; fail=1; }
+# Illuminance in lux: the luminance-weighted average (W/m²) × 179 lm/W.
+avg=$(echo "$grid" | awk '/^average/ {print $2}')
+lux=$(echo "$grid" | awk '/^illuminance/ {print $3}')
+/usr/bin/python3 -c "import sys; a, l = float(sys.argv[1]), float(sys.argv[2]); sys.exit(0 if a > 0 and abs(l - 179 * a) <= 1e-5 * l else 1)" \
+  "$avg" "$lux" || { echo "FAIL: illuminance $lux lux is not 179 x $avg W/m²"; fail=1; }
 printf 'x,y,z,nx,ny,nz\n0,0,0,0,0,1\n0,0,0,0,0\n' >"$work/bad.csv"
 "$penumbra" probe "$src/scenes/occluder/occluder.json" --points "$work/bad.csv" 2>"$work/err" >/dev/null
 rc=$?
