@@ -32,7 +32,6 @@ target_link_libraries(penumbra_options INTERFACE penumbra_warnings penumbra_sani
 find_package(PkgConfig REQUIRED)
 find_package(TBB REQUIRED)
 find_package(embree 3 REQUIRED)
-find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenEXR REQUIRED)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/scene_input.h"
 #include "cli/solver_setup.h"
 #include "core/error.h"
 #include "core/rng.h"
@@ -116,7 +117,7 @@ double luminanceWeighted(const Rgb& e) { return 0.2126 * e.r + 0.7152 * e.g + 0.
 
 }  // namespace
 
-Command addProbeCommand(CLI::App& app) {
+Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
   struct Options {
     std::string scene;
     std::string points;
@@ -140,10 +141,10 @@ Command addProbeCommand(CLI::App& app) {
   sub->add_option("--out", opt->out, "Write the CSV here instead of stdout");
   sub->add_flag("--solve", opt->solve, "Also solve the scene (QT, same visibility) and add the total irradiance");
   sub->add_option("--seed", opt->seed, "Random seed")->capture_default_str();
-  return {sub, [opt, points, grid]() {
+  return {sub, [opt, points, grid, &load]() {
             if (!*points && !*grid) throw CLI::RequiredError("--points or --grid");
             if (*grid && opt->spacing <= 0) throw CLI::RequiredError("--spacing");
-            Scene scene = loadScene(opt->scene);
+            Scene scene = loadInput(opt->scene, load);
             RayCaster caster(scene);
             std::vector<ProbePoint> pts = *points ? readPoints(opt->points) : gridPoints(scene, opt->grid, opt->spacing);
             for (ProbePoint& p : pts)
@@ -207,6 +208,11 @@ Command addProbeCommand(CLI::App& app) {
                           opt->visibility.c_str());
               std::printf("average    %.6g\nminimum    %.6g\nmaximum    %.6g\nuniformity %.4f (min/avg)\n", avg, lo,
                           hi, avg > 0 ? lo / avg : 0.0);
+              // Illuminance: the luminance-weighted irradiance at the luminous efficacy the scene file's
+              // `flux` uses (kDefaultLuminousEfficacy, lm/W).
+              std::printf("illuminance average %.6g lux, minimum %.6g lux, maximum %.6g lux (%g lm/W)\n",
+                          avg * kDefaultLuminousEfficacy, lo * kDefaultLuminousEfficacy, hi * kDefaultLuminousEfficacy,
+                          kDefaultLuminousEfficacy);
             }
             return 0;
           }};

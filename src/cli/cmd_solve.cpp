@@ -5,14 +5,16 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
-#include "dm/discontinuity_mesh.h"
 #include "cli/output_dir.h"
+#include "cli/scene_input.h"
 #include "cli/solver_setup.h"
 #include "core/timer.h"
+#include "dm/discontinuity_mesh.h"
 #include "radiosity/output.h"
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
 #include "render/image.h"
+#include "render/glb.h"
 #include "render/ply.h"
 #include "render/renderer.h"
 #include "render/solution_view.h"
@@ -37,7 +39,7 @@ struct Options {
 
 }  // namespace
 
-Command addSolveCommand(CLI::App& app) {
+Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("solve", "Hierarchical radiosity solution with images, mesh and statistics");
   sub->add_option("scene", opt->scene, "Scene file (.json or .obj)")->required();
@@ -75,8 +77,8 @@ Command addSolveCommand(CLI::App& app) {
   sub->add_option("--seed", opt->seed, "Random seed (same seed, same images and mesh)")->capture_default_str();
   sub->add_option("--samples", opt->samples, "Pixel samples per axis for the images")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--out", opt->out, "Output folder")->capture_default_str();
-  return {sub, [opt]() {
-            Scene scene = loadScene(opt->scene);
+  return {sub, [opt, &load]() {
+            Scene scene = loadInput(opt->scene, load);
             SolverOptions so = solverOptionsFor(scene, opt->solver);
             so.seed = opt->seed;
             so.sourceQuadrature = opt->quadrature;
@@ -123,10 +125,12 @@ Command addSolveCommand(CLI::App& app) {
             }
             const double imageSeconds = phase.seconds();
             writeSolutionPly(dir + "/solution.ply", solver, scene.exposure);
+            writeSolutionGlb(dir + "/solution.glb", solver, scene.exposure);
             writeConvergenceCsv(dir + "/convergence.csv", solver);
 
             nlohmann::json stats = solverStatsJson(solver);
             stats["scene"] = scene.name;
+            stats["load_warnings"] = warningsJson(scene);
             stats["config"] = config.name();
             stats["mesh"] = opt->mesh;
             stats["visibility"] = opt->visibility;
