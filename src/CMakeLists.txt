@@ -1,5 +1,5 @@
 # Dependencies only point downwards:
-# cli → study → render → radiosity → hierarchy → dm → visibility → raycast → scene → geometry → core
+# cli → study → reference → render → radiosity → hierarchy → dm → visibility → raycast → scene → geometry → core
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(scene)
@@ -9,5 +9,6 @@ add_subdirectory(dm)
 add_subdirectory(hierarchy)
 add_subdirectory(radiosity)
 add_subdirectory(render)
+add_subdirectory(reference)
 add_subdirectory(study)
 add_subdirectory(cli)

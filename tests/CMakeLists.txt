@@ -16,7 +16,7 @@ function(penumbra_add_module_tests module)
                        TEST_PREFIX "${module}.")
 endfunction()
 
-foreach(module core geometry scene raycast visibility dm hierarchy radiosity render study cli)
+foreach(module core geometry scene raycast visibility dm hierarchy radiosity render reference study cli)
   penumbra_add_module_tests(${module})
 endforeach()
 

@@ -1,4 +1,4 @@
-add_executable(penumbra main.cpp cmd_info.cpp cmd_render.cpp cmd_solve.cpp cmd_compare.cpp cmd_probe.cpp cmd_study.cpp cmd_dm.cpp)
+add_executable(penumbra main.cpp cmd_info.cpp cmd_render.cpp cmd_solve.cpp cmd_compare.cpp cmd_probe.cpp cmd_study.cpp cmd_dm.cpp cmd_reference.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_study CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb penumbra_options)
 # Everything, for benchmarks and tools.
 add_library(penumbra_all INTERFACE)

@@ -21,5 +21,6 @@ Command addCompareCommand(CLI::App& app);
 Command addProbeCommand(CLI::App& app);
 Command addStudyCommand(CLI::App& app);
 Command addDmCommand(CLI::App& app);
+Command addReferenceCommand(CLI::App& app);
 
 }  // namespace penumbra::cli

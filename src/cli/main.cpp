@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       penumbra::cli::addProbeCommand(app),
       penumbra::cli::addStudyCommand(app),
       penumbra::cli::addDmCommand(app),
+      penumbra::cli::addReferenceCommand(app),
   };
 
   try {

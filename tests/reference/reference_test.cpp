@@ -1,0 +1,137 @@
+// The path-traced reference image: against `render --direct` in a world with no interreflection,
+// independent of the thread count, and its noise estimates against the scatter of a second seed.
+#include "reference/reference.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <string>
+
+#include "render/compare.h"
+#include "render/direct.h"
+#include "render/renderer.h"
+
+using namespace penumbra;
+
+namespace {
+
+constexpr double kSigmas = 3;
+
+Scene loadShipped(const std::string& name, int width, int height) {
+  Scene s = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json");
+  s.cameras[0].width = width;
+  s.cameras[0].height = height;
+  return s;
+}
+
+/// Mean over a block of pixels (green channel) of an image.
+double blockMean(const Image& img, int x0, int y0, int size) {
+  double s = 0;
+  for (int y = y0; y < y0 + size; ++y)
+    for (int x = x0; x < x0 + size; ++x) s += img.at(x, y).g;
+  return s / (size * size);
+}
+
+/// Standard error of a block mean from per-pixel standard errors (independent pixels).
+double blockSigma(const Image& sigma, int x0, int y0, int size) {
+  double s = 0;
+  for (int y = y0; y < y0 + size; ++y)
+    for (int x = x0; x < x0 + size; ++x) s += sigma.at(x, y).g * sigma.at(x, y).g;
+  return std::sqrt(s) / (size * size);
+}
+
+}  // namespace
+
+// The occluder scene has no interreflection for the path tracer to find (the light and the floor face
+// each other, the occluder faces up, all light reflected up escapes or meets the black lamp), so the full
+// path-traced image must equal the direct renderer's, block by block, within 3 σ of the difference.
+// The direct render's own noise is measured from two of its seeds.
+TEST(Reference, EqualsTheDirectRendererWithoutInterreflection) {
+  const Scene s = loadShipped("occluder", 64, 64);
+  const RayCaster caster(s);
+  const PathTracer tracer(s, caster);
+  ReferenceOptions ro;
+  ro.samplesPerBatch = 16;
+  ro.batches = 8;
+  ro.exposure = s.exposure;
+  const ReferenceImage ref = renderReference(tracer, s.cameras[0], ro);
+  RenderOptions render;
+  render.samplesPerAxis = 4;
+  render.seed = 1;
+  const Image d1 = renderImage(s, caster, s.cameras[0], render, directRadiance(s, caster, 8, 1));
+  render.seed = 2;
+  const Image d2 = renderImage(s, caster, s.cameras[0], render, directRadiance(s, caster, 8, 2));
+  const int block = 8;
+  int checked = 0;
+  for (int by = 0; by < 64; by += block)
+    for (int bx = 0; bx < 64; bx += block) {
+      const double direct = 0.5 * (blockMean(d1, bx, by, block) + blockMean(d2, bx, by, block));
+      const double directSigma = 0.5 * std::abs(blockMean(d1, bx, by, block) - blockMean(d2, bx, by, block));
+      const double refMean = blockMean(ref.mean, bx, by, block);
+      const double sigma = std::hypot(blockSigma(ref.sigma, bx, by, block), directSigma);
+      EXPECT_NEAR(refMean, direct, kSigmas * sigma + 1e-12) << "block " << bx << "," << by;
+      if (direct > 0) {
+        EXPECT_LT(sigma, 0.03 * direct) << "block " << bx << "," << by << " too noisy to mean anything";
+        ++checked;
+      }
+    }
+  EXPECT_GT(checked, 30);  // most of the view is lit floor
+  // The whole image, where the noise is smallest
+  double refAll = 0, directAll = 0, var = 0;
+  for (size_t i = 0; i < ref.mean.pixels.size(); ++i) {
+    refAll += ref.mean.pixels[i].g;
+    directAll += 0.5 * (d1.pixels[i].g + d2.pixels[i].g);
+    var += ref.sigma.pixels[i].g * ref.sigma.pixels[i].g;
+  }
+  EXPECT_NEAR(refAll, directAll, kSigmas * std::sqrt(var) * 1.5) << "(1.5: the direct render's own noise)";
+}
+
+// Same seed, same image on 1 and 2 threads (every pixel and batch has its own stream).
+TEST(Reference, IndependentOfThreadCount) {
+  const Scene s = loadShipped("cornell_box", 24, 24);
+  const RayCaster caster(s);
+  const PathTracer tracer(s, caster);
+  ReferenceOptions ro;
+  ro.samplesPerBatch = 4;
+  ro.batches = 2;
+  ReferenceImage a, b;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    a = renderReference(tracer, s.cameras[0], ro);
+  }
+  {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    b = renderReference(tracer, s.cameras[0], ro);
+  }
+  for (size_t i = 0; i < a.mean.pixels.size(); ++i) {
+    EXPECT_EQ(a.mean.pixels[i], b.mean.pixels[i]);
+    EXPECT_EQ(a.sigma.pixels[i], b.sigma.pixels[i]);
+  }
+}
+
+// The standard errors predict the scatter between two seeds: E(seed 1, seed 2) ≈ √2 σ_E and the
+// relative L2 error ≈ √2 σ_rel. Low spp and a small image, so σ_E is a few 8-bit levels (where the
+// rounding of the 8-bit values matters little); 15 % covers the scatter of these estimates over
+// 48×48×3 values and the delta method's neglect of curvature.
+TEST(Reference, NoiseEstimatesPredictASecondSeed) {
+  const Scene s = loadShipped("cornell_box", 48, 48);
+  const RayCaster caster(s);
+  const PathTracer tracer(s, caster);
+  ReferenceOptions ro;
+  ro.samplesPerBatch = 4;
+  ro.batches = 8;
+  ro.exposure = s.exposure;
+  ro.seed = 1;
+  const ReferenceImage a = renderReference(tracer, s.cameras[0], ro);
+  ro.seed = 2;
+  const ReferenceImage b = renderReference(tracer, s.cameras[0], ro);
+  const ImageError e = compareImages(a.mean, b.mean, s.exposure);
+  const double predictedE = std::hypot(a.sigmaE, b.sigmaE);
+  EXPECT_GT(a.sigmaE, 1.0);
+  EXPECT_NEAR(e.l2Srgb8, predictedE, 0.15 * predictedE);
+  EXPECT_NEAR(e.l2Srgb8, std::hypot(a.sigmaESplit, b.sigmaESplit), 0.15 * predictedE);
+  // Relative L2 of the difference, against b: Σ(a−b)² / Σ b² ≈ (σ_a² + σ_b²) Σ b² / Σ b²
+  const double predictedRel = std::hypot(a.sigmaRelative, b.sigmaRelative);
+  EXPECT_NEAR(e.relativeL2Linear, predictedRel, 0.15 * predictedRel);
+}
