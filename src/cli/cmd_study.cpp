@@ -35,6 +35,13 @@ Command addStudyCommand(CLI::App& app) {
       ->check(CLI::Range(1, 16))->capture_default_str();
   sub->add_option("--max-tuning-runs", opt->study.maxTuningRuns, "Solver runs of the ε_BF bisection at most")
       ->check(CLI::Range(1, 100))->capture_default_str();
+  sub->add_option("--truth-target-error", opt->study.truthTargetError,
+                  "Path-traced truth: add batches until the standard error of E is at most this")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--truth-batch-spp", opt->study.truthBatchSpp, "Path-traced truth: samples per pixel and batch")
+      ->check(CLI::Range(1, 4096))->capture_default_str();
+  sub->add_option("--truth-max-spp", opt->study.truthMaxSpp, "Path-traced truth: samples per pixel at most")
+      ->check(CLI::Range(2L, 1L << 24))->capture_default_str();
   sub->add_option("--cache", opt->study.cacheDir, "Folder of cached reference solutions")->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   return {sub, [opt]() {

@@ -16,14 +16,6 @@ namespace penumbra {
 
 namespace {
 
-/// d/dv of 255 × OETF(min(max(v × scale, 0), 1)): the unrounded tone curve's slope (0 where it clamps).
-double toneSlope(double v, double scale) {
-  const double x = v * scale;
-  if (!(x > 0) || !(x < 1)) return 0;
-  const double oetfSlope = x <= kSrgbLinearThreshold ? 12.92 : (1.055 / 2.4) * std::pow(x, 1 / 2.4 - 1);
-  return 255 * scale * oetfSlope;
-}
-
 /// Per pixel and channel running sums over batch means.
 struct Accumulator {
   std::vector<Rgb> sum, sumSquares, sumEven, sumOdd;
@@ -32,16 +24,50 @@ struct Accumulator {
 
 }  // namespace
 
+double toneCurveSlope(double v, double scale) {
+  const double x = v * scale;
+  if (!(x > 0) || !(x < 1)) return 0;
+  const double oetfSlope = x <= kSrgbLinearThreshold ? 12.92 : (1.055 / 2.4) * std::pow(x, 1 / 2.4 - 1);
+  return 255 * scale * oetfSlope;
+}
+
 double metricSigmaE(const Image& mean, const Image& sigma, double exposure) {
   PENUMBRA_CHECK(mean.pixels.size() == sigma.pixels.size(), "mean and sigma of different sizes");
   const double scale = std::exp2(exposure);
   double s = 0;
   for (size_t i = 0; i < mean.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
-      const double d = toneSlope(mean.pixels[i][c], scale) * sigma.pixels[i][c];
+      const double d = toneCurveSlope(mean.pixels[i][c], scale) * sigma.pixels[i][c];
       s += d * d;
     }
   return mean.pixels.empty() ? 0 : std::sqrt(s / (3.0 * static_cast<double>(mean.pixels.size())));
+}
+
+NoiseAgreement noiseAgreement(const Image& a, const Image& sigmaA, const Image& b, const Image& sigmaB) {
+  PENUMBRA_CHECK(a.pixels.size() == b.pixels.size() && a.pixels.size() == sigmaA.pixels.size() &&
+                     a.pixels.size() == sigmaB.pixels.size(),
+                 "images of different sizes");
+  NoiseAgreement out;
+  double z2 = 0;
+  long beyond = 0;
+  Rgb diff, var;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double d = a.pixels[i][c] - b.pixels[i][c];
+      const double v = sigmaA.pixels[i][c] * sigmaA.pixels[i][c] + sigmaB.pixels[i][c] * sigmaB.pixels[i][c];
+      diff[c] += d;
+      var[c] += v;
+      if (!(v > 0)) continue;
+      z2 += d * d / v;
+      beyond += d * d > 9 * v;
+      ++out.values;
+    }
+  if (out.values > 0) {
+    out.meanZ2 = z2 / static_cast<double>(out.values);
+    out.fractionBeyond3 = static_cast<double>(beyond) / static_cast<double>(out.values);
+  }
+  for (int c = 0; c < 3; ++c) out.meanZ[c] = var[c] > 0 ? diff[c] / std::sqrt(var[c]) : 0;
+  return out;
 }
 
 ReferenceImage renderReference(const PathTracer& tracer, const CameraDesc& cameraDesc, const ReferenceOptions& options,

@@ -50,8 +50,22 @@ struct ReferenceImage {
   double sigmaRelative = 0;
 };
 
+/// d/dv of 255 × OETF(min(max(v × scale, 0), 1)) (tonemap.h without the final rounding): the slope of
+/// the 8-bit tone curve at radiance v, 0 where it clamps.
+double toneCurveSlope(double v, double scale);
+
 /// σ_E of the delta method (see ReferenceImage::sigmaE) for an image and its per-pixel standard errors.
 double metricSigmaE(const Image& mean, const Image& sigma, double exposure);
+
+/// How two noisy estimates of the same image agree, given their per-pixel standard errors (either may be
+/// all zero): z = (a − b) / sqrt(σ_a² + σ_b²) per pixel and channel where that is > 0.
+struct NoiseAgreement {
+  double meanZ2 = 0;          ///< mean of z²: 1 when the images differ by their noise alone
+  double fractionBeyond3 = 0; ///< fraction with |z| > 3: 0.0027 for Gaussian noise
+  long values = 0;            ///< pixel-channel values with a standard error
+  Rgb meanZ;                  ///< per channel, z of the difference of the image means
+};
+NoiseAgreement noiseAgreement(const Image& a, const Image& sigmaA, const Image& b, const Image& sigmaB);
 
 /// Renders the reference image of `camera` with `tracer`. Parallel over rows (oneTBB); every pixel and
 /// batch has its own random stream Rng(mixSeed(seed, pixel, batch)), so the result does not depend on

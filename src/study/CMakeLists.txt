@@ -1,4 +1,4 @@
-penumbra_add_library(study SOURCES configuration.cpp study.cpp plot.cpp report.cpp
+penumbra_add_library(study SOURCES configuration.cpp study.cpp plot.cpp report.cpp truth.cpp
                      DEPS penumbra_reference penumbra_render penumbra_visibility penumbra_dm
                      PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 
@@ -20,4 +20,20 @@ foreach(f ${solution_sources})
 endforeach()
 string(SHA1 solution_hash "${solution_text}")
 string(SUBSTRING ${solution_hash} 0 16 solution_hash)
-set_source_files_properties(study.cpp PROPERTIES COMPILE_DEFINITIONS PENUMBRA_SOLUTION_HASH="${solution_hash}")
+# The path-traced truth's key: only what can change the path tracer's image (not the solver).
+file(GLOB_RECURSE truth_sources CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/core/rng.h ${PROJECT_SOURCE_DIR}/src/geometry/*.cpp ${PROJECT_SOURCE_DIR}/src/geometry/*.h
+     ${PROJECT_SOURCE_DIR}/src/scene/*.cpp ${PROJECT_SOURCE_DIR}/src/raycast/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/render/camera.cpp ${PROJECT_SOURCE_DIR}/src/reference/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/reference/*.h)
+list(SORT truth_sources)
+set(truth_text "")
+foreach(f ${truth_sources})
+  file(READ ${f} content)
+  string(APPEND truth_text "${content}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
+endforeach()
+string(SHA1 truth_hash "${truth_text}")
+string(SUBSTRING ${truth_hash} 0 16 truth_hash)
+set_source_files_properties(study.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "PENUMBRA_SOLUTION_HASH=\"${solution_hash}\";PENUMBRA_TRUTH_HASH=\"${truth_hash}\"")

@@ -60,38 +60,91 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   // Images
   writePng(dir + "/reference.png", ref.exact, scene.exposure);
   writePng(dir + "/reference_rays.png", ref.rays, scene.exposure);
+  const TruthResult& truth = r.truth;
+  writePng(dir + "/truth.png", truth.mean, scene.exposure);
+  writeExr(dir + "/truth.exr", truth.mean);
+  writeExr(dir + "/truth_sigma.exr", truth.sigma);
+  writePng(dir + "/direct.png", truth.direct, scene.exposure);
+  const int w = truth.mean.width, ht = truth.mean.height;
+  writePng(dir + "/ratio_reference.png", w, ht, ratioImage(ref.exact, truth.mean, r.pixelRegion));
+  writePng(dir + "/diff_reference.png", w, ht, differenceImage(ref.exact, truth.mean, scene.exposure));
   for (const ConfigResult& c : r.configs) {
     const std::string s = configSlug(c.config);
     writePng(dir + "/image_" + s + ".png", c.image, scene.exposure);
     writePng(dir + "/mesh_" + s + ".png", c.meshImage, scene.exposure);
-    writePng(dir + "/diff_" + s + ".png", c.image.width, c.image.height,
-             differenceImage(c.image, ref.exact, scene.exposure));
+    writePng(dir + "/diff_" + s + ".png", w, ht, differenceImage(c.image, truth.mean, scene.exposure));
+    writePng(dir + "/ratio_" + s + ".png", w, ht, ratioImage(c.image, truth.mean, r.pixelRegion));
+  }
+  // regions.csv: mean radiance of each region against the truth, per row
+  {
+    std::ostringstream rc;
+    rc << "region,pixels,truth_mean,truth_sigma,radiosity reference";
+    for (const ConfigResult& c : r.configs) rc << ',' << c.config.name();
+    rc << '\n';
+    for (const RegionRatio& g : r.regions) {
+      rc << g.region << ',' << g.pixels << ',' << fmt(g.truthMean, 6) << ',' << fmt(g.truthSigma, 3);
+      for (double v : g.ratios) rc << ',' << fixed(v, 4);
+      rc << '\n';
+    }
+    writeTextFile(dir + "/regions.csv", rc.str());
   }
 
   // table.csv (the columns of the issue) and table.md (laid out like the paper's Table 1)
   std::ostringstream csv;
-  csv << "config,T_s,t_dm_s,t_c_s,N_init,N,links,rays,iterations,E\n";
+  csv << "config,T_s,t_dm_s,t_c_s,N_init,N,links,rays,iterations,E,E_true,E_true_sigma,E_direct,E_indirect,"
+         "mean_ratio\n";
+  const auto truthCsv = [&](const TruthError& t) {
+    return ',' + fmt(t.e, 6) + ',' + fmt(t.eTrue, 6) + ',' + fmt(t.eTrueSigma, 3) + ',' + fmt(t.eDirect, 6) + ',' +
+           fmt(t.eIndirect, 6) + ',' + fmt(t.meanRatio, 6);
+  };
+  const auto truthMd = [&](const TruthError& t) {
+    return fixed(t.e, 2) + " | **" + fixed(t.eTrue, 2) + "** ± " + fixed(t.eTrueSigma, 2) + " | " +
+           fixed(t.eDirect, 2) + " | " + fixed(t.eIndirect, 2) + " | " + fixed(t.meanRatio, 4);
+  };
+  csv << "radiosity reference," << fmt(ref.secondsExact, 6) << ",,,," << ref.leavesExact << ",,,"
+      << truthCsv(ref.truth) << '\n';
   std::ostringstream md;
   md << "# Study: " << r.scene << "\n\n"
      << "Leaves matched to " << r.targetLeaves << " (±5%) by tuning ε_BF; E is the L2 image error (RMS of 8-bit sRGB "
-     << "differences, 0–255) against the reference.\n\n"
-     << "| Solution | T (s) | t_DM (s) | t_C (s) | N_init | N | E | links | rays | iterations | ε_BF |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+     << "differences, 0–255) against the path-traced truth (" << truth.spp << " spp, σ_E " << fixed(truth.sigmaE, 2)
+     << "); E_true = sqrt(max(0, E² − σ_E²)) ± its standard error; E_direct: the direct part against the exact "
+     << "direct image; E_indirect: the indirect part against truth − exact direct (debiased); ratio: mean radiance "
+     << "/ truth.\n\n"
+     << "| Solution | T (s) | t_DM (s) | t_C (s) | N_init | N | E | E_true | E_direct | E_indirect | ratio | links | "
+        "rays | iterations | ε_BF |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+     << "| radiosity reference | " << fixed(ref.secondsExact, 2) << " | | | | " << ref.leavesExact << " | "
+     << truthMd(ref.truth) << " | | | | " << fmt(ref.bfEps, 3) << " |\n";
   for (const ConfigResult& c : r.configs) {
     const bool dm = c.config.mesh == "dm", bp = c.config.visibility == "bp";
     csv << c.config.name() << ',' << fmt(c.totalSeconds, 6) << ',' << fmt(c.dmSeconds, 6) << ','
         << fmt(c.hierarchySeconds, 6) << ',' << c.initialLeaves << ',' << c.leaves << ',' << c.links << ',' << c.rays
-        << ',' << c.iterations << ',' << fmt(c.error, 6) << '\n';
+        << ',' << c.iterations << truthCsv(c.truth) << '\n';
     md << "| " << c.config.name() << (c.matched ? "" : " (unmatched)") << " | " << fixed(c.totalSeconds, 2) << " | "
        << (bp || dm ? fixed(c.dmSeconds, 2) : "") << " | " << (dm ? fixed(c.hierarchySeconds, 3) : "") << " | "
-       << (dm ? std::to_string(c.initialLeaves) : "") << " | " << c.leaves << " | " << fixed(c.error, 2) << " | "
+       << (dm ? std::to_string(c.initialLeaves) : "") << " | " << c.leaves << " | " << truthMd(c.truth) << " | "
        << c.links << " | " << c.rays << " | " << c.iterations << (c.converged ? "" : " (cap)") << " | " << fmt(c.bfEps, 3)
        << " |\n";
   }
   md << "\nReference: quadtree with ε_BF " << fmt(ref.bfEps, 3) << ", A_ε " << fmt(ref.minArea, 3) << ": "
      << ref.leavesExact << " leaves with exact visibility of the sources (" << fixed(ref.secondsExact, 1) << " s), "
      << ref.leavesRays << " with ray casting (" << fixed(ref.secondsRays, 1) << " s). The L2 error between these two "
-     << "references, the reference's own uncertainty: **" << fixed(ref.uncertainty, 2) << "**.\n";
+     << "radiosity references: " << fixed(ref.uncertainty, 2) << ".\n\nTruth: " << truth.spp << " spp in "
+     << truth.batches << " batches (" << fixed(truth.seconds, 1) << " s when computed" << (truth.fromCache ? ", cached" : "")
+     << "), σ_E " << fixed(truth.sigmaE, 3) << " (from split halves " << fixed(truth.sigmaESplit, 3)
+     << "), σ of the relative L2 error " << fmt(truth.sigmaRelative, 3) << ".\n";
+  if (!r.regions.empty()) {
+    md << "\n## Mean radiance / truth per region (pixel centres)\n\n| region | pixels | radiosity reference";
+    for (const ConfigResult& c : r.configs) md << " | " << c.config.name();
+    md << " |\n|---|---:|---:";
+    for (size_t k = 0; k < r.configs.size(); ++k) md << "|---:";
+    md << "|\n";
+    for (const RegionRatio& g : r.regions) {
+      md << "| " << g.region << " | " << g.pixels;
+      for (double v : g.ratios) md << " | " << fixed(v, 3);
+      md << " |\n";
+    }
+  }
   writeTextFile(dir + "/table.csv", csv.str());
   writeTextFile(dir + "/table.md", md.str());
 
@@ -102,17 +155,28 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   j["seconds"] = r.seconds;
   j["base"] = {{"bf_eps", r.base.bfEps}, {"min_area", r.base.minArea}, {"rays", r.base.rays},
                {"tolerance", r.base.tolerance}, {"max_iterations", r.base.maxIterations}};
+  const auto truthJson = [](const TruthError& t) {
+    return nlohmann::json{{"E", t.e},           {"E_true", t.eTrue},         {"E_true_sigma", t.eTrueSigma},
+                          {"relative_l2_linear", t.relative}, {"E_direct", t.eDirect}, {"E_indirect", t.eIndirect},
+                          {"mean_ratio", t.meanRatio}};
+  };
   j["reference"] = {{"key", ref.key},           {"from_cache", ref.fromCache},   {"bf_eps", ref.bfEps},
                     {"min_area", ref.minArea},  {"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
                     {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
-                    {"uncertainty", ref.uncertainty}};
+                    {"uncertainty", ref.uncertainty}, {"against_truth", truthJson(ref.truth)}};
+  j["truth"] = {{"key", truth.key}, {"from_cache", truth.fromCache}, {"spp", truth.spp}, {"batches", truth.batches},
+                {"seconds", truth.seconds}, {"sigma_E", truth.sigmaE}, {"sigma_E_split", truth.sigmaESplit},
+                {"sigma_relative_l2", truth.sigmaRelative}};
+  for (const RegionRatio& g : r.regions)
+    j["regions"].push_back({{"region", g.region}, {"pixels", g.pixels}, {"truth_mean", g.truthMean},
+                            {"truth_sigma", g.truthSigma}, {"ratios", g.ratios}});
   for (const ConfigResult& c : r.configs) {
     nlohmann::json cj = {{"config", c.config.name()}, {"bf_eps", c.bfEps},        {"matched", c.matched},
                          {"tuning_runs", c.tuningRuns}, {"T_s", c.totalSeconds},  {"t_dm_s", c.dmSeconds},
                          {"t_c_s", c.hierarchySeconds}, {"N_init", c.initialLeaves}, {"N", c.leaves},
                          {"links", c.links},         {"rays", c.rays},            {"source_evaluations", c.sourceEvaluations},
                          {"iterations", c.iterations}, {"converged", c.converged}, {"E", c.error},
-                         {"relative_l2_linear", c.relativeError}};
+                         {"relative_l2_linear", c.relativeError}, {"against_truth", truthJson(c.truth)}};
     for (const IterationError& ie : c.perIteration)
       cj["per_iteration"].push_back(
           {{"iteration", ie.iteration}, {"seconds", ie.seconds}, {"leaves", ie.leaves}, {"E", ie.error}});
@@ -147,35 +211,64 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
     << "figure img{width:360px;display:block}figcaption{font-size:0.9em;text-align:center}</style></head><body>\n"
     << "<h1>Penumbra study: " << htmlEscape(r.scene) << "</h1>\n"
     << "<p>Every configuration tuned (ε<sub>BF</sub> by bisection) to " << r.targetLeaves
-    << " leaves ±5%. E: L2 image error (RMS of 8-bit sRGB differences, 0–255) against the reference; "
-    << "reference uncertainty (ray-cast vs exact reference): " << fixed(ref.uncertainty, 2) << ". Study time "
+    << " leaves ±5%. E: L2 image error (RMS of 8-bit sRGB differences, 0–255) against the path-traced truth ("
+    << truth.spp << " spp, σ<sub>E</sub> " << fixed(truth.sigmaE, 2) << "); E<sub>true</sub> = √max(0, E² − σ<sub>E</sub>²) "
+    << "± its standard error; E<sub>direct</sub>: the direct part against the exact direct image; E<sub>indirect</sub>: "
+    << "the indirect part against truth − exact direct; ratio: mean radiance / truth. Study time "
     << fixed(r.seconds, 1) << " s.</p>\n<table><tr><th>Solution</th><th>T (s)</th><th>t<sub>DM</sub> (s)</th>"
-    << "<th>t<sub>C</sub> (s)</th><th>N<sub>init</sub></th><th>N</th><th>E</th><th>links</th><th>rays</th>"
+    << "<th>t<sub>C</sub> (s)</th><th>N<sub>init</sub></th><th>N</th><th>E</th><th>E<sub>true</sub></th>"
+    << "<th>E<sub>direct</sub></th><th>E<sub>indirect</sub></th><th>ratio</th><th>links</th><th>rays</th>"
     << "<th>iterations</th><th>ε<sub>BF</sub></th></tr>\n";
+  const auto truthHtml = [&](const TruthError& t) {
+    return "<td>" + fixed(t.e, 2) + "</td><td><b>" + fixed(t.eTrue, 2) + "</b> ± " + fixed(t.eTrueSigma, 2) +
+           "</td><td>" + fixed(t.eDirect, 2) + "</td><td>" + fixed(t.eIndirect, 2) + "</td><td>" +
+           fixed(t.meanRatio, 4) + "</td>";
+  };
+  h << "<tr><td>radiosity reference</td><td>" << fixed(ref.secondsExact, 2) << "</td><td></td><td></td><td></td><td>"
+    << ref.leavesExact << "</td>" << truthHtml(ref.truth) << "<td></td><td></td><td></td><td>" << fmt(ref.bfEps, 3)
+    << "</td></tr>\n";
   for (const ConfigResult& c : r.configs) {
     // t_DM for the configurations that build the discontinuity mesh, t_C and N_init for the mixed hierarchy
     const bool dm = c.config.mesh == "dm", bp = c.config.visibility == "bp";
     h << "<tr><td>" << c.config.name() << (c.matched ? "" : " (unmatched)") << "</td><td>" << fixed(c.totalSeconds, 2)
       << "</td><td>" << (bp || dm ? fixed(c.dmSeconds, 2) : "") << "</td><td>"
       << (dm ? fixed(c.hierarchySeconds, 3) : "") << "</td><td>" << (dm ? std::to_string(c.initialLeaves) : "")
-      << "</td><td>" << c.leaves << "</td><td><b>" << fixed(c.error, 2) << "</b></td><td>"
+      << "</td><td>" << c.leaves << "</td>" << truthHtml(c.truth) << "<td>"
       << c.links << "</td><td>" << c.rays << "</td><td>" << c.iterations << "</td><td>" << fmt(c.bfEps, 3)
       << "</td></tr>\n";
   }
-  h << "</table>\n<h2>Error per iteration</h2>\n<img src=\"convergence.svg\" alt=\"convergence plot\" width=\"720\">\n"
-    << "<h2>Images</h2>\n<figure><img src=\"reference.png\" alt=\"reference\"><figcaption>reference (exact, "
-    << ref.leavesExact << " leaves)</figcaption></figure>\n<figure><img src=\"reference_rays.png\" alt=\"reference rays\">"
-    << "<figcaption>reference (rays, " << ref.leavesRays << " leaves)</figcaption></figure>\n";
+  h << "</table>\n";
+  if (!r.regions.empty()) {
+    h << "<h2>Mean radiance / truth per region</h2>\n<table><tr><th>region</th><th>pixels</th><th>radiosity reference</th>";
+    for (const ConfigResult& c : r.configs) h << "<th>" << c.config.name() << "</th>";
+    h << "</tr>\n";
+    for (const RegionRatio& g : r.regions) {
+      h << "<tr><td>" << htmlEscape(g.region) << "</td><td>" << g.pixels << "</td>";
+      for (double v : g.ratios) h << "<td>" << fixed(v, 3) << "</td>";
+      h << "</tr>\n";
+    }
+    h << "</table>\n";
+  }
+  h << "<h2>Error per iteration</h2>\n<img src=\"convergence.svg\" alt=\"convergence plot\" width=\"720\">\n"
+    << "<h2>Images</h2>\n<figure><img src=\"truth.png\" alt=\"truth\"><figcaption>truth (path traced, " << truth.spp
+    << " spp)</figcaption></figure>\n<figure><img src=\"direct.png\" alt=\"exact direct\"><figcaption>exact direct "
+    << "light</figcaption></figure>\n<figure><img src=\"reference.png\" alt=\"reference\"><figcaption>radiosity "
+    << "reference (exact, " << ref.leavesExact << " leaves)</figcaption></figure>\n<figure><img src=\"ratio_reference.png\" "
+    << "alt=\"ratio\"><figcaption>radiosity reference / truth per region, 9×9-pixel windows (blue −10 %, white 0, red +10 %)</figcaption></figure>\n"
+    << "<figure><img src=\"reference_rays.png\" alt=\"reference rays\">"
+    << "<figcaption>radiosity reference (rays, " << ref.leavesRays << " leaves)</figcaption></figure>\n";
   for (const ConfigResult& c : r.configs) {
     const std::string s = configSlug(c.config);
     h << "<h3>" << c.config.name() << ": " << c.leaves << " leaves, E = " << fixed(c.error, 2) << "</h3>\n"
       << "<figure><img src=\"image_" << s << ".png\" alt=\"" << c.config.name() << "\"><figcaption>solution</figcaption></figure>"
       << "<figure><img src=\"mesh_" << s << ".png\" alt=\"mesh\"><figcaption>mesh</figcaption></figure>"
-      << "<figure><img src=\"diff_" << s << ".png\" alt=\"difference\"><figcaption>|difference| to the reference "
-      << "(black 0, yellow ≥ " << kDiffScale << " of 255)</figcaption></figure>\n";
+      << "<figure><img src=\"diff_" << s << ".png\" alt=\"difference\"><figcaption>|difference| to the truth "
+      << "(black 0, yellow ≥ " << kDiffScale << " of 255)</figcaption></figure>"
+      << "<figure><img src=\"ratio_" << s << ".png\" alt=\"ratio\"><figcaption>ratio to the truth (blue −10 %, "
+      << "red +10 %)</figcaption></figure>\n";
   }
   h << "<p>Files: <a href=\"table.md\">table.md</a>, <a href=\"table.csv\">table.csv</a>, "
-    << "<a href=\"study.json\">study.json</a>.</p>\n</body></html>\n";
+    << "<a href=\"study.json\">study.json</a>, <a href=\"regions.csv\">regions.csv</a>.</p>\n</body></html>\n";
   writeTextFile(dir + "/report.html", h.str());
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -12,6 +13,8 @@
 #include "core/timer.h"
 #include "render/compare.h"
 #include "render/renderer.h"
+#include "dm/discontinuity_mesh.h"
+#include "reference/reference.h"
 #include "render/solution_view.h"
 
 namespace fs = std::filesystem;
@@ -25,6 +28,12 @@ namespace {
 #define PENUMBRA_SOLUTION_HASH "unknown"
 #endif
 constexpr const char* kReferenceVersion = "penumbra-reference-" PENUMBRA_SOLUTION_HASH;
+/// The same for the path-traced truth: a hash of the path tracer's, the ray caster's, the scene loader's
+/// and the camera's sources only, so that a changed solver keeps its (expensive) truth.
+#ifndef PENUMBRA_TRUTH_HASH
+#define PENUMBRA_TRUTH_HASH "unknown"
+#endif
+constexpr const char* kTruthVersion = "penumbra-truth-" PENUMBRA_TRUTH_HASH;
 
 /// FNV-1a, 64 bits: a cache key, not a cryptographic hash.
 uint64_t fnv1a(const std::string& bytes, uint64_t h = 1469598103934665603ULL) {
@@ -54,12 +63,117 @@ uint64_t sceneHash(const Scene& scene) {
   return h;
 }
 
-Image renderSolution(const Scene& scene, const RayCaster& caster, const Solver& solver, const StudyOptions& o) {
-  const std::vector<Rgb> vv = solver.vertexRadiosity();
+RenderOptions imageOptions(const StudyOptions& o) {
   RenderOptions ro;
   ro.samplesPerAxis = o.pixelSamples;
   ro.seed = o.seed;
-  return renderImage(scene, caster, scene.cameras.front(), ro, solutionRadiance(solver, vv));
+  return ro;
+}
+
+Image renderSolution(const Scene& scene, const RayCaster& caster, const Solver& solver, const StudyOptions& o) {
+  const std::vector<Rgb> vv = solver.vertexRadiosity();
+  return renderImage(scene, caster, scene.cameras.front(), imageOptions(o), solutionRadiance(solver, vv));
+}
+
+Image renderIndirect(const Scene& scene, const RayCaster& caster, const Solver& solver, const StudyOptions& o) {
+  return solutionIndirectImage(scene, caster, solver, scene.cameras.front(), imageOptions(o));
+}
+
+std::string hexKey(const std::string& params, uint64_t seed) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(params, seed)));
+  return buf;
+}
+
+/// The path-traced truth of the study's view, from the cache or computed (and cached).
+void computeTruth(const Scene& scene, const RayCaster& caster, const StudyOptions& options, TruthResult& truth,
+                  const std::function<void(const std::string&)>& say) {
+  ReferenceOptions ro;
+  ro.samplesPerBatch = options.truthBatchSpp;
+  ro.batches = options.truthMinBatches;
+  ro.targetError = options.truthTargetError;
+  ro.maxBatches = std::max<long>(ro.batches, options.truthMaxSpp / options.truthBatchSpp);
+  ro.seed = options.seed;
+  ro.exposure = scene.exposure;
+  {
+    std::ostringstream params;
+    params << kTruthVersion << ' ' << ro.samplesPerBatch << ' ' << ro.batches << ' ' << *ro.targetError << ' '
+           << ro.maxBatches << ' ' << ro.seed;
+    truth.key = std::string(scene.name) + "-truth-" + hexKey(params.str(), sceneHash(scene));
+  }
+  const fs::path cache = fs::path(options.cacheDir) / truth.key;
+  if (fs::exists(cache / "truth.json") && fs::exists(cache / "truth.exr") && fs::exists(cache / "sigma.exr")) {
+    const nlohmann::json j = nlohmann::json::parse(fileBytes(cache / "truth.json"));
+    truth.spp = j.at("spp");
+    truth.batches = j.at("batches");
+    truth.seconds = j.at("seconds");
+    truth.sigmaE = j.at("sigma_E");
+    truth.sigmaESplit = j.at("sigma_E_split");
+    truth.sigmaRelative = j.at("sigma_relative_l2");
+    truth.mean = readImage((cache / "truth.exr").string()).image;
+    truth.sigma = readImage((cache / "sigma.exr").string()).image;
+    truth.fromCache = true;
+    say("truth from cache " + cache.string());
+    return;
+  }
+  say("truth: path tracing to σ_E " + std::to_string(*ro.targetError) + " (batches of " +
+      std::to_string(ro.samplesPerBatch) + " spp, at most " + std::to_string(options.truthMaxSpp) + " spp)");
+  const PathTracer tracer(scene, caster);
+  const ReferenceImage ref = renderReference(tracer, scene.cameras.front(), ro);
+  truth.spp = ref.samplesPerPixel();
+  truth.batches = ref.batches;
+  truth.seconds = ref.seconds;
+  truth.sigmaE = ref.sigmaE;
+  truth.sigmaESplit = ref.sigmaESplit;
+  truth.sigmaRelative = ref.sigmaRelative;
+  truth.mean = ref.mean;
+  truth.sigma = ref.sigma;
+  std::error_code ec;
+  fs::create_directories(cache, ec);
+  if (ec) return;
+  writeExr((cache / "truth.exr").string(), truth.mean);
+  writeExr((cache / "sigma.exr").string(), truth.sigma);
+  const nlohmann::json j = {{"spp", truth.spp},           {"batches", truth.batches},
+                            {"seconds", truth.seconds},   {"sigma_E", truth.sigmaE},
+                            {"sigma_E_split", truth.sigmaESplit}, {"sigma_relative_l2", truth.sigmaRelative}};
+  std::ofstream(cache / "truth.json") << j.dump(2) << '\n';
+}
+
+/// Per region (object side at pixel centres, at least kMinRegionPixels): the truth's mean and each
+/// row's ratio of sums to it.
+std::vector<RegionRatio> regionRatios(const Scene& scene, const RayCaster& caster, StudyResult& r) {
+  const std::vector<std::string> objects = pixelObjects(scene, caster, scene.cameras.front());
+  r.pixelRegion.assign(objects.size(), -1);
+  std::vector<const Image*> rows = {&r.reference.exact};
+  for (const ConfigResult& c : r.configs) rows.push_back(&c.image);
+  std::map<std::string, std::vector<size_t>> pixels;
+  for (size_t i = 0; i < objects.size(); ++i)
+    if (!objects[i].empty()) pixels[objects[i]].push_back(i);
+  std::vector<RegionRatio> out;
+  int regionIndex = 0;
+  for (const auto& [name, idx] : pixels) {
+    for (size_t i : idx) r.pixelRegion[i] = regionIndex;
+    ++regionIndex;
+    if (static_cast<long>(idx.size()) < kMinRegionPixels) continue;
+    RegionRatio rr;
+    rr.region = name;
+    rr.pixels = static_cast<long>(idx.size());
+    double t = 0, var = 0;
+    for (size_t i : idx) {
+      t += r.truth.mean.pixels[i].sum();
+      for (int c = 0; c < 3; ++c) var += r.truth.sigma.pixels[i][c] * r.truth.sigma.pixels[i][c];
+    }
+    rr.truthMean = t / static_cast<double>(idx.size());
+    rr.truthSigma = std::sqrt(var) / static_cast<double>(idx.size());
+    for (const Image* img : rows) {
+      double a = 0;
+      for (size_t i : idx) a += img->pixels[i].sum();
+      rr.ratios.push_back(t > 0 ? a / t : 0);
+    }
+    out.push_back(rr);
+  }
+  std::sort(out.begin(), out.end(), [](const RegionRatio& a, const RegionRatio& b) { return a.pixels > b.pixels; });
+  return out;
 }
 
 SolverOptions quiet(SolverOptions s) {
@@ -153,7 +267,8 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     ref.key = std::string(scene.name) + "-" + buf;
   }
   const fs::path cache = fs::path(options.cacheDir) / ref.key;
-  if (fs::exists(cache / "reference.json") && fs::exists(cache / "exact.exr") && fs::exists(cache / "rays.exr")) {
+  if (fs::exists(cache / "reference.json") && fs::exists(cache / "exact.exr") && fs::exists(cache / "rays.exr") &&
+      fs::exists(cache / "exact_indirect.exr") && fs::exists(cache / "direct.exr")) {
     const nlohmann::json j = nlohmann::json::parse(fileBytes(cache / "reference.json"));
     ref.leavesExact = j.at("leaves_exact");
     ref.leavesRays = j.at("leaves_rays");
@@ -162,6 +277,8 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     ref.uncertainty = j.at("uncertainty");
     ref.exact = readImage((cache / "exact.exr").string()).image;
     ref.rays = readImage((cache / "rays.exr").string()).image;
+    ref.exactIndirect = readImage((cache / "exact_indirect.exr").string()).image;
+    result.truth.direct = readImage((cache / "direct.exr").string()).image;
     ref.fromCache = true;
     say("reference from cache " + cache.string());
   } else {
@@ -173,7 +290,11 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       ref.leavesExact = run.mesh().leafCount();
       ref.secondsExact = run.totalSeconds();
       ref.exact = renderSolution(scene, caster, run.solver(), options);
+      ref.exactIndirect = renderIndirect(scene, caster, run.solver(), options);
     }
+    say("exact direct image (backprojections at every pixel sample)");
+    result.truth.direct = exactDirectImage(scene, caster, shared.discontinuityMesh(), scene.cameras.front(),
+                                           imageOptions(options));
     say("reference (" + std::to_string(options.referenceRays) + " rays per link)");
     {
       SolverOptions o = refOptions;
@@ -190,6 +311,8 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     if (!ec) {
       writeExr((cache / "exact.exr").string(), ref.exact);
       writeExr((cache / "rays.exr").string(), ref.rays);
+      writeExr((cache / "exact_indirect.exr").string(), ref.exactIndirect);
+      writeExr((cache / "direct.exr").string(), result.truth.direct);
       nlohmann::json j = {{"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
                           {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
                           {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea}};
@@ -198,6 +321,14 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   }
   say("reference: " + std::to_string(ref.leavesExact) + " leaves (exact), " + std::to_string(ref.leavesRays) +
       " (rays); their L2 difference " + std::to_string(ref.uncertainty));
+  computeTruth(scene, caster, options, result.truth, say);
+  const TruthResult& truth = result.truth;
+  say("truth: " + std::to_string(truth.spp) + " spp, σ_E " + std::to_string(truth.sigmaE) + " (split " +
+      std::to_string(truth.sigmaESplit) + ")");
+  ref.truth = measureAgainstTruth(ref.exact, ref.exactIndirect, truth, scene.exposure);
+  say("radiosity reference against the truth: E " + std::to_string(ref.truth.e) + ", E_true " +
+      std::to_string(ref.truth.eTrue) + " ± " + std::to_string(ref.truth.eTrueSigma) + ", mean ratio " +
+      std::to_string(ref.truth.meanRatio));
 
   // Target leaf count: QT/RT at the scene's ε_BF, unless given.
   if (options.targetLeaves) {
@@ -235,7 +366,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       ie.iteration = rec.iteration;
       ie.seconds = rec.seconds;
       ie.leaves = rec.leaves;
-      ie.error = compareImages(renderSolution(scene, caster, run.solver(), options), ref.exact, scene.exposure).l2Srgb8;
+      ie.error = compareImages(renderSolution(scene, caster, run.solver(), options), truth.mean, scene.exposure).l2Srgb8;
       r.perIteration.push_back(ie);
     });
     const SolverStats& st = run.solver().stats();
@@ -251,14 +382,17 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     r.converged = st.converged;
     r.image = renderSolution(scene, caster, run.solver(), options);
     r.meshImage = meshImage(scene, caster, run.mesh(), scene.cameras.front(), r.image, scene.exposure);
-    const ImageError e = compareImages(r.image, ref.exact, scene.exposure);
-    r.error = e.l2Srgb8;
-    r.relativeError = e.relativeL2Linear;
+    r.indirect = renderIndirect(scene, caster, run.solver(), options);
+    r.truth = measureAgainstTruth(r.image, r.indirect, truth, scene.exposure);
+    r.error = r.truth.e;
+    r.relativeError = r.truth.relative;
     say(c.name() + ": ε_BF " + std::to_string(r.bfEps) + ", " + std::to_string(r.leaves) + " leaves, E " +
-        std::to_string(r.error) + ", T " + std::to_string(r.totalSeconds) + " s (" + std::to_string(r.tuningRuns) +
+        std::to_string(r.error) + ", E_true " + std::to_string(r.truth.eTrue) + ", E_direct " +
+        std::to_string(r.truth.eDirect) + ", E_indirect " + std::to_string(r.truth.eIndirect) + ", T " + std::to_string(r.totalSeconds) + " s (" + std::to_string(r.tuningRuns) +
         " tuning runs)");
     result.configs.push_back(std::move(r));
   }
+  result.regions = regionRatios(scene, caster, result);
   result.seconds = total.seconds();
   return result;
 }

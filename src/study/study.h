@@ -9,6 +9,7 @@
 #include "render/image.h"
 #include "scene/scene.h"
 #include "study/configuration.h"
+#include "study/truth.h"
 
 namespace penumbra {
 
@@ -23,6 +24,13 @@ struct StudyOptions {
   int referenceLevel = 1;
   int referenceRays = 64;
   int pixelSamples = 2;  ///< per axis, for every image of the study (the same for all, and the reference)
+  /// The truth (`penumbra reference`'s path tracer, cached): batches of truthBatchSpp samples per pixel,
+  /// at least truthMinBatches, added until the standard error of E is at most truthTargetError or
+  /// truthMaxSpp is reached.
+  double truthTargetError = 2.5;
+  int truthBatchSpp = 16;
+  int truthMinBatches = 8;
+  long truthMaxSpp = 1024;
   std::string cacheDir = "out/cache";
   uint64_t seed = 1;
   bool progress = true;
@@ -32,7 +40,7 @@ struct IterationError {
   int iteration = 0;
   double seconds = 0;  ///< solver time at the end of the iteration
   long leaves = 0;
-  double error = 0;    ///< L2 image error against the reference after this iteration
+  double error = 0;    ///< L2 image error against the truth after this iteration
 };
 
 struct ConfigResult {
@@ -44,11 +52,13 @@ struct ConfigResult {
   long initialLeaves = 0, leaves = 0, links = 0, rays = 0, sourceEvaluations = 0;
   int iterations = 0;
   bool converged = false;
-  double error = 0;             ///< E: L2 image error (8-bit sRGB RMS) against the reference
+  double error = 0;             ///< E: L2 image error (8-bit sRGB RMS) against the truth
   double relativeError = 0;     ///< relative L2 error of linear radiance
+  TruthError truth;             ///< E_true ± σ, E_direct, E_indirect, mean ratio against the truth
   std::vector<IterationError> perIteration;
   Image image;                  ///< the final image (radiance)
   Image meshImage;
+  Image indirect;               ///< the indirect part of `image` (truth.h)
 };
 
 struct ReferenceResult {
@@ -58,16 +68,32 @@ struct ReferenceResult {
   long leavesExact = 0, leavesRays = 0;
   double secondsExact = 0, secondsRays = 0;
   double uncertainty = 0;        ///< L2 image error between the ray-cast and the exact reference
-  Image exact;                   ///< the reference image (exact visibility)
+  Image exact;                   ///< the radiosity reference image (exact visibility)
+  Image exactIndirect;           ///< its indirect part
   Image rays;
+  TruthError truth;              ///< the exact radiosity reference against the truth
 };
+
+/// Mean radiance of one region (an object's side seen at pixel centres) against the truth.
+struct RegionRatio {
+  std::string region;           ///< "object:+y" (the object and the axis its faces there point along)
+  long pixels = 0;
+  double truthMean = 0;         ///< mean truth radiance over the region (sum of channels)
+  double truthSigma = 0;        ///< standard error of truthMean
+  std::vector<double> ratios;   ///< Σ image / Σ truth: the radiosity reference, then every configuration
+};
+
+inline constexpr long kMinRegionPixels = 200;
 
 struct StudyResult {
   std::string scene;
   int targetLeaves = 0;
   SolverOptions base;            ///< the scene's parameters
-  ReferenceResult reference;
+  ReferenceResult reference;     ///< the fine radiosity solution ("radiosity reference" row)
+  TruthResult truth;             ///< the path-traced truth every E is measured against
   std::vector<ConfigResult> configs;
+  std::vector<RegionRatio> regions;  ///< regions of at least kMinRegionPixels pixels, largest first
+  std::vector<int> pixelRegion;      ///< per pixel, its region's index (all regions, also small ones), or -1
   double seconds = 0;
 };
 
@@ -75,8 +101,9 @@ struct StudyResult {
 /// up to maxTuningRuns solver runs per configuration.
 StudyResult runStudy(const Scene& scene, const StudyOptions& options);
 
-/// Writes table.md, table.csv, study.json, per configuration image_<c>.png, mesh_<c>.png, diff_<c>.png,
-/// reference.png, convergence.svg and convergence.png, report.html into `dir` (which must exist).
+/// Writes table.md, table.csv, study.json, regions.csv, per configuration image_<c>.png, mesh_<c>.png,
+/// diff_<c>.png, ratio_<c>.png, reference.png (radiosity reference), truth.png, truth.exr, truth_sigma.exr,
+/// direct.png, convergence.svg and convergence.png, report.html into `dir` (which must exist).
 void writeStudy(const StudyResult& result, const Scene& scene, const std::string& dir);
 
 /// File-name form of a configuration name: "QT/RT" → "qt_rt".

@@ -8,24 +8,38 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail=0
 scene="$src/scenes/degenerate_contact/degenerate_contact.json"
-args=(study "$scene" --reference-level 0 --samples 1 --max-tuning-runs 6 --target-leaves 300 --cache "$work/cache")
+args=(study "$scene" --reference-level 0 --samples 1 --max-tuning-runs 6 --target-leaves 300 --cache "$work/cache"
+      --truth-batch-spp 1 --truth-max-spp 8 --truth-target-error 0.5)
 "$penumbra" "${args[@]}" --out "$work/s" 2>"$work/log" || { echo "FAIL: study exited $?"; cat "$work/log"; exit 1; }
-for f in table.md table.csv study.json convergence.svg convergence.png report.html reference.png; do
+for f in table.md table.csv study.json regions.csv convergence.svg convergence.png report.html reference.png \
+         truth.png truth.exr truth_sigma.exr direct.png ratio_reference.png; do
   [ -s "$work/s/$f" ] || { echo "FAIL: missing $f"; fail=1; }
 done
-configs=$(tail -n +2 "$work/s/table.csv" | cut -d, -f1)
+configs=$(tail -n +3 "$work/s/table.csv" | cut -d, -f1)
+sed -n 2p "$work/s/table.csv" | grep -q "^radiosity reference," || { echo "FAIL: no radiosity reference row"; fail=1; }
 n=$(echo "$configs" | wc -l)
 [ "$n" -eq 5 ] || { echo "FAIL: $n rows in table.csv (QT/RT, QT/exact, QT/BP, DM/RT, DM/BP expected)"; fail=1; }
 [ "$(echo "$configs" | sort -u | wc -l)" -eq "$n" ] || { echo "FAIL: repeated configurations"; fail=1; }
-head -1 "$work/s/table.csv" | grep -qx "config,T_s,t_dm_s,t_c_s,N_init,N,links,rays,iterations,E" || { echo "FAIL: header"; fail=1; }
+head -1 "$work/s/table.csv" | grep -qx "config,T_s,t_dm_s,t_c_s,N_init,N,links,rays,iterations,E,E_true,E_true_sigma,E_direct,E_indirect,mean_ratio" || { echo "FAIL: header"; fail=1; }
 for c in $configs; do
   slug=$(echo "$c" | tr 'A-Z/' 'a-z_')
-  for f in image mesh diff; do [ -s "$work/s/${f}_$slug.png" ] || { echo "FAIL: missing ${f}_$slug.png"; fail=1; }; done
+  for f in image mesh diff ratio; do [ -s "$work/s/${f}_$slug.png" ] || { echo "FAIL: missing ${f}_$slug.png"; fail=1; }; done
 done
 for ref in $(grep -o 'src="[^"]*"' "$work/s/report.html" | cut -d'"' -f2); do
   [ -e "$work/s/$ref" ] || { echo "FAIL: report.html refers to missing $ref"; fail=1; }
 done
 "$penumbra" "${args[@]}" --out "$work/s2" 2>"$work/log2" || fail=1
 grep -q "reference from cache" "$work/log2" || { echo "FAIL: second study did not reuse the cached reference"; fail=1; }
+grep -q "truth from cache" "$work/log2" || { echo "FAIL: second study did not reuse the cached truth"; fail=1; }
+# Every row has its truth figures: E_true and its sigma, E_direct, E_indirect, a mean ratio near 1
+/usr/bin/python3 - "$work/s/table.csv" <<'PY' || fail=1
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+bad = [r["config"] for r in rows if not (float(r["E_true"]) >= 0 and float(r["E_true_sigma"]) > 0
+       and float(r["E_direct"]) >= 0 and float(r["E_indirect"]) >= 0 and 0.8 < float(r["mean_ratio"]) < 1.2)]
+if bad:
+    print("FAIL: truth figures of", bad)
+sys.exit(1 if bad else 0)
+PY
 [ $fail -eq 0 ] && echo "study: $n configurations ($(echo $configs)), all outputs present, cache reused"
 exit $fail

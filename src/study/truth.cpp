@@ -1,0 +1,175 @@
+#include "study/truth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+#include "reference/reference.h"
+#include "render/camera.h"
+#include "render/compare.h"
+#include "render/tonemap.h"
+
+namespace penumbra {
+
+DebiasedError debiasedError(const Image& image, const Image& truthMean, const Image& truthSigma, double exposure,
+                            double sigmaE2Systematic) {
+  PENUMBRA_CHECK(image.pixels.size() == truthMean.pixels.size() && truthMean.pixels.size() == truthSigma.pixels.size(),
+                 "images of different sizes");
+  DebiasedError out;
+  const double scale = std::exp2(exposure);
+  const std::vector<uint8_t> qa = toneMap(image, exposure), qt = toneMap(truthMean, exposure);
+  // Σ d², Σ s², and the variance terms of E² (delta method, truth.h)
+  double d2 = 0, s2 = 0, var = 0;
+  for (size_t i = 0; i < truthMean.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double d = static_cast<double>(qa[3 * i + c]) - static_cast<double>(qt[3 * i + c]);
+      const double s = toneCurveSlope(truthMean.pixels[i][c], scale) * truthSigma.pixels[i][c];
+      d2 += d * d;
+      s2 += s * s;
+      var += 4 * d * d * s * s + 2 * s * s * s * s;
+    }
+  const double n = 3.0 * static_cast<double>(truthMean.pixels.size());
+  if (n == 0) return out;
+  out.e = std::sqrt(d2 / n);
+  out.sigmaE = std::sqrt(s2 / n);
+  const double e2True = d2 / n - s2 / n;
+  out.eTrue = std::sqrt(std::max(0.0, e2True));
+  const double sigmaE2 = std::hypot(std::sqrt(var) / n, sigmaE2Systematic);
+  // Near zero the square root is not linear: quote the root of E²'s standard error instead
+  out.eTrueSigma = out.eTrue > std::sqrt(sigmaE2) ? sigmaE2 / (2 * out.eTrue) : std::sqrt(sigmaE2);
+  return out;
+}
+
+Image exactDirectImage(const Scene& scene, const RayCaster& caster, const SourceVisibility& exact,
+                       const CameraDesc& camera, const RenderOptions& options) {
+  const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
+    if (!sp.frontFacing) return Rgb();
+    const Material& m = scene.materialOf(sp.polygon);
+    Rgb e;
+    for (int light : scene.lights) {
+      if (light == sp.polygon) continue;
+      const Polygon& lp = scene.polygons[light];
+      // One-sided lights: a point behind the light's plane receives nothing
+      if (!(dot(lp.normal, sp.point - lp.vertices[0]) > 0)) continue;
+      e += scene.materialOf(light).emission * exact.evaluate(sp.point, sp.normal, sp.polygon, light, 0).formFactor;
+    }
+    return (m.emission + m.reflectance * e) / std::numbers::pi;
+  };
+  return renderImage(scene, caster, camera, options, radiance);
+}
+
+Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
+                            const CameraDesc& camera, const RenderOptions& options) {
+  const Mesh& mesh = solver.mesh();
+  const std::vector<Rgb> gathered = solver.gatheredFromReflectors();
+  // Per leaf: ρ × Σ over the leaf and its ancestors; per vertex: the area-weighted mean of its leaves
+  const int nv = mesh.vertexCount();
+  std::vector<Rgb> sum(nv);
+  std::vector<double> weight(nv, 0);
+  const LeafBoundaries& lb = mesh.leafBoundaries();
+  for (int e : mesh.leaves()) {
+    const Element& el = mesh.element(e);
+    Rgb h;
+    for (int a = e; a >= 0; a = mesh.element(a).parent) h += gathered[a];
+    const Rgb b = scene.materialOf(el.polygon).reflectance * h;
+    for (int v : lb.of(e)) {
+      sum[v] += b * el.area;
+      weight[v] += el.area;
+    }
+  }
+  std::vector<Rgb> values(nv);
+  for (int v = 0; v < nv; ++v)
+    if (weight[v] > 0) values[v] = sum[v] / weight[v];
+  const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
+    if (!sp.frontFacing) return Rgb();
+    return solver.radiosityAt(sp.polygon, sp.point, values) / std::numbers::pi;
+  };
+  return renderImage(scene, caster, camera, options, radiance);
+}
+
+TruthError measureAgainstTruth(const Image& image, const Image& indirect, const TruthResult& truth, double exposure) {
+  TruthError t;
+  const double systematic = std::abs(truth.sigmaE * truth.sigmaE - truth.sigmaESplit * truth.sigmaESplit);
+  const DebiasedError d = debiasedError(image, truth.mean, truth.sigma, exposure, systematic);
+  t.e = d.e;
+  t.eTrue = d.eTrue;
+  t.eTrueSigma = d.eTrueSigma;
+  t.relative = compareImages(image, truth.mean, exposure).relativeL2Linear;
+  // Direct and indirect parts: image = direct + indirect; truth = exact direct + (truth − exact direct)
+  Image direct = image, trueIndirect = truth.mean;
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    direct.pixels[i] -= indirect.pixels[i];
+    trueIndirect.pixels[i] -= truth.direct.pixels[i];
+  }
+  t.eDirect = compareImages(direct, truth.direct, exposure).l2Srgb8;
+  t.eIndirect = debiasedError(indirect, trueIndirect, truth.sigma, exposure).eTrue;
+  double a = 0, b = 0;
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    a += image.pixels[i].sum();
+    b += truth.mean.pixels[i].sum();
+  }
+  t.meanRatio = b > 0 ? a / b : 0;
+  return t;
+}
+
+std::vector<uint8_t> ratioImage(const Image& image, const Image& truth, const std::vector<int>& regionOf, int radius) {
+  PENUMBRA_CHECK(regionOf.size() == truth.pixels.size() && image.pixels.size() == truth.pixels.size(),
+                 "images of different sizes");
+  const int w = truth.width, h = truth.height;
+  std::vector<uint8_t> out(3 * truth.pixels.size(), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      const int region = regionOf[i];
+      if (region < 0) continue;
+      // Ratio of sums over the window's pixels of the same region
+      double a = 0, t = 0;
+      for (int v = std::max(0, y - radius); v <= std::min(h - 1, y + radius); ++v)
+        for (int u = std::max(0, x - radius); u <= std::min(w - 1, x + radius); ++u) {
+          const size_t j = static_cast<size_t>(v) * w + u;
+          if (regionOf[j] != region) continue;
+          a += image.pixels[j].sum();
+          t += truth.pixels[j].sum();
+        }
+      if (!(t > 0)) continue;
+      // −10 % … +10 % onto blue … white … red
+      const double r = std::clamp((a / t - 1) / 0.1, -1.0, 1.0);
+      const double fade = 1 - std::abs(r);
+      out[3 * i] = static_cast<uint8_t>(std::lround(255 * (r > 0 ? 1 : fade)));
+      out[3 * i + 1] = static_cast<uint8_t>(std::lround(255 * fade));
+      out[3 * i + 2] = static_cast<uint8_t>(std::lround(255 * (r < 0 ? 1 : fade)));
+    }
+  return out;
+}
+
+std::vector<std::string> pixelObjects(const Scene& scene, const RayCaster& caster, const CameraDesc& cameraDesc) {
+  const Camera camera(cameraDesc);
+  std::vector<std::string> out(static_cast<size_t>(camera.width()) * camera.height());
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec3 d = camera.direction(x + 0.5, y + 0.5);
+      const Hit hit = caster.closestHit(camera.position(), d);
+      if (hit.polygon < 0) continue;
+      const Polygon& p = scene.polygons[hit.polygon];
+      if (!(dot(d, p.normal) < 0)) continue;
+      // Object and the side it faces (so a box's top and front are separate regions)
+      const int axis = dominantAxis(p.normal);
+      const std::string side = std::string(p.normal[axis] > 0 ? "+" : "-") + "xyz"[axis];
+      std::string name = (p.object.empty() ? "polygon " + std::to_string(hit.polygon) : p.object) + ":" + side;
+      if (!scene.isLight(hit.polygon))
+        for (int light : scene.lights) {
+          Bounds3 b;
+          for (const Vec3& v : scene.polygons[light].vertices) b.extend(v);
+          const Vec3 q = componentMin(componentMax(hit.point, b.lo), b.hi);  // nearest point of the box
+          if (distance(q, hit.point) < 0.5 * length(b.hi - b.lo)) {
+            name += " near light";
+            break;
+          }
+        }
+      out[static_cast<size_t>(y) * camera.width() + x] = std::move(name);
+    }
+  return out;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,84 @@
+#pragma once
+/// The study's ground truth and what is measured against it: the path-traced image (src/reference), the
+/// exact direct image, the split of a radiosity image into its direct and indirect parts, the 8-bit
+/// metric debiased for the truth's noise, ratio images and per-object ratios.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "radiosity/solver.h"
+#include "raycast/ray_caster.h"
+#include "render/image.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "visibility/source_visibility.h"
+
+namespace penumbra {
+
+struct TruthResult {
+  std::string key;        ///< cache key (scene files, path-tracer sources, sampling parameters)
+  bool fromCache = false;
+  long spp = 0;
+  int batches = 0;
+  double seconds = 0;     ///< path tracing time when it was computed
+  double sigmaE = 0;      ///< standard error the truth's noise adds to E (delta method, reference.h)
+  double sigmaESplit = 0; ///< the same from the two halves of the batches
+  double sigmaRelative = 0;
+  Image mean;             ///< radiance, W/m²/sr
+  Image sigma;            ///< per-pixel standard error of `mean`
+  /// The exact direct image: at every pixel sample (the study's own RenderOptions) (Ke + Kd E_d)/π with
+  /// E_d = Σ_lights Ke F(x → visible part of the light) from an exact SourceVisibility.
+  Image direct;
+};
+
+/// A solution image measured against the truth.
+struct TruthError {
+  double e = 0;             ///< E: 8-bit sRGB RMS difference against the truth's mean
+  double eTrue = 0;         ///< sqrt(max(0, E² − σ_E²)): E against the noise-free truth
+  double eTrueSigma = 0;    ///< its standard error (from the truth's noise; see truth.cpp)
+  double relative = 0;      ///< relative L2 error of linear radiance against the truth's mean
+  double eDirect = 0;       ///< E of the image's direct part against the exact direct image
+  double eIndirect = 0;     ///< E of its indirect part against truth − exact direct, debiased like eTrue
+  double meanRatio = 0;     ///< Σ image / Σ truth over all pixels and channels
+};
+
+/// E_true and its standard error for `image` against a truth with per-pixel standard errors `sigma`.
+/// Delta method: with s_i = q'(t_i) σ_i (q the unrounded 8-bit tone curve) and d_i = q(a_i) − q(t_i),
+/// E² = (1/N) Σ d_i² has expectation E_true² + σ_E², σ_E² = (1/N) Σ s_i², and variance
+/// (1/N²) Σ (4 d_i² s_i² + 2 s_i⁴); the standard error of E_true is that of E² over 2 E_true.
+/// `sigmaE2Systematic` is an uncertainty of σ_E² itself, added in quadrature to E²'s (the study passes
+/// the disagreement of its two estimates of σ_E², delta method and split halves).
+struct DebiasedError {
+  double e = 0, sigmaE = 0, eTrue = 0, eTrueSigma = 0;
+};
+DebiasedError debiasedError(const Image& image, const Image& truthMean, const Image& truthSigma, double exposure,
+                            double sigmaE2Systematic = 0);
+
+/// The exact direct image (see TruthResult::direct) through renderImage with `options`.
+Image exactDirectImage(const Scene& scene, const RayCaster& caster, const SourceVisibility& exact,
+                       const CameraDesc& camera, const RenderOptions& options);
+
+/// The indirect part of a solution's displayed image: ρ × (irradiance gathered from reflectors, summed
+/// over each leaf and its ancestors), averaged at the vertices like Solver::vertexRadiosity, interpolated
+/// by Solver::radiosityAt at the same pixel samples. The displayed image minus this is its direct part.
+Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
+                            const CameraDesc& camera, const RenderOptions& options);
+
+/// All the figures of one solution image (and its indirect part) against the truth.
+TruthError measureAgainstTruth(const Image& image, const Image& indirect, const TruthResult& truth, double exposure);
+
+/// Ratio image image/truth (sum of channels), false colour: white at 1, saturated blue at ≤ 0.9, red at
+/// ≥ 1.1; black where the truth is black. Each pixel shows the ratio of the sums over the pixels of its
+/// own region (`regionOf`, -1 for none) within `radius` pixels, so the truth's per-pixel noise (several
+/// per cent) averages down by about 2 × radius + 1 without blurring across region boundaries.
+/// 8-bit RGB for writePng.
+std::vector<uint8_t> ratioImage(const Image& image, const Image& truth, const std::vector<int>& regionOf,
+                                int radius = 4);
+
+/// Regions of a view: the scene object (Polygon::object, or "polygon N") and the axis its face points
+/// along ("desk_top:+y") whose front side each pixel centre sees, with " near light" appended for
+/// non-emitting points within half a light's diagonal of that light's bounding box (the ring round a
+/// ceiling light). Row-major, width × height; "" for background and back sides.
+std::vector<std::string> pixelObjects(const Scene& scene, const RayCaster& caster, const CameraDesc& camera);
+
+}  // namespace penumbra
