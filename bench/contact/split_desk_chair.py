@@ -7,6 +7,7 @@
   desk     the desk top's top face cut along the keyboard's and monitor base's footprints (5x5), its
            underside along the drawer's (3x3); the rotated book is not cut
   both     both
+  all      both, and the drawer front cut along the handle's footprint (3x3)
 
 Usage: split_desk_chair.py VARIANT OUT_DIR  (writes OUT_DIR/desk_chair.obj, .mtl, desk_chair_VARIANT.json;
 optionally --ceiling-camera for the view from below used for the ring round the light)
@@ -19,16 +20,18 @@ import sys
 SRC = os.path.join(os.path.dirname(__file__), "..", "..", "scenes", "desk_chair")
 
 
-def rects(xs, zs, y, up, first_vertex, material):
-    """Axis-aligned rectangles of the grid xs x zs at height y, facing +y (up) or -y."""
+def rects(xs, zs, y, up, first_vertex, material, plane="y"):
+    """Axis-aligned rectangles of the grid xs x zs at height y, facing +y (up) or -y; with plane "z" the
+    grid is xs x ys at depth y, facing +z (up) or -z."""
     out, v = [], first_vertex
     for a in range(len(xs) - 1):
         for b in range(len(zs) - 1):
             x0, x1, z0, z1 = xs[a], xs[a + 1], zs[b], zs[b + 1]
             pts = [(x0, z0), (x0, z1), (x1, z1), (x1, z0)]
-            if not up:
+            if (not up) != (plane == "z"):
                 pts = pts[::-1]
-            out += [f"v {x} {y} {z}" for x, z in pts] + [f"usemtl {material}", f"f {v + 1} {v + 2} {v + 3} {v + 4}"]
+            coords = [(x, y, z) if plane == "y" else (x, z, y) for x, z in pts]
+            out += [f"v {x} {yy} {z}" for x, yy, z in coords] + [f"usemtl {material}", f"f {v + 1} {v + 2} {v + 3} {v + 4}"]
             v += 4
     return out, v
 
@@ -50,15 +53,18 @@ def main():
     for i, o in faces:
         ys = {verts[int(t.split("/")[0]) - 1][1] for t in lines[i].split()[1:]}
         cut = None
-        if variant in ("ceiling", "both") and o == "ceiling":
+        if variant in ("ceiling", "both", "all") and o == "ceiling":
             cut = ([0, 1.5, 2.5, 4], [0, 2, 2.6, 4], 2.7, False)
-        if variant in ("desk", "both") and o == "desk_top" and ys == {0.75}:
+        if variant in ("desk", "both", "all") and o == "desk_top" and ys == {0.75}:
             cut = ([1.3, 1.78, 1.9, 2.1, 2.22, 2.7], [2.45, 2.56, 2.71, 2.88, 3.04, 3.15], 0.75, True)
-        if variant in ("desk", "both") and o == "desk_top" and ys == {0.72}:
+        if variant in ("desk", "both", "all") and o == "desk_top" and ys == {0.72}:
             cut = ([1.3, 2.18, 2.58, 2.7], [2.45, 2.5, 3.1, 3.15], 0.72, False)
+        zs_ = {verts[int(t.split("/")[0]) - 1][2] for t in lines[i].split()[1:]}
+        if variant == "all" and o == "desk_drawer" and zs_ == {2.5}:
+            cut = ([2.18, 2.33, 2.43, 2.58], [0.52, 0.605, 0.625, 0.72], 2.5, False, "z")
         if cut:
             lines[i] = "# face split below"
-            pieces, nv = rects(*cut, nv, mat[o])
+            pieces, nv = rects(*cut[:4], nv, mat[o], *cut[4:])
             new += [f"o {o}"] + pieces
     os.makedirs(out, exist_ok=True)
     open(os.path.join(out, "desk_chair.obj"), "w").write("\n".join(lines + new) + "\n")
