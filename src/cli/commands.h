@@ -24,5 +24,6 @@ Command addCompareCommand(CLI::App& app, const LoadOptions& load);
 Command addProbeCommand(CLI::App& app, const LoadOptions& load);
 Command addStudyCommand(CLI::App& app, const LoadOptions& load);
 Command addDmCommand(CLI::App& app, const LoadOptions& load);
+Command addReferenceCommand(CLI::App& app, const LoadOptions& load);
 
 }  // namespace penumbra::cli

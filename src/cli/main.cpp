@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
       penumbra::cli::addProbeCommand(app, load),
       penumbra::cli::addStudyCommand(app, load),
       penumbra::cli::addDmCommand(app, load),
+      penumbra::cli::addReferenceCommand(app, load),
   };
   requireRepresentableNumbers(app);
 
