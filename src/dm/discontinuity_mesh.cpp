@@ -84,6 +84,41 @@ bool DmReceiver::nearBoundary(const std::array<double, 2>& q) const {
 
 namespace {
 
+/// Clips segment [a, b] to the convex polygon `poly` (2D, either orientation; Cyrus–Beck). False when
+/// nothing of positive length is left.
+bool clipToConvex(std::array<double, 2>& a, std::array<double, 2>& b, const std::vector<std::array<double, 2>>& poly) {
+  double area = 0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const auto& p = poly[i];
+    const auto& q = poly[(i + 1) % poly.size()];
+    area += p[0] * q[1] - p[1] * q[0];
+  }
+  const double orient = area >= 0 ? 1 : -1;
+  double t0 = 0, t1 = 1;
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const auto& p = poly[i];
+    const auto& q = poly[(i + 1) % poly.size()];
+    // Inside: orient × cross(q − p, x − p) ≥ 0
+    const double ex = q[0] - p[0], ey = q[1] - p[1];
+    const double f0 = orient * (ex * (a[1] - p[1]) - ey * (a[0] - p[0]));
+    const double fd = orient * (ex * dy - ey * dx);
+    if (fd == 0) {
+      if (f0 < 0) return false;
+      continue;
+    }
+    const double t = -f0 / fd;
+    if (fd > 0) t0 = std::max(t0, t);
+    else t1 = std::min(t1, t);
+    if (!(t0 < t1)) return false;
+  }
+  if (t0 == 0 && t1 == 1) return true;
+  const std::array<double, 2> a0 = a;
+  if (t0 > 0) a = {a0[0] + t0 * dx, a0[1] + t0 * dy};
+  if (t1 < 1) b = {a0[0] + t1 * dx, a0[1] + t1 * dy};
+  return true;
+}
+
 void buildGrid(DmReceiver& r) {
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   size_t count = 0;
@@ -157,7 +192,14 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       rec.boundaryTolerance = dm::tol::kWeld * scale;
       std::vector<DmSegment2> segs;
       segs.reserve(dl.events.traces[i].size() + 1);
-      for (const DmTrace& tr : dl.events.traces[i]) segs.push_back({rec.to2D(tr.a), rec.to2D(tr.b), tr.generator});
+      // Every trace is clipped to the receiver (convex): a critical line nearly parallel to the
+      // receiver's plane meets it far away, and the angle intervals bound the traces only to rounding
+      // (stress seed 587: a piece reaching 3e18 made a mesh vertex there and an invalid Embree ray)
+      for (const DmTrace& tr : dl.events.traces[i]) {
+        DmSegment2 s{rec.to2D(tr.a), rec.to2D(tr.b), tr.generator};
+        if (clipToConvex(s.a, s.b, boundary)) segs.push_back(s);
+        else ++rec.droppedOutside;
+      }
       // Where the light's plane cuts the receiver: beyond it the light is behind the point
       Vec3 a, b;
       const dm::Plane lp{L.normal, dot(L.normal, L.vertices[0])};

@@ -54,6 +54,7 @@ struct DmReceiver {
   std::vector<DmEdge2> edges;  ///< arrangement edges, generator ids into DmLight::events.generators
   int segments = 0;            ///< trace segments fed to the arrangement (after welding)
   int droppedNonFinite = 0;    ///< trace segments with a non-finite end point (dropped; a bug upstream)
+  int droppedOutside = 0;      ///< trace segments wholly outside the receiver (clipping drops them)
   int vertices = 0;
   bool straddles = false;  ///< the receiver's plane cuts the light
   // Point location: a uniform grid over the faces' triangles

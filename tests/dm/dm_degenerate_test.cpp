@@ -2,7 +2,9 @@
 // (scripts/stress, `make stress`) and by issue 11: each is a literal scene, named after the bug.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "dm/check.h"
 #include "support/build_scene.h"
@@ -93,6 +95,28 @@ TEST(DmDegenerate, ScreenTopInLightPlaneMillimetres) {
   addPolygon(s, {{0.01125, -w, h}, {0.01125, w, h}, {0.01125, w, 0}, {0.01125, -w, 0}}, grey);
   addPolygon(s, {{0.005, 0.0037499999999999999, 0}, {0.005, 0, 0}, {0.005, 0, h}, {0.005, 0.0037499999999999999, h}}, grey);
   expectComplete(b, 16);
+}
+
+// Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
+// y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
+// (`ray.valid()`). Every DM edge must lie on its receiver.
+TEST(DmDegenerate, TracesStayOnTheirReceiver) {
+  Built b;
+  b.scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/tests/data/stress_seed_587/scene.obj");
+  b.build();
+  for (const DmLight& l : b.dm->lights())
+    for (const DmReceiver& r : l.receivers) {
+      double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+      for (const auto& p : r.boundary)
+        for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+      const double slack = 1e-9 * std::max(hi[0] - lo[0], hi[1] - lo[1]);  // rounding of the clip
+      for (const DmEdge2& e : r.edges)
+        for (const auto& p : {e.a, e.b})
+          for (int k = 0; k < 2; ++k) {
+            ASSERT_GE(p[k], lo[k] - slack) << "receiver " << r.polygon;
+            ASSERT_LE(p[k], hi[k] + slack) << "receiver " << r.polygon;
+          }
+    }
 }
 
 }  // namespace
