@@ -84,9 +84,10 @@ bool DmReceiver::nearBoundary(const std::array<double, 2>& q) const {
 
 namespace {
 
-/// Clips segment [a, b] to the convex polygon `poly` (2D, either orientation; Cyrus–Beck). False when
-/// nothing of positive length is left.
-bool clipToConvex(std::array<double, 2>& a, std::array<double, 2>& b, const std::vector<std::array<double, 2>>& poly) {
+/// Clips segment [a, b] to the convex polygon `poly` (2D, either orientation; Cyrus–Beck) unless both
+/// ends are inside it or within `tolerance` of it. False when nothing of positive length is left.
+bool clipToConvex(std::array<double, 2>& a, std::array<double, 2>& b, const std::vector<std::array<double, 2>>& poly,
+                  double tolerance) {
   double area = 0;
   for (size_t i = 0; i < poly.size(); ++i) {
     const auto& p = poly[i];
@@ -94,6 +95,16 @@ bool clipToConvex(std::array<double, 2>& a, std::array<double, 2>& b, const std:
     area += p[0] * q[1] - p[1] * q[0];
   }
   const double orient = area >= 0 ? 1 : -1;
+  // Ends outside by no more than `tolerance` are left alone (the arrangement's weld takes them)
+  bool inside = true;
+  for (size_t i = 0; i < poly.size() && inside; ++i) {
+    const auto& p = poly[i];
+    const auto& q = poly[(i + 1) % poly.size()];
+    const double ex = q[0] - p[0], ey = q[1] - p[1], len = std::hypot(ex, ey);
+    for (const auto& x : {a, b})
+      inside = inside && orient * (ex * (x[1] - p[1]) - ey * (x[0] - p[0])) >= -tolerance * len;
+  }
+  if (inside) return true;
   double t0 = 0, t1 = 1;
   const double dx = b[0] - a[0], dy = b[1] - a[1];
   for (size_t i = 0; i < poly.size(); ++i) {
@@ -197,7 +208,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       // (stress seed 587: a piece reaching 3e18 made a mesh vertex there and an invalid Embree ray)
       for (const DmTrace& tr : dl.events.traces[i]) {
         DmSegment2 s{rec.to2D(tr.a), rec.to2D(tr.b), tr.generator};
-        if (clipToConvex(s.a, s.b, boundary)) segs.push_back(s);
+        if (clipToConvex(s.a, s.b, boundary, rec.boundaryTolerance)) segs.push_back(s);
         else ++rec.droppedOutside;
       }
       // Where the light's plane cuts the receiver: beyond it the light is behind the point
