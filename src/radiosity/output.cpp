@@ -56,7 +56,7 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                  {"direct_at_vertices", st.directSeconds}};
   j["emitted_power"] = rgbJson(solver.emittedPower());
   j["total_power"] = rgbJson(solver.totalPower());
-  const SolutionInvariants inv = solver.invariants();
+  const SolutionInvariants& inv = solver.invariants();
   j["invariants"] = {{"ok", inv.ok()},
                      {"min_radiosity", inv.minRadiosity},
                      {"non_finite", inv.nonFinite},

@@ -435,6 +435,7 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   if (std::none_of(m_isLight.begin(), m_isLight.end(), [](auto l) { return bool(l); })) {
     m_stats.converged = true;
     m_stats.totalSeconds = total.seconds();
+    m_invariants = checkInvariants();
     return;
   }
 
@@ -477,7 +478,8 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   }
   m_stats.totalSeconds = total.seconds() - callbackSeconds;
   // The physical invariants are code: say so when a solution breaks them (stats.json has the details)
-  for (const std::string& v : invariants().violations) logWarning("solution invariant violated: " + v);
+  m_invariants = checkInvariants();
+  for (const std::string& v : m_invariants.violations) logWarning("solution invariant violated: " + v);
 }
 
 std::vector<Rgb> Solver::vertexRadiosity() const {
@@ -557,7 +559,7 @@ Rgb Solver::emittedPower() const {
   return p;
 }
 
-SolutionInvariants Solver::invariants() const {
+SolutionInvariants Solver::checkInvariants() const {
   SolutionInvariants inv;
   inv.power = totalPower();
   inv.emitted = emittedPower();

@@ -151,8 +151,8 @@ class Solver {
   /// Σ_leaves A·B (W), per channel, and Σ over emitters of A·Ke.
   Rgb totalPower() const;
   Rgb emittedPower() const;
-  /// Checks the SolutionInvariants of the current solution. O(elements + vertices).
-  SolutionInvariants invariants() const;
+  /// The SolutionInvariants of the solution, checked once at the end of run().
+  const SolutionInvariants& invariants() const { return m_invariants; }
   long linkCount(LinkClass c) const;
 
   /// The estimate of link receiver ← source, as refinement computes it (deterministic in the pair).
@@ -173,6 +173,7 @@ class Solver {
   bool exactSourceLink(int source) const { return m_options.sources && isLightElement(source); }
   Link estimateSourceLink(int receiver, int source, long* evaluations) const;
   void updateVertexDirect();
+  SolutionInvariants checkInvariants() const;  ///< O(elements + vertices)
   bool directMode() const { return m_options.sources && m_options.directAtVertices; }
 
   Mesh& m_mesh;
@@ -189,6 +190,7 @@ class Solver {
   std::vector<Rgb> m_leafDirect;       ///< per element: the leaf's direct irradiance (see vertexMeanLeaves)
   std::vector<Rgb> m_gatheredDirect;   ///< per element: irradiance gathered from the sources' emission
   SolverStats m_stats;
+  SolutionInvariants m_invariants;
 };
 
 }  // namespace penumbra
