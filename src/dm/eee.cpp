@@ -47,7 +47,7 @@ class EeeSurface {
       } else {
         s = {ctx.vertices[ctx.edges[e].a], ctx.vertices[ctx.edges[e].b]};
         Vec3 a = s.a, b = s.b;
-        clipSegment(a, b, ctx.lightPlane, ctx.touch);
+        clipSegment(a, b, ctx.lightPlane, ctx.eeeTouch);
         s = {a, b};
       }
       m_edges[k] = s;
@@ -104,7 +104,7 @@ class EeeSurface {
     for (double lam : lambda) far = std::max(far, lam - lx);
     st.reason = 6;
     for (double lam : lambda)
-      if (lam - lx < -m_ctx.touch) return st;
+      if (lam - lx < -m_ctx.eeeTouch) return st;
     st.reason = 7;
     // Unobstructed from the light to the last generator; the first polygon beyond it receives
     double hitT = INFINITY;
@@ -114,18 +114,18 @@ class EeeSurface {
       const double den = dot(oc.plane.n, w);
       if (std::fabs(den) < 1e-14) continue;
       const double t = (oc.plane.d - dot(oc.plane.n, l)) / den;
-      if (t <= m_ctx.touch) continue;
-      if (t > far + m_ctx.touch && t >= hitT) continue;  // neither obstructing nor the nearest hit
+      if (t <= m_ctx.eeeTouch) continue;
+      if (t > far + m_ctx.eeeTouch && t >= hitT) continue;  // neither obstructing nor the nearest hit
       const Vec3 q = l + w * t;
       const double inside = insideMargin(oc, q);
-      if (inside < -m_ctx.touch) continue;
-      if (t < far - m_ctx.touch) {
+      if (inside < -m_ctx.eeeTouch) continue;
+      if (t < far - m_ctx.eeeTouch) {
         // Touching a generator edge is not an obstruction
-        if (nearGenerator(q) || inside <= m_ctx.touch) continue;
+        if (nearGenerator(q) || inside <= m_ctx.eeeTouch) continue;
         st.blocker = o;
         return st;
       }
-      if (t <= far + m_ctx.touch && nearGenerator(q)) continue;
+      if (t <= far + m_ctx.eeeTouch && nearGenerator(q)) continue;
       if (t < hitT) hitT = t, hitOcc = o;
     }
     st.reason = 8;
@@ -136,7 +136,7 @@ class EeeSurface {
     for (int r = 0; r < static_cast<int>(m_ctx.receivers.size()); ++r)
       if (m_ctx.receivers[r].polygon == poly) {
         st.reason = 10;
-        if (m_ctx.receivers[r].plane.value(l) < -m_ctx.touch) return st;  // light point behind it
+        if (m_ctx.receivers[r].plane.value(l) < -m_ctx.eeeTouch) return st;  // light point behind it
         st.reason = 0;
         st.valid = true;
         st.receiver = r;
@@ -151,7 +151,7 @@ class EeeSurface {
     const auto& L = m_ctx.lightVertices;
     for (size_t i = 0; i < L.size(); ++i) {
       const Vec3 e = L[(i + 1) % L.size()] - L[i];
-      if (dot(cross(e, l - L[i]), m_ctx.lightPlane.n) < -m_ctx.touch * length(e)) return false;
+      if (dot(cross(e, l - L[i]), m_ctx.lightPlane.n) < -m_ctx.eeeTouch * length(e)) return false;
     }
     return true;
   }
@@ -169,7 +169,7 @@ class EeeSurface {
   }
   bool nearGenerator(const Vec3& q) const {
     for (const Segment3& s : m_edges)
-      if (distanceToLine(q, s.a, s.b) <= m_ctx.touch) return true;
+      if (distanceToLine(q, s.a, s.b) <= m_ctx.eeeTouch) return true;
     return false;
   }
 
@@ -317,11 +317,11 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       refine(u0, s0.p, u1, s1.p, surface.at(0.5 * (u0 + u1)), 0);
       // A run ending inside the parameter range ends where its line starts passing an edge end or
       // grazing a fourth edge: there it meets the traces of those events, but the tolerances of the
-      // validity test (kTouch at the blockers) move the bisected end by up to kTouch × the lever arm
+      // validity test (kEeeTouch at the blockers) move the bisected end by up to kEeeTouch × the lever arm
       // from the blocker to the receiver, short of the other trace. Extend the polyline along its end
       // chord by the chord tolerance (conservative: it overshoots, a dangling end splits nothing).
       // Every chord is clipped to the receiver's front part (convex): the lines' receiver points may be up
-      // to kTouch outside it (the hit test's tolerance), and a point a hair outside would be inserted into
+      // to kEeeTouch outside it (the hit test's tolerance), and a point a hair outside would be inserted into
       // the boundary (T-junction) and push it out.
       const std::vector<Plane> sides = frontSides(ctx.receivers[states[k].receiver]);
       if (pts.size() >= 2) {

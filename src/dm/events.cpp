@@ -210,6 +210,7 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
   const Bounds3 box = scene.bounds();
   scale = length(box.diagonal());
   touch = tol::kTouch * scale;
+  eeeTouch = tol::kEeeTouch * scale;
 
   // Occluders: every polygon but the light, except those lying in the light's plane or behind it
   for (int p = 0; p < static_cast<int>(scene.polygons.size()); ++p) {

@@ -82,7 +82,8 @@ struct LightContext {
   std::vector<Vec3> lightVertices;
   Plane lightPlane;  ///< normal on the emitting side
   double scale = 1;  ///< scene diagonal
-  double touch = 0;  ///< tol::kTouch × scale
+  double touch = 0;     ///< tol::kTouch × scale
+  double eeeTouch = 0;  ///< tol::kEeeTouch × scale (EEE surfaces)
   std::vector<Occluder> occluders;
   std::vector<Receiver> receivers;
   std::vector<Vec3> vertices;  ///< canonical occluder vertices
