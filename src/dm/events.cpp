@@ -1004,6 +1004,75 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
                         out, blockers);
       }
   }
+  // Two occluder edges crossing in 3D, inside both (a box's top edge across the side edge of a panel in
+  // the same plane, two furniture edges meeting): the crossing is a vertex of the occluders' union as
+  // every point of the light sees it, though of neither polygon, so it generates the events a vertex
+  // does: with each light edge (EV) and with every other occluder edge (non-source EV). They are the EEE
+  // surfaces of the two edges and a third, which degenerate into the pencil through the crossing
+  // (their other part, the plane of the two edges, is traceCoplanarPairs'). Generator degenerate
+  // (edge, edge, −7) for the EV pencils, and (edge of the pencil, −1, −7) for the non-source ones.
+  {
+    struct Crossing {
+      Vec3 x;
+      int e1, e2;
+    };
+    std::vector<Crossing> crossings;
+    std::vector<Bounds3> boxes(ctx.edges.size());
+    std::vector<int> order;
+    for (size_t e = 0; e < ctx.edges.size(); ++e) {
+      if (!usable[e]) continue;
+      boxes[e].extend(clipped[e][0]);
+      boxes[e].extend(clipped[e][1]);
+      order.push_back(static_cast<int>(e));
+    }
+    std::sort(order.begin(), order.end(), [&](int p, int q) { return boxes[p].lo.x < boxes[q].lo.x; });
+    for (size_t i = 0; i < order.size(); ++i) {
+      const int e1 = order[i];
+      const Vec3 a = clipped[e1][0], ab = clipped[e1][1] - a;
+      for (size_t j = i + 1; j < order.size() && boxes[order[j]].lo.x <= boxes[e1].hi.x + ctx.touch; ++j) {
+        const int e2 = order[j];
+        const Edge& E1 = ctx.edges[e1];
+        const Edge& E2 = ctx.edges[e2];
+        if (E1.a == E2.a || E1.a == E2.b || E1.b == E2.a || E1.b == E2.b) continue;  // sharing a vertex
+        bool overlap = true;
+        for (int k = 1; k < 3; ++k)
+          overlap = overlap && boxes[e2].lo[k] <= boxes[e1].hi[k] + ctx.touch && boxes[e2].hi[k] >= boxes[e1].lo[k] - ctx.touch;
+        if (!overlap) continue;
+        const Vec3 c = clipped[e2][0], cd = clipped[e2][1] - c;
+        const Vec3 n = cross(ab, cd);
+        const double nn = length(n);
+        if (nn <= ctx.touch * std::max(length(ab), length(cd))) continue;  // parallel (coplanar pairs')
+        if (std::fabs(dot(n / nn, c - a)) > ctx.touch) continue;            // skew: no crossing
+        const double t = dot(cross(c - a, cd), n) / (nn * nn), u = dot(cross(c - a, ab), n) / (nn * nn);
+        // Inside both, away from their ends (an end on the other edge is a vertex already)
+        const double slackT = ctx.touch / length(ab), slackU = ctx.touch / length(cd);
+        if (!(t > slackT && t < 1 - slackT && u > slackU && u < 1 - slackU)) continue;
+        const Vec3 x = a + ab * t;
+        if (!(ctx.lightPlane.value(x) > ctx.touch)) continue;  // on the light: the −6 centres
+        crossings.push_back({x, e1, e2});
+      }
+    }
+    for (const Crossing& cr : crossings) {
+      for (int i = 0; i < nl; ++i) {
+        const Vec3 sigma[2] = {L[i], L[(i + 1) % nl]};
+        ++out.counts.candidates;
+        ctx.tracePencil(cr.x, false, sigma[0], sigma[1], sigma, {DmEventType::kDegenerate, cr.e1, cr.e2, -7}, out, blockers);
+      }
+      for (size_t e = 0; e < ctx.edges.size(); ++e) {
+        if ((!usable[e] && !edgeOnLight[e]) || static_cast<int>(e) == cr.e1 || static_cast<int>(e) == cr.e2) continue;
+        const Vec3 g0 = clipped[e][0], g1 = clipped[e][1];
+        Vec3 normal = cross(g0 - cr.x, g1 - cr.x);
+        const double len = length(normal);
+        if (len <= ctx.touch * length(g1 - g0)) continue;  // the crossing on the edge's line
+        const Plane pi{normal / len, dot(normal / len, cr.x)};
+        Vec3 sigma[2];
+        if (!cutPolygon(L, pi, ctx.touch, sigma[0], sigma[1])) continue;
+        if (lengthSquared(sigma[1] - sigma[0]) == 0) continue;
+        ++out.counts.candidates;
+        ctx.tracePencil(cr.x, false, g0, g1, sigma, {DmEventType::kDegenerate, static_cast<int>(e), -1, -7}, out, blockers);
+      }
+    }
+  }
   // Non-source EV: occluder edge + occluder vertex, lines through the vertex and the edge stabbing the light
   for (size_t e = 0; e < ctx.edges.size(); ++e) {
     if (!usable[e] && !edgeOnLight[e]) continue;

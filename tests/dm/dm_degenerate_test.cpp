@@ -97,6 +97,24 @@ TEST(DmDegenerate, ScreenTopInLightPlaneMillimetres) {
   expectComplete(b, 16);
 }
 
+// Stress seed 84, reduced (snapped): a panel standing in the plane of a lower panel and overlapping it,
+// beside a third panel meeting both at their common vertical edge. The top edge of the lower panel
+// crosses the side edge of the higher one inside both: a vertex of the panels' union that is a vertex
+// of neither, whose pencil with the third panel's top edge was missing (form factor 6.8 % of the
+// unoccluded value wrong over a strip of floor).
+TEST(DmDegenerate, CrossingOfTwoOccluderEdgesIsAVertex) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-1.375, -0.875, 1.875}, {-1.375, -0.375, 1.875}, {-1.125, -0.375, 1.875}, {-1.125, -0.875, 1.875}}, lamp);
+  addPolygon(s, {{-1.75, -1.75, 0}, {1.75, -1.75, 0}, {1.75, 1.75, 0}, {-1.75, 1.75, 0}}, grey);
+  addPolygon(s, {{-1, -1.5, 0}, {-1, -0.625, 0}, {-1, -0.625, 0.375}, {-1, -1.5, 0.375}}, grey);
+  addPolygon(s, {{-1.375, -0.625, 0}, {-1, -0.625, 0}, {-1, -0.625, 1}, {-1.375, -0.625, 1}}, grey);
+  addPolygon(s, {{-1, -0.625, 0}, {-1, -0.75, 0}, {-1, -0.75, 0.75}, {-1, -0.625, 0.75}}, grey);
+  expectComplete(b, 16);
+}
+
 // Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
 // y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
 // (`ray.valid()`). Every DM edge must lie on its receiver.
