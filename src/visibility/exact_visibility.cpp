@@ -100,6 +100,13 @@ constexpr double kFrameTurn = 871.0 / 4096.0;
 /// Umbra test: S' must lie inside every edge plane of the occluder's projection, and the projection must
 /// be convex, by kUmbraMargin relative to the product of the vectors' lengths in the determinant.
 constexpr double kUmbraMargin = 1e-10;
+/// An occluder with every vertex within kInPlane × diagonal of the receiver's plane through the query
+/// point lies in that plane, and blocks nothing: every segment from the point to the light's front part
+/// leaves the plane at the point. Without it, two coincident polygons (a panel modelled twice, a table
+/// side in the plane of a leg) would shadow each other wholly or not at all by the rounding of their
+/// planes, 1e-16 of the scene, switching along the line where the rounded planes cross. The value is the
+/// discontinuity mesh's tol::kTouch, for the DM never makes such a polygon an occluder of the receiver.
+constexpr double kInPlane = 1e-13;
 
 EP3 toExact(const Vec3& v) { return EP3(v.x, v.y, v.z); }
 XP3 toRational(const Vec3& v) { return XP3(v.x, v.y, v.z); }
@@ -744,7 +751,7 @@ struct ExactVisibility::Impl {
     std::vector<int> survivors;
     for (int ci = 0; ci < static_cast<int>(d.candidates.size()); ++ci) {
       const Candidate& c = d.candidates[ci];
-      if (c.polygon == receiver) continue;
+      if (c.polygon == receiver || inPlane(c.polygon, x, n)) continue;
       if (survivesCull(d, c, x, shaft, margin)) survivors.push_back(ci);
     }
     auto finishUnoccluded = [&](VisibilityPath path) {
@@ -772,6 +779,14 @@ struct ExactVisibility::Impl {
     result.path = VisibilityPath::kExact;
     count(VisibilityPath::kExact);
     return exactPath(d, x, n, receiver, front, survivors, shaft, margin, detail, result);
+  }
+
+  /// Polygon p lies in the plane through x with unit normal n (kInPlane).
+  bool inPlane(int p, const Vec3& x, const Vec3& n) const {
+    const double tol = kInPlane * sceneScale;
+    for (const Vec3& v : scene.polygons[p].vertices)
+      if (!(std::fabs(dot(n, v - x)) <= tol)) return false;
+    return true;
   }
 
   /// Conservative double test: false only when the polygon certainly misses the open shaft (or is a

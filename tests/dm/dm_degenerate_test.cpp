@@ -115,6 +115,24 @@ TEST(DmDegenerate, CrossingOfTwoOccluderEdgesIsAVertex) {
   expectComplete(b, 16);
 }
 
+// Stress seed 79, reduced (rotated grid, scale 100): a table's top panel standing in the plane of its
+// side panel and overlapping it. The rounded planes of the two coincident panels cross, so the exact
+// oracle let each one shadow the other wholly on one side of that line (F = 0 against the unoccluded
+// value). Polygons in the receiver's plane block nothing (kInPlane in the oracle, as in the DM).
+TEST(DmDegenerate, CoincidentPanelsDoNotShadowEachOther) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{133.95914397567827, -13.414460306083742, 137.5}, {61.89452599389633, -34.191631315146275, 137.5},
+                 {41.117354984833796, 37.872986666635676, 137.5}, {113.18197296661575, 58.65015767569821, 137.5}}, lamp);
+  addPolygon(s, {{-18.717999816672197, -70.442433822682887, 50}, {-66.7610784711935, -84.293881162057914, 50},
+                 {-66.7610784711935, -84.293881162057914, 62.5}, {-18.717999816672197, -70.442433822682887, 62.5}}, grey);
+  addPolygon(s, {{-30.728769480302521, -73.905295657526651, 0}, {-66.7610784711935, -84.293881162057914, 0},
+                 {-66.7610784711935, -84.293881162057914, 75}, {-30.728769480302521, -73.905295657526651, 75}}, grey);
+  expectComplete(b, 16);
+}
+
 // Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
 // y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
 // (`ray.valid()`). Every DM edge must lie on its receiver.
