@@ -119,7 +119,10 @@ def one_seed(args, seed):
         if outcome != "ok":
             with open(os.path.join(d, "dm_check.txt"), "w") as f:
                 f.write(out + err)
-        results["dm"] = (outcome, secs, detail, " ".join(cmd))
+        fm = re.search(r"check \(\d+ points per face\): (\d+) faces", out)
+        rm = re.search(r"structural regions (\d+)", out)
+        size = (int(fm.group(1)), int(rm.group(1)), len(scene.polygons)) if fm and rm else None
+        results["dm"] = (outcome, secs, detail, " ".join(cmd), size)
     if "solve" in args.commands:
         sol = os.path.join(d, "solve")
         cmd = base + ["solve", path, "--mesh", "dm", "--visibility", "bp", "--samples", "1", "--out", sol]
@@ -205,6 +208,7 @@ def main():
     failures = []
     guarded = []
     ratios = []
+    sizes = []  # (DM faces per polygon, over-splitting = faces / structural regions, seed, faces, polygons)
     times = collections.defaultdict(list)
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         for seed, features, results in pool.map(lambda s: one_seed(args, s), seeds):
@@ -212,6 +216,9 @@ def main():
             for c, (outcome, secs, detail, cmd, *extra) in results.items():
                 if c == "exact":
                     ratios.append(extra[0])
+                if c == "dm" and extra and extra[0]:
+                    faces, regions, polygons = extra[0]
+                    sizes.append((faces / max(polygons, 1), faces / max(regions, 1), seed, faces, polygons))
                 table.setdefault(c, collections.Counter())
                 table[c][outcome] += 1
                 times[c].append(secs)
@@ -240,6 +247,16 @@ def main():
         ratios.sort()
         print("\nDM/BP time / QT/exact time over %d scenes: median %.2f, max %.2f" %
               (len(ratios), ratios[len(ratios) // 2], ratios[-1]))
+    if sizes:
+        # Output size (issue 11, item 5): faces per input polygon, and faces per region of constant
+        # visibility structure (dm --check's "structural regions"): 1 when the mesh holds exactly what
+        # the structure requires
+        per = sorted(sizes)
+        over = sorted(sizes, key=lambda x: x[1])
+        print("\nDM faces per input polygon over %d scenes: median %.1f, max %.1f (seed %d: %d faces, %d polygons); "
+              "over-splitting (faces / structural regions): median %.2f, max %.2f (seed %d)" %
+              (len(per), per[len(per) // 2][0], per[-1][0], per[-1][2], per[-1][3], per[-1][4],
+               over[len(over) // 2][1], over[-1][1], over[-1][2]))
     if guarded:
         print("\nsolves that passed only because DiscontinuityMesh::evaluate sent inconsistent answers to the oracle:")
         for seed, detail in guarded:

@@ -86,6 +86,8 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
                         static_cast<unsigned long long>(r.sliverFaces));
             std::printf("  largest relative form-factor difference backprojection/oracle %.3g\n",
                         r.maxRelativeFormFactorDiff);
+            std::printf("  structural regions %llu (faces sharing an edge and a structure merged): over-splitting %.3g\n",
+                        static_cast<unsigned long long>(r.structuralRegions), r.overSplitting());
             for (const DmCheckMismatch& m : r.mismatches)
               std::printf("  mismatch (%s): receiver %d face %d at (%.17g, %.17g, %.17g), %.3g diagonals from a DM "
                           "edge: F face %.6g, oracle %.6g (unoccluded %.6g); face %s, oracle %s\n",

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <mutex>
 
 #include "core/rng.h"
@@ -173,6 +174,8 @@ nlohmann::json DmCheckResult::toJson() const {
   j["horizon_equivalent_points"] = horizonEquivalentPoints;
   j["sliver_faces"] = sliverFaces;
   j["sliver_area"] = sliverArea;
+  j["structural_regions"] = structuralRegions;
+  j["over_splitting"] = overSplitting();
   j["seconds"] = seconds;
   j["passed"] = passed();
   nlohmann::json list = nlohmann::json::array();
@@ -186,6 +189,35 @@ nlohmann::json DmCheckResult::toJson() const {
   return j;
 }
 
+/// Connected unions of faces of equal structure on one receiver (DmCheckResult::structuralRegions):
+/// faces are adjacent when they share a triangle edge (the triangulations of two faces meet along their
+/// common arrangement edges, with the same double end points).
+static uint64_t structuralRegions(const DmReceiver& r) {
+  const size_t n = r.faces.size();
+  std::vector<size_t> parent(n);
+  for (size_t i = 0; i < n; ++i) parent[i] = i;
+  auto find = [&](size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  using P = std::array<double, 2>;
+  std::map<std::pair<P, P>, size_t> firstFace;
+  for (size_t f = 0; f < n; ++f)
+    for (const auto& t : r.faces[f].triangles)
+      for (int k = 0; k < 3; ++k) {
+        P a = t[k], b = t[(k + 1) % 3];
+        if (b < a) std::swap(a, b);
+        auto [it, inserted] = firstFace.try_emplace({a, b}, f);
+        const size_t g = it->second;
+        if (inserted || g == f) continue;
+        if (!sameStructure(r.faces[f].backprojection.structure(), r.faces[g].backprojection.structure())) continue;
+        parent[find(f)] = find(g);
+      }
+  uint64_t regions = 0;
+  for (size_t i = 0; i < n; ++i) regions += find(i) == i;
+  return regions;
+}
+
 DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckOptions& options) {
   Timer timer;
   DmCheckResult result;
@@ -196,6 +228,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
   const double touch = dm::tol::kTouch * length(scene.bounds().diagonal());
   for (const DmLight& l : dm.lights()) {
     for (const DmReceiver& r : l.receivers) {
+      result.structuralRegions += structuralRegions(r);
       // EEE polyline edges of this receiver: the only places where a mismatch may be excused
       std::vector<const DmEdge2*> eee;
       for (const DmEdge2& e : r.edges)

@@ -64,6 +64,14 @@ struct DmCheckResult {
   /// depending on rounding (receivers whose plane cuts the light only). Same region, same form factor.
   uint64_t horizonEquivalentPoints = 0;
   double sliverArea = 0;
+  /// Output size against what the visibility structure requires (issue 11, item 5): faces sharing an
+  /// edge whose backprojections have the same structure are one region of constant structure split
+  /// where nothing changes. `structuralRegions` counts the maximal connected unions of such faces over
+  /// every receiver (slivers included as faces of their own); faces − structuralRegions is the number of
+  /// faces a merge would save, and faces / structuralRegions the mesh's over-splitting factor (1: the
+  /// mesh holds exactly what the structure requires). Computed from the faces, no oracle query.
+  uint64_t structuralRegions = 0;
+  double overSplitting() const { return structuralRegions > 0 ? double(faces) / double(structuralRegions) : 1.0; }
   std::vector<DmCheckMismatch> mismatches;
   double seconds = 0;
   bool passed() const { return mismatchedPoints == 0; }

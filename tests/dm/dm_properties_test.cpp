@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
+#include <string>
 
 #include "core/rng.h"
 #include "support/built_dm.h"
@@ -139,6 +141,30 @@ Scene randomScene(uint64_t seed, int count) {
     }
   }
   return s;
+}
+
+// Output size (issue 11, item 5). One square occluder over a floor: every face of the complete mesh
+// has a structure of its own (no split where nothing changes), so the regions are the faces. On the
+// Cornell box, an independent lower bound: every distinct structure of a receiver needs a region.
+TEST(DmProperties, StructuralRegionsBoundTheFaceCount) {
+  {
+    const auto built = shipped("occluder");
+    const DmCheckResult r = checkDiscontinuityMesh(*built->dm, {1, 1, 0});
+    EXPECT_EQ(r.structuralRegions, r.faces);
+    EXPECT_DOUBLE_EQ(r.overSplitting(), 1.0);
+  }
+  const auto built = shipped("cornell_box");
+  const DmCheckResult r = checkDiscontinuityMesh(*built->dm, {1, 1, 0});
+  uint64_t distinct = 0;
+  for (const DmLight& l : built->dm->lights())
+    for (const DmReceiver& rc : l.receivers) {
+      std::set<std::string> structures;
+      for (const DmFace& f : rc.faces) structures.insert(structureString(f.backprojection.structure()));
+      distinct += structures.size();
+    }
+  EXPECT_GE(r.structuralRegions, distinct);
+  EXPECT_LE(r.structuralRegions, r.faces);
+  EXPECT_GT(r.faces, 100u);
 }
 
 TEST(DmRandomScenes, CompleteOnSeededScenes) {
