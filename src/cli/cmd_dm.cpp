@@ -88,6 +88,11 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
                         r.maxRelativeFormFactorDiff);
             std::printf("  structural regions %llu (faces sharing an edge and a structure merged): over-splitting %.3g\n",
                         static_cast<unsigned long long>(r.structuralRegions), r.overSplitting());
+            std::printf("  edges between faces of the same structure:");
+            for (int type = 0; type < kDmEventTypes; ++type)
+              std::printf(" %s %llu", toString(static_cast<DmEventType>(type)),
+                          static_cast<unsigned long long>(r.superfluousEdges[type]));
+            std::printf("\n");
             for (const DmCheckMismatch& m : r.mismatches)
               std::printf("  mismatch (%s): receiver %d face %d at (%.17g, %.17g, %.17g), %.3g diagonals from a DM "
                           "edge: F face %.6g, oracle %.6g (unoccluded %.6g); face %s, oracle %s\n",

@@ -176,6 +176,9 @@ nlohmann::json DmCheckResult::toJson() const {
   j["sliver_area"] = sliverArea;
   j["structural_regions"] = structuralRegions;
   j["over_splitting"] = overSplitting();
+  nlohmann::json sup;
+  for (int t = 0; t < kDmEventTypes; ++t) sup[toString(static_cast<DmEventType>(t))] = superfluousEdges[t];
+  j["superfluous_edges"] = sup;
   j["seconds"] = seconds;
   j["passed"] = passed();
   nlohmann::json list = nlohmann::json::array();
@@ -192,7 +195,8 @@ nlohmann::json DmCheckResult::toJson() const {
 /// Connected unions of faces of equal structure on one receiver (DmCheckResult::structuralRegions):
 /// faces are adjacent when they share a triangle edge (the triangulations of two faces meet along their
 /// common arrangement edges, with the same double end points).
-static uint64_t structuralRegions(const DmReceiver& r) {
+static uint64_t structuralRegions(const DmReceiver& r, const EventSet& events,
+                                  std::array<uint64_t, kDmEventTypes>& superfluous) {
   const size_t n = r.faces.size();
   std::vector<size_t> parent(n);
   for (size_t i = 0; i < n; ++i) parent[i] = i;
@@ -213,6 +217,27 @@ static uint64_t structuralRegions(const DmReceiver& r) {
         if (!sameStructure(r.faces[f].backprojection.structure(), r.faces[g].backprojection.structure())) continue;
         parent[find(f)] = find(g);
       }
+  // The faces on both sides of each DM edge (its two triangle edges have its end points)
+  std::map<std::pair<P, P>, std::vector<size_t>> sides;
+  for (size_t f = 0; f < n; ++f)
+    for (const auto& t : r.faces[f].triangles)
+      for (int k = 0; k < 3; ++k) {
+        P a = t[k], b = t[(k + 1) % 3];
+        if (b < a) std::swap(a, b);
+        sides[{a, b}].push_back(f);
+      }
+  for (const DmEdge2& e : r.edges) {
+    P a = e.a, b = e.b;
+    if (b < a) std::swap(a, b);
+    auto it = sides.find({a, b});
+    if (it == sides.end() || it->second.size() != 2) continue;
+    const size_t f = it->second[0], g = it->second[1];
+    if (f == g || !sameStructure(r.faces[f].backprojection.structure(), r.faces[g].backprojection.structure())) continue;
+    int type = kDmEventTypes;
+    for (int gen : e.generators)
+      type = std::min(type, gen < 0 ? 0 : static_cast<int>(events.generators[gen].type));
+    if (type < kDmEventTypes) ++superfluous[type];
+  }
   uint64_t regions = 0;
   for (size_t i = 0; i < n; ++i) regions += find(i) == i;
   return regions;
@@ -228,7 +253,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
   const double touch = dm::tol::kTouch * length(scene.bounds().diagonal());
   for (const DmLight& l : dm.lights()) {
     for (const DmReceiver& r : l.receivers) {
-      result.structuralRegions += structuralRegions(r);
+      result.structuralRegions += structuralRegions(r, l.events, result.superfluousEdges);
       // EEE polyline edges of this receiver: the only places where a mismatch may be excused
       std::vector<const DmEdge2*> eee;
       for (const DmEdge2& e : r.edges)

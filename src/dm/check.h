@@ -2,6 +2,7 @@
 /// The completeness check of the discontinuity mesh (ARCHITECTURE §4.2): in every face, K random points
 /// strictly inside; the oracle's labelled structure at each must equal the face's (sameStructure). A
 /// missing event shows up as a mismatch.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -71,6 +72,10 @@ struct DmCheckResult {
   /// faces a merge would save, and faces / structuralRegions the mesh's over-splitting factor (1: the
   /// mesh holds exactly what the structure requires). Computed from the faces, no oracle query.
   uint64_t structuralRegions = 0;
+  /// DM edges between two faces of the same structure, by the type of the event that made them (the
+  /// lowest DmEventType among the edge's generators; an edge of several kinds counts once): the pieces
+  /// that split nothing, i.e. where the over-splitting comes from.
+  std::array<uint64_t, kDmEventTypes> superfluousEdges{};
   double overSplitting() const { return structuralRegions > 0 ? double(faces) / double(structuralRegions) : 1.0; }
   std::vector<DmCheckMismatch> mismatches;
   double seconds = 0;
