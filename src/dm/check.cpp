@@ -205,19 +205,7 @@ static uint64_t structuralRegions(const DmReceiver& r, const EventSet& events,
     return i;
   };
   using P = std::array<double, 2>;
-  std::map<std::pair<P, P>, size_t> firstFace;
-  for (size_t f = 0; f < n; ++f)
-    for (const auto& t : r.faces[f].triangles)
-      for (int k = 0; k < 3; ++k) {
-        P a = t[k], b = t[(k + 1) % 3];
-        if (b < a) std::swap(a, b);
-        auto [it, inserted] = firstFace.try_emplace({a, b}, f);
-        const size_t g = it->second;
-        if (inserted || g == f) continue;
-        if (!sameStructure(r.faces[f].backprojection.structure(), r.faces[g].backprojection.structure())) continue;
-        parent[find(f)] = find(g);
-      }
-  // The faces on both sides of each DM edge (its two triangle edges have its end points)
+  // The faces on each side of every triangle edge (a DM edge's two triangle edges have its end points)
   std::map<std::pair<P, P>, std::vector<size_t>> sides;
   for (size_t f = 0; f < n; ++f)
     for (const auto& t : r.faces[f].triangles)
@@ -226,13 +214,19 @@ static uint64_t structuralRegions(const DmReceiver& r, const EventSet& events,
         if (b < a) std::swap(a, b);
         sides[{a, b}].push_back(f);
       }
+  auto same = [&](size_t f, size_t g) {
+    return sameStructure(r.faces[f].backprojection.structure(), r.faces[g].backprojection.structure());
+  };
+  for (const auto& [edge, faces] : sides)
+    for (size_t i = 1; i < faces.size(); ++i)
+      if (faces[i] != faces[0] && same(faces[i], faces[0])) parent[find(faces[i])] = find(faces[0]);
   for (const DmEdge2& e : r.edges) {
     P a = e.a, b = e.b;
     if (b < a) std::swap(a, b);
     auto it = sides.find({a, b});
     if (it == sides.end() || it->second.size() != 2) continue;
     const size_t f = it->second[0], g = it->second[1];
-    if (f == g || !sameStructure(r.faces[f].backprojection.structure(), r.faces[g].backprojection.structure())) continue;
+    if (f == g || !same(f, g)) continue;
     int type = kDmEventTypes;
     for (int gen : e.generators)
       type = std::min(type, gen < 0 ? 0 : static_cast<int>(events.generators[gen].type));
