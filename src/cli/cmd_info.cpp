@@ -22,10 +22,13 @@ Command addInfoCommand(CLI::App& app, const LoadOptions& load) {
     Bounds3 b = scene.bounds();
     double lightArea = 0;
     for (int l : scene.lights) lightArea += scene.polygons[l].area;
+    size_t twinned = 0;  // polygons that are the added back side of a two-sided face
+    for (size_t i = 0; i < scene.polygons.size(); ++i) twinned += scene.polygons[i].twin >= 0 && scene.polygons[i].twin < static_cast<int>(i);
     if (opt->json) {
       nlohmann::json j;
       j["scene"] = scene.name;
       j["polygons"] = scene.polygons.size();
+      j["two_sided_faces"] = twinned;
       j["distinct_edges"] = scene.distinctEdgeCount();
       j["light_sources"] = scene.lights.size();
       j["light_area"] = lightArea;
@@ -38,7 +41,9 @@ Command addInfoCommand(CLI::App& app, const LoadOptions& load) {
       return 0;
     }
     std::printf("scene           %s (%s)\n", scene.name.c_str(), scene.path.c_str());
-    std::printf("polygons        %zu\n", scene.polygons.size());
+    std::printf("polygons        %zu", scene.polygons.size());
+    if (twinned > 0) std::printf(" (%zu two-sided faces, each counted with its back side)", twinned);
+    std::printf("\n");
     std::printf("distinct edges  %d\n", scene.distinctEdgeCount());
     std::printf("light sources   %zu (total area %.6g)\n", scene.lights.size(), lightArea);
     for (int l : scene.lights) {

@@ -86,6 +86,11 @@ struct RayCaster::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<int> polygonOfTriangle;
+  /// Two-sided surfaces (Polygon::twin) are traced once, as the side with the lower index: `surface[p]`
+  /// is that index for either side, `twin[p]` the other side (-1 for one-sided faces).
+  std::vector<int> surface;
+  std::vector<int> twin;
+  std::vector<Vec3> normal;
   double segmentEpsilon = 0;
   double buildSeconds = 0;
   std::array<CounterShard, kCounterShards> rays;
@@ -97,6 +102,11 @@ struct RayCaster::Impl {
 
   void countRays(uint64_t n) {
     rays[counterShardOfThisThread()].count.fetch_add(n, std::memory_order_relaxed);
+  }
+
+  /// The ignored polygons as the surfaces the BVH holds (either side of a two-sided surface ignores both).
+  IgnorePair ignorePair(int a, int b) const {
+    return {a >= 0 ? surface[a] : -1, b >= 0 ? surface[b] : -1};
   }
 
   void initContext(QueryContext& ctx, const IgnorePair* ignore) const {
@@ -151,7 +161,7 @@ struct RayCaster::Impl {
     if (!(tMin <= tMax)) return {};
     ++cast;
     // Trace one ray, its ignored polygon reached through the context
-    const IgnorePair pair{ignore, -1};
+    const IgnorePair pair = ignorePair(ignore, -1);
     QueryContext ctx;
     initContext(ctx, ignore >= 0 ? &pair : nullptr);
     alignas(16) RTCRayHit rh;
@@ -161,6 +171,8 @@ struct RayCaster::Impl {
     // Report t in units of |dir|, the point in double
     Hit hit;
     hit.polygon = polygonOfTriangle[rh.hit.primID];
+    // A two-sided surface is hit on the side facing the ray's origin
+    if (twin[hit.polygon] >= 0 && dot(normal[hit.polygon], dir) > 0) hit.polygon = twin[hit.polygon];
     hit.t = rh.ray.tfar;
     hit.point = origin + dir * hit.t;
     return hit;
@@ -177,10 +189,21 @@ RayCaster::RayCaster(const Scene& scene, const RayCasterOptions& options) : m_im
                  "rtcNewDevice failed (error " + std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
   rtcSetDeviceErrorFunction(im.device, embreeError, nullptr);
 
+  // Each two-sided surface once, as its side with the lower index
+  const int polygonCount = static_cast<int>(scene.polygons.size());
+  for (int p = 0; p < polygonCount; ++p) {
+    const int t = scene.polygons[p].twin;
+    PENUMBRA_CHECK(t < 0 || (t < polygonCount && scene.polygons[t].twin == p), "twin polygons must name each other");
+    im.surface.push_back(t >= 0 ? std::min(p, t) : p);
+    im.twin.push_back(t);
+    im.normal.push_back(scene.polygons[p].normal);
+  }
+
   // Fan-triangulate every (convex) polygon into one shared vertex and index buffer
   size_t vertexCount = 0, triangleCount = 0;
-  for (const Polygon& p : scene.polygons) {
-    if (p.vertices.size() < 3) continue;
+  for (int pi = 0; pi < polygonCount; ++pi) {
+    const Polygon& p = scene.polygons[pi];
+    if (p.vertices.size() < 3 || im.surface[pi] != pi) continue;
     vertexCount += p.vertices.size();
     triangleCount += p.vertices.size() - 2;
   }
@@ -199,7 +222,7 @@ RayCaster::RayCaster(const Scene& scene, const RayCasterOptions& options) : m_im
     unsigned base = 0;
     for (size_t pi = 0; pi < scene.polygons.size(); ++pi) {
       const std::vector<Vec3>& v = scene.polygons[pi].vertices;
-      if (v.size() < 3) continue;
+      if (v.size() < 3 || im.surface[pi] != static_cast<int>(pi)) continue;
       for (const Vec3& q : v) {
         *vertices++ = toFloat(q.x);
         *vertices++ = toFloat(q.y);
@@ -252,7 +275,7 @@ bool RayCaster::occluded(const Segment& s) const {
   alignas(16) RTCRay ray;
   if (!im.segmentRay(s, ray, 0)) return false;
   m_impl->countRays(1);
-  const IgnorePair pair{s.ignoreA, s.ignoreB};
+  const IgnorePair pair = im.ignorePair(s.ignoreA, s.ignoreB);
   QueryContext ctx;
   im.initContext(ctx, s.ignoreA >= 0 || s.ignoreB >= 0 ? &pair : nullptr);
   rtcOccluded1(im.scene, &ctx.base, &ray);
@@ -271,7 +294,7 @@ void RayCaster::occluded(std::span<const Segment> segments, std::span<bool> out)
     for (size_t k = 0; k < n; ++k) {
       const Segment& s = segments[start + k];
       const unsigned id = static_cast<unsigned>(k);
-      pairs[k] = {s.ignoreA, s.ignoreB};
+      pairs[k] = im.ignorePair(s.ignoreA, s.ignoreB);
       if (im.segmentRay(s, rays[k], id)) {
         ++cast;
       } else {

@@ -51,7 +51,9 @@ struct RayCasterOptions {
 class RayCaster {
  public:
   /// Builds one Embree BVH (high quality, robust/watertight traversal) over all Scene::polygons, each
-  /// fan-triangulated. O(n log n) in the number of triangles; a few ms for 10^4 triangles.
+  /// fan-triangulated. O(n log n) in the number of triangles; a few ms for 10^4 triangles. The two sides of
+  /// a two-sided surface (Polygon::twin) are one surface: closest hits report the side facing the ray's
+  /// origin, and ignoring either side ignores both.
   explicit RayCaster(const Scene& scene, const RayCasterOptions& options = {});
   ~RayCaster();
   RayCaster(const RayCaster&) = delete;

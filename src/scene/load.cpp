@@ -2,6 +2,7 @@
 // the validation that gives every bad input one message naming its file and line. The JSON scanner below
 // locates JSON keys, which nlohmann-json does not.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -164,6 +165,10 @@ class JsonReader {
     if (!v.is_string()) fail(pointer, "'" + pointer + "' must be a string");
     return v.get<std::string>();
   }
+  bool boolean(const nlohmann::json& v, const std::string& pointer) const {
+    if (!v.is_boolean()) fail(pointer, "'" + pointer + "' must be true or false");
+    return v.get<bool>();
+  }
 
  private:
   std::string m_path;
@@ -198,6 +203,7 @@ struct MaterialOverride {
   std::string pointer;  ///< "/materials/<name>" or "/objects/<name>"
   std::string name;
   std::optional<Rgb> reflectance;
+  std::optional<bool> twoSided;
   enum class Emission { kNone, kRadiosity, kPower, kFlux } emission = Emission::kNone;
   Rgb radiosity;        ///< kRadiosity: W/m²
   double amount = 0;    ///< kPower: W; kFlux: lm
@@ -226,11 +232,12 @@ Rgb readColour(const JsonReader& r, const nlohmann::json& v, const std::string& 
 
 MaterialOverride readOverride(const JsonReader& r, const nlohmann::json& j, const std::string& p,
                               const std::string& name) {
-  r.allowOnly(j, p, {"reflectance", "radiosity", "power", "flux", "efficacy", "colour", "color"});
+  r.allowOnly(j, p, {"reflectance", "radiosity", "power", "flux", "efficacy", "colour", "color", "two_sided"});
   MaterialOverride o;
   o.pointer = p;
   o.name = name;
   if (j.contains("reflectance")) o.reflectance = readColour(r, j["reflectance"], p + "/reflectance", 0, 1, true);
+  if (j.contains("two_sided")) o.twoSided = r.boolean(j["two_sided"], p + "/two_sided");
   int kinds = 0;
   if (j.contains("radiosity")) {
     o.emission = MaterialOverride::Emission::kRadiosity;
@@ -272,9 +279,12 @@ MaterialOverride readOverride(const JsonReader& r, const nlohmann::json& j, cons
   return o;
 }
 
-/// Applies an override to material m; `area` is the area the emitted power is spread over (m²).
+/// Applies an override to material m; `area` is the one-sided area the emitted power is spread over (m²),
+/// doubled when m is two-sided (both sides emit).
 void applyOverride(const JsonReader& r, const MaterialOverride& o, Material& m, double area) {
   if (o.reflectance) m.reflectance = *o.reflectance;
+  if (o.twoSided) m.twoSided = *o.twoSided;
+  if (m.twoSided) area *= 2;
   switch (o.emission) {
     case MaterialOverride::Emission::kNone: break;
     case MaterialOverride::Emission::kRadiosity: m.emission = o.radiosity; break;
@@ -324,7 +334,7 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
     throw InputError(path, line, "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
   JsonReader r(path, text);
-  r.allowOnly(j, "", {"description", "obj", "cameras", "exposure", "solver", "materials", "objects"});
+  r.allowOnly(j, "", {"description", "obj", "cameras", "exposure", "solver", "materials", "objects", "two_sided"});
   if (!j.contains("obj")) throw InputError(path, 0, "scene file needs 'obj' (the OBJ file, relative to the scene file)");
   if (j.contains("description")) r.string(j["description"], "/description");
   const std::string objName = r.string(j["obj"], "/obj");
@@ -345,6 +355,7 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
   }
   double exposure = 0;
   if (j.contains("exposure")) exposure = r.bounded(j["exposure"], "/exposure", 64);
+  const bool twoSided = j.contains("two_sided") && r.boolean(j["two_sided"], "/two_sided");
   SolverDefaults solver;
   if (j.contains("solver")) {
     const nlohmann::json& s = j["solver"];
@@ -384,6 +395,8 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
   }
 
   Scene scene = loadModel(objPath.string(), options, warnings);
+  // Scene-wide two-sidedness first: the materials and objects blocks may turn it off again.
+  for (Material& m : scene.materials) m.twoSided = twoSided;
 
   // Materials named in the scene file: reflectance, emission spread over all faces of the material.
   for (const MaterialOverride& o : materialOverrides) {
@@ -427,10 +440,25 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
 
 namespace {
 
+/// Every face of a two-sided material gets its twin: the same polygon reversed, appended after the
+/// model's faces (so the model's polygon indices stay as they were).
+void addTwins(Scene& scene) {
+  const int n = static_cast<int>(scene.polygons.size());
+  for (int i = 0; i < n; ++i) {
+    if (!scene.materials[scene.polygons[i].material].twoSided) continue;
+    Polygon back = scene.polygons[i];
+    std::reverse(back.vertices.begin(), back.vertices.end());
+    back.normal = -back.normal;
+    back.twin = i;
+    scene.polygons[i].twin = static_cast<int>(scene.polygons.size());
+    scene.polygons.push_back(std::move(back));
+  }
+}
+
 /// Faces are one-sided: a room modelled as a box with outward normals receives nothing inside. Seen from
 /// inside the scene's bounding box — from the largest light source (just in front of it) and from every
 /// camera — most of a room's surface must face the viewer; warns when more than half of the area faces
-/// away from such a point.
+/// away from such a point. Two-sided surfaces face every way: they count once, never as facing away.
 void checkOrientation(const Scene& scene, WarningSink& warnings) {
   const Bounds3 b = scene.bounds();
   const double eps = 1e-6 * length(b.diagonal());
@@ -443,18 +471,20 @@ void checkOrientation(const Scene& scene, WarningSink& warnings) {
     points.emplace_back(polygonCentroid(p.vertices) + p.normal * (1e3 * eps), "the largest light source");
   }
   for (const CameraDesc& c : scene.cameras) points.emplace_back(c.position, "camera '" + c.name + "'");
-  const double total = scene.totalArea();
+  double total = 0;
+  for (const Polygon& p : scene.polygons) total += p.twin < 0 ? p.area : 0.5 * p.area;
   for (const auto& [x, what] : points) {
     const bool inside = x.x > b.lo.x + eps && x.x < b.hi.x - eps && x.y > b.lo.y + eps && x.y < b.hi.y - eps &&
                         x.z > b.lo.z + eps && x.z < b.hi.z - eps;
     if (!inside) continue;
     double away = 0;
     for (const Polygon& p : scene.polygons)
-      if (dot(x - polygonCentroid(p.vertices), p.normal) < 0) away += p.area;
+      if (p.twin < 0 && dot(x - polygonCentroid(p.vertices), p.normal) < 0) away += p.area;
     if (away > 0.5 * total) {
       std::ostringstream msg;
       msg << "most of the surface (" << std::lround(100 * away / total) << "% of the area) faces away from " << what
-          << ", inside the scene: a room modelled with outward normals? Faces receive and emit on their front only";
+          << ", inside the scene: a room modelled with outward normals? Faces receive and emit on their front only (reverse them, or "
+             "set \"two_sided\": true in a scene file)";
       warnings.add("faces_outward", scene.path, 0, "", "", msg.str());
       return;
     }
@@ -507,7 +537,8 @@ Scene loadScene(const std::string& path, const LoadOptions& options) {
   } else {
     throw InputError(path, 0, "unknown scene file type '" + ext + "' (expected .json, .obj, .gltf or .glb)");
   }
-  // Light sources, once every material is final
+  // Two-sided faces and light sources, once every material is final
+  addTwins(scene);
   for (int i = 0; i < static_cast<int>(scene.polygons.size()); ++i)
     if (scene.isLight(i)) scene.lights.push_back(i);
   if (scene.lights.empty())

@@ -14,6 +14,9 @@ struct Material {
   std::string name;
   Rgb reflectance;  ///< Kd: diffuse reflectance, each channel in [0, 1)
   Rgb emission;     ///< Ke: emitted radiosity in W/m² (0 for non-emitters)
+  /// Receives, reflects (and, if an emitter, emits) on both sides: the loader gives each of its faces a
+  /// flipped twin (Polygon::twin). Set by the scene file's `two_sided` (docs/decisions.md).
+  bool twoSided = false;
   bool isEmitter() const { return emission.maxComponent() > 0; }
 };
 
@@ -26,6 +29,10 @@ struct Polygon {
   int material = -1;     ///< index into Scene::materials
   std::string object;    ///< OBJ object/group name ("" if none)
   int sourceLine = 0;    ///< 1-based line of the OBJ `f` statement this polygon came from
+  /// The other side of a two-sided surface: the same vertices in reverse order, the opposite normal, the
+  /// same material (-1 for one-sided faces). Twins are one surface to the ray caster, which reports the
+  /// side facing the ray; to the solver they are two polygons that do not see each other.
+  int twin = -1;
 };
 
 /// Pinhole camera description. `fovYDeg` is the full vertical field of view in degrees.

@@ -437,3 +437,28 @@ TEST(RayCaster, RaysCastCountsEveryRayGivenToEmbree) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+TEST(RayCaster, TwoSidedSurfaceIsHitOnTheSideFacingTheRay) {
+  // A square in z = 0 facing +z (polygon 0), its twin facing -z (polygon 2), and a square at z = 1 (1).
+  Scene scene;
+  addPolygon(scene, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
+  addPolygon(scene, {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}});
+  addPolygon(scene, {{0, 1, 0}, {1, 1, 0}, {1, 0, 0}, {0, 0, 0}});
+  scene.polygons[0].twin = 2;
+  scene.polygons[2].twin = 0;
+  RayCaster caster(scene);
+  EXPECT_EQ(caster.triangleCount(), 4);  // the twins are one surface
+  EXPECT_EQ(caster.closestHit({0.5, 0.5, 0.5}, {0, 0, -1}).polygon, 0);   // from above: the +z side
+  EXPECT_EQ(caster.closestHit({0.5, 0.5, -0.5}, {0, 0, 1}).polygon, 2);   // from below: the -z side
+  // Ignoring either side ignores the surface: a ray leaving it upwards finds the upper square.
+  EXPECT_EQ(caster.closestHit({0.5, 0.5, 0}, {0, 0, 1}, 0, INFINITY, 2).polygon, 1);
+  EXPECT_EQ(caster.closestHit({0.5, 0.5, 0}, {0, 0, -1}, 0, INFINITY, 0).polygon, -1);
+  EXPECT_FALSE(caster.occluded(Segment{{0.5, 0.5, 0}, {0.5, 0.5, 1}, 2, 1}));
+  EXPECT_TRUE(caster.occluded(Segment{{0.5, 0.5, -1}, {0.5, 0.5, 1}, -1, 1}));
+}
+
+}  // namespace
+}  // namespace penumbra
