@@ -12,10 +12,12 @@
 #include "cli/solver_setup.h"
 #include "core/error.h"
 #include "core/rng.h"
+#include "dm/discontinuity_mesh.h"
 #include "geometry/polygon.h"
 #include "radiosity/output.h"
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
+#include "render/photometric.h"
 #include "scene/scene.h"
 #include "visibility/exact_visibility.h"
 #include "visibility/ray_visibility.h"
@@ -111,10 +113,6 @@ std::vector<ProbePoint> gridPoints(const Scene& scene, const std::string& name, 
   return out;
 }
 
-/// Photometric weight of an RGB irradiance (Rec. 709 luminance coefficients): the scalar a lighting
-/// designer reads, in W/m² of "white".
-double luminanceWeighted(const Rgb& e) { return 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b; }
-
 }  // namespace
 
 Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
@@ -136,7 +134,10 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
   CLI::Option* grid = sub->add_option("--grid", opt->grid, "Object name (OBJ o/g) whose polygons carry a calculation grid");
   points->excludes(grid);
   sub->add_option("--spacing", opt->spacing, "Grid spacing (scene units)")->check(CLI::PositiveNumber)->needs(grid);
-  sub->add_option("--visibility", opt->visibility, "rays or exact")->check(CLI::IsMember({"rays", "exact"}))->capture_default_str();
+  sub->add_option("--visibility", opt->visibility,
+                  "rays, exact (the oracle) or bp (the same exact answers from the backprojections of the "
+                  "complete discontinuity mesh, built once)")
+      ->check(CLI::IsMember({"rays", "exact", "bp"}))->capture_default_str();
   sub->add_option("--rays", opt->samples, "Shadow rays per light with --visibility rays (a square)")->check(CLI::Range(1, 1 << 20))->capture_default_str();
   sub->add_option("--out", opt->out, "Write the CSV here instead of stdout");
   sub->add_flag("--solve", opt->solve, "Also solve the scene (QT, same visibility) and add the total irradiance");
@@ -151,9 +152,16 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
               if (p.polygon < 0) p.polygon = polygonUnder(scene, caster, p.x, p.n);
 
             const int side = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(opt->samples)))));
+            // Visibility of the sources: bp is the oracle's answer from the backprojections, as solve's
+            std::unique_ptr<ExactVisibility> oracle;
             std::unique_ptr<SourceVisibility> vis;
-            if (opt->visibility == "exact") vis = std::make_unique<ExactVisibility>(scene, caster);
-            else vis = std::make_unique<RayVisibility>(scene, caster, RayVisibilityOptions{side});
+            if (opt->visibility == "rays") {
+              vis = std::make_unique<RayVisibility>(scene, caster, RayVisibilityOptions{side});
+            } else {
+              oracle = std::make_unique<ExactVisibility>(scene, caster);
+              if (opt->visibility == "bp") vis = std::make_unique<DiscontinuityMesh>(scene, *oracle);
+            }
+            const SourceVisibility* sources = vis ? vis.get() : oracle.get();
 
             // Optional global solution: the interreflected irradiance at each point.
             std::unique_ptr<Mesh> mesh;
@@ -162,7 +170,7 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
             if (opt->solve) {
               SolverOptions so = solverOptionsFor(scene, {});
               so.seed = opt->seed;
-              if (opt->visibility == "exact") so.sources = vis.get();
+              if (opt->visibility != "rays") so.sources = sources;
               mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, so.minArea));
               solver = std::make_unique<Solver>(*mesh, caster, so);
               solver->run();
@@ -171,8 +179,8 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
 
             std::ostringstream csv;
             csv.precision(9);
-            csv << "x,y,z,nx,ny,nz,light,form_factor,visible_fraction,E_r,E_g,E_b";
-            if (opt->solve) csv << ",E_total_r,E_total_g,E_total_b";
+            csv << "x,y,z,nx,ny,nz,light,form_factor,visible_fraction,E_r,E_g,E_b,E_W_m2,E_lux";
+            if (opt->solve) csv << ",E_total_r,E_total_g,E_total_b,E_total_W_m2,E_total_lux";
             csv << '\n';
             std::vector<double> totals;
             for (size_t i = 0; i < pts.size(); ++i) {
@@ -180,7 +188,7 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
               std::vector<SourceSample> samples;
               Rgb direct;
               for (int light : scene.lights) {
-                samples.push_back(vis->evaluate(p.x, p.n, p.polygon, light, mixSeed(opt->seed, i, light)));
+                samples.push_back(sources->evaluate(p.x, p.n, p.polygon, light, mixSeed(opt->seed, i, light)));
                 direct += scene.materialOf(light).emission * samples.back().formFactor;
               }
               Rgb total = direct;
@@ -190,8 +198,10 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
                 const Rgb e = scene.materialOf(scene.lights[k]).emission * samples[k].formFactor;
                 csv << p.x.x << ',' << p.x.y << ',' << p.x.z << ',' << p.n.x << ',' << p.n.y << ',' << p.n.z << ','
                     << scene.lights[k] << ',' << samples[k].formFactor << ',' << samples[k].visibleFraction << ','
-                    << e.r << ',' << e.g << ',' << e.b;
-                if (opt->solve) csv << ',' << total.r << ',' << total.g << ',' << total.b;
+                    << e.r << ',' << e.g << ',' << e.b << ',' << luminanceWeighted(e) << ',' << illuminanceLux(e);
+                if (opt->solve)
+                  csv << ',' << total.r << ',' << total.g << ',' << total.b << ',' << luminanceWeighted(total) << ','
+                      << illuminanceLux(total);
                 csv << '\n';
               }
             }

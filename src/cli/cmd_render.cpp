@@ -9,6 +9,7 @@
 #include "raycast/ray_caster.h"
 #include "render/direct.h"
 #include "render/image.h"
+#include "render/photometric.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
@@ -20,6 +21,7 @@ Command addRenderCommand(CLI::App& app, const LoadOptions& load) {
     std::string out = "out/render";
     bool direct = false;
     int samples = 3;
+    bool luminance = false;
     int shadowSamples = 4;
     uint64_t seed = 1;
   };
@@ -27,6 +29,8 @@ Command addRenderCommand(CLI::App& app, const LoadOptions& load) {
   CLI::App* sub = app.add_subcommand("render", "Render images of a scene lit directly by its light sources");
   sub->add_option("scene", opt->scene, "Scene file (.json or .obj)")->required();
   sub->add_flag("--direct", opt->direct, "Direct illumination from the light sources by shadow rays")->required();
+  sub->add_flag("--luminance", opt->luminance,
+                "Also write luminance.png: the image as luminance (cd/m², 179 lm/W) in false colour with a legend");
   sub->add_option("--out", opt->out, "Output folder")->capture_default_str();
   sub->add_option("--samples", opt->samples, "Pixel samples per axis (N×N per pixel)")
       ->check(CLI::Range(1, 64))->capture_default_str();
@@ -47,6 +51,7 @@ Command addRenderCommand(CLI::App& app, const LoadOptions& load) {
               Image img = renderImage(scene, caster, cam, ro, radiance);
               writeExr(dir + "/" + cameraFile("image", k, cam.name, ".exr"), img);
               writePng(dir + "/" + cameraFile("image", k, cam.name, ".png"), img, scene.exposure);
+              if (opt->luminance) writeLuminancePng(dir + "/" + cameraFile("luminance", k, cam.name, ".png"), img);
             }
             std::fprintf(stderr, "penumbra: rendered %zu view(s) of %s in %.2f s into %s/\n", scene.cameras.size(),
                          scene.name.c_str(), t.seconds(), dir.c_str());

@@ -14,6 +14,7 @@
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
 #include "render/image.h"
+#include "render/photometric.h"
 #include "render/glb.h"
 #include "render/ply.h"
 #include "render/renderer.h"
@@ -33,6 +34,7 @@ struct Options {
   int quadrature = 4;
   uint64_t seed = 1;
   int samples = 3;
+  bool luminance = false;
   DmHierarchyOptions hierarchy;
   std::string directVertices = "all";
 };
@@ -77,6 +79,8 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--seed", opt->seed, "Random seed (same seed, same images and mesh)")->capture_default_str();
   sub->add_option("--samples", opt->samples, "Pixel samples per axis for the images")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--out", opt->out, "Output folder")->capture_default_str();
+  sub->add_flag("--luminance", opt->luminance,
+                "Also write luminance.png: the image as luminance (cd/m², 179 lm/W) in false colour with a legend");
   return {sub, [opt, &load]() {
             Scene scene = loadInput(opt->scene, load);
             SolverOptions so = solverOptionsFor(scene, opt->solver);
@@ -117,6 +121,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
               Image img = renderImage(scene, caster, cam, ro, solutionRadiance(solver, vertexValues));
               writeExr(dir + "/" + cameraFile("image", k, cam.name, ".exr"), img);
               writePng(dir + "/" + cameraFile("image", k, cam.name, ".png"), img, scene.exposure);
+              if (opt->luminance) writeLuminancePng(dir + "/" + cameraFile("luminance", k, cam.name, ".png"), img);
               writePng(dir + "/" + cameraFile("mesh", k, cam.name, ".png"),
                        meshImage(scene, caster, mesh, cam, img, scene.exposure), scene.exposure);
               if (opt->mesh == "dm")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `penumbra probe --visibility exact` on the occluder scene prints the oracle values to 6 digits:
+# `penumbra probe --visibility exact` (and bp) on the occluder scene prints the oracle values to 6 digits:
 # 0.165979 at the origin and 0.175585 at (0.6, 0.3, 0); the grid summary is printed; bad points files
 # name their line and exit 2.
 set -u
@@ -14,8 +14,18 @@ ff=$(echo "$out" | awk -F, 'NR>1 {printf "%.6f\n", $8}')
 expected=$(printf '0.165979\n0.175585')
 [ "$ff" = "$expected" ] || { echo "FAIL: form factors '$ff', expected '$expected'"; fail=1; }
 header=$(echo "$out" | head -1)
-[ "$header" = "x,y,z,nx,ny,nz,light,form_factor,visible_fraction,E_r,E_g,E_b" ] || { echo "FAIL: header $header"; fail=1; }
+[ "$header" = "x,y,z,nx,ny,nz,light,form_factor,visible_fraction,E_r,E_g,E_b,E_W_m2,E_lux" ] || { echo "FAIL: header $header"; fail=1; }
+# Photometric columns: E_W_m2 the luminance-weighted irradiance, E_lux = 179 lm/W × E_W_m2.
+echo "$out" | awk -F, 'NR>1 { w = 0.2126*$10 + 0.7152*$11 + 0.0722*$12; if ($13 - w > 1e-7*w || w - $13 > 1e-7*w || $14 - 179*$13 > 1e-6*$14 || 179*$13 - $14 > 1e-6*$14 || $14 <= 0) bad = 1 } END { exit bad }' \
+  || { echo "FAIL: E_W_m2/E_lux columns inconsistent: $out"; fail=1; }
+# --visibility bp: the same exact form factors from the backprojections of the discontinuity mesh.
+bp=$("$penumbra" probe "$src/scenes/occluder/occluder.json" --points "$work/points.csv" --visibility bp) || fail=1
+ffbp=$(echo "$bp" | awk -F, 'NR>1 {printf "%.6f\n", $8}')
+[ "$ffbp" = "$expected" ] || { echo "FAIL: bp form factors '$ffbp', expected '$expected'"; fail=1; }
 grid=$("$penumbra" probe "$src/scenes/occluder/occluder.json" --grid floor --spacing 0.5 --visibility exact) || fail=1
+gridbp=$("$penumbra" probe "$src/scenes/occluder/occluder.json" --grid floor --spacing 0.5 --visibility bp) || fail=1
+[ "$(echo "$grid" | grep '^average')" = "$(echo "$gridbp" | grep '^average')" ] \
+  || { echo "FAIL: bp grid average differs from exact: $(echo "$gridbp" | grep '^average')"; fail=1; }
 echo "$grid" | grep -q '^uniformity' || { echo "FAIL: no uniformity in grid summary: $grid"; fail=1; }
 # Illuminance in lux: the luminance-weighted average (W/m²) × 179 lm/W.
 avg=$(echo "$grid" | awk '/^average/ {print $2}')
@@ -27,5 +37,5 @@ printf 'x,y,z,nx,ny,nz\n0,0,0,0,0,1\n0,0,0,0,0\n' >"$work/bad.csv"
 rc=$?
 [ $rc -eq 2 ] || { echo "FAIL: bad points file exit code $rc"; fail=1; }
 grep -q "bad.csv:3: error" "$work/err" || { echo "FAIL: bad points message: $(cat "$work/err")"; fail=1; }
-[ $fail -eq 0 ] && echo "probe: 0.165979 and 0.175585 at the occluder points; grid summary; bad input line named"
+[ $fail -eq 0 ] && echo "probe: 0.165979 and 0.175585 at the occluder points (exact and bp); lux columns; grid summary; bad input line named"
 exit $fail
