@@ -11,6 +11,7 @@ packages=(
   libopenexr-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   assimp-testmodels
+  chromium-headless-shell
 )
 
 missing=()

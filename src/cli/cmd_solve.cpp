@@ -135,6 +135,17 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
 
             nlohmann::json stats = solverStatsJson(solver);
             stats["scene"] = scene.name;
+            // The views, for `penumbra view` (the browser viewer starts from the first camera)
+            stats["exposure"] = scene.exposure;
+            stats["cameras"] = nlohmann::json::array();
+            for (const CameraDesc& c : scene.cameras)
+              stats["cameras"].push_back({{"name", c.name},
+                                          {"position", {c.position.x, c.position.y, c.position.z}},
+                                          {"look_at", {c.lookAt.x, c.lookAt.y, c.lookAt.z}},
+                                          {"up", {c.up.x, c.up.y, c.up.z}},
+                                          {"fov_y_deg", c.fovYDeg},
+                                          {"width", c.width},
+                                          {"height", c.height}});
             stats["load_warnings"] = warningsJson(scene);
             stats["config"] = config.name();
             stats["mesh"] = opt->mesh;

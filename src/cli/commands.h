@@ -25,5 +25,6 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load);
 Command addStudyCommand(CLI::App& app, const LoadOptions& load);
 Command addDmCommand(CLI::App& app, const LoadOptions& load);
 Command addReferenceCommand(CLI::App& app, const LoadOptions& load);
+Command addViewCommand(CLI::App& app, const LoadOptions& load);
 
 }  // namespace penumbra::cli

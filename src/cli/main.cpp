@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
       penumbra::cli::addStudyCommand(app, load),
       penumbra::cli::addDmCommand(app, load),
       penumbra::cli::addReferenceCommand(app, load),
+      penumbra::cli::addViewCommand(app, load),
   };
   requireRepresentableNumbers(app);
 

@@ -32,7 +32,7 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
   const LeafBoundaries& lb = mesh.leafBoundaries();
 
   // Vertices the leaves use (numbered as in the PLY), their polygon's normal, and the fan triangles.
-  std::vector<int> remap(mesh.vertexCount(), -1), used;
+  std::vector<int> remap(mesh.vertexCount(), -1), used, polygonOf;
   std::vector<Vec3> normals;
   std::vector<uint32_t> indices;
   for (int e : mesh.leaves()) {
@@ -44,6 +44,7 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
         remap[v] = static_cast<int>(used.size());
         used.push_back(v);
         normals.push_back(n);
+        polygonOf.push_back(mesh.element(e).polygon);
       }
     for (size_t k = 1; k + 1 < ring.size(); ++k) {
       const std::vector<Vec3> tri{mesh.vertex(ring[0]), mesh.vertex(ring[k]), mesh.vertex(ring[k + 1])};
@@ -96,6 +97,16 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
   for (int v : used)
     for (int k = 0; k < 3; ++k) put<float>(bin, static_cast<float>(vertexValues[v][k]));
   accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}});
+  // Irradiance H = (B − Ke) / ρ per channel (B = Ke + ρ H), 0 where a channel reflects nothing
+  begin = bin.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Material& m = scene.materialOf(polygonOf[i]);
+    for (int k = 0; k < 3; ++k) {
+      const double rho = m.reflectance[k];
+      put<float>(bin, static_cast<float>(rho > 0 ? std::max(0.0, vertexValues[used[i]][k] - m.emission[k]) / rho : 0.0));
+    }
+  }
+  accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}});
   begin = bin.size();
   for (uint32_t i : indices) put<uint32_t>(bin, i);
   accessors.push_back({{"bufferView", view(begin, 34963)}, {"componentType", 5125}, {"count", indices.size()},
@@ -116,8 +127,8 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
       {"meshes",
        {{{"name", "leaves"},
          {"primitives",
-          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"COLOR_0", 2}, {"_COLOR_SRGB", 3}, {"_RADIOSITY", 4}}},
-            {"indices", 5},
+          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"COLOR_0", 2}, {"_COLOR_SRGB", 3}, {"_RADIOSITY", 4}, {"_IRRADIANCE", 5}}},
+            {"indices", 6},
             {"material", 0},
             {"mode", 4}}}}}}},
       {"buffers", {{{"byteLength", bin.size()}}}},

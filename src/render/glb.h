@@ -14,7 +14,9 @@ namespace penumbra {
 ///    encode it to sRGB, so it shows like image.png;
 ///  - _COLOR_SRGB (normalised unsigned byte VEC4, alpha 255): the same tone-mapped to 8-bit sRGB, the PLY's
 ///    red green blue;
-///  - _RADIOSITY (float): the interpolated vertex radiosity in W/m², unclamped.
+///  - _RADIOSITY (float): the interpolated vertex radiosity in W/m², unclamped;
+///  - _IRRADIANCE (float): the irradiance in W/m² the vertex receives, (B − Ke) / ρ per channel of its
+///    polygon's material (0 where ρ is 0), for illuminance pictures (the viewer's lux).
 /// Writes nothing partial: the bytes are assembled first.
 void writeSolutionGlb(const std::string& path, const Solver& solver, double exposure);
 

@@ -44,5 +44,18 @@ for c in "${cases[@]}"; do
     if [ -s "$work/stdout" ]; then echo "FAIL $input ($cmd): wrote to stdout"; fail=1; fi
   done
 done
+# view: a folder without solution.glb, or a three.js folder without the module: one line, exit 2, no viewer/
+mkdir -p "$work/empty_solve"
+for args in "$work/empty_solve" "$work/empty_solve --three $work/no_three"; do
+  [ "$args" = "$work/empty_solve" ] || : >"$work/empty_solve/solution.glb"
+  # shellcheck disable=SC2086
+  "$penumbra" view $args >"$work/stdout" 2>"$work/stderr"
+  rc=$?
+  lines=$(wc -l <"$work/stderr")
+  if [ $rc -ne 2 ] || [ "$lines" -ne 1 ] || ! grep -q ": error: " "$work/stderr"; then
+    echo "FAIL view $args: exit $rc, stderr: $(cat "$work/stderr")"; fail=1
+  fi
+  if [ -e "$work/empty_solve/viewer" ]; then echo "FAIL view $args: viewer/ was created"; fail=1; fi
+done
 [ $fail -eq 0 ] && echo "all bad inputs rejected with file:line, exit code 2, no output"
 exit $fail
