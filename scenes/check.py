@@ -500,12 +500,18 @@ def check_regeneration(problems):
         shutil.rmtree(tmp)
 
 
+# Scenes not made by generate.py: models written like a modelling tool's export, on purpose outside these
+# conventions (an outward-facing room, lights and materials from the scene file only); their own tests
+# check them (tests/cli/reading_room_scene.sh).
+REAL_WORLD_STYLE = {"reading_room"}
+
+
 def main():
     problems = []
     results = {}
     for d in sorted(os.listdir(HERE)):
         jp = os.path.join(HERE, d, d + ".json")
-        if not os.path.exists(jp):
+        if not os.path.exists(jp) or d in REAL_WORLD_STYLE:
             continue
         r = check_scene(jp, problems)
         results[d] = r

@@ -235,15 +235,15 @@ new GLTFLoader().load(cfg.glb, (gltf) => {
   scene.add(wire);
   geometry.computeBoundingBox();
   sceneSize = geometry.boundingBox.getSize(new THREE.Vector3()).length();
-  // Lux scale: three decades below the decade above the 99th percentile of the vertices
+  // Lux scale: three decades below the decade above the 90th percentile of the vertices
   const e = geometry.getAttribute('irradiance'), lux = [];
   for (let i = 0; i < e.count; ++i) {
     const v = cfg.efficacy * (0.2126 * e.getX(i) + 0.7152 * e.getY(i) + 0.0722 * e.getZ(i));
     if (v > 0) lux.push(v);
   }
   lux.sort((a, b) => a - b);
-  const p99 = lux.length ? lux[Math.min(lux.length - 1, Math.floor(0.99 * lux.length))] : 1;
-  uniforms.hi.value = Math.pow(10, Math.ceil(Math.log10(p99)));
+  const p90 = lux.length ? lux[Math.min(lux.length - 1, Math.floor(0.9 * lux.length))] : 1;
+  uniforms.hi.value = Math.pow(10, Math.ceil(Math.log10(p90)));
   uniforms.lo.value = uniforms.hi.value / 1000;
   drawLegend(uniforms.lo.value, uniforms.hi.value);
   if (cfg.cameras.length === 0) {

@@ -26,8 +26,8 @@ LogScale logScaleFor(const std::vector<double>& values) {
     if (v > 0 && std::isfinite(v)) positive.push_back(v);
   LogScale s;
   if (positive.empty()) return s;
-  // The decade above the 99th percentile, three decades down
-  const size_t k = std::min(positive.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(positive.size())));
+  // The decade above the 90th percentile, three decades down
+  const size_t k = std::min(positive.size() - 1, static_cast<size_t>(0.9 * static_cast<double>(positive.size())));
   std::nth_element(positive.begin(), positive.begin() + static_cast<std::ptrdiff_t>(k), positive.end());
   s.hi = std::pow(10.0, std::ceil(std::log10(positive[k])));
   s.lo = s.hi * 1e-3;

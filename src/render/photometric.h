@@ -23,7 +23,8 @@ double illuminanceLux(const Rgb& irradiance);
 double luminanceCdM2(const Rgb& radiance);
 
 /// A logarithmic false-colour scale over [lo, hi] (lo > 0): three decades below the decade above the
-/// 99th percentile of the positive values, so that a few very bright pixels (the lights) saturate instead
+/// 90th percentile of the positive values, so that the brightest pixels (the lights, a few per cent of a
+/// room's picture: reading_room's panel moved a 99th-percentile scale up two decades) saturate instead
 /// of compressing the rest.
 struct LogScale {
   double lo = 1e-3;

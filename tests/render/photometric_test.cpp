@@ -19,10 +19,10 @@ TEST(Photometric, WhiteAt179LumensPerWatt) {
   EXPECT_NEAR(illuminanceLux(Rgb(0, 1, 0)), 0.7152 * 179, 1e-12);
 }
 
-TEST(Photometric, LogScaleSpansThreeDecadesBelowThe99thPercentile) {
+TEST(Photometric, LogScaleSpansThreeDecadesBelowThe90thPercentile) {
   std::vector<double> v;
   for (int i = 1; i <= 1000; ++i) v.push_back(i);
-  v.push_back(1e9);  // one light-source pixel does not set the scale
+  for (int i = 0; i < 50; ++i) v.push_back(1e9);  // 5 % light-source pixels do not set the scale
   const LogScale s = logScaleFor(v);
   EXPECT_DOUBLE_EQ(s.hi, 1000);
   EXPECT_DOUBLE_EQ(s.lo, 1);
