@@ -17,7 +17,7 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail=0
-for scene in cornell_box/cornell_box.json occluder/occluder.json; do
+for scene in cornell_box/cornell_box.json occluder/occluder.json reading_room/reading_room.json; do
   "$penumbra" solve "$src/scenes/$scene" --max-iterations 2 --samples 1 --out "$work/s" >/dev/null 2>&1 ||
     { echo "FAIL solve $scene"; fail=1; continue; }
   node - "$validator" "$work/s/solution.glb" >"$work/report.json" <<'JS'
