@@ -1,11 +1,13 @@
-// penumbra view DIR: a browser viewer of a solve's output folder, DIR/viewer/index.html with three.js
-// (from npm, copied beside it: no network needed) opening DIR/solution.glb from the scene's cameras.
+// penumbra view DIR: a browser viewer of a solve's output folder, DIR/viewer/index.html: one page with
+// three.js (from npm) and DIR/solution.glb embedded, opening from the scene's cameras, no server needed.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "cli/commands.h"
 #include "cli/output_dir.h"
@@ -19,15 +21,26 @@ namespace fs = std::filesystem;
 namespace penumbra::cli {
 namespace {
 
-/// The files of the three.js npm package the page imports, relative to the package folder.
-constexpr const char* kThreeFiles[] = {
-    "build/three.module.js",           "build/three.core.js",          "examples/jsm/loaders/GLTFLoader.js",
-    "examples/jsm/utils/BufferGeometryUtils.js", "examples/jsm/utils/SkeletonUtils.js",
-    "examples/jsm/controls/OrbitControls.js",     "LICENSE",
+/// The files of the three.js npm package the page embeds (relative to the package folder), by page id.
+constexpr std::pair<const char*, const char*> kThreeFiles[] = {
+    {"three-core", "build/three.core.js"},
+    {"three-module", "build/three.module.js"},
+    {"gltf-loader", "examples/jsm/loaders/GLTFLoader.js"},
+    {"buffer-geometry-utils", "examples/jsm/utils/BufferGeometryUtils.js"},
+    {"skeleton-utils", "examples/jsm/utils/SkeletonUtils.js"},
+    {"orbit-controls", "examples/jsm/controls/OrbitControls.js"},
 };
 
+std::string readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, "cannot read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 /// The cameras and exposure solve recorded in stats.json (none when the file is older than `view`).
-nlohmann::json viewsFrom(const fs::path& statsPath, double& exposure) {
+nlohmann::json viewsFrom(const fs::path& statsPath, double& exposure, std::string& name) {
   nlohmann::json cameras = nlohmann::json::array();
   exposure = 0;
   std::ifstream in(statsPath);
@@ -40,6 +53,7 @@ nlohmann::json viewsFrom(const fs::path& statsPath, double& exposure) {
   }
   if (stats.contains("exposure") && stats["exposure"].is_number()) exposure = stats["exposure"].get<double>();
   if (stats.contains("cameras") && stats["cameras"].is_array()) cameras = stats["cameras"];
+  if (stats.contains("scene") && stats["scene"].is_string()) name = stats["scene"].get<std::string>();
   return cameras;
 }
 
@@ -60,37 +74,36 @@ Command addViewCommand(CLI::App& app, const LoadOptions&) {
             if (!fs::is_regular_file(glb))
               throw InputError(glb.string(), 0, "no solution here (penumbra solve SCENE --out DIR writes it)");
             const fs::path three(opt->three);
-            for (const char* f : kThreeFiles)
+            for (const auto& [id, f] : kThreeFiles)
               if (!fs::is_regular_file(three / f))
                 throw InputError((three / f).string(), 0,
                                  "three.js not found (scripts/install-npm-tools.sh installs it into build/npm; "
                                  "or give --three node_modules/three)");
+            // The scene's name, exposure and cameras from stats.json (else the folder's name, a framing view)
             double exposure = 0;
-            nlohmann::json cameras = viewsFrom(dir / "stats.json", exposure);
             std::string name = dir.filename().string();
             if (name.empty()) name = dir.parent_path().filename().string();
+            nlohmann::json cameras = viewsFrom(dir / "stats.json", exposure, name);
             nlohmann::json cfg = {{"name", name},          {"exposure", exposure},
-                                  {"efficacy", kDefaultLuminousEfficacy}, {"cameras", cameras},
-                                  {"glb", "../solution.glb"}};
+                                  {"efficacy", kDefaultLuminousEfficacy}, {"cameras", cameras}};
             // JSON inside a script element: no "</" may end it early
             std::string json = cfg.dump();
             for (size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 2)) json.replace(at, 2, "<\\/");
 
-            // The page and three.js beside it
+            // One page with three.js and the solution in it, three.js's licence beside it
+            std::vector<EmbeddedFile> files;
+            for (const auto& [id, f] : kThreeFiles) files.push_back({id, readBytes(three / f)});
+            files.push_back({"solution-glb", readBytes(glb)});
+            const std::string page = viewerPage(json, files);
+            const std::string licence = fs::is_regular_file(three / "LICENSE") ? readBytes(three / "LICENSE") : "";
             const fs::path out = dir / "viewer";
             prepareOutputDir(out.string());
-            for (const char* f : kThreeFiles) {
-              std::error_code ec;
-              fs::create_directories((out / "three" / f).parent_path(), ec);
-              fs::copy_file(three / f, out / "three" / f, fs::copy_options::overwrite_existing, ec);
-              if (ec) throw InputError((out / "three" / f).string(), 0, "cannot write: " + ec.message());
-            }
-            writeTextFile((out / "index.html").string(), viewerPage(json));
+            writeTextFile((out / "index.html").string(), page);
+            if (!licence.empty()) writeTextFile((out / "three.js-LICENSE").string(), licence);
             std::fprintf(stderr,
-                         "penumbra: viewer in %s/index.html. Browsers do not run module scripts from file:// pages, so "
-                         "serve the folder: python3 -m http.server --directory %s 8000, then open "
-                         "http://localhost:8000/viewer/ (or: chromium --allow-file-access-from-files %s/index.html)\n",
-                         out.string().c_str(), dir.string().c_str(), out.string().c_str());
+                         "penumbra: viewer in %s/index.html (%.1f MB, three.js and the solution inside): open it in a "
+                         "browser, e.g. xdg-open %s/index.html; no server or network needed\n",
+                         out.string().c_str(), static_cast<double>(page.size()) / 1e6, out.string().c_str());
             return 0;
           }};
 }

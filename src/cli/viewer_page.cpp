@@ -1,5 +1,7 @@
 #include "cli/viewer_page.h"
 
+#include <utility>
+
 namespace penumbra::cli {
 namespace {
 
@@ -23,9 +25,6 @@ constexpr const char* kPage = R"HTML(<!doctype html>
   #help { color: #bbb; max-width: 260px; }
   body.bare #ui, body.bare #legend { display: none; }
 </style>
-<script type="importmap">
-{ "imports": { "three": "./three/build/three.module.js", "three/addons/": "./three/examples/jsm/" } }
-</script>
 </head>
 <body>
 <div id="ui">
@@ -44,10 +43,29 @@ constexpr const char* kPage = R"HTML(<!doctype html>
   <div class="row"><canvas id="legendBar" width="18" height="220"></canvas><div id="legendLabels"></div></div>
 </div>
 <script>window.PENUMBRA = @CONFIG@;</script>
+@DATA@
 <script type="module">
-import * as THREE from 'three';
-import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+// three.js and the solution are embedded (base64) so that the page runs from file:// without a server:
+// each module becomes a blob URL, its imports rewritten to the blob URLs of the modules it names.
+const bytes = (id) => Uint8Array.from(atob(document.getElementById(id).textContent.trim()), (c) => c.charCodeAt(0));
+const source = (id) => new TextDecoder().decode(bytes(id));
+const blob = (text) => URL.createObjectURL(new Blob([text], { type: 'text/javascript' }));
+const swap = (text, names) => {
+  for (const [from, to] of Object.entries(names))
+    text = text.split(`'${from}'`).join(`'${to}'`).split(`"${from}"`).join(`"${to}"`);
+  return text;
+};
+const coreUrl = blob(source('three-core'));
+const threeUrl = blob(swap(source('three-module'), { './three.core.js': coreUrl }));
+const gltfUrl = blob(swap(source('gltf-loader'), {
+  three: threeUrl,
+  '../utils/BufferGeometryUtils.js': blob(swap(source('buffer-geometry-utils'), { three: threeUrl })),
+  '../utils/SkeletonUtils.js': blob(swap(source('skeleton-utils'), { three: threeUrl })),
+}));
+const orbitUrl = blob(swap(source('orbit-controls'), { three: threeUrl }));
+const THREE = await import(threeUrl);
+const { GLTFLoader } = await import(gltfUrl);
+const { OrbitControls } = await import(orbitUrl);
 
 const cfg = window.PENUMBRA;
 const params = new URLSearchParams(location.search);
@@ -222,7 +240,7 @@ function drawLegend(lo, hi) {
   }
 }
 
-new GLTFLoader().load(cfg.glb, (gltf) => {
+new GLTFLoader().parse(bytes('solution-glb').buffer, '', (gltf) => {
   let mesh = null;
   gltf.scene.traverse((o) => { if (o.isMesh && !mesh) mesh = o; });
   if (!mesh) { status.textContent = 'the file holds no mesh'; return; }
@@ -259,7 +277,7 @@ new GLTFLoader().load(cfg.glb, (gltf) => {
   status.textContent = `${geometry.index.count / 3} triangles; illuminance scale ${uniforms.lo.value}–${uniforms.hi.value} lux`;
   renderer.render(scene, camera);
   document.body.dataset.ready = '1';
-}, undefined, (err) => { status.textContent = 'cannot load ' + cfg.glb + ': ' + err; });
+}, (err) => { status.textContent = 'cannot read the solution: ' + err; });
 
 window.addEventListener('resize', () => {
   camera.aspect = window.innerWidth / window.innerHeight;
@@ -279,10 +297,31 @@ renderer.setAnimationLoop((now) => {
 
 }  // namespace
 
-std::string viewerPage(const std::string& configJson) {
+std::string base64(const std::string& bytes) {
+  static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const uint32_t a = static_cast<unsigned char>(bytes[i]);
+    const uint32_t b = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0;
+    const uint32_t c = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0;
+    const uint32_t v = (a << 16) | (b << 8) | c;
+    out += kDigits[(v >> 18) & 63];
+    out += kDigits[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
+  }
+  return out;
+}
+
+std::string viewerPage(const std::string& configJson, const std::vector<EmbeddedFile>& files) {
+  std::string data;
+  for (const EmbeddedFile& f : files)
+    data += "<script type=\"text/plain\" id=\"" + f.id + "\">" + base64(f.bytes) + "</script>\n";
   std::string page = kPage;
-  const std::string marker = "@CONFIG@";
-  page.replace(page.find(marker), marker.size(), configJson);
+  for (const auto& [marker, text] : {std::pair<std::string, const std::string*>{"@CONFIG@", &configJson},
+                                     std::pair<std::string, const std::string*>{"@DATA@", &data}})
+    page.replace(page.find(marker), marker.size(), *text);
   return page;
 }
 

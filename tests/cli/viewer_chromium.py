@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
-"""`penumbra view` in headless Chromium: solve the Cornell box, write the viewer, take a screenshot of
-index.html from the scene's camera (?ui=0 hides the controls) and compare it with solve's image.png:
+"""`penumbra view` in headless Chromium: solve the Cornell box, write the viewer, open index.html from its
+file:// URL as a user would (no server, no flag allowing file access: three.js and the solution are in
+the page), take a screenshot from the scene's camera (?ui=0 hides the controls) and compare it with
+solve's image.png:
 
 - brightness: the ratio of the mean linear luminance of the two pictures, within 5 %;
 - framing: the edges of the two pictures (8-bit luma gradient above 24) coincide: at least 85 % of each
   picture's edge pixels have an edge of the other within 2 pixels (measured: 99.7 % as it is; the same
   screenshot shifted by 3 pixels 74 %, by 10 pixels 49 %, zoomed by 5 % 18 %).
 
-Skips (exit 77) when Chromium is absent (scripts/install-deps.sh installs chromium-headless-shell) or
-three.js is not in build/npm (scripts/install-npm-tools.sh)."""
+Skips (exit 77) only when Chromium is absent (scripts/install-deps.sh installs chromium-headless-shell);
+three.js must be in build/npm (scripts/install-npm-tools.sh, which make test runs)."""
 import os
 import shutil
 import struct
@@ -94,22 +96,21 @@ def main():
         print('SKIP: Chromium not found (scripts/install-deps.sh installs chromium-headless-shell)')
         return 77
     if not os.path.isfile(os.path.join(src, 'build/npm/node_modules/three/build/three.module.js')):
-        print('SKIP: three.js not in build/npm (scripts/install-npm-tools.sh installs it)')
-        return 77
+        print('FAIL: three.js is not in build/npm: run scripts/install-npm-tools.sh (make test does)')
+        return 1
     work = tempfile.mkdtemp(prefix='penumbra_viewer_')
     try:
         out = os.path.join(work, 'cornell')
         subprocess.run([penumbra, 'solve', os.path.join(src, 'scenes/cornell_box/cornell_box.json'), '--out', out],
                        check=True, stderr=subprocess.DEVNULL)
         subprocess.run([penumbra, 'view', out], check=True, stderr=subprocess.DEVNULL)
-        for f in ('viewer/index.html', 'viewer/three/build/three.module.js', 'viewer/three/build/three.core.js'):
-            assert os.path.isfile(os.path.join(out, f)), f + ' missing'
+        assert sorted(os.listdir(os.path.join(out, 'viewer'))) == ['index.html', 'three.js-LICENSE']
         html = open(os.path.join(out, 'viewer/index.html')).read()
-        assert 'http://' not in html.replace('http://localhost', '') and 'https://' not in html, 'the page names a URL'
+        assert 'http://' not in html and 'https://' not in html and 'src=' not in html, 'the page loads something'
         w, h, ref = read_png(os.path.join(out, 'image.png'))
         shot = os.path.join(work, 'shot.png')
         t = time.time()
-        subprocess.run([chromium, '--headless', '--no-sandbox', '--allow-file-access-from-files', '--use-angle=swiftshader',
+        subprocess.run([chromium, '--headless', '--no-sandbox', '--use-angle=swiftshader',
                         '--enable-unsafe-swiftshader', '--hide-scrollbars', f'--window-size={w},{h}',
                         '--virtual-time-budget=15000', f'--screenshot={shot}',
                         'file://' + os.path.join(out, 'viewer/index.html') + '?ui=0'],
