@@ -181,24 +181,29 @@ mode.addEventListener('change', () => {
 });
 window.addEventListener('keydown', (e) => keys.add(e.key.toLowerCase()));
 window.addEventListener('keyup', (e) => keys.delete(e.key.toLowerCase()));
-function walk(dt) {
-  if (mode.value !== 'walk' || keys.size === 0) return;
+/// The direction the pressed keys ask for: forward on the plane normal to the camera's up, right, up.
+function walkDirection(pressed) {
   const up = camera.up.clone().normalize();
   const forward = new THREE.Vector3().subVectors(controls.target, camera.position);
   forward.addScaledVector(up, -forward.dot(up)).normalize();
   const right = new THREE.Vector3().crossVectors(forward, up).normalize();
   const step = new THREE.Vector3();
-  if (keys.has('w') || keys.has('arrowup')) step.add(forward);
-  if (keys.has('s') || keys.has('arrowdown')) step.sub(forward);
-  if (keys.has('d') || keys.has('arrowright')) step.add(right);
-  if (keys.has('a') || keys.has('arrowleft')) step.sub(right);
-  if (keys.has('e')) step.add(up);
-  if (keys.has('q')) step.sub(up);
-  if (step.lengthSq() === 0) return;
-  step.normalize().multiplyScalar(0.25 * sceneSize * dt);
+  if (pressed.has('w') || pressed.has('arrowup')) step.add(forward);
+  if (pressed.has('s') || pressed.has('arrowdown')) step.sub(forward);
+  if (pressed.has('d') || pressed.has('arrowright')) step.add(right);
+  if (pressed.has('a') || pressed.has('arrowleft')) step.sub(right);
+  if (pressed.has('e')) step.add(up);
+  if (pressed.has('q')) step.sub(up);
+  return step.lengthSq() > 0 ? step.normalize() : step;
+}
+function move(step) {
   camera.position.add(step);
   controls.target.add(step);
   controls.update();
+}
+function walk(dt) {
+  if (mode.value !== 'walk' || keys.size === 0) return;
+  move(walkDirection(keys).multiplyScalar(0.25 * sceneSize * dt));  // a quarter of the scene per second
 }
 
 // Exposure, wireframe, display
@@ -218,6 +223,7 @@ function setDisplay() {
 }
 display.addEventListener('change', setDisplay);
 if (params.get('display') === 'lux') display.value = 'lux';
+if (params.get('wireframe') === '1') document.getElementById('wireframe').checked = true;
 
 // The legend of the lux scale: a decade per label
 function drawLegend(lo, hi) {
@@ -273,6 +279,12 @@ new GLTFLoader().parse(bytes('solution-glb').buffer, '', (gltf) => {
   cameraSelect.value = Math.min(cfg.cameras.length - 1, Number(params.get('camera') || 0));
   cameraSelect.addEventListener('change', () => useCamera(Number(cameraSelect.value)));
   useCamera(Number(cameraSelect.value));
+  // ?walk=D: start in walk mode, D scene units forward of the camera (as holding W would go)
+  if (params.get('walk')) {
+    mode.value = 'walk';
+    toWalk();
+    move(walkDirection(new Set(['w'])).multiplyScalar(Number(params.get('walk'))));
+  }
   setDisplay();
   status.textContent = `${geometry.index.count / 3} triangles; illuminance scale ${uniforms.lo.value}–${uniforms.hi.value} lux`;
   renderer.render(scene, camera);
