@@ -91,6 +91,10 @@ document.body.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
 const camera = new THREE.PerspectiveCamera(45, window.innerWidth / window.innerHeight, 1e-3, 1e4);
 const controls = new OrbitControls(camera, renderer.domElement);
+// Frames are drawn when something changed (the camera, a control, the window), not continuously
+let dirty = true;
+const redraw = () => { dirty = true; };
+controls.addEventListener('change', redraw);
 
 const uniforms = {
   scale: { value: Math.pow(2, cfg.exposure) },
@@ -200,6 +204,7 @@ function move(step) {
   camera.position.add(step);
   controls.target.add(step);
   controls.update();
+  redraw();
 }
 function walk(dt) {
   if (mode.value !== 'walk' || keys.size === 0) return;
@@ -213,13 +218,15 @@ exposure.value = cfg.exposure;
 exposureValue.textContent = Number(cfg.exposure).toFixed(1);
 exposure.addEventListener('input', () => {
   uniforms.scale.value = Math.pow(2, Number(exposure.value));
+  redraw();
   exposureValue.textContent = Number(exposure.value).toFixed(1);
 });
-document.getElementById('wireframe').addEventListener('change', (e) => { if (wire) wire.visible = e.target.checked; });
+document.getElementById('wireframe').addEventListener('change', (e) => { if (wire) wire.visible = e.target.checked; redraw(); });
 const display = document.getElementById('display');
 function setDisplay() {
   uniforms.mode.value = display.value === 'lux' ? 1 : 0;
   document.getElementById('legend').hidden = display.value !== 'lux';
+  redraw();
 }
 display.addEventListener('change', setDisplay);
 if (params.get('display') === 'lux') display.value = 'lux';
@@ -287,7 +294,7 @@ new GLTFLoader().parse(bytes('solution-glb').buffer, '', (gltf) => {
   }
   setDisplay();
   status.textContent = `${geometry.index.count / 3} triangles; illuminance scale ${uniforms.lo.value}–${uniforms.hi.value} lux`;
-  renderer.render(scene, camera);
+  redraw();
   document.body.dataset.ready = '1';
 }, (err) => { status.textContent = 'cannot read the solution: ' + err; });
 
@@ -295,11 +302,14 @@ window.addEventListener('resize', () => {
   camera.aspect = window.innerWidth / window.innerHeight;
   camera.updateProjectionMatrix();
   renderer.setSize(window.innerWidth, window.innerHeight);
+  redraw();
 });
 let last = performance.now();
 renderer.setAnimationLoop((now) => {
   walk(Math.min(0.1, (now - last) / 1000));
   last = now;
+  if (!dirty) return;
+  dirty = false;
   renderer.render(scene, camera);
 });
 </script>

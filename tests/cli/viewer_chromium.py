@@ -6,15 +6,16 @@ solve's image.png:
 
 - brightness: the ratio of the mean linear luminance of the two pictures, within 5 %;
 - framing: the edges of the two pictures (8-bit luma gradient above 24) coincide: at least 85 % of each
-  picture's edge pixels have an edge of the other within 2 pixels (measured: 97.9 % and 100 % against
-  the 1-sample image.png; the same screenshot shifted by 3 pixels 74 %, by 10 pixels 49 %, zoomed by 5 %
-  18 %). Mean luminance ratio measured 0.9985.
+  picture's edge pixels have an edge of the other within 2 pixels (measured at 256 x 256: 98.0 % and
+  100 %; at 512 x 512 the same screenshot shifted by 3 pixels gave 74 %, by 10 pixels 49 %, zoomed by 5 %
+  18 %). Mean luminance ratio measured 0.995.
 
 Walk: the screenshot after walking 0.3 m forward (?walk=0.3) against image.png of a solve of the same
-scene from the camera moved 0.3 m forward, by the same measures.
+scene from the camera moved 0.3 m forward, by the same measures (measured: 0.999, 98.7 %, 99.9 %).
 
 Skips (exit 77) only when Chromium is absent (scripts/install-deps.sh installs chromium-headless-shell);
 three.js must be in build/npm (scripts/install-npm-tools.sh, which make test runs)."""
+import json
 import os
 import shutil
 import struct
@@ -104,35 +105,42 @@ def main():
         return 1
     work = tempfile.mkdtemp(prefix='penumbra_viewer_')
     try:
+        # The Cornell box at 256 x 256, and the same seen 0.3 m further forward (its camera looks along +z,
+        # horizontally), solved side by side
+        base = json.load(open(os.path.join(src, 'scenes/cornell_box/cornell_box.json')))
+        base['obj'] = os.path.join(src, 'scenes/cornell_box', base['obj'])
+        base['cameras'][0].update(width=256, height=256)
+        walked = json.loads(json.dumps(base))
+        for key in ('position', 'look_at'):
+            walked['cameras'][0][key][2] += 0.3
+        solves = []
+        for name, scene in (('cornell', base), ('walked', walked)):
+            open(os.path.join(work, name + '.json'), 'w').write(json.dumps(scene))
+            solves.append(subprocess.Popen([penumbra, 'solve', os.path.join(work, name + '.json'), '--samples', '1',
+                                            '--out', os.path.join(work, name)], stderr=subprocess.DEVNULL))
+        assert all(p.wait() == 0 for p in solves), 'solve failed'
         out = os.path.join(work, 'cornell')
-        subprocess.run([penumbra, 'solve', os.path.join(src, 'scenes/cornell_box/cornell_box.json'), '--samples', '1', '--out', out],
-                       check=True, stderr=subprocess.DEVNULL)
         subprocess.run([penumbra, 'view', out], check=True, stderr=subprocess.DEVNULL)
         assert sorted(os.listdir(os.path.join(out, 'viewer'))) == ['index.html', 'three.js-LICENSE']
         html = open(os.path.join(out, 'viewer/index.html')).read()
         assert 'http://' not in html and 'https://' not in html and 'src=' not in html, 'the page loads something'
-        # The same scene seen 0.3 m further forward (the Cornell camera looks along +z, horizontally)
-        import json
-        scene = json.load(open(os.path.join(src, 'scenes/cornell_box/cornell_box.json')))
-        scene['obj'] = os.path.join(src, 'scenes/cornell_box', scene['obj'])
-        for key in ('position', 'look_at'):
-            scene['cameras'][0][key][2] += 0.3
-        open(os.path.join(work, 'walked.json'), 'w').write(json.dumps(scene))
-        walked = os.path.join(work, 'walked')
-        subprocess.run([penumbra, 'solve', os.path.join(work, 'walked.json'), '--samples', '1', '--out', walked], check=True,
-                       stderr=subprocess.DEVNULL)
+        # Both screenshots at once, from the file:// URL
+        cases = (('camera', '?ui=0', os.path.join(out, 'image.png')),
+                 ('walk 0.3 m', '?ui=0&walk=0.3', os.path.join(work, 'walked', 'image.png')))
+        t = time.time()
+        shots = []
+        for k, (what, query, image) in enumerate(cases):
+            shot = os.path.join(work, f'shot{k}.png')
+            shots.append((shot, subprocess.Popen(
+                [chromium, '--headless', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+                 '--hide-scrollbars', '--window-size=256,256', '--virtual-time-budget=15000', f'--screenshot={shot}',
+                 'file://' + os.path.join(out, 'viewer/index.html') + query],
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)))
+        assert all(p.wait(timeout=60) == 0 for _, p in shots), 'chromium failed'
+        seconds = time.time() - t
         ok = True
-        for what, query, image in (('camera', '?ui=0', os.path.join(out, 'image.png')),
-                                   ('walk 0.3 m', '?ui=0&walk=0.3', os.path.join(walked, 'image.png'))):
+        for (what, query, image), (shot, _) in zip(cases, shots):
             w, h, ref = read_png(image)
-            shot = os.path.join(work, 'shot.png')
-            t = time.time()
-            subprocess.run([chromium, '--headless', '--no-sandbox', '--use-angle=swiftshader',
-                            '--enable-unsafe-swiftshader', '--hide-scrollbars', f'--window-size={w},{h}',
-                            '--virtual-time-budget=15000', f'--screenshot={shot}',
-                            'file://' + os.path.join(out, 'viewer/index.html') + query],
-                           check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=60)
-            seconds = time.time() - t
             sw, sh, got = read_png(shot)
             assert (sw, sh) == (w, h), f'screenshot {sw}x{sh}, image {w}x{h}'
             ratio = mean_luminance(got) / mean_luminance(ref)
@@ -140,12 +148,13 @@ def main():
             ref_in_got, got_in_ref = covered(e_ref, e_got), covered(e_got, e_ref)
             print(f'viewer ({what}) against image.png: mean luminance ratio {ratio:.4f}, edges of image.png found in '
                   f'the screenshot {100 * ref_in_got:.1f} %, of the screenshot in image.png {100 * got_in_ref:.1f} % '
-                  f'({len(e_ref)} / {len(e_got)} edge pixels); Chromium {seconds:.1f} s')
+                  f'({len(e_ref)} / {len(e_got)} edge pixels)')
             if not (abs(ratio - 1) <= 0.05 and ref_in_got >= 0.85 and got_in_ref >= 0.85):
-                kept = os.path.join(tempfile.gettempdir(), 'penumbra_viewer_failed_shot.png')
+                kept = os.path.join(tempfile.gettempdir(), f'penumbra_viewer_failed_{what[:4]}.png')
                 shutil.copy(shot, kept)
                 print(f'FAIL: the screenshot ({what}) does not match image.png (kept as {kept})')
                 ok = False
+        print(f'Chromium: {seconds:.1f} s for both screenshots')
         return 0 if ok else 1
     finally:
         shutil.rmtree(work, ignore_errors=True)
