@@ -22,8 +22,11 @@ Command addInfoCommand(CLI::App& app, const LoadOptions& load) {
     Bounds3 b = scene.bounds();
     double lightArea = 0;
     for (int l : scene.lights) lightArea += scene.polygons[l].area;
-    size_t twinned = 0;  // polygons that are the added back side of a two-sided face
-    for (size_t i = 0; i < scene.polygons.size(); ++i) twinned += scene.polygons[i].twin >= 0 && scene.polygons[i].twin < static_cast<int>(i);
+    size_t twinned = 0;  // polygons that are the added back side (twin) of a two-sided face
+    for (size_t i = 0; i < scene.polygons.size(); ++i) {
+      const int twin = scene.polygons[i].twin;
+      twinned += twin >= 0 && twin < static_cast<int>(i) ? 1 : 0;
+    }
     if (opt->json) {
       nlohmann::json j;
       j["scene"] = scene.name;

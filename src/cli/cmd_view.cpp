@@ -65,7 +65,8 @@ Command addViewCommand(CLI::App& app, const LoadOptions&) {
     std::string three = PENUMBRA_THREE_DIR;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand("view", "Write DIR/viewer/index.html: the solution in a browser (three.js, offline)");
+  CLI::App* sub =
+      app.add_subcommand("view", "Write DIR/viewer/index.html: the solution in a browser (three.js inside, offline)");
   sub->add_option("dir", opt->dir, "Output folder of penumbra solve (holds solution.glb)")->required();
   sub->add_option("--three", opt->three, "The three.js npm package folder (node_modules/three)")->capture_default_str();
   return {sub, [opt]() {
@@ -88,7 +89,8 @@ Command addViewCommand(CLI::App& app, const LoadOptions&) {
                                   {"efficacy", kDefaultLuminousEfficacy}, {"cameras", cameras}};
             // JSON inside a script element: no "</" may end it early
             std::string json = cfg.dump();
-            for (size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 2)) json.replace(at, 2, "<\\/");
+            for (size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 2))
+              json.replace(at, 2, "<\\/");
 
             // One page with three.js and the solution in it, three.js's licence beside it
             std::vector<EmbeddedFile> files;
