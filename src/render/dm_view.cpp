@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "render/cairo_png.h"
 #include "render/camera.h"
 #include "render/tonemap.h"
 
@@ -69,16 +70,7 @@ void writeDmOverlay(const std::string& path, const Scene& scene, const RayCaster
     }
   }
   cairo_destroy(cr);
-  const std::string tmp = path + ".tmp";
-  const cairo_status_t status = cairo_surface_write_to_png(surface, tmp.c_str());
-  cairo_surface_destroy(surface);
-  std::error_code ec;
-  if (status != CAIRO_STATUS_SUCCESS) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path, 0, "cannot write image");
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path, 0, "cannot write image");
+  writeCairoPng(surface, path);
 }
 
 }  // namespace penumbra

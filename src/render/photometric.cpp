@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "render/cairo_png.h"
 #include "scene/scene.h"
 
 namespace penumbra {
@@ -96,17 +97,7 @@ void writeFalseColourPng(const std::string& path, int width, int height, const s
   cairo_move_to(cr, barX - 4, 15);
   cairo_show_text(cr, unit.c_str());
   cairo_destroy(cr);
-  // Write beside the target, then rename into place
-  const std::string tmp = path + ".tmp";
-  const cairo_status_t status = cairo_surface_write_to_png(surface, tmp.c_str());
-  cairo_surface_destroy(surface);
-  std::error_code ec;
-  if (status != CAIRO_STATUS_SUCCESS) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path, 0, "cannot write image");
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path, 0, "cannot write image: " + ec.message());
+  writeCairoPng(surface, path);
 }
 
 void writeLuminancePng(const std::string& path, const Image& radiance) {
