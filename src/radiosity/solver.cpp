@@ -187,7 +187,30 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
   Link link;
   link.receiver = receiver;
   link.source = source;
-  const double gUnocc = 0.5 * (eLo.area * unoccLo + eHi.area * unoccHi) / n;
+  // Each side's term is an unbiased estimate of G; they are combined with weights ∝ 1/A² (the
+  // variance of A·mean F grows with the element's area: a small element next to a large one has its
+  // peak of F(y → small) in a sliver of the large one), which keeps G symmetric in the pair.
+  const double wLo = eHi.area * eHi.area / (eLo.area * eLo.area + eHi.area * eHi.area), wHi = 1 - wLo;
+  double gUnocc = (wLo * eLo.area * unoccLo + wHi * eHi.area * unoccHi) / n;
+  // Near pairs (centroids closer than about their size, e.g. elements meeting at a concave corner):
+  // F(x → q) varies fast over p there (logarithmically at a shared edge), and the N points err by
+  // several per cent on one link; links to light sources carry the most power. The unoccluded part
+  // costs no ray, so these take nearPoints² more points of each element (a jittered grid), and the
+  // rays give only the visible fraction.
+  const int side = m_options.nearPoints;
+  double scale = 1;  // accurate / N-point unoccluded estimate
+  const bool near = lengthSquared(eLo.centroid - eHi.centroid) < 2 * (eLo.area + eHi.area);
+  if (side > 0 && gUnocc > 0 && (near || isLightElement(lo) || isLightElement(hi))) {
+    double fLo = 0, fHi = 0;
+    for (int a = 0; a < side; ++a)
+      for (int b = 0; b < side; ++b) {
+        fLo += m_mesh.pointFormFactor(m_mesh.samplePoint(lo, (a + rng.uniform()) / side, (b + rng.uniform()) / side), nLo, hi);
+        fHi += m_mesh.pointFormFactor(m_mesh.samplePoint(hi, (a + rng.uniform()) / side, (b + rng.uniform()) / side), nHi, lo);
+      }
+    const double accurate = (wLo * eLo.area * fLo + wHi * eHi.area * fHi) / (side * side);
+    scale = accurate / gUnocc;
+    gUnocc = accurate;
+  }
   link.unoccluded = gUnocc / p.area;
   if (gUnocc <= 0) return link;
 
@@ -205,7 +228,7 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
     visLo += ffLo[i] * v;
     visHi += ffHi[i] * v;
   }
-  link.formFactor = 0.5 * (eLo.area * visLo + eHi.area * visHi) / n / p.area;
+  link.formFactor = scale * (wLo * eLo.area * visLo + wHi * eHi.area * visHi) / n / p.area;
   link.cls = blockedCount == 0 ? LinkClass::Unoccluded
                                : (blockedCount == segments.size() ? LinkClass::Occluded : LinkClass::Partial);
   return link;
@@ -353,6 +376,85 @@ void Solver::updateVertexDirect() {
   m_stats.directSeconds += timer.seconds();
 }
 
+void Solver::updateSourceWeights() {
+  // Per link whose source q has children of differing radiosity: a frontier of q's subtree (breadth
+  // first, as deep as sourceFrontier nodes allow; its leaves when they are few enough) and weights
+  // A_n F(x → p), the unoccluded point form factor at a grid of points x of each node to the receiver.
+  // Normalised, so a uniform B over q gathers exactly B_q: the weights only redistribute q's power among
+  // its parts. Links whose error bound A_p F_pq max_c |B_c − B_q| is below sourceFrontierEps · ε_BF keep
+  // the plain mean; weights are kept with the link while its frontier is unchanged.
+  if (m_options.sourceFrontier <= 0) return;
+  const size_t nl = m_links.size();
+  std::vector<Frontier> fresh(nl);
+  std::vector<uint8_t> use(nl, 0);
+  const Scene& scene = m_mesh.scene();
+  tbb::parallel_for(size_t(0), nl, [&](size_t k) {
+    const Link& l = m_links[k];
+    const Element& q = m_mesh.element(l.source);
+    if (q.isLeaf()) return;
+    double variation = 0;
+    for (int c = q.firstChild; c < q.firstChild + q.childCount; ++c)
+      for (double d : {m_radiosity[c].r - m_radiosity[l.source].r, m_radiosity[c].g - m_radiosity[l.source].g,
+                       m_radiosity[c].b - m_radiosity[l.source].b})
+        variation = std::max(variation, std::fabs(d));
+    if (variation * l.formFactor * m_mesh.element(l.receiver).area < m_options.sourceFrontierEps * m_options.bfEps) return;
+    std::vector<int> front{l.source}, next;
+    for (;;) {
+      next.clear();
+      bool deeper = false;
+      for (int e : front) {
+        const Element& el = m_mesh.element(e);
+        if (el.isLeaf()) next.push_back(e);
+        else {
+          deeper = true;
+          for (int c = el.firstChild; c < el.firstChild + el.childCount; ++c) next.push_back(c);
+        }
+      }
+      if (!deeper || static_cast<int>(next.size()) > m_options.sourceFrontier) break;
+      front.swap(next);
+    }
+    if (front.size() <= 1) return;
+    use[k] = 1;
+    if (l.frontier >= 0 && m_frontiers[l.frontier].nodes == front) return;  // unchanged: keep its weights
+    // A side × side grid of midpoints per node, about sourceFrontier points per link in all.
+    const int side = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(m_options.sourceFrontier) / front.size())));
+    const Vec3& nq = scene.polygons[q.polygon].normal;
+    std::vector<double> w(front.size());
+    double sum = 0;
+    for (size_t i = 0; i < front.size(); ++i) {
+      double f = 0;
+      for (int a = 0; a < side; ++a)
+        for (int b = 0; b < side; ++b)
+          f += m_mesh.pointFormFactor(m_mesh.samplePoint(front[i], (a + 0.5) / side, (b + 0.5) / side), nq, l.receiver);
+      w[i] = m_mesh.element(front[i]).area * f;
+      sum += w[i];
+    }
+    if (!(sum > 0)) {  // no point sees the receiver: the plain mean
+      use[k] = 0;
+      return;
+    }
+    for (double& x : w) x /= sum;
+    fresh[k] = {std::move(front), std::move(w)};
+  });
+  for (size_t k = 0; k < nl; ++k) {
+    if (!use[k]) {
+      m_links[k].frontier = -1;
+    } else if (!fresh[k].nodes.empty()) {
+      m_links[k].frontier = static_cast<int>(m_frontiers.size());
+      m_frontiers.push_back(std::move(fresh[k]));
+    }
+  }
+}
+
+Rgb Solver::gatheredRadiosity(size_t k) const {
+  const Link& l = m_links[k];
+  if (l.frontier < 0) return m_radiosity[l.source];
+  const Frontier& f = m_frontiers[l.frontier];
+  Rgb b;
+  for (size_t i = 0; i < f.nodes.size(); ++i) b += m_radiosity[f.nodes[i]] * f.weights[i];
+  return b;
+}
+
 IterationRecord Solver::solve() {
   IterationRecord rec;
   const int count = m_mesh.elementCount();
@@ -360,6 +462,7 @@ IterationRecord Solver::solve() {
   m_gathered.resize(count);
   m_leafDirect.resize(count);
   if (directMode()) updateVertexDirect();
+  updateSourceWeights();
   // Receiver ranges of the (sorted) link list.
   std::vector<size_t> begin(count + 1, 0);
   for (const Link& l : m_links) ++begin[l.receiver + 1];
@@ -378,7 +481,7 @@ IterationRecord Solver::solve() {
       Rgb h, hd;
       for (size_t k = begin[e]; k < begin[e + 1]; ++k) {
         const int src = m_links[k].source;
-        Rgb b = m_radiosity[src];
+        Rgb b = gatheredRadiosity(k);
         if (separateDirect && isLightElement(src)) {
           const Rgb& emitted = m_emission[m_mesh.element(src).polygon];
           b -= emitted;
@@ -427,6 +530,7 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   Timer total;
   double callbackSeconds = 0;  // time spent in onIteration, excluded from the solver's figures
   m_stats = {};
+  m_frontiers.clear();
   // Before the first refinement only the emitters have radiosity.
   m_radiosity.assign(m_mesh.elementCount(), Rgb());
   m_gathered.assign(m_mesh.elementCount(), Rgb());
@@ -531,8 +635,9 @@ Rgb Solver::radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vert
 
 std::vector<Rgb> Solver::gatheredFromReflectors() const {
   std::vector<Rgb> g(m_mesh.elementCount());
-  for (const Link& l : m_links) {
-    Rgb b = m_radiosity[l.source];
+  for (size_t k = 0; k < m_links.size(); ++k) {
+    const Link& l = m_links[k];
+    Rgb b = gatheredRadiosity(k);
     if (isLightElement(l.source)) b -= m_emission[m_mesh.element(l.source).polygon];  // what it reflects
     g[l.receiver] += b * l.formFactor;
   }

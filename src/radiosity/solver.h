@@ -23,8 +23,21 @@ struct SolverOptions {
   /// B_q · A_p · (F + v·(F_unoccluded − F)), so that v = 1 refines shadow boundaries as if the link were
   /// unoccluded (the error a partial link can make), v = 0 is plain BF.
   double visibilityFactor = 1.0;
+  /// Links from a source q with children gather Σ_n w_n B_n over a frontier of q's subtree (its leaves,
+  /// or the deepest level of at most this many nodes), w_n ∝ A_n F(centroid_n → p), instead of q's mean
+  /// B_q: the power a link carries is ∫_q B(y) F(y → p) dy, and B_q · F̄ misses the covariance of B and F
+  /// over q, which made a closed box lose up to 0.9 % of its power (docs/results.md, "Energy balance").
+  /// 0: the plain mean (Hanrahan et al. 1991).
+  int sourceFrontier = 16;
+  /// Links whose bound A_p F_pq max_c |B_c − B_q| (W) is below sourceFrontierEps · bfEps gather the plain
+  /// mean (their error is negligible; it saves the weights' cost on most links).
+  double sourceFrontierEps = 1e-3;
   /// A_ε: elements are split only while their children would be at least this large (scene units²).
   double minArea = 1e-3;
+  /// Near pairs of elements (centroid distance² < 2 (A_p + A_q)) estimate their unoccluded form factor
+  /// with nearPoints × nearPoints more Lambert points per element (no rays; the rays then give the
+  /// visible fraction only). 0: the rays' N points alone.
+  int nearPoints = 8;
   /// Shadow rays per link (jittered stratified pairs of points on the two elements).
   int rays = 16;
   /// Refine/solve iterations at most; the run converges earlier when an iteration adds no link.
@@ -76,6 +89,7 @@ struct Link {
   double formFactor = 0;   ///< F_receiver→source with visibility, the fraction of the receiver's view
   double unoccluded = 0;   ///< the same estimate without visibility
   LinkClass cls = LinkClass::Unoccluded;
+  int frontier = -1;       ///< the solver's weighted source frontier (SolverOptions::sourceFrontier), or -1
 };
 
 struct IterationRecord {
@@ -107,9 +121,11 @@ struct SolverStats {
 /// stats.json: every radiosity (leaf values and the interpolated vertex values) finite and ≥ 0, and the
 /// power Σ_leaves A·B per channel within [Σ A·E, Σ A·E / (1 − ρ_max)]: B ≥ E on emitters and ≥ 0
 /// elsewhere gives the lower bound; a closed scene of reflectance ρ_max reflects the geometric series,
-/// the upper bound. kPowerSlack (relative) allows for the float sums and the solve's convergence tolerance.
+/// the upper bound. kPowerSlack (relative) allows for the form factors being estimates: a closed box
+/// (which sits on the upper bound) balances its energy to 0.05 % at ε_BF 1e-2…1e-4 (tests/radiosity,
+/// ClosedBoxEnergyBalanceAtEveryBfEps), so 1e-3 is the documented accuracy of that balance.
 struct SolutionInvariants {
-  static constexpr double kPowerSlack = 1e-6;
+  static constexpr double kPowerSlack = 1e-3;
   double minRadiosity = 0;   ///< over leaves and vertices, every channel (W/m²)
   long nonFinite = 0;        ///< leaf or vertex values that are NaN or infinite
   Rgb power, emitted;        ///< Σ A·B over the leaves, Σ A·E (W)
@@ -173,6 +189,10 @@ class Solver {
   bool exactSourceLink(int source) const { return m_options.sources && isLightElement(source); }
   Link estimateSourceLink(int receiver, int source, long* evaluations) const;
   void updateVertexDirect();
+  /// Sets Link::frontier of the current links, computing weights where needed (see sourceFrontier).
+  void updateSourceWeights();
+  /// The radiosity link k gathers: its source's B, or the weighted frontier mean (sourceFrontier).
+  Rgb gatheredRadiosity(size_t k) const;
   SolutionInvariants checkInvariants() const;  ///< O(elements + vertices)
   bool directMode() const { return m_options.sources && m_options.directAtVertices; }
 
@@ -189,6 +209,11 @@ class Solver {
   std::vector<uint8_t> m_vertexDone;   ///< per mesh vertex: m_vertexDirect computed (exactly)
   std::vector<Rgb> m_leafDirect;       ///< per element: the leaf's direct irradiance (see vertexMeanLeaves)
   std::vector<Rgb> m_gatheredDirect;   ///< per element: irradiance gathered from the sources' emission
+  struct Frontier {
+    std::vector<int> nodes;       ///< parts of the link's source
+    std::vector<double> weights;  ///< their shares of its form factor, summing to 1
+  };
+  std::vector<Frontier> m_frontiers;  ///< Link::frontier indexes it (append-only during a run)
   SolverStats m_stats;
   SolutionInvariants m_invariants;
 };

@@ -68,7 +68,44 @@ TEST(Solver, ClosedBoxEnergyBalance) {
   solver.run();
   const double emitted = ke / 9.0;  // the lamp is one ninth of the unit ceiling
   EXPECT_NEAR(solver.emittedPower().g, emitted, 1e-12);
-  EXPECT_NEAR(solver.totalPower().g, emitted / (1 - rho), 0.03 * emitted / (1 - rho));
+  EXPECT_NEAR(solver.totalPower().g, emitted / (1 - rho), 1e-3 * emitted / (1 - rho));
+}
+
+TEST(Solver, ClosedBoxEnergyBalanceAtEveryBfEps) {
+  // Issue 12: Σ A B = Φ_e / (1 − ρ) to 0.1 % at every ε_BF down to 1e-4. Before the weighted source
+  // frontier the box lost 0.62 / 0.86 / 0.52 / 0.30 % at ε_BF 3e-3 / 1e-3 / 3e-4 / 1e-4: links from a
+  // source with children gathered its mean B with its mean form factor, missing their covariance. The
+  // 0.1 % bound is the issue's; what remains (measured ≤ 0.05 %) is the quadrature of the form factors
+  // (fixed seeds, so the test is deterministic), and it fails at once if either fix is switched off.
+  const double rho = 0.5, ke = 9.0, expected = (ke / 9.0) / (1 - rho);
+  for (double eps : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
+    Scene s = closedBox(rho, ke);
+    Mesh mesh = Mesh::fromScene(s, 1e-3);
+    RayCaster caster(s);
+    SolverOptions o = fineOptions();
+    o.bfEps = eps;
+    o.maxIterations = 30;
+    Solver solver(mesh, caster, o);
+    solver.run();
+    EXPECT_TRUE(solver.stats().converged) << "bf_eps " << eps;
+    EXPECT_NEAR(solver.totalPower().g, expected, 1e-3 * expected) << "bf_eps " << eps;
+    EXPECT_TRUE(solver.invariants().ok()) << "bf_eps " << eps;
+  }
+}
+
+TEST(Solver, ClosedBoxLosesEnergyWithThePlainMeanGather) {
+  // The regression the test above guards, shown on its own: with the plain mean (sourceFrontier 0) and
+  // the N-point unoccluded estimate (nearPoints 0) the box is more than 0.3 % short at ε_BF 1e-3.
+  Scene s = closedBox(0.5, 9.0);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  SolverOptions o = fineOptions();
+  o.bfEps = 1e-3;
+  o.sourceFrontier = 0;
+  o.nearPoints = 0;
+  Solver solver(mesh, caster, o);
+  solver.run();
+  EXPECT_LT(solver.totalPower().g, 2.0 * (1 - 3e-3));
 }
 
 TEST(Solver, FormFactorEstimatesAreReciprocal) {
