@@ -26,6 +26,7 @@ namespace {
 
 struct Options {
   std::string scene;
+  bool contactSplit = true;
   std::string out = "out/solve";
   std::string mesh = "quadtree";
   std::string visibility = "rays";
@@ -74,11 +75,14 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--rays", opt->solver.rays, "Shadow rays per link")->check(CLI::Range(1, 1024));
   sub->add_option("--max-iterations", opt->solver.maxIterations, "Refine/solve iterations at most")->check(CLI::Range(1, 1000));
   sub->add_option("--tolerance", opt->solver.tolerance, "Solve until max |ΔB| < τ max B")->check(CLI::Range(1e-12, 0.5));
+  sub->add_option("--contact-split", opt->contactSplit,
+                  "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
+      ->capture_default_str();
   sub->add_option("--seed", opt->seed, "Random seed (same seed, same images and mesh)")->capture_default_str();
   sub->add_option("--samples", opt->samples, "Pixel samples per axis for the images")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--out", opt->out, "Output folder")->capture_default_str();
   return {sub, [opt, &load]() {
-            Scene scene = loadInput(opt->scene, load);
+            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit);
             SolverOptions so = solverOptionsFor(scene, opt->solver);
             so.seed = opt->seed;
             so.sourceQuadrature = opt->quadrature;

@@ -15,6 +15,7 @@ namespace penumbra::cli {
 Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   struct Options {
     std::string scene;
+    bool contactSplit = true;
     std::string out = "out/study";
     std::string configs;
     std::optional<int> targetLeaves;
@@ -44,9 +45,12 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--truth-max-spp", opt->study.truthMaxSpp, "Path-traced truth: samples per pixel at most")
       ->check(CLI::Range(2L, 1L << 24))->capture_default_str();
   sub->add_option("--cache", opt->study.cacheDir, "Folder of cached reference solutions")->capture_default_str();
+  sub->add_option("--contact-split", opt->contactSplit,
+                  "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
+      ->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   return {sub, [opt, &load]() {
-            Scene scene = loadInput(opt->scene, load);
+            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit);
             StudyOptions so = opt->study;
             so.targetLeaves = opt->targetLeaves;
             std::stringstream ss(opt->configs);

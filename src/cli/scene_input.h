@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "hierarchy/contact.h"
 #include "scene/scene.h"
 
 namespace penumbra::cli {
@@ -15,6 +16,18 @@ inline Scene loadInput(const std::string& path, const LoadOptions& options, bool
   if (report)
     for (const LoadWarning& w : scene.warnings) std::fprintf(stderr, "%s\n", w.text().c_str());
   return scene;
+}
+
+/// The scene the solver meshes: `scene` with its receivers split along hidden contact footprints
+/// (hierarchy/contact.h) unless `split` is false; one line on stderr says what was split.
+inline Scene solverScene(Scene scene, bool split) {
+  if (!split) return scene;
+  ContactSplitStats st;
+  Scene out = splitContactFootprints(scene, {}, &st);
+  if (st.receiversSplit > 0)
+    std::fprintf(stderr, "penumbra: contact: %d receivers split along %d hidden footprints (%zu polygons for the solver)\n",
+                 st.receiversSplit, st.footprints, out.polygons.size());
+  return out;
 }
 
 /// The warnings as [{kind, count, file, line, message}].
