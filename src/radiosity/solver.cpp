@@ -586,16 +586,74 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   for (const std::string& v : m_invariants.violations) logWarning("solution invariant violated: " + v);
 }
 
+std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
+  // Per leaf e and each vertex x on its boundary: ρ Σ_links F_k(x) b_k over the links of e and its
+  // ancestors (F_k(x) the point form factor F(x → q) for unoccluded links, the link's own F for partial
+  // ones; b_k what the link gathers, without the sources' emission when reflectorsOnly); per vertex the
+  // area-weighted mean over its leaves. x is
+  // moved 1e-7 of the way towards the leaf's centroid, so that a vertex on a concave corner sees the
+  // polygon across the corner (its limit value) rather than lying in its plane.
+  const int nv = m_mesh.vertexCount();
+  const int count = m_mesh.elementCount();
+  std::vector<size_t> begin(count + 1, 0);
+  for (const Link& l : m_links) ++begin[l.receiver + 1];
+  for (int e = 0; e < count; ++e) begin[e + 1] += begin[e];
+  const LeafBoundaries& lb = m_mesh.leafBoundaries();
+  const std::vector<int> leaves = m_mesh.leaves();
+  const Scene& scene = m_mesh.scene();
+  std::vector<std::vector<Rgb>> perLeaf(leaves.size());
+  tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
+    const int e = leaves[i];
+    const Element& el = m_mesh.element(e);
+    const std::span<const int> ring = lb.of(e);
+    std::vector<Rgb>& out = perLeaf[i];
+    out.assign(ring.size(), Rgb());
+    const Rgb& rho = m_reflectance[el.polygon];
+    if (rho.maxComponent() == 0) return;
+    const Vec3& n = scene.polygons[el.polygon].normal;
+    for (size_t j = 0; j < ring.size(); ++j) {
+      const Vec3& v = m_mesh.vertex(ring[j]);
+      const Vec3 x = v + (el.centroid - v) * 1e-7;
+      Rgb h;
+      for (int a = e; a >= 0; a = m_mesh.element(a).parent)
+        for (size_t k = begin[a]; k < begin[a + 1]; ++k) {
+          const Link& l = m_links[k];
+          if (l.formFactor <= 0 || l.unoccluded <= 0) continue;
+          Rgb b = gatheredRadiosity(k);
+          if (isLightElement(l.source) && (reflectorsOnly || directMode()))
+            b -= m_emission[m_mesh.element(l.source).polygon];
+          // Unoccluded links at the vertex's own form factor; partial ones keep the link's mean (its
+          // visibility varies over the receiver, and the mean visibility at one point misplaces light:
+          // the top of the chair's backrest was 10 % bright, its foot dark)
+          h += b * (l.cls == LinkClass::Unoccluded ? m_mesh.pointFormFactor(x, n, l.source) : l.formFactor);
+        }
+      out[j] = rho * h;
+    }
+  });
+  std::vector<Rgb> sum(nv);
+  std::vector<double> weight(nv, 0);
+  for (size_t i = 0; i < leaves.size(); ++i) {
+    const Element& el = m_mesh.element(leaves[i]);
+    const std::span<const int> ring = lb.of(leaves[i]);
+    for (size_t j = 0; j < ring.size(); ++j) {
+      sum[ring[j]] += perLeaf[i][j] * el.area;
+      weight[ring[j]] += el.area;
+    }
+  }
+  for (int v = 0; v < nv; ++v)
+    if (weight[v] > 0) sum[v] = sum[v] / weight[v];
+  return sum;
+}
+
 std::vector<Rgb> Solver::vertexRadiosity() const {
-  // Interpolated is the part of B the leaves hold as constants: B − E − ρ·(exact direct), i.e. all of
-  // the reflected light with ray-cast visibility, the indirect part only when the direct part was
-  // evaluated at the vertices. Emission and the exact direct part are added back per vertex.
-  // Every vertex takes the area-weighted mean of the leaves whose boundary it is on (T-vertices included:
-  // a T-vertex is a vertex of the coarse leaf too, see Mesh::leafBoundaries), so interpolation over the
-  // boundaries (radiosityAt) has no cracks.
+  // Emission, plus the reflected light gathered at the vertex itself (vertexGather: the links of the
+  // leaves around it evaluated at the vertex, not the leaves' constants, which at a polygon's boundary
+  // would extrapolate half a leaf: bright strips along concave corners), plus with exact direct at
+  // vertices ρ × the vertex's exact direct irradiance. Vertices without an exact value
+  // (DirectVertices::kDmAndLinked) take the area-weighted mean of their leaves' direct part.
   const int nv = m_mesh.vertexCount();
   const bool direct = directMode() && !m_vertexDirect.empty();
-  // Vertices without an exact value (DirectVertices::kDmAndLinked) average the leaves' direct part too.
+  const bool gather = m_options.vertexGather;
   std::vector<Rgb> sum(nv), sumDirect(nv);
   std::vector<double> weight(nv, 0);
   std::vector<int> vertexPolygon(nv, -1);
@@ -611,11 +669,12 @@ std::vector<Rgb> Solver::vertexRadiosity() const {
       vertexPolygon[v] = el.polygon;
     }
   }
+  const std::vector<Rgb> gathered = gather ? vertexGather(false) : std::vector<Rgb>();
   std::vector<Rgb> out(nv);
   for (int v = 0; v < nv; ++v) {
     const int poly = vertexPolygon[v];
     if (poly < 0) continue;
-    out[v] = sum[v] / weight[v] + m_emission[poly];
+    out[v] = (gather ? gathered[v] : sum[v] / weight[v]) + m_emission[poly];
     if (!direct || m_isLight[poly]) continue;
     const bool exactHere = v < static_cast<int>(m_vertexDone.size()) && m_vertexDone[v];
     out[v] += exactHere ? m_reflectance[poly] * m_vertexDirect[v] : sumDirect[v] / weight[v];

@@ -38,6 +38,9 @@ struct SolverOptions {
   /// with nearPoints × nearPoints more Lambert points per element (no rays; the rays then give the
   /// visible fraction only). 0: the rays' N points alone.
   int nearPoints = 8;
+  /// Display vertices gather their reflected light at the vertex (Solver::vertexGather) instead of
+  /// averaging their leaves' constants (which extrapolates half a leaf at polygon boundaries).
+  bool vertexGather = true;
   /// Shadow rays per link (jittered stratified pairs of points on the two elements).
   int rays = 16;
   /// Refine/solve iterations at most; the run converges earlier when an iteration adds no link.
@@ -154,6 +157,11 @@ class Solver {
   /// (midpoints on an unsplit neighbour's edge) set to the linear interpolation along that edge so that
   /// interpolated shading has no cracks. Indexed by Mesh vertex.
   std::vector<Rgb> vertexRadiosity() const;
+  /// Per mesh vertex: the reflected light gathered at the vertex itself, ρ Σ_links F_k(x) b_k over the
+  /// links of the leaves around it and their ancestors (F(x → q) for unoccluded links, the link's mean F
+  /// for partial ones), area-weighted over those leaves. With reflectorsOnly (or exact direct at vertices) the light
+  /// sources' emission is left out: the interreflected part. O(leaf vertices × links above them).
+  std::vector<Rgb> vertexGather(bool reflectorsOnly) const;
   /// Interpolated radiosity at point p of polygon `polygon`.
   Rgb radiosityAt(int polygon, const Vec3& p, const std::vector<Rgb>& vertexValues) const;
 

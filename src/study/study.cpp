@@ -261,6 +261,10 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     params << kReferenceVersion << ' ' << options.referenceLevel << ' ' << options.referenceRays << ' '
            << options.pixelSamples << ' ' << options.seed << ' ' << refOptions.bfEps << ' ' << refOptions.minArea
            << ' ' << refOptions.tolerance << ' ' << refOptions.maxIterations << ' ' << refOptions.rays;
+    // The polygons the solver meshes (the scene files alone do not say whether contact footprints were
+    // split off, cli --contact-split)
+    params << ' ' << scene.polygons.size();
+    for (const Polygon& p : scene.polygons) params << ' ' << p.vertices.size();
     char buf[32];
     std::snprintf(buf, sizeof buf, "%016llx",
                   static_cast<unsigned long long>(fnv1a(params.str(), sceneHash(scene))));

@@ -62,25 +62,31 @@ Image exactDirectImage(const Scene& scene, const RayCaster& caster, const Source
 Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                             const CameraDesc& camera, const RenderOptions& options) {
   const Mesh& mesh = solver.mesh();
-  const std::vector<Rgb> gathered = solver.gatheredFromReflectors();
-  // Per leaf: ρ × Σ over the leaf and its ancestors; per vertex: the area-weighted mean of its leaves
-  const int nv = mesh.vertexCount();
-  std::vector<Rgb> sum(nv);
-  std::vector<double> weight(nv, 0);
-  const LeafBoundaries& lb = mesh.leafBoundaries();
-  for (int e : mesh.leaves()) {
-    const Element& el = mesh.element(e);
-    Rgb h;
-    for (int a = e; a >= 0; a = mesh.element(a).parent) h += gathered[a];
-    const Rgb b = scene.materialOf(el.polygon).reflectance * h;
-    for (int v : lb.of(e)) {
-      sum[v] += b * el.area;
-      weight[v] += el.area;
+  std::vector<Rgb> values;
+  if (solver.options().vertexGather) {
+    // The reflectors' part of what vertexRadiosity shows (gathered at the vertices)
+    values = solver.vertexGather(true);
+  } else {
+    const std::vector<Rgb> gathered = solver.gatheredFromReflectors();
+    // Per leaf: ρ × Σ over the leaf and its ancestors; per vertex: the area-weighted mean of its leaves
+    const int nv = mesh.vertexCount();
+    std::vector<Rgb> sum(nv);
+    std::vector<double> weight(nv, 0);
+    const LeafBoundaries& lb = mesh.leafBoundaries();
+    for (int e : mesh.leaves()) {
+      const Element& el = mesh.element(e);
+      Rgb h;
+      for (int a = e; a >= 0; a = mesh.element(a).parent) h += gathered[a];
+      const Rgb b = scene.materialOf(el.polygon).reflectance * h;
+      for (int v : lb.of(e)) {
+        sum[v] += b * el.area;
+        weight[v] += el.area;
+      }
     }
+    values.assign(nv, Rgb());
+    for (int v = 0; v < nv; ++v)
+      if (weight[v] > 0) values[v] = sum[v] / weight[v];
   }
-  std::vector<Rgb> values(nv);
-  for (int v = 0; v < nv; ++v)
-    if (weight[v] > 0) values[v] = sum[v] / weight[v];
   const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
     if (!sp.frontFacing) return Rgb();
     return solver.radiosityAt(sp.polygon, sp.point, values) / std::numbers::pi;
