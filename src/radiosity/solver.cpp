@@ -591,8 +591,11 @@ std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
   // ancestors (F_k(x) the point form factor F(x → q) for unoccluded links, the link's own F for partial
   // ones; b_k what the link gathers, without the sources' emission when reflectorsOnly); per vertex the
   // area-weighted mean over its leaves. x is
-  // moved 1e-7 of the way towards the leaf's centroid, so that a vertex on a concave corner sees the
-  // polygon across the corner (its limit value) rather than lying in its plane.
+  // taken a quarter of the way from the vertex to the leaf's centroid: a vertex on a concave corner then
+  // sees the polygon across the corner rather than lying in its plane, and a narrow face across the
+  // corner (the chair's posts beside its backrest: F(vertex → post) 20× the link's mean) no longer puts
+  // a spike that bilinear interpolation spreads over the leaf; around an interior vertex the offsets
+  // of its leaves cancel to first order.
   const int nv = m_mesh.vertexCount();
   const int count = m_mesh.elementCount();
   std::vector<size_t> begin(count + 1, 0);
@@ -613,7 +616,7 @@ std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
     const Vec3& n = scene.polygons[el.polygon].normal;
     for (size_t j = 0; j < ring.size(); ++j) {
       const Vec3& v = m_mesh.vertex(ring[j]);
-      const Vec3 x = v + (el.centroid - v) * 1e-7;
+      const Vec3 x = v + (el.centroid - v) * 0.25;
       Rgb h;
       for (int a = e; a >= 0; a = m_mesh.element(a).parent)
         for (size_t k = begin[a]; k < begin[a + 1]; ++k) {
@@ -622,9 +625,8 @@ std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
           Rgb b = gatheredRadiosity(k);
           if (isLightElement(l.source) && (reflectorsOnly || directMode()))
             b -= m_emission[m_mesh.element(l.source).polygon];
-          // Unoccluded links at the vertex's own form factor; partial ones keep the link's mean (its
-          // visibility varies over the receiver, and the mean visibility at one point misplaces light:
-          // the top of the chair's backrest was 10 % bright, its foot dark)
+          // Unoccluded links at the point's own form factor; partial ones keep the link's mean (their
+          // visibility varies over the receiver; one mean visibility at a point would misplace light)
           h += b * (l.cls == LinkClass::Unoccluded ? m_mesh.pointFormFactor(x, n, l.source) : l.formFactor);
         }
       out[j] = rho * h;
