@@ -8,6 +8,8 @@
            underside along the drawer's (3x3); the rotated book is not cut
   both     both
   all      both, and the drawer front cut along the handle's footprint (3x3)
+  none     no cut (with --ceiling-camera: the shipped scene seen from below; penumbra's own
+           contact split, hierarchy/contact.cpp, now makes these cuts for every scene)
 
 Usage: split_desk_chair.py VARIANT OUT_DIR  (writes OUT_DIR/desk_chair.obj, .mtl, desk_chair_VARIANT.json;
 optionally --ceiling-camera for the view from below used for the ring round the light)
