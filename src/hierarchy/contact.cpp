@@ -51,6 +51,10 @@ Scene splitContactFootprints(const Scene& scene, const ContactSplitOptions& opti
 
   for (int r = 0; r < n; ++r) {
     const Polygon& R = scene.polygons[r];
+    // A two-sided surface and its twin must stay one pair of the same outline (the ray caster traces
+    // them as one), and a footprint hides one side only: they are not split (a known limit: the bias
+    // stays on two-sided receivers; splitting both along the union of both sides' footprints would lift it)
+    if (R.twin >= 0) continue;
     const Vec3& nr = R.normal;
     const Vec3& o = R.vertices[0];
     const double eps = tol::kPlanarity * diameter[r];       // on-the-plane tolerance of R
