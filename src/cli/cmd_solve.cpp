@@ -86,7 +86,9 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_flag("--luminance", opt->luminance,
                 "Also write luminance.png: the image as luminance (cd/m², 179 lm/W) in false colour with a legend");
   return {sub, [opt, &load]() {
-            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit);
+            // The DM bounds contact footprints with its own contact events (dm::traceContactEdges); the
+            // split would cost it 15x on desk_chair for nothing it lacks (docs/decisions.md)
+            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit && opt->mesh != "dm");
             SolverOptions so = solverOptionsFor(scene, opt->solver);
             so.seed = opt->seed;
             so.sourceQuadrature = opt->quadrature;

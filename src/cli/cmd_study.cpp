@@ -50,8 +50,10 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
       ->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   return {sub, [opt, &load]() {
-            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit);
+            const Scene input = loadInput(opt->scene, load);
+            Scene scene = solverScene(input, opt->contactSplit);
             StudyOptions so = opt->study;
+            if (opt->contactSplit) so.dmScene = &input;  // the DM rows mesh the input (docs/decisions.md)
             so.targetLeaves = opt->targetLeaves;
             std::stringstream ss(opt->configs);
             std::string name;

@@ -1,5 +1,6 @@
 #include "study/study.h"
 
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -346,14 +347,25 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       std::to_string(static_cast<int>(100 * options.leafTolerance)) + "%)");
 
   // Every configuration: tune ε_BF to the target, then the measured run with the error per iteration.
+  // The DM configurations' own world (StudyOptions::dmScene): the same surfaces, so the images compare
+  std::unique_ptr<RayCaster> dmCaster;
+  std::unique_ptr<VisibilityCache> dmShared;
   for (const Configuration& c : configs) {
+    const bool own = c.mesh == "dm" && options.dmScene != nullptr;
+    if (own && !dmCaster) {
+      dmCaster = std::make_unique<RayCaster>(*options.dmScene);
+      dmShared = std::make_unique<VisibilityCache>(*options.dmScene, *dmCaster);
+    }
+    const Scene& runScene = own ? *options.dmScene : scene;
+    const RayCaster& runCaster = own ? *dmCaster : caster;
+    VisibilityCache& runShared = own ? *dmShared : shared;
     ConfigResult r;
     r.config = c;
     const TuneResult tune = tuneBfEps(
         [&](double eps) {
           SolverOptions o = result.base;
           o.bfEps = eps;
-          ConfiguredRun run(scene, caster, c, o, &shared);
+          ConfiguredRun run(runScene, runCaster, c, o, &runShared);
           run.run();
           return static_cast<long>(run.mesh().leafCount());
         },
@@ -364,13 +376,13 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
 
     SolverOptions o = result.base;
     o.bfEps = tune.bfEps;
-    ConfiguredRun run(scene, caster, c, o, &shared);
+    ConfiguredRun run(runScene, runCaster, c, o, &runShared);
     run.run([&](const IterationRecord& rec) {
       IterationError ie;
       ie.iteration = rec.iteration;
       ie.seconds = rec.seconds;
       ie.leaves = rec.leaves;
-      ie.error = compareImages(renderSolution(scene, caster, run.solver(), options), truth.mean, scene.exposure).l2Srgb8;
+      ie.error = compareImages(renderSolution(runScene, runCaster, run.solver(), options), truth.mean, runScene.exposure).l2Srgb8;
       r.perIteration.push_back(ie);
     });
     const SolverStats& st = run.solver().stats();
@@ -384,10 +396,10 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     r.sourceEvaluations = st.sourceEvaluations;
     r.iterations = static_cast<int>(st.iterations.size());
     r.converged = st.converged;
-    r.image = renderSolution(scene, caster, run.solver(), options);
-    r.meshImage = meshImage(scene, caster, run.mesh(), scene.cameras.front(), r.image, scene.exposure);
-    r.indirect = renderIndirect(scene, caster, run.solver(), options);
-    r.truth = measureAgainstTruth(r.image, r.indirect, truth, scene.exposure);
+    r.image = renderSolution(runScene, runCaster, run.solver(), options);
+    r.meshImage = meshImage(runScene, runCaster, run.mesh(), runScene.cameras.front(), r.image, runScene.exposure);
+    r.indirect = renderIndirect(runScene, runCaster, run.solver(), options);
+    r.truth = measureAgainstTruth(r.image, r.indirect, truth, runScene.exposure);
     r.error = r.truth.e;
     r.relativeError = r.truth.relative;
     say(c.name() + ": ε_BF " + std::to_string(r.bfEps) + ", " + std::to_string(r.leaves) + " leaves, E " +

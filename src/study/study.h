@@ -34,6 +34,10 @@ struct StudyOptions {
   std::string cacheDir = "out/cache";
   uint64_t seed = 1;
   bool progress = true;
+  /// The scene the discontinuity-mesh configurations (DM/RT, DM/BP) mesh, when it is not runStudy's
+  /// scene: the input before the contact split, whose footprints the DM bounds with its own contact
+  /// events (dm::traceContactEdges) at a fraction of the cost (docs/decisions.md). Null: runStudy's.
+  const Scene* dmScene = nullptr;
 };
 
 struct IterationError {
