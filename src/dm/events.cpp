@@ -1004,6 +1004,21 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
                         out, blockers);
       }
   }
+  // A pencil centred at c (an occluder vertex, or the crossing of two edges) over the usable or on-light
+  // occluder edge e: the lines through c and e that stab the light, in their plane where it cuts the light
+  // (non-source EV). A plane needs |(g0 − c) × (g1 − c)| above minNormal (c off the edge's line).
+  auto edgePencil = [&](const Vec3& c, size_t e, double minNormal, DmGenerator gen) {
+    const Vec3 g0 = clipped[e][0], g1 = clipped[e][1];
+    const Vec3 normal = cross(g0 - c, g1 - c);
+    const double len = length(normal);
+    if (!(len > minNormal)) return;
+    const Plane pi{normal / len, dot(normal / len, c)};
+    Vec3 sigma[2];
+    if (!cutPolygon(L, pi, ctx.touch, sigma[0], sigma[1])) return;
+    if (lengthSquared(sigma[1] - sigma[0]) == 0) return;
+    ++out.counts.candidates;
+    ctx.tracePencil(c, false, g0, g1, sigma, gen, out, blockers);
+  };
   // Two occluder edges crossing in 3D, inside both (a box's top edge across the side edge of a panel in
   // the same plane, two furniture edges meeting): the crossing is a vertex of the occluders' union as
   // every point of the light sees it, though of neither polygon, so it generates the events a vertex
@@ -1060,36 +1075,18 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
       }
       for (size_t e = 0; e < ctx.edges.size(); ++e) {
         if ((!usable[e] && !edgeOnLight[e]) || static_cast<int>(e) == cr.e1 || static_cast<int>(e) == cr.e2) continue;
-        const Vec3 g0 = clipped[e][0], g1 = clipped[e][1];
-        Vec3 normal = cross(g0 - cr.x, g1 - cr.x);
-        const double len = length(normal);
-        if (len <= ctx.touch * length(g1 - g0)) continue;  // the crossing on the edge's line
-        const Plane pi{normal / len, dot(normal / len, cr.x)};
-        Vec3 sigma[2];
-        if (!cutPolygon(L, pi, ctx.touch, sigma[0], sigma[1])) continue;
-        if (lengthSquared(sigma[1] - sigma[0]) == 0) continue;
-        ++out.counts.candidates;
-        ctx.tracePencil(cr.x, false, g0, g1, sigma, {DmEventType::kDegenerate, static_cast<int>(e), -1, -7}, out, blockers);
+        // not when the crossing is on the edge's line
+        edgePencil(cr.x, e, ctx.touch * length(clipped[e][1] - clipped[e][0]),
+                   {DmEventType::kDegenerate, static_cast<int>(e), -1, -7});
       }
     }
   }
   // Non-source EV: occluder edge + occluder vertex, lines through the vertex and the edge stabbing the light
   for (size_t e = 0; e < ctx.edges.size(); ++e) {
     if (!usable[e] && !edgeOnLight[e]) continue;
-    const Vec3 g0 = clipped[e][0], g1 = clipped[e][1];
     for (size_t v = 0; v < ctx.vertices.size(); ++v) {
       if (!vertexUsable[v] || static_cast<int>(v) == ctx.edges[e].a || static_cast<int>(v) == ctx.edges[e].b) continue;
-      const Vec3& c = ctx.vertices[v];
-      Vec3 normal = cross(g0 - c, g1 - c);
-      const double len = length(normal);
-      if (len == 0) continue;
-      const Plane pi{normal / len, dot(normal / len, c)};
-      Vec3 sigma[2];
-      if (!cutPolygon(L, pi, ctx.touch, sigma[0], sigma[1])) continue;
-      if (lengthSquared(sigma[1] - sigma[0]) == 0) continue;
-      ++out.counts.candidates;
-      ctx.tracePencil(c, false, g0, g1, sigma, {DmEventType::kEVNonSource, static_cast<int>(e), static_cast<int>(v), -1},
-                      out, blockers);
+      edgePencil(ctx.vertices[v], e, 0, {DmEventType::kEVNonSource, static_cast<int>(e), static_cast<int>(v), -1});
     }
   }
   // Two edges at a vertex projecting onto one line (the point crosses the plane of a face, which turns
