@@ -19,6 +19,8 @@ endfunction()
 foreach(module core geometry scene raycast visibility dm hierarchy radiosity render reference study cli)
   penumbra_add_module_tests(${module})
 endforeach()
+# The exact predicates' oracle: GMP rationals (a dependency of CGAL, so present)
+target_link_libraries(test_geometry PRIVATE gmp)
 
 # Tests of the command-line program itself (exit codes, no output on bad input, files read back by
 # independent readers) are shell and Python scripts (Debian's /usr/bin/python3, standard library only).

@@ -15,6 +15,7 @@
 #include "dm/tolerances.h"
 #include "geometry/form_factor.h"
 #include "geometry/polygon.h"
+#include "geometry/predicates.h"
 
 namespace penumbra {
 
@@ -735,10 +736,15 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
   const double touch = ctx.touch;
   for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
     const Receiver& rc = ctx.receivers[ri];
-    // S' vertices on the receiver's plane: where the light crosses it, or light vertices lying in it
+    // S' vertices on the receiver's plane: where the light crosses it (S' is clipped exactly, by the
+    // plane through the receiver's first vertex, as the oracle's), or light vertices lying in it (up to
+    // kTouch: a vertex an ulp in front of the plane sees the receiver's chord edge-on, as one on it, and
+    // its pencils cannot trace it)
     std::vector<Vec3> h;
-    for (const Vec3& v : rc.sPrime)
-      if (std::fabs(rc.plane.value(v)) <= touch) h.push_back(v);
+    for (const Vec3& v : rc.sPrime) {
+      const bool lightVertex = std::find(ctx.lightVertices.begin(), ctx.lightVertices.end(), v) != ctx.lightVertices.end();
+      if (!lightVertex || std::fabs(rc.plane.value(v)) <= touch) h.push_back(v);
+    }
     if (h.empty()) continue;
     std::vector<Vec3> q;
     for (const Edge& e : ctx.edges) {

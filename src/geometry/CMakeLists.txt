@@ -1,1 +1,1 @@
-penumbra_add_library(geometry SOURCES polygon.cpp form_factor.cpp sampling.cpp DEPS penumbra_core)
+penumbra_add_library(geometry SOURCES polygon.cpp form_factor.cpp sampling.cpp predicates.cpp DEPS penumbra_core)

@@ -1,5 +1,7 @@
 #include "geometry/form_factor.h"
 
+#include "geometry/predicates.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -27,9 +29,9 @@ std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> loop, const Vec3& x, con
   if (count < 3) return out;
   out.reserve(count + 2);
   size_t prev = count - 1;
-  double dPrev = dot(n, loop[prev] - x);
+  double dPrev = planeValue(n, x, loop[prev]);
   for (size_t i = 0; i < count; ++i) {
-    const double d = dot(n, loop[i] - x);
+    const double d = planeValue(n, x, loop[i]);
     // An edge crossing the plane strictly contributes its crossing point
     if ((dPrev < 0 && d > 0) || (dPrev > 0 && d < 0)) {
       const double t = dPrev / (dPrev - d);

@@ -20,6 +20,7 @@
 #include "core/error.h"
 #include "geometry/form_factor.h"
 #include "geometry/polygon.h"
+#include "geometry/predicates.h"
 
 namespace penumbra {
 
@@ -672,15 +673,27 @@ struct ExactVisibility::Impl {
     counters[1 + static_cast<int>(path)].fetch_add(1, std::memory_order_relaxed);
   }
 
-  /// S' in double: the light clipped to n·(y − x) ≥ 0, with labels.
-  static std::vector<FrontVertex> frontPart(const LightData& d, const Vec3& x, const Vec3& n) {
+  /// The point through which the tangent plane of a query passes: the receiver's first vertex when x is
+  /// on a receiver (its normal n), so that every point of a receiver has the same horizon, the
+  /// discontinuity mesh's (events.cpp clips the light by the receiver's plane through that vertex);
+  /// otherwise x. A point of a receiver lies on its plane only up to rounding, and where a light edge
+  /// lies in the receiver's plane (a box side aligned with the light's edge) the crossing of that edge
+  /// with the plane through x wanders along the whole edge as x moves by an ulp (stress seeds 31, 72).
+  Vec3 tangentAnchor(const Vec3& x, const Vec3& n, int receiver) const {
+    if (receiver < 0 || receiver >= static_cast<int>(scene.polygons.size())) return x;
+    const Polygon& r = scene.polygons[receiver];
+    return r.normal == n ? r.vertices[0] : x;
+  }
+
+  /// S' in double: the light clipped to n·(y − a) ≥ 0 (a = tangentAnchor; signs exact), with labels.
+  static std::vector<FrontVertex> frontPart(const LightData& d, const Vec3& a, const Vec3& n) {
     std::vector<FrontVertex> out;
     const int nv = static_cast<int>(d.light.size());
     const Feature horizon{FType::kHorizon, -1, -1};
     int prev = nv - 1;
-    double dPrev = dot(n, d.light[prev] - x);
+    double dPrev = planeValue(n, a, d.light[prev]);
     for (int i = 0; i < nv; ++i) {
-      const double di = dot(n, d.light[i] - x);
+      const double di = planeValue(n, a, d.light[i]);
       const Feature prevEdge{FType::kSourceEdge, d.polygon, prev};
       if ((dPrev < 0 && di > 0) || (dPrev > 0 && di < 0)) {
         const double t = dPrev / (dPrev - di);
@@ -690,7 +703,7 @@ struct ExactVisibility::Impl {
       }
       if (di >= 0) {
         const Feature next{FType::kSourceEdge, d.polygon, i};
-        const double dNext = dot(n, d.light[(i + 1) % nv] - x);
+        const double dNext = planeValue(n, a, d.light[(i + 1) % nv]);
         out.push_back({d.light[i], VertexLabel::point({FType::kSourceVertex, d.polygon, i}),
                        (di == 0 && dNext < 0) ? horizon : next});
       }
@@ -721,7 +734,7 @@ struct ExactVisibility::Impl {
       return result;
     }
     // Clip source against receiver plane
-    const std::vector<FrontVertex> front = frontPart(d, x, n);
+    const std::vector<FrontVertex> front = frontPart(d, tangentAnchor(x, n, receiver), n);
     std::vector<Vec3> frontLoop;
     for (const FrontVertex& f : front) frontLoop.push_back(f.p);
     const double frontArea = frontLoop.empty() ? 0.0 : signedArea(frontLoop, d.normal);
@@ -930,10 +943,12 @@ struct ExactVisibility::Impl {
     for (int i = 0; i < nv; ++i)
       sLoop.push_back({toRational(d.light[i]), {FType::kSourceEdge, d.polygon, i},
                        {FType::kSourceVertex, d.polygon, i}, true});
+    const Vec3 anchor = tangentAnchor(x, n, receiver);
     bool straddles = false;
-    for (const Vec3& v : d.light) straddles |= !(dot(n, v - x) > margin * length(n));
+    for (const Vec3& v : d.light) straddles |= !(planeValue(n, anchor, v) > margin * length(n));
     const Feature horizon{FType::kHorizon, -1, -1};
-    if (straddles) clipExact(sLoop, [&](const XP3& p) { return N * (p - X); }, horizon);
+    const XP3 A = toRational(anchor);
+    if (straddles) clipExact(sLoop, [&](const XP3& p) { return N * (p - A); }, horizon);
     std::vector<Vertex2> s2;
     for (const ExactVertex& v : sLoop) s2.push_back({leaf(to2d(v.p)), v.edge, v.vertex, v.original});
     removeDuplicates(s2);

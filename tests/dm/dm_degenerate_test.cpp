@@ -133,6 +133,49 @@ TEST(DmDegenerate, CoincidentPanelsDoNotShadowEachOther) {
   expectComplete(b, 16);
 }
 
+// Stress seed 31, reduced (rotated grid, scale 100): a box side whose plane contains a light edge (up to
+// the rounding of the rotation: its ends 0 and 3.6e-15 off the plane), under a box stacked on it whose
+// edges pass through the side's top corners. The light clipped to the side's plane at each point of it
+// crossed that edge anywhere along it as the point moved by an ulp, so the oracle's horizon vertices
+// disagreed with the mesh's (label-only, over 6 % of the side). The horizon is now the receiver's plane
+// for every point of it, in the oracle and in the mesh, with exact signs (geometry/predicates.h).
+TEST(DmDegenerate, LightEdgeInReceiverPlaneHasOneHorizon) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{128.04625713263519, -55.994696483890927, 300}, {103.7182855898069, -50.23711013097045, 300},
+                 {115.23345829564784, -1.5811670453138444, 300}, {139.56142983847616, -7.338753398234318, 300}}, lamp);
+  addPolygon(s, {{42.249543667162939, 15.69159201344759, 0}, {90.905486752819542, 4.1764193076066354, 0},
+                 {90.905486752819542, 4.1764193076066354, 50}, {42.249543667162939, 15.69159201344759, 50}}, grey);
+  addPolygon(s, {{51.534736262116851, 0.64881306557319773, 50}, {63.049908967957805, 49.304756151229803, 50},
+                 {99.54186628220026, 40.668376621849092, 50}, {88.026693576359307, -7.9875664638075179, 50}}, grey);
+  expectComplete(b, 16);
+}
+
+// Stress seed 72, reduced (rotated grid, millimetres): a panel whose plane contains a light vertex
+// exactly and another 5e-20 in front of it, under a tilted plate whose edge crosses the panel's plane.
+// Before the horizon was the receiver's plane, the oracle saw the light crossing the panel's plane
+// between the two vertices at some points (label-only); with the exact clip, the vertex an ulp in front
+// is on the horizon for the in-plane events (their pencils see the receiver edge-on).
+TEST(DmDegenerate, LightVertexAnUlpInFrontOfReceiverPlane) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-0.00048794625006941928, 0.0014456948007941343, 0.00125}, {-0.00024804595800999275, 0.0013753538463664196, 0.00125},
+                 {-0.00049423929850699424, 0.00053570282415842671, 0.00125}, {-0.00073413959056642083, 0.00060604377858614143, 0.00125}}, lamp);
+  addPolygon(s, {{-0.00045516047636760896, -0.00026793398699746128, -0.00021958178274666723},
+                 {-0.00011154345732670937, 0.00067117588102940913, -0.00021958178274666723},
+                 {-0.00043409973744238268, 0.00078919809676774688, 0.00071958178274666735},
+                 {-0.00077771675648328218, -0.00014991177125912373, 0.00071958178274666735}}, grey);
+  addPolygon(s, {{-0.000374289152477281, 0.00050053234694456925, 0.00050000000000000001},
+                 {-0.00085408973659613417, 0.00064121425579999878, 0.00050000000000000001},
+                 {-0.00085408973659613417, 0.00064121425579999878, 0.001},
+                 {-0.000374289152477281, 0.00050053234694456925, 0.001}}, grey);
+  expectComplete(b, 16);
+}
+
 // Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
 // y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
 // (`ray.valid()`). Every DM edge must lie on its receiver.

@@ -26,7 +26,7 @@ TEST(DmDiag, DISABLED_Mismatches) {
   if (!name) GTEST_SKIP();
   const int k = std::getenv("DM_DIAG_K") ? std::atoi(std::getenv("DM_DIAG_K")) : 16;
   Built b;
-  b.scene = shippedScene(name);
+  b.scene = std::strchr(name, '/') ? loadScene(name) : shippedScene(name);  // a path, or a shipped scene's name
   b.build();
   DmCheckOptions co;
   co.samplesPerFace = k;
@@ -49,6 +49,12 @@ TEST(DmDiag, DISABLED_Mismatches) {
     }
     return 1 << 30;
   };
+  if (std::getenv("DM_DIAG_SPRIME"))  // each receiver's S' (the light clipped to its front) and its plane values
+    for (const dm::Receiver& rc : ctx.receivers) {
+      std::printf("receiver %d S':", rc.polygon);
+      for (const Vec3& v : rc.sPrime) std::printf(" (%.12g %.12g %.12g | %.3g)", v.x, v.y, v.z, rc.plane.value(v));
+      std::printf("\n");
+    }
   const bool triples = std::getenv("DM_DIAG_TRIPLES") != nullptr;
   const char* only = std::getenv("DM_DIAG_ONLY");  // "receiver:face"
   for (const DmCheckMismatch& m : r.mismatches) {
