@@ -21,6 +21,14 @@ std::pair<Vec3, Vec3> edgeOf(const Scene& scene, const Feature& f) {
 
 }  // namespace
 
+Backprojection::LinePlane Backprojection::receiverPlane(const BackprojectionReceiver& receiver) {
+  LinePlane lp;
+  lp.kind = LinePlane::Kind::kFixed;
+  lp.n = receiver.normal;
+  lp.d = receiver.offset;
+  return lp;
+}
+
 Backprojection::LinePlane Backprojection::linePlane(const Scene& scene, const Feature& f,
                                                    const std::optional<BackprojectionReceiver>& receiver) const {
   LinePlane lp;
@@ -31,7 +39,7 @@ Backprojection::LinePlane Backprojection::linePlane(const Scene& scene, const Fe
       // An edge in the receiver's plane: the plane through x and it is the tangent plane (see the header)
       if (receiver && std::fabs(dot(receiver->normal, a) - receiver->offset) <= receiver->tolerance &&
           std::fabs(dot(receiver->normal, b) - receiver->offset) <= receiver->tolerance) {
-        lp.kind = LinePlane::Kind::kTangent;
+        lp = receiverPlane(*receiver);
         break;
       }
       lp.kind = LinePlane::Kind::kThroughX;
@@ -40,7 +48,10 @@ Backprojection::LinePlane Backprojection::linePlane(const Scene& scene, const Fe
       break;
     }
     case FType::kHorizon:
-      lp.kind = LinePlane::Kind::kTangent;
+      // The horizon of every point of a receiver is the receiver's plane, as in the oracle
+      // (ExactVisibility's tangent anchor) and the mesh's S'; x's tangent plane without a receiver
+      if (receiver) lp = receiverPlane(*receiver);
+      else lp.kind = LinePlane::Kind::kTangent;
       break;
     case FType::kOccluderTrace: {
       const Polygon& P = scene.polygons[f.polygon];

@@ -24,10 +24,11 @@ class Backprojection {
   Backprojection() = default;
   /// Compiles `structure` (labelled, VisibleSourceDetail::kLabels) for light polygon `light` of `scene`.
   /// With `receiver`, a source or occluder edge lying in the receiver's plane (typically the receiver's
-  /// own boundary edge, named as the edge of a neighbouring polygon) is compiled as x's tangent plane:
-  /// that is the plane through x and the edge at every point x of the receiver, and it stays defined
-  /// where x lies on the edge's line (the receiver's boundary), where the plane through x and the edge
-  /// does not exist (its normal (a−x)×(b−x) vanishes: the answer would be lost at boundary vertices).
+  /// own boundary edge, named as the edge of a neighbouring polygon) is compiled as the receiver's
+  /// plane, as the horizon is: that is the plane through x and the edge at every point x of the
+  /// receiver (up to rounding), and it stays defined where x lies on the edge's line (the receiver's
+  /// boundary), where the plane through x and the edge does not exist (its normal (a−x)×(b−x)
+  /// vanishes: the answer would be lost at boundary vertices).
   Backprojection(const Scene& scene, int light, const VisibleSource& structure,
                  const std::optional<BackprojectionReceiver>& receiver = std::nullopt);
 
@@ -61,6 +62,7 @@ class Backprojection {
     LinePlane first, second;
   };
   LinePlane linePlane(const Scene& scene, const Feature& f, const std::optional<BackprojectionReceiver>& receiver) const;
+  static LinePlane receiverPlane(const BackprojectionReceiver& receiver);
   Vec3 evaluate(const Instruction& ins, const Vec3& x, const Vec3& n) const;
 
   VisibleSource m_structure;

@@ -36,7 +36,11 @@ void expectComplete(const std::string& name, int k, int pointsPerReceiver) {
     std::printf("  mismatch receiver %d face %d area %.3g at (%.9f %.9f %.9f)\n    face:   %s\n    oracle: %s\n", m.receiver,
                 m.face, m.area, m.point.x, m.point.y, m.point.z, m.expected.c_str(), m.found.c_str());
   EXPECT_EQ(r.mismatchedPoints, 0u);
-  EXPECT_LT(r.maxRelativeFormFactorDiff, 1e-9);
+  // Rounding of Lambert's terms relative to F: 1e-9 and below except where the light is nearly edge-on
+  // to the receiver (books, receiver 201 beside the lamp: F_unoccluded 8.7e-9, a 5e-4-wide sliver of light
+  // with F 4.4e-12, whose terms cancel to 1.2e-8 of F). A wrong structure is off by 1e-3 and more.
+  EXPECT_LT(r.maxRelativeFormFactorDiff, 1e-7) << "receiver " << r.maxDiffReceiver << " face " << r.maxDiffFace << " at ("
+                                                << r.maxDiffPoint.x << ", " << r.maxDiffPoint.y << ", " << r.maxDiffPoint.z << ")";
 
   // Backprojection against the oracle at random points of every receiver: relative to F where
   // F ≥ 1e-6 F_unoccluded; below that (the dark contact regions, F = 0 exactly or ~1e-17), Lambert's terms

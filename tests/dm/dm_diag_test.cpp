@@ -278,3 +278,36 @@ TEST(DmDiag, DISABLED_CoplanarTraces) {
 }
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+// DM_DIAG_SCENE=name|path DM_DIAG_POINT=receiver,x,y,z: the oracle's and the face's structure and form
+// factor at one point (and both loops instantiated), to see where a backprojection departs from the oracle.
+TEST(DmDiag, DISABLED_Point) {
+  const char* name = std::getenv("DM_DIAG_SCENE");
+  const char* at = std::getenv("DM_DIAG_POINT");
+  if (!name || !at) GTEST_SKIP();
+  Built b;
+  b.scene = std::strchr(name, '/') ? loadScene(name) : shippedScene(name);
+  b.build();
+  int receiver = -1;
+  Vec3 x;
+  std::sscanf(at, "%d,%lf,%lf,%lf", &receiver, &x.x, &x.y, &x.z);
+  const int light = b.scene.lights[0];
+  const Vec3 n = b.scene.polygons[receiver].normal;
+  const VisibleSource vs = b.oracle->visibleSource(x, n, receiver, light, VisibleSourceDetail::kLabels);
+  const DmFace* face = b.dm->locate(x, receiver, light);
+  std::printf("oracle F %.17g (unoccluded %.17g): %s\n", vs.formFactor, vs.unoccludedFormFactor, structureString(vs).c_str());
+  for (const VisiblePolygon& p : vs.polygons)
+    for (size_t i = 0; i < p.outer.points.size(); ++i)
+      std::printf("  oracle %s (%.17g %.17g %.17g)\n", toString(p.outer.labels[i]).c_str(), p.outer.points[i].x,
+                  p.outer.points[i].y, p.outer.points[i].z);
+  if (!face) return;
+  std::vector<std::vector<Vec3>> loops;
+  face->backprojection.instantiate(x, n, loops);
+  std::printf("face F %.17g: %s\n", face->backprojection.formFactor(x, n), structureString(face->backprojection.structure()).c_str());
+  for (const auto& loop : loops)
+    for (const Vec3& p : loop) std::printf("  face (%.17g %.17g %.17g)\n", p.x, p.y, p.z);
+}
+}  // namespace
+}  // namespace penumbra
