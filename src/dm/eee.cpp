@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <cstdio>
@@ -246,13 +247,15 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
   // Parameter edge first: the light edge (negative id) is already first in sorted order
   EeeSurface surface(ctx, triple);
   // Uniform samples, plus samples around the seed lines (a seed is a line of the surface, usually at the
-  // end of a run of valid lines, which may be shorter than the sample spacing)
+  // end of a run of valid lines, which may be shorter than the sample spacing: down to ~1e-11 of the
+  // parameter edge where an occluder edge lies a hair in front of the light along a light edge, stress
+  // seed 56: a ceiling panel 1.6e-12 below a flush light and overlapping it by 1e-11)
   std::vector<double> us;
   for (int k = 0; k <= kSamples; ++k) us.push_back(static_cast<double>(k) / kSamples);
   for (const Seed& sd : seeds) {
     const double u = surface.parameterOf(sd.first, sd.second);
     if (!std::isfinite(u)) continue;
-    for (double du : {0.0, 1e-9, 1e-7, 1e-5, 1e-3})
+    for (double du : {0.0, 1e-15, 1e-13, 1e-11, 1e-9, 1e-7, 1e-5, 1e-3})
       for (double sign : {-1.0, 1.0}) us.push_back(std::clamp(u + sign * du, 0.0, 1.0));
   }
   std::sort(us.begin(), us.end());
@@ -285,8 +288,65 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
         }
       return good;
     };
-    const double u0 = k > 0 ? bisect(us[k], us[k - 1]) : us[k];
-    const double u1 = j + 1 < states.size() ? bisect(us[j], us[j + 1]) : us[j];
+    double u0 = k > 0 ? bisect(us[k], us[k - 1]) : us[k];
+    double u1 = j + 1 < states.size() ? bisect(us[j], us[j + 1]) : us[j];
+    // An ill-conditioned parametrisation: the run is narrow in u while its lines sweep far along another
+    // edge of the triple (an occluder edge a hair in front of the light along the parameter edge, stress
+    // seed 56: 1e-11 of u for the whole height of a wall). u then cannot resolve the conic, nor its ends
+    // (the end bisected to an ulp of u stopped 2.8e-4 short of the wall's floor). Such a run is traced by
+    // the edge along which its lines sweep farthest, its ends found again there.
+    const EeeSurface* surf = &surface;
+    std::optional<EeeSurface> alt;
+    {
+      const LineState s0 = surface.at(u0), s1 = surface.at(u1);
+      double bestExtent = 1e3 * (u1 - u0), b0 = 0, b1 = 0;
+      int best = 0;
+      for (int e = 1; e < 3 && s0 == states[k] && s1 == states[k]; ++e) {
+        std::array<int, 3> perm = triple;
+        std::swap(perm[0], perm[e]);
+        const EeeSurface cand(ctx, perm);
+        const double p0 = cand.parameterOf(s0.l, s0.w), p1 = cand.parameterOf(s1.l, s1.w);
+        if (std::isfinite(p0) && std::isfinite(p1) && std::fabs(p1 - p0) > bestExtent)
+          bestExtent = std::fabs(p1 - p0), best = e, b0 = std::min(p0, p1), b1 = std::max(p0, p1);
+      }
+      if (best > 0) {
+        std::array<int, 3> perm = triple;
+        std::swap(perm[0], perm[best]);
+        alt.emplace(ctx, perm);
+        const EeeSurface& a = *alt;
+        const auto same = [&](double v) { return a.at(v) == states[k]; };
+        b0 = std::clamp(b0, 0.0, 1.0);
+        b1 = std::clamp(b1, 0.0, 1.0);
+        if (same(b0) && same(b1) && b1 > b0) {
+          // Each end moved outward until the state changes (steps doubling from an ulp), then bisected
+          // to adjacent doubles
+          const auto outward = [&](double inner, double dir) {
+            double good = inner, step = 1e-16;
+            for (;;) {
+              const double probe = std::clamp(inner + dir * step, 0.0, 1.0);
+              if (!same(probe)) {
+                double bad = probe;
+                for (int it = 0; it < 80; ++it) {
+                  const double m = 0.5 * (good + bad);
+                  if (m == good || m == bad) break;
+                  (same(m) ? good : bad) = m;
+                }
+                return good;
+              }
+              good = probe;
+              if (probe == 0.0 || probe == 1.0) return probe;
+              step *= 2;
+            }
+          };
+          u0 = outward(b0, -1);
+          u1 = outward(b1, 1);
+          surf = &a;
+        } else {
+          alt.reset();
+        }
+      }
+    }
+    const EeeSurface& run = *surf;
     // Adaptive polyline: split a chord while the conic strays from it by more than the tolerance
     std::vector<Vec3> pts;
     // The parametrisation by u can be far from uniform along the conic (a half of the u range may cover
@@ -296,7 +356,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
         [&](double ua, const Vec3& pa, double ub, const Vec3& pb, const LineState& sm, int depth) {
           const double um = 0.5 * (ua + ub);
           if (sm == states[k] && depth < kMaxDepth) {
-            const LineState sq1 = surface.at(0.5 * (ua + um)), sq3 = surface.at(0.5 * (um + ub));
+            const LineState sq1 = run.at(0.5 * (ua + um)), sq3 = run.at(0.5 * (um + ub));
             // Far from the middle of the chord in space: the u midpoint says little about the deviation
             const double la = length(sm.p - pa), lb = length(sm.p - pb);
             const bool skewed = std::max(la, lb) > 3 * std::min(la, lb) && la + lb > 16 * chord;
@@ -311,10 +371,10 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
           }
           pts.push_back(pb);
         };
-    const LineState s0 = surface.at(u0), s1 = surface.at(u1);
+    const LineState s0 = run.at(u0), s1 = run.at(u1);
     if (s0 == states[k] && s1 == states[k] && u1 > u0) {
       pts.push_back(s0.p);
-      refine(u0, s0.p, u1, s1.p, surface.at(0.5 * (u0 + u1)), 0);
+      refine(u0, s0.p, u1, s1.p, run.at(0.5 * (u0 + u1)), 0);
       // A run ending inside the parameter range ends where its line starts passing an edge end or
       // grazing a fourth edge: there it meets the traces of those events, but the tolerances of the
       // validity test (kEeeTouch at the blockers) move the bisected end by up to kEeeTouch × the lever arm
@@ -330,8 +390,8 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
           const double l = length(d);
           return l > 0 ? end + d * (chord / l) : end;
         };
-        if (k > 0) pts.front() = extend(pts[0], pts[1]);
-        if (j + 1 < states.size()) pts.back() = extend(pts[pts.size() - 1], pts[pts.size() - 2]);
+        if (u0 > 0) pts.front() = extend(pts[0], pts[1]);
+        if (u1 < 1) pts.back() = extend(pts[pts.size() - 1], pts[pts.size() - 2]);
       }
       for (size_t i = 0; i + 1 < pts.size(); ++i) {
         Vec3 A = pts[i], B = pts[i + 1];

@@ -176,6 +176,27 @@ TEST(DmDegenerate, LightVertexAnUlpInFrontOfReceiverPlane) {
   expectComplete(b, 16);
 }
 
+// Stress seed 56, reduced (noise 2e-12): a ceiling panel 1.6e-12 in front of a flush light, overlapping
+// its edge by 1e-11, and a panel standing on the floor. The lines meeting the light edge, the ceiling's
+// edge and the panel's vertical edge sweep the wall's whole height within 1e-11 of the light edge: the
+// EEE run was missed (samples round the seed at 1e-9 and more) and, once found, ended 2.8e-4 short of
+// the floor (u bisected to its ulp); faces with F off by up to 16 % of the unoccluded value. Such runs
+// are now traced along the edge where their lines sweep farthest.
+TEST(DmDegenerate, EeeRunNarrowOnTheLightEdge) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-0.375, 0.5, 1.75}, {-0.375, 1.25, 1.75}, {0.125, 1.25, 1.75}, {0.125, 0.5, 1.75}}, lamp);
+  addPolygon(s, {{2.4999999999956657, 2.4999999999881162, 7.4968222650761511e-12}, {2.4999999999956657, -2.5000000000118838, 7.4968222650761511e-12},
+                 {2.4999999999956657, -2.5000000000118838, 1.7500000000074969}, {2.4999999999956657, 2.4999999999881162, 1.7500000000074969}}, grey);
+  addPolygon(s, {{-0.37499999999866801, 1.2499999999896982, 1.7499999999984082}, {-0.37499999999866801, 2.499999999989698, 1.7499999999984082},
+                 {0.12500000000133196, 2.499999999989698, 1.7499999999984082}, {0.12500000000133196, 1.2499999999896982, 1.7499999999984082}}, grey);
+  addPolygon(s, {{2.2500000000091998, -0.62499999998867495, -1.1013015541144545e-11}, {2.2500000000091998, -1.1249999999886751, -1.1013015541144545e-11},
+                 {2.2500000000091998, -1.1249999999886751, 0.74999999998898703}, {2.2500000000091998, -0.62499999998867495, 0.74999999998898703}}, grey);
+  expectComplete(b, 16);
+}
+
 // Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
 // y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
 // (`ray.valid()`). Every DM edge must lie on its receiver.
