@@ -63,9 +63,12 @@ LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const 
     const auto& v = scene.polygons[f.polygon].vertices;
     return std::array<Vec3, 2>{v[f.index], v[(f.index + 1) % v.size()]};
   };
+  // A line on the horizon: the horizon itself, and edges lying in the receiver's plane (an occluder
+  // edge, or a light edge: a box side aligned with the light's edge, whose ends are 0 and 5e-20 off
+  // the plane, stress seed 72, where the oracle names the corner by either line)
   auto inPlane = [&](const Feature& f) {
     if (f.type == Feature::Type::kHorizon) return true;
-    if (f.type != Feature::Type::kOccluderEdge) return false;
+    if (f.type != Feature::Type::kOccluderEdge && f.type != Feature::Type::kSourceEdge) return false;
     const auto e = edgeEnds(f);
     return onPlane(e[0]) && onPlane(e[1]);
   };

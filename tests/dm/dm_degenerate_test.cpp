@@ -176,6 +176,31 @@ TEST(DmDegenerate, LightVertexAnUlpInFrontOfReceiverPlane) {
   expectComplete(b, 16);
 }
 
+// Stress seed 72, reduced again (millimetres): the panel of LightVertexAnUlpInFrontOfReceiverPlane under
+// a top plate sharing its top edge. The light edge between the two vertices on the panel's plane and the
+// shared top edge both project onto the horizon; the oracle named the corner where the plate's edge
+// meets it by either line (label only, |dF| 2e-16 of F_unoccluded). The check's horizon normalisation
+// counts light edges in the receiver's plane as horizon lines, as it did occluder edges.
+TEST(DmDegenerate, LightEdgeOnTheHorizonNamesOneCorner) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-0.00048794625006941928, 0.0014456948007941343, 0.00125}, {-0.00024804595800999275, 0.0013753538463664196, 0.00125},
+                 {-0.00049423929850699424, 0.00053570282415842671, 0.00125}, {-0.00073413959056642083, 0.00060604377858614143, 0.00125}}, lamp);
+  addPolygon(s, {{-0.00045516047636760896, -0.00026793398699746128, -0.00021958178274666723},
+                 {-0.00011154345732670937, 0.00067117588102940913, -0.00021958178274666723},
+                 {-0.00043409973744238268, 0.00078919809676774688, 0.00071958178274666735},
+                 {-0.00077771675648328218, -0.00014991177125912373, 0.00071958178274666735}}, grey);
+  addPolygon(s, {{-0.00085408973659613417, 0.00064121425579999878, 0.001}, {-0.00088926021380999153, 0.00052126410977028554, 0.001},
+                 {-0.00040945962969113835, 0.00038058220091485606, 0.001}, {-0.000374289152477281, 0.00050053234694456925, 0.001}}, grey);
+  addPolygon(s, {{-0.000374289152477281, 0.00050053234694456925, 0.00050000000000000001},
+                 {-0.00085408973659613417, 0.00064121425579999878, 0.00050000000000000001},
+                 {-0.00085408973659613417, 0.00064121425579999878, 0.001},
+                 {-0.000374289152477281, 0.00050053234694456925, 0.001}}, grey);
+  expectComplete(b, 16);
+}
+
 // Stress seed 56, reduced (noise 2e-12): a ceiling panel 1.6e-12 in front of a flush light, overlapping
 // its edge by 1e-11, and a panel standing on the floor. The lines meeting the light edge, the ceiling's
 // edge and the panel's vertical edge sweep the wall's whole height within 1e-11 of the light edge: the
