@@ -262,6 +262,40 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
   us.erase(std::unique(us.begin(), us.end()), us.end());
   std::vector<LineState> states;
   for (double u : us) states.push_back(surface.at(u));
+  // Runs hidden beside a transition: between two samples of different states the lines may pass
+  // through a third, a run narrower than the spacing next to the run that ends there (stress seed 0:
+  // lines between two table legs reaching the floor over 2e-5 of u, between runs on each leg). Each
+  // transition is bisected from both sides; a third state just past it is sampled, and its own
+  // transitions examined in the next pass.
+  for (int pass = 0; pass < 4; ++pass) {
+    std::vector<double> extra;
+    auto across = [&](double good, double bad, const LineState& from, const LineState& to) {
+      for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
+        const double m = 0.5 * (good + bad);
+        (surface.at(m) == from ? good : bad) = m;
+      }
+      if (!(surface.at(bad) == to)) extra.push_back(bad);
+    };
+    for (size_t i = 0; i + 1 < us.size(); ++i) {
+      if (states[i] == states[i + 1]) continue;
+      across(us[i], us[i + 1], states[i], states[i + 1]);
+      across(us[i + 1], us[i], states[i + 1], states[i]);
+    }
+    if (extra.empty()) break;
+    for (double u : extra) us.push_back(u);
+    std::vector<size_t> order(us.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return us[a] < us[b]; });
+    std::vector<double> sortedU;
+    std::vector<LineState> sortedS;
+    for (size_t i : order) {
+      if (!sortedU.empty() && sortedU.back() == us[i]) continue;
+      sortedU.push_back(us[i]);
+      sortedS.push_back(i < states.size() ? states[i] : surface.at(us[i]));
+    }
+    us.swap(sortedU);
+    states.swap(sortedS);
+  }
   // Runs of valid lines on one receiver, their ends located by bisection
   size_t k = 0;
   while (k < states.size()) {

@@ -47,6 +47,14 @@ TEST(DmDiag, DISABLED_Mismatches) {
       const Vec3 a = ctx.vertices[ctx.edges[e].a], c = ctx.vertices[ctx.edges[e].b];
       if ((a == p && c == q) || (a == q && c == p)) return static_cast<int>(e);
     }
+    // A clipped edge: both ends on the segment pq
+    auto onSegment = [&](const Vec3& v) {
+      const Vec3 d = q - p;
+      const double t = dot(v - p, d) / dot(d, d);
+      return t >= -1e-12 && t <= 1 + 1e-12 && length(p + d * t - v) <= 1e-12 * length(d);
+    };
+    for (size_t e = 0; e < ctx.edges.size(); ++e)
+      if (onSegment(ctx.vertices[ctx.edges[e].a]) && onSegment(ctx.vertices[ctx.edges[e].b])) return static_cast<int>(e);
     return 1 << 30;
   };
   if (std::getenv("DM_DIAG_SPRIME"))  // each receiver's S' (the light clipped to its front) and its plane values
