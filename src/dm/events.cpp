@@ -1131,6 +1131,52 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
   traceContactEdges(ctx, out);
   out.counts.secondsInPlane = timer.seconds();
   timer.reset();
+  // EEE seeds at piercing points: where an occluder edge e crosses a receiver's plane inside it (a
+  // panel standing through a box top, noisy contacts), the lines from a light edge σ through that point
+  // q meeting another edge e2 end an EEE surface (σ, e, e2) on the receiver, at q. No pencil need pass
+  // there unobstructed to tag it (stress seed 74: a box top piercing the panel below it, a light box's
+  // edge, the light edge: the surface's only lines reach the panel between its bottom and q). Tags only:
+  // the EEE tracer decides validity.
+  if (options.eee) {
+    for (const Receiver& rc : ctx.receivers) {
+      const std::vector<Plane> sides = frontSides(rc);
+      for (size_t e = 0; e < ctx.edges.size(); ++e) {
+        if (!usable[e] || !ctx.edges[e].potential) continue;
+        const Vec3 a = clipped[e][0], b = clipped[e][1];
+        const double fa = rc.plane.value(a), fb = rc.plane.value(b);
+        if (!((fa > ctx.touch && fb < -ctx.touch) || (fa < -ctx.touch && fb > ctx.touch))) continue;
+        const Vec3 q = lerp(a, b, fa / (fa - fb));
+        bool inside = true;
+        for (const Plane& side : sides) inside = inside && side.value(q) >= -ctx.touch;
+        if (!inside || !(ctx.lightPlane.value(q) > ctx.touch)) continue;
+        for (int i = 0; i < nl; ++i) {
+          const Vec3 s0 = ctx.lightVertices[i], s1 = ctx.lightVertices[(i + 1) % nl];
+          const Vec3 normal = cross(s0 - q, s1 - q);
+          const double len = length(normal);
+          if (!(len > 0)) continue;
+          const Plane pi{normal / len, dot(normal / len, q)};
+          for (size_t e2 = 0; e2 < ctx.edges.size(); ++e2) {
+            if (e2 == e || !usable[e2] || !ctx.edges[e2].potential) continue;
+            const Vec3 c0 = clipped[e2][0], c1 = clipped[e2][1];
+            const double g0 = pi.value(c0), g1 = pi.value(c1);
+            if (!((g0 > ctx.touch && g1 < -ctx.touch) || (g0 < -ctx.touch && g1 > ctx.touch))) continue;
+            const Vec3 c = lerp(c0, c1, g0 / (g0 - g1));
+            // The line from q through c reaches the light's plane on the segment σ, c between them
+            const double hq = ctx.lightPlane.value(q), hc = ctx.lightPlane.value(c);
+            if (!(hc > 0 && hc < hq)) continue;
+            const Vec3 l = q + (c - q) * (hq / (hq - hc));
+            const Vec3 sd = s1 - s0;
+            const double t = dot(l - s0, sd) / dot(sd, sd);
+            if (t < 0 || t > 1) continue;
+            std::array<int, 3> tr{-1 - i, static_cast<int>(e), static_cast<int>(e2)};
+            std::sort(tr.begin(), tr.end());
+            auto& seeds = ctx.eeeTags[tr];
+            if (seeds.size() < LightContext::kMaxSeeds) seeds.push_back({q, c - q});
+          }
+        }
+      }
+    }
+  }
   out.eeeChord = tol::kEeeChord * ctx.scale;
   if (options.eee) traceEeeEvents(ctx, out);
   out.counts.secondsEee = timer.seconds();

@@ -243,6 +243,23 @@ TEST(DmDegenerate, EeeRunBetweenTwoRunsOnOtherReceivers) {
   expectComplete(b, 16);
 }
 
+// Stress seed 74, reduced (scale 10, noise 1.6e-5): a box top piercing the panel below it by 2e-3, and a
+// light box hanging 6e-4 under the light. The EEE surface of a light edge, the box top's edge and the
+// light box's vertical edge reaches the panel only between its bottom and the point where the box
+// top's edge pierces it; no pencil passes there unobstructed, so it was never tagged (F 0.26 % of the
+// unoccluded value wrong over 0.6 % of the panel). Piercing points now seed such triples.
+TEST(DmDegenerate, EeeSurfaceEndingWhereAnEdgePiercesTheReceiver) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{10, -10, 25}, {10, -1.25, 25}, {13.75, -1.25, 25}, {13.75, -10, 25}}, lamp);  // light
+  addPolygon(s, {{-2.5002103030247822, -19.999794852394082, 0.0011682029423465056}, {-2.5002103030247822, -13.749794852394082, 0.0011682029423465056}, {-2.5002103030247822, -13.749794852394082, 1.2511682029423465}, {-2.5002103030247822, -19.999794852394082, 1.2511682029423465}}, grey);  // st0_2
+  addPolygon(s, {{-7.4994976767367785, -13.749810913284792, 1.2489203047940078}, {-1.2494976767367785, -13.749810913284792, 1.2489203047940078}, {-1.2494976767367785, -19.999810913284794, 1.2489203047940078}, {-7.4994976767367785, -19.999810913284794, 1.2489203047940078}}, grey);  // st1_5
+  addPolygon(s, {{12.498933698292195, -7.4989621576291254, 17.499399856076639}, {12.498933698292195, -11.248962157629126, 17.499399856076639}, {12.498933698292195, -11.248962157629126, 24.999399856076639}, {12.498933698292195, -7.4989621576291254, 24.999399856076639}}, grey);  // lightbox_4
+  expectComplete(b, 16);
+}
+
 // Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
 // y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
 // (`ray.valid()`). Every DM edge must lie on its receiver.
