@@ -20,6 +20,10 @@ foreach(module core geometry scene raycast visibility dm hierarchy radiosity ren
   penumbra_add_module_tests(${module})
 endforeach()
 
+# The layering: src/layering.txt against every #include and every module's link libraries.
+add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/layering_links.txt)
+
 # Tests of the command-line program itself (exit codes, no output on bad input, files read back by
 # independent readers) are shell and Python scripts (Debian's /usr/bin/python3, standard library only).
 file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.py)
