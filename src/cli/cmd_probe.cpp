@@ -19,7 +19,7 @@
 #include "raycast/ray_caster.h"
 #include "render/photometric.h"
 #include "scene/scene.h"
-#include "visibility/exact_visibility.h"
+#include "study/configuration.h"
 #include "visibility/ray_visibility.h"
 
 namespace penumbra::cli {
@@ -137,7 +137,7 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--visibility", opt->visibility,
                   "rays, exact (the oracle) or bp (the same exact answers from the backprojections of the "
                   "complete discontinuity mesh, built once)")
-      ->check(CLI::IsMember({"rays", "exact", "bp"}))->capture_default_str();
+      ->check(CLI::IsMember(visibilityNames()))->capture_default_str();
   sub->add_option("--rays", opt->samples, "Shadow rays per light with --visibility rays (a square)")->check(CLI::Range(1, 1 << 20))->capture_default_str();
   sub->add_option("--out", opt->out, "Write the CSV here instead of stdout");
   sub->add_flag("--solve", opt->solve, "Also solve the scene (QT, same visibility) and add the total irradiance");
@@ -146,37 +146,33 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
             if (!*points && !*grid) throw CLI::RequiredError("--points or --grid");
             if (*grid && opt->spacing <= 0) throw CLI::RequiredError("--spacing");
             Scene scene = loadInput(opt->scene, load);
+            const VisibilityChoice visibility = *parseVisibilityChoice(opt->visibility);  // checked by CLI11
             RayCaster caster(scene);
             std::vector<ProbePoint> pts = *points ? readPoints(opt->points) : gridPoints(scene, opt->grid, opt->spacing);
             for (ProbePoint& p : pts)
               if (p.polygon < 0) p.polygon = polygonUnder(scene, caster, p.x, p.n);
 
             const int side = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(opt->samples)))));
-            // Visibility of the sources: bp is the oracle's answer from the backprojections, as solve's
-            std::unique_ptr<ExactVisibility> oracle;
-            std::unique_ptr<SourceVisibility> vis;
-            if (opt->visibility == "rays") {
-              vis = std::make_unique<RayVisibility>(scene, caster, RayVisibilityOptions{side});
-            } else {
-              oracle = std::make_unique<ExactVisibility>(scene, caster);
-              if (opt->visibility == "bp") vis = std::make_unique<DiscontinuityMesh>(scene, *oracle);
-            }
-            const SourceVisibility* sources = vis ? vis.get() : oracle.get();
+            // Visibility of the sources: exact and bp as solve's (bp is the oracle's answer from the
+            // backprojections); rays point-sample the light (`--rays` per light)
+            VisibilityCache cache(scene, caster);
+            std::unique_ptr<RayVisibility> rays;
+            const SourceVisibility* sources = cache.exactSources(visibility);
+            if (!sources) sources = (rays = std::make_unique<RayVisibility>(scene, caster, RayVisibilityOptions{side})).get();
 
-            // Optional global solution: the interreflected irradiance at each point.
-            std::unique_ptr<Mesh> mesh;
-            std::unique_ptr<Solver> solver;
+            // Optional global solution (QT, the same visibility): the interreflected irradiance at each point.
+            std::unique_ptr<ConfiguredRun> run;
             std::vector<Rgb> gathered;
             if (opt->solve) {
               SolverOptions so = solverOptionsFor(scene, {});
               so.seed = opt->seed;
-              if (opt->visibility != "rays") so.sources = sources;
-              mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, so.minArea));
-              solver = std::make_unique<Solver>(*mesh, caster, so);
-              solver->run();
-              gathered = solver->gatheredFromReflectors();
+              run = std::make_unique<ConfiguredRun>(scene, caster, Configuration{MeshChoice::kQuadtree, visibility}, so,
+                                                    &cache);
+              run->run();
+              gathered = run->solver().gatheredFromReflectors();
             }
 
+            const Solver* solver = run ? &run->solver() : nullptr;
             std::ostringstream csv;
             csv.precision(9);
             csv << "x,y,z,nx,ny,nz,light,form_factor,visible_fraction,E_r,E_g,E_b,E_W_m2,E_lux";

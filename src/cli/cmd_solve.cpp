@@ -49,7 +49,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--mesh", opt->mesh,
                   "Element mesh: quadtree (regular), or dm (the mixed hierarchy: quadtrees where the receivers are "
                   "unoccluded, the complete discontinuity mesh's triangles around shadows)")
-      ->check(CLI::IsMember({"quadtree", "dm"}))->capture_default_str();
+      ->check(CLI::IsMember(meshNames()))->capture_default_str();
   sub->add_option("--dm-depth", opt->hierarchy.maxDepth,
                   "Mixed hierarchy: maximum quadtree depth around shadows (default: the deepest whose cells are at "
                   "least 16 A_eps)")
@@ -69,7 +69,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                   "Visibility to the light sources: rays (sampled), exact (the oracle: exact form factors at "
                   "quadrature points, exact direct irradiance at vertices) or bp (the same from the "
                   "backprojections of the complete discontinuity mesh)")
-      ->check(CLI::IsMember({"rays", "exact", "bp"}))->capture_default_str();
+      ->check(CLI::IsMember(visibilityNames()))->capture_default_str();
   sub->add_option("--quadrature", opt->quadrature, "Points per receiver element for links to sources (exact)")
       ->check(CLI::Range(1, 256))->capture_default_str();
   sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on B·F (W/m²)")->check(CLI::PositiveNumber);
@@ -87,23 +87,25 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                 "Also write luminance.png: the image as luminance (cd/m², 179 lm/W) in false colour with a legend");
   return {sub, [opt, &load]() {
             // The DM bounds contact footprints with its own contact events (dm::traceContactEdges); the
+            // The two choices, from here on as types (CLI11 has checked the names)
+            const Configuration config{*parseMeshChoice(opt->mesh), *parseVisibilityChoice(opt->visibility)};
+            const bool dmMesh = config.mesh == MeshChoice::kDm;
             // split would cost it 15x on desk_chair for nothing it lacks (docs/decisions.md)
-            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit && opt->mesh != "dm");
+            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit && !dmMesh);
             SolverOptions so = solverOptionsFor(scene, opt->solver);
             so.seed = opt->seed;
             so.sourceQuadrature = opt->quadrature;
-            so.directVertices = opt->directVertices == "dm" ? SolverOptions::DirectVertices::kDmAndLinked
+            so.directVertices = opt->directVertices == "dm" ? SolverOptions::DirectVertices::kMarkedAndLinked
                                                             : SolverOptions::DirectVertices::kAll;
             const std::string dir = prepareOutputDir(opt->out);
             Timer total;
 
             // Solve
             RayCaster caster(scene);
-            const Configuration config{opt->mesh, opt->visibility};
             ConfiguredRun run(scene, caster, config, so, nullptr, opt->hierarchy);
             // The initial mixed hierarchy, per receiver with shadows, before the solver refines it.
             const int initialElements = run.mesh().elementCount();
-            if (opt->mesh == "dm") {
+            if (dmMesh) {
               std::vector<char> mixed(scene.polygons.size(), 0);
               for (const Element& el : run.mesh().elements()) mixed[el.polygon] |= el.origin != ElementOrigin::Regular;
               prepareOutputDir(dir + "/hierarchy");
@@ -130,7 +132,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
               if (opt->luminance) writeLuminancePng(dir + "/" + cameraFile("luminance", k, cam.name, ".png"), img);
               writePng(dir + "/" + cameraFile("mesh", k, cam.name, ".png"),
                        meshImage(scene, caster, mesh, cam, img, scene.exposure), scene.exposure);
-              if (opt->mesh == "dm")
+              if (dmMesh)
                 writePng(dir + "/" + cameraFile("mesh_initial", k, cam.name, ".png"),
                          meshImage(scene, caster, mesh, cam, img, scene.exposure, initialElements), scene.exposure);
             }
@@ -154,8 +156,8 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                                           {"height", c.height}});
             stats["load_warnings"] = warningsJson(scene);
             stats["config"] = config.name();
-            stats["mesh"] = opt->mesh;
-            stats["visibility"] = opt->visibility;
+            stats["mesh"] = meshName(config.mesh);
+            stats["visibility"] = visibilityName(config.visibility);
             stats["direct_vertices"] = opt->directVertices;
             stats["n_init"] = run.initialLeaves();
             stats["t_dm_s"] = run.dmSeconds();
@@ -164,7 +166,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
               stats["dm_queries"] = {{"fallbacks", dm->fallbacks()},
                                      {"boundary", dm->boundaryQueries()},
                                      {"inconsistent", dm->inconsistentQueries()}};
-            if (opt->mesh == "dm") {
+            if (dmMesh) {
               const DmHierarchyStats& h = run.hierarchyStats();
               stats["dm_hierarchy"] = {{"receivers", h.receivers},         {"max_depth", h.maxDepth},
                                        {"region_cells", h.regionCells},    {"lit_leaves", h.litLeaves},

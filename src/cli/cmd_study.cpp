@@ -61,7 +61,6 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
               if (name.empty()) continue;
               std::optional<Configuration> c = parseConfiguration(name);
               if (!c) throw InputError("--configs", 0, "unknown configuration '" + name + "' (QT/RT, QT/exact, QT/BP, DM/RT, DM/BP)");
-              if (!isAvailable(*c)) throw InputError("--configs", 0, "configuration " + c->name() + " is not available yet");
               so.configs.push_back(*c);
             }
             const std::string dir = prepareOutputDir(opt->out);

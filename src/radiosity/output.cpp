@@ -38,6 +38,7 @@ void writeBinaryFile(const std::string& path, const std::string& bytes) { writeA
 nlohmann::json solverStatsJson(const Solver& solver) {
   const SolverStats& st = solver.stats();
   const SolverOptions& o = solver.options();
+  const bool exact = solver.linkEstimator().pointVisibility() != nullptr;  // exact visibility of the sources
   nlohmann::json j;
   j["leaves"] = solver.mesh().leafCount();
   j["elements"] = solver.mesh().elementCount();
@@ -64,9 +65,9 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                      {"violations", inv.violations}};
   j["options"] = {{"bf_eps", o.bfEps},     {"min_area", o.minArea},         {"rays", o.rays},
                   {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed},
-                  {"source_quadrature", o.sources ? o.sourceQuadrature : 0},
-                  {"direct_at_vertices", o.sources != nullptr && o.directAtVertices},
-                  {"vertex_mean_leaves", o.sources != nullptr && o.directAtVertices && o.vertexMeanLeaves}};
+                  {"source_quadrature", exact ? o.sourceQuadrature : 0},
+                  {"direct_at_vertices", exact && o.directAtVertices},
+                  {"vertex_mean_leaves", exact && o.directAtVertices && o.vertexMeanLeaves}};
   return j;
 }
 

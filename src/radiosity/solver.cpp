@@ -61,8 +61,25 @@ SolverOptions sceneSolverOptions(const Scene& scene) {
   return s;
 }
 
+namespace {
+/// Per polygon: 1 for light sources (emitters).
+std::vector<uint8_t> lightPolygons(const Scene& scene) {
+  std::vector<uint8_t> out;
+  for (const Polygon& p : scene.polygons) out.push_back(scene.materials[p.material].isEmitter() ? 1 : 0);
+  return out;
+}
+}  // namespace
+
 Solver::Solver(Mesh& mesh, const RayCaster& caster, SolverOptions options)
-    : m_mesh(mesh), m_caster(caster), m_options(options) {
+    : Solver(mesh, std::make_unique<RayLinks>(mesh, caster, options), options) {}
+
+Solver::Solver(Mesh& mesh, const LinkEstimator& links, SolverOptions options)
+    : Solver(mesh, std::unique_ptr<LinkEstimator>(), std::move(options)) {
+  m_estimator = &links;
+}
+
+Solver::Solver(Mesh& mesh, std::unique_ptr<LinkEstimator> own, SolverOptions options)
+    : m_mesh(mesh), m_ownEstimator(std::move(own)), m_estimator(m_ownEstimator.get()), m_options(std::move(options)) {
   PENUMBRA_CHECK(m_options.rays >= 1, "rays per link must be at least 1");
   const Scene& scene = mesh.scene();
   for (const Polygon& p : scene.polygons) {
@@ -73,15 +90,33 @@ Solver::Solver(Mesh& mesh, const RayCaster& caster, SolverOptions options)
   PENUMBRA_CHECK(m_options.sourceQuadrature >= 1, "source quadrature needs at least one point");
 }
 
-Link Solver::estimateSourceLink(int receiver, int source, long* evaluations) const {
+RayLinks::RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOptions& options)
+    : m_mesh(mesh), m_caster(caster), m_rays(options.rays), m_nearPoints(options.nearPoints), m_seed(options.seed),
+      m_isLight(lightPolygons(mesh.scene())) {
+  PENUMBRA_CHECK(m_rays >= 1, "rays per link must be at least 1");
+}
+
+SourceVisibilityLinks::SourceVisibilityLinks(const Mesh& mesh, const RayCaster& caster, const SourceVisibility& sources,
+                                             const SolverOptions& options)
+    : m_rays(mesh, caster, options), m_mesh(mesh), m_sources(sources), m_quadrature(options.sourceQuadrature),
+      m_seed(options.seed), m_isLight(lightPolygons(mesh.scene())) {
+  PENUMBRA_CHECK(m_quadrature >= 1, "source quadrature needs at least one point");
+}
+
+Link SourceVisibilityLinks::estimate(int receiver, int source, LinkCost& cost) const {
+  if (m_isLight[m_mesh.element(source).polygon]) return estimateSourceLink(receiver, source, &cost.sourceEvaluations);
+  return m_rays.estimate(receiver, source, cost);
+}
+
+Link SourceVisibilityLinks::estimateSourceLink(int receiver, int source, long* evaluations) const {
   // F_pq = (1/M) Σ_k F(x_k → visible part of q) over M stratified points x_k of the receiver: each term
   // exact (oracle or backprojection), so only the quadrature over p is approximate.
   const Element& p = m_mesh.element(receiver);
   const Element& q = m_mesh.element(source);
   const Scene& scene = m_mesh.scene();
   const Vec3& np = scene.polygons[p.polygon].normal;
-  const int m = m_options.sourceQuadrature;
-  Rng rng(mixSeed(m_options.seed, static_cast<uint64_t>(receiver), static_cast<uint64_t>(source)));
+  const int m = m_quadrature;
+  Rng rng(mixSeed(m_seed, static_cast<uint64_t>(receiver), static_cast<uint64_t>(source)));
   std::vector<std::array<double, 2>> uv;
   stratifiedSamples(m, rng, uv);
   double f = 0, fu = 0;
@@ -89,7 +124,7 @@ Link Solver::estimateSourceLink(int receiver, int source, long* evaluations) con
   for (int k = 0; k < m; ++k) {
     const Vec3 x = m_mesh.samplePoint(receiver, uv[k][0], uv[k][1]);
     const SourceSample ss =
-        m_options.sources->evaluate(x, np, p.polygon, q.polygon, mixSeed(m_options.seed, receiver, k + 1));
+        m_sources.evaluate(x, np, p.polygon, q.polygon, mixSeed(m_seed, receiver, k + 1));
     f += ss.formFactor;
     fu += ss.unoccludedFormFactor;
     if (ss.unoccludedFormFactor > 0) {
@@ -101,14 +136,14 @@ Link Solver::estimateSourceLink(int receiver, int source, long* evaluations) con
   // With exact visibility the class is proven on the shaft between the element (clusters: their convex
   // outline) and the source: samples (even the corners) can all miss light falling between them, and an
   // "occluded" link is never refined.
-  const std::vector<Vec3> outline = m_options.sources->exact() ? m_mesh.cornerPositions(receiver) : std::vector<Vec3>{};
+  const std::vector<Vec3> outline = m_sources.exact() ? m_mesh.cornerPositions(receiver) : std::vector<Vec3>{};
   const bool shaftClassifies = outline.size() >= 3;
   // Otherwise classification also looks at the element's corners: a shadow boundary crossing the element
   // between the quadrature points must still make the link partial.
   const int corners = shaftClassifies ? 0 : p.cornerCount;
   for (int k = 0; k < corners; ++k) {
-    const SourceSample ss = m_options.sources->evaluate(m_mesh.vertex(p.corners[k]), np, p.polygon, q.polygon,
-                                                        mixSeed(m_options.seed, receiver, 100 + k));
+    const SourceSample ss = m_sources.evaluate(m_mesh.vertex(p.corners[k]), np, p.polygon, q.polygon,
+                                               mixSeed(m_seed, receiver, 100 + k));
     if (ss.unoccludedFormFactor <= 0) continue;  // the corner does not face the light: says nothing
     full += ss.visibleFraction >= 1 ? 1 : 0;
     none += ss.formFactor <= 0 ? 1 : 0;
@@ -134,12 +169,19 @@ Link Solver::estimateSourceLink(int receiver, int source, long* evaluations) con
 bool Solver::canSplit(int e) const {
   // With exact source visibility the source stays whole (the paper): links to it are refined on the
   // receiver side only.
-  if (m_options.sources && isLightElement(e)) return false;
+  if (m_estimator->keepsSourcesWhole() && isLightElement(e)) return false;
   return m_mesh.canSubdivide(e);
 }
 
 Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) const {
-  if (exactSourceLink(source)) return estimateSourceLink(receiver, source, evaluations);
+  LinkCost cost;
+  const Link link = m_estimator->estimate(receiver, source, cost);
+  if (rays) *rays += cost.rays;
+  if (evaluations) *evaluations += cost.sourceEvaluations;
+  return link;
+}
+
+Link RayLinks::estimate(int receiver, int source, LinkCost& cost) const {
   // A_p F_pq ≈ G_pq = ½ [A_p (1/N) Σ_k F(dA_{x_k} → q) V_k + A_q (1/N) Σ_k F(dA_{y_k} → p) V_k] over N
   // stratified pairs (x_k on p, y_k on q): the exact unoccluded point-to-polygon form factor (Lambert) at
   // the sample points of both elements, times the visibility V_k of the shadow ray x_k → y_k. The
@@ -148,7 +190,7 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
   // of unblocked rays; and the symmetric G makes A_p F_pq = A_q F_qp exact.
   const Element& p = m_mesh.element(receiver);
   const Scene& scene = m_mesh.scene();
-  const int n = m_options.rays;
+  const int n = m_rays;
 
   // Sample points: generated for the lower element id first, so (p, q) and (q, p) compute the same G.
   const int lo = std::min(receiver, source), hi = std::max(receiver, source);
@@ -156,7 +198,7 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
   const Element& eHi = m_mesh.element(hi);
   const Vec3& nLo = scene.polygons[eLo.polygon].normal;
   const Vec3& nHi = scene.polygons[eHi.polygon].normal;
-  Rng rng(mixSeed(m_options.seed, static_cast<uint64_t>(lo), static_cast<uint64_t>(hi)));
+  Rng rng(mixSeed(m_seed, static_cast<uint64_t>(lo), static_cast<uint64_t>(hi)));
   std::vector<std::array<double, 2>> sLo, sHi;
   stratifiedSamples(n, rng, sLo);
   stratifiedSamples(n, rng, sHi);
@@ -197,7 +239,7 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
   // several per cent on one link; links to light sources carry the most power. The unoccluded part
   // costs no ray, so these take nearPoints² more points of each element (a jittered grid), and the
   // rays give only the visible fraction.
-  const int side = m_options.nearPoints;
+  const int side = m_nearPoints;
   double scale = 1;  // accurate / N-point unoccluded estimate
   const bool near = lengthSquared(eLo.centroid - eHi.centroid) < 2 * (eLo.area + eHi.area);
   if (side > 0 && gUnocc > 0 && (near || isLightElement(lo) || isLightElement(hi))) {
@@ -217,7 +259,7 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
   // Visibility of each pair; pairs without a valid ray take the mean of the others.
   std::unique_ptr<bool[]> blocked(new bool[segments.size() + 1]);
   m_caster.occluded(std::span<const Segment>(segments), std::span<bool>(blocked.get(), segments.size()));
-  if (rays) *rays += static_cast<long>(segments.size());
+  cost.rays += static_cast<long>(segments.size());
   size_t blockedCount = 0;
   for (size_t i = 0; i < segments.size(); ++i) blockedCount += blocked[i] ? 1 : 0;
   const double meanVisibility =
@@ -335,6 +377,7 @@ void Solver::updateVertexDirect() {
   m_leafDirect.assign(m_mesh.elementCount(), Rgb());
   std::vector<std::pair<int, int>> pending;  // (vertex, polygon)
   const bool all = m_options.directVertices == SolverOptions::DirectVertices::kAll;
+  const std::vector<uint8_t>& marked = m_options.markedVertices;
   std::vector<uint8_t> linked;  // per element: receives a link from a light source
   if (!all) {
     linked.assign(m_mesh.elementCount(), 0);
@@ -345,7 +388,8 @@ void Solver::updateVertexDirect() {
     const Element& el = m_mesh.element(e);
     if (!el.isLeaf() || m_isLight[el.polygon] || m_reflectance[el.polygon].maxComponent() == 0) continue;
     for (int k = 0; k < el.cornerCount; ++k)
-      if (!m_vertexDone[el.corners[k]] && (all || linked[e] || m_mesh.isDmVertex(el.corners[k]))) {
+      if (!m_vertexDone[el.corners[k]] &&
+          (all || linked[e] || (el.corners[k] < static_cast<int>(marked.size()) && marked[el.corners[k]]))) {
         m_vertexDone[el.corners[k]] = 1;
         pending.emplace_back(el.corners[k], el.polygon);
       }
@@ -355,8 +399,8 @@ void Solver::updateVertexDirect() {
     Rgb e;
     for (int light : scene.lights)
       e += m_emission[light] *
-           m_options.sources->evaluate(m_mesh.vertex(v), scene.polygons[poly].normal, poly, light,
-                                       mixSeed(m_options.seed, static_cast<uint64_t>(v), 0x7665727465ULL))
+           m_estimator->pointVisibility()->evaluate(m_mesh.vertex(v), scene.polygons[poly].normal, poly, light,
+                                                    mixSeed(m_options.seed, static_cast<uint64_t>(v), 0x7665727465ULL))
                .formFactor;
     m_vertexDirect[v] = e;
   });
@@ -652,7 +696,7 @@ std::vector<Rgb> Solver::vertexRadiosity() const {
   // leaves around it evaluated at the vertex, not the leaves' constants, which at a polygon's boundary
   // would extrapolate half a leaf: bright strips along concave corners), plus with exact direct at
   // vertices ρ × the vertex's exact direct irradiance. Vertices without an exact value
-  // (DirectVertices::kDmAndLinked) take the area-weighted mean of their leaves' direct part.
+  // (DirectVertices::kMarkedAndLinked) take the area-weighted mean of their leaves' direct part.
   const int nv = m_mesh.vertexCount();
   const bool direct = directMode() && !m_vertexDirect.empty();
   const bool gather = m_options.vertexGather;

@@ -4,13 +4,15 @@
 /// docs/algorithms.md describes the algorithm as implemented; the formulas are quoted below.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/rgb.h"
 #include "hierarchy/mesh.h"
+#include "radiosity/link.h"
+#include "radiosity/link_estimator.h"
 #include "raycast/ray_caster.h"
-#include "visibility/source_visibility.h"
 
 namespace penumbra {
 
@@ -52,16 +54,11 @@ struct SolverOptions {
   uint64_t seed = 1;
   bool progress = true;  ///< progress line on stderr for long runs
 
-  /// Visibility of the light sources for links whose source is an emitter. nullptr: those links use the
-  /// same ray-cast estimate as all others (QT/RT). Otherwise (exact oracle, backprojections) the link
-  /// form factor is the mean of the point-to-visible-source form factors at `sourceQuadrature`
-  /// stratified points of the receiver, and light sources are never subdivided (the paper keeps the
-  /// source whole). Must outlive the solver.
-  const SourceVisibility* sources = nullptr;
-  /// Points per receiver element in the quadrature of links to a light source (with `sources`).
+  /// Points per receiver element in the quadrature of links to a light source (SourceVisibilityLinks).
   int sourceQuadrature = 4;
-  /// With `sources`: evaluate the exact direct irradiance at every leaf vertex (the paper, §4.3); display
-  /// vertices show their own exact value (plus the interpolated indirect light).
+  /// With a link estimator that has exact point visibility (LinkEstimator::pointVisibility: the oracle,
+  /// the backprojections): evaluate the exact direct irradiance at every leaf vertex (the paper, §4.3);
+  /// display vertices show their own exact value (plus the interpolated indirect light).
   bool directAtVertices = true;
   /// With directAtVertices, what a leaf's own (constant) direct irradiance is — it is what the leaf
   /// reflects to the rest of the scene. false (default): the exact link quadrature, pushed down as usual.
@@ -70,11 +67,14 @@ struct SolverOptions {
   /// nothing of a ceiling light — measured in docs/results.md).
   bool vertexMeanLeaves = false;
   /// With directAtVertices, which vertices get the exact direct irradiance. kAll (default; the paper
-  /// does so): every leaf vertex. kDmAndLinked: the vertices of the initial discontinuity-mesh triangles
-  /// (Mesh::isDmVertex) and the vertices of leaves that have a link of their own to a light source; the
-  /// other vertices interpolate the direct light like the indirect (area-weighted mean of their leaves).
-  enum class DirectVertices : uint8_t { kAll, kDmAndLinked };
+  /// does so): every leaf vertex. kMarkedAndLinked: the vertices marked in `markedVertices` and the
+  /// vertices of leaves that have a link of their own to a light source; the other vertices interpolate
+  /// the direct light like the indirect (area-weighted mean of their leaves).
+  enum class DirectVertices : uint8_t { kAll, kMarkedAndLinked };
   DirectVertices directVertices = DirectVertices::kAll;
+  /// Per mesh vertex (shorter: the rest unmarked), for kMarkedAndLinked. study::ConfiguredRun marks the
+  /// vertices of the initial discontinuity-mesh triangles (`solve --direct-vertices dm`).
+  std::vector<uint8_t> markedVertices;
 };
 
 /// The options a scene suggests (its JSON "solver" block) over the built-in defaults: ε_BF = 2e-4 × the
@@ -82,18 +82,6 @@ struct SolverOptions {
 /// scale-free),
 /// A_ε = the largest polygon's area / 4096 (six quadtree levels on it), 16 rays, 12 iterations, τ = 1e-3.
 SolverOptions sceneSolverOptions(const Scene& scene);
-
-enum class LinkClass : uint8_t { Unoccluded, Partial, Occluded };
-
-/// Energy flows from `source` to `receiver`: the receiver gathers F · B_source (irradiance, W/m²).
-struct Link {
-  int receiver = -1;
-  int source = -1;
-  double formFactor = 0;   ///< F_receiver→source with visibility, the fraction of the receiver's view
-  double unoccluded = 0;   ///< the same estimate without visibility
-  LinkClass cls = LinkClass::Unoccluded;
-  int frontier = -1;       ///< the solver's weighted source frontier (SolverOptions::sourceFrontier), or -1
-};
 
 struct IterationRecord {
   int iteration = 0;
@@ -139,8 +127,11 @@ struct SolutionInvariants {
 
 class Solver {
  public:
-  /// `mesh` must outlive the solver; the solver subdivides it. `caster` answers the visibility queries.
+  /// Links by ray casting (RayLinks over `caster`). `mesh` must outlive the solver; the solver subdivides it.
   Solver(Mesh& mesh, const RayCaster& caster, SolverOptions options);
+  /// Links by `links`, an estimator built on `mesh` (study::ConfiguredRun makes one per configuration).
+  /// Both must outlive the solver.
+  Solver(Mesh& mesh, const LinkEstimator& links, SolverOptions options);
 
   /// Runs initial linking and the refine/solve iterations. `onIteration` (optional) is called after each
   /// iteration, e.g. to render the intermediate solution; its time is excluded from the statistics.
@@ -150,6 +141,7 @@ class Solver {
   const SolverStats& stats() const { return m_stats; }
   const SolverOptions& options() const { return m_options; }
   const std::vector<Link>& links() const { return m_links; }
+  const LinkEstimator& linkEstimator() const { return *m_estimator; }
 
   /// Radiosity of element e (W/m²): leaves their own, inner nodes the area-weighted mean of children.
   const Rgb& radiosity(int e) const { return m_radiosity[e]; }
@@ -179,7 +171,7 @@ class Solver {
   const SolutionInvariants& invariants() const { return m_invariants; }
   long linkCount(LinkClass c) const;
 
-  /// The estimate of link receiver ← source, as refinement computes it (deterministic in the pair).
+  /// The estimate of link receiver ← source, as refinement computes it (LinkEstimator::estimate).
   /// Adds the shadow rays cast to *rays and the SourceVisibility evaluations to *evaluations.
   Link estimate(int receiver, int source, long* rays = nullptr, long* evaluations = nullptr) const;
 
@@ -188,24 +180,24 @@ class Solver {
   const Rgb& vertexDirect(int v) const { return m_vertexDirect[v]; }
 
  private:
+  Solver(Mesh& mesh, std::unique_ptr<LinkEstimator> own, SolverOptions options);  ///< owns `own` (may be null)
   void initialLinks();
   long refine();   ///< one refinement pass over all links with the current B; returns new links
   IterationRecord solve();
   bool wantsRefinement(const Link& l) const;
   bool canSplit(int e) const;
   bool isLightElement(int e) const { return m_isLight[m_mesh.element(e).polygon]; }
-  bool exactSourceLink(int source) const { return m_options.sources && isLightElement(source); }
-  Link estimateSourceLink(int receiver, int source, long* evaluations) const;
   void updateVertexDirect();
   /// Sets Link::frontier of the current links, computing weights where needed (see sourceFrontier).
   void updateSourceWeights();
   /// The radiosity link k gathers: its source's B, or the weighted frontier mean (sourceFrontier).
   Rgb gatheredRadiosity(size_t k) const;
   SolutionInvariants checkInvariants() const;  ///< O(elements + vertices)
-  bool directMode() const { return m_options.sources && m_options.directAtVertices; }
+  bool directMode() const { return m_estimator->pointVisibility() && m_options.directAtVertices; }
 
   Mesh& m_mesh;
-  const RayCaster& m_caster;
+  std::unique_ptr<LinkEstimator> m_ownEstimator;  ///< RayLinks, when constructed with a RayCaster
+  const LinkEstimator* m_estimator;  ///< never null after construction
   SolverOptions m_options;
   std::vector<Link> m_links;
   std::vector<Rgb> m_radiosity;   ///< per element

@@ -10,38 +10,66 @@
 
 namespace penumbra {
 
+namespace {
+
+// The names of the choices, in enum order: the one table the command line, the study's table names and
+// stats.json read them from.
+constexpr const char* kMeshNames[] = {"quadtree", "dm"};
+constexpr const char* kVisibilityNames[] = {"rays", "exact", "bp"};
+constexpr const char* kMeshTable[] = {"QT", "DM"};
+constexpr const char* kVisibilityTable[] = {"RT", "exact", "BP"};
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+/// The index of `name` among `names` (case-insensitive), or -1.
+template <size_t N>
+int indexOf(const char* const (&names)[N], const std::string& name) {
+  for (size_t i = 0; i < N; ++i)
+    if (lower(names[i]) == lower(name)) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+std::string meshName(MeshChoice m) { return kMeshNames[static_cast<int>(m)]; }
+std::string visibilityName(VisibilityChoice v) { return kVisibilityNames[static_cast<int>(v)]; }
+
+std::optional<MeshChoice> parseMeshChoice(const std::string& name) {
+  const int i = indexOf(kMeshNames, name);
+  if (i < 0) return std::nullopt;
+  return static_cast<MeshChoice>(i);
+}
+
+std::optional<VisibilityChoice> parseVisibilityChoice(const std::string& name) {
+  const int i = indexOf(kVisibilityNames, name);
+  if (i < 0) return std::nullopt;
+  return static_cast<VisibilityChoice>(i);
+}
+
+std::vector<std::string> meshNames() { return {std::begin(kMeshNames), std::end(kMeshNames)}; }
+std::vector<std::string> visibilityNames() { return {std::begin(kVisibilityNames), std::end(kVisibilityNames)}; }
+
 std::string Configuration::name() const {
-  const std::string m = mesh == "dm" ? "DM" : "QT";
-  const std::string v = visibility == "rays" ? "RT" : (visibility == "bp" ? "BP" : "exact");
-  return m + "/" + v;
+  return std::string(kMeshTable[static_cast<int>(mesh)]) + "/" + kVisibilityTable[static_cast<int>(visibility)];
 }
 
 std::optional<Configuration> parseConfiguration(const std::string& name) {
-  std::string n = name;
-  std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  const size_t slash = n.find('/');
+  const size_t slash = name.find('/');
   if (slash == std::string::npos) return std::nullopt;
-  const std::string m = n.substr(0, slash), v = n.substr(slash + 1);
-  Configuration c;
-  if (m == "qt") c.mesh = "quadtree";
-  else if (m == "dm") c.mesh = "dm";
-  else return std::nullopt;
-  if (v == "rt") c.visibility = "rays";
-  else if (v == "exact") c.visibility = "exact";
-  else if (v == "bp") c.visibility = "bp";
-  else return std::nullopt;
-  return c;
+  const int m = indexOf(kMeshTable, name.substr(0, slash)), v = indexOf(kVisibilityTable, name.substr(slash + 1));
+  if (m < 0 || v < 0) return std::nullopt;
+  return Configuration{static_cast<MeshChoice>(m), static_cast<VisibilityChoice>(v)};
 }
 
-bool isAvailable(const Configuration& c) {
-  return (c.mesh == "quadtree" || c.mesh == "dm") && (c.visibility == "rays" || c.visibility == "exact" || c.visibility == "bp");
-}
-
-std::vector<Configuration> availableConfigurations() {
-  std::vector<Configuration> out;
-  for (const char* name : {"QT/RT", "QT/exact", "QT/BP", "DM/RT", "DM/BP"})
-    if (auto c = parseConfiguration(name); c && isAvailable(*c)) out.push_back(*c);
-  return out;
+std::vector<Configuration> tableConfigurations() {
+  return {{MeshChoice::kQuadtree, VisibilityChoice::kRays},
+          {MeshChoice::kQuadtree, VisibilityChoice::kExact},
+          {MeshChoice::kQuadtree, VisibilityChoice::kBp},
+          {MeshChoice::kDm, VisibilityChoice::kRays},
+          {MeshChoice::kDm, VisibilityChoice::kBp}};
 }
 
 VisibilityCache::VisibilityCache(const Scene& scene, const RayCaster& caster) : m_scene(scene), m_caster(caster) {}
@@ -62,26 +90,33 @@ const DiscontinuityMesh& VisibilityCache::discontinuityMesh() {
   return *m_dm;
 }
 
+const SourceVisibility* VisibilityCache::exactSources(VisibilityChoice v) {
+  switch (v) {
+    case VisibilityChoice::kRays: return nullptr;
+    case VisibilityChoice::kExact: return &oracle();
+    case VisibilityChoice::kBp: return &discontinuityMesh();
+  }
+  return nullptr;
+}
+
 ConfiguredRun::ConfiguredRun(const Scene& scene, const RayCaster& caster, const Configuration& config,
                              SolverOptions options, VisibilityCache* shared, const DmHierarchyOptions& hierarchy)
     : m_config(config) {
-  PENUMBRA_CHECK(isAvailable(config), "configuration " + config.name() + " is not available in this build");
-  if (!shared && (config.visibility != "rays" || config.mesh == "dm")) {
+  const bool dmMesh = config.mesh == MeshChoice::kDm;
+  if (!shared && (config.visibility != VisibilityChoice::kRays || dmMesh)) {
     m_ownCache = std::make_unique<VisibilityCache>(scene, caster);
     shared = m_ownCache.get();
   }
   // Visibility to the sources: the oracle, or the backprojections of the discontinuity mesh (t_DM).
-  if (config.visibility == "exact") m_sources = &shared->oracle();
+  if (shared) m_sources = shared->exactSources(config.visibility);
   // The discontinuity mesh: for the backprojections, and for the mixed hierarchy (t_DM either way).
-  if (config.visibility == "bp" || config.mesh == "dm") {
+  if (config.visibility == VisibilityChoice::kBp || dmMesh) {
     m_dm = &shared->discontinuityMesh();
     m_dmSeconds = shared->dmSeconds();
   }
-  if (config.visibility == "bp") m_sources = m_dm;
-  options.sources = m_sources;
   Timer t;
   // Hierarchy
-  if (config.mesh == "dm") {
+  if (dmMesh) {
     m_mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, options.minArea, false));
     m_hierarchyStats = buildDmHierarchy(*m_mesh, *m_dm, hierarchy);
   } else {
@@ -89,7 +124,16 @@ ConfiguredRun::ConfiguredRun(const Scene& scene, const RayCaster& caster, const 
   }
   m_hierarchySeconds = t.seconds();
   m_initialLeaves = m_mesh->leafCount();
-  m_solver = std::make_unique<Solver>(*m_mesh, caster, options);
+  // The vertices that always get the exact direct irradiance (DirectVertices::kMarkedAndLinked): those of
+  // the initial discontinuity-mesh triangles
+  if (options.directVertices == SolverOptions::DirectVertices::kMarkedAndLinked) {
+    options.markedVertices.assign(m_mesh->vertexCount(), 0);
+    for (int v = 0; v < m_mesh->vertexCount(); ++v) options.markedVertices[v] = m_mesh->isDmVertex(v) ? 1 : 0;
+  }
+  // Links: exact point visibility of the sources where the configuration has it, rays otherwise
+  if (m_sources) m_links = std::make_unique<SourceVisibilityLinks>(*m_mesh, caster, *m_sources, options);
+  else m_links = std::make_unique<RayLinks>(*m_mesh, caster, options);
+  m_solver = std::make_unique<Solver>(*m_mesh, *m_links, options);
 }
 
 ConfiguredRun::~ConfiguredRun() = default;

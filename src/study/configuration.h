@@ -2,6 +2,7 @@
 /// The configurations of the investigation (the paper's Table 1): a mesh (quadtree QT, or the
 /// discontinuity-mesh hierarchy DM) and a visibility to the light sources (ray casting RT, the exact
 /// oracle, backprojections BP). One solver run of a configuration owns everything it builds.
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -10,6 +11,7 @@
 
 #include "hierarchy/dm_hierarchy.h"
 #include "hierarchy/mesh.h"
+#include "radiosity/link_estimator.h"
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
 #include "scene/scene.h"
@@ -22,22 +24,37 @@ class ExactVisibility;
 
 namespace penumbra {
 
+/// The element mesh (`--mesh`): regular quadtrees on every polygon (QT), or the mixed hierarchy of the
+/// complete discontinuity mesh (DM, docs/algorithms.md).
+enum class MeshChoice : uint8_t { kQuadtree, kDm };
+/// The visibility of the light sources (`--visibility`): ray casting (RT), the exact oracle, or the
+/// backprojections of the complete discontinuity mesh (BP).
+enum class VisibilityChoice : uint8_t { kRays, kExact, kBp };
+
+/// The command-line names ("quadtree", "dm"; "rays", "exact", "bp"), and the choice a name means
+/// (nullopt if none). These tables are the only place the names are spelled.
+std::string meshName(MeshChoice m);
+std::string visibilityName(VisibilityChoice v);
+std::optional<MeshChoice> parseMeshChoice(const std::string& name);
+std::optional<VisibilityChoice> parseVisibilityChoice(const std::string& name);
+/// Every name, in enum order (for the command line's validation and help).
+std::vector<std::string> meshNames();
+std::vector<std::string> visibilityNames();
+
 struct Configuration {
-  std::string mesh = "quadtree";   ///< "quadtree" or "dm"
-  std::string visibility = "rays"; ///< "rays", "exact" or "bp"
-  /// The table name: QT/RT, QT/exact, QT/BP, DM/RT, DM/BP.
+  MeshChoice mesh = MeshChoice::kQuadtree;
+  VisibilityChoice visibility = VisibilityChoice::kRays;
+  /// The table name: QT/RT, QT/exact, QT/BP, DM/RT, DM/BP (DM/exact also runs).
   std::string name() const;
   bool operator==(const Configuration&) const = default;
 };
 
-/// Parses a table name (QT/RT, QT/exact, QT/BP, DM/RT, DM/BP; case-insensitive). nullopt if unknown.
+/// Parses a table name (QT/RT, QT/exact, QT/BP, DM/RT, DM/BP, DM/exact; case-insensitive). nullopt if
+/// unknown.
 std::optional<Configuration> parseConfiguration(const std::string& name);
 
-/// Every configuration this build can run, in table order.
-std::vector<Configuration> availableConfigurations();
-
-/// True when `c` can run in this build (the discontinuity mesh may not be there yet).
-bool isAvailable(const Configuration& c);
+/// The configurations of the paper's table, in table order: QT/RT, QT/exact, QT/BP, DM/RT, DM/BP.
+std::vector<Configuration> tableConfigurations();
 
 /// The exact oracle and the discontinuity mesh of a scene, built once (lazily) and shared by the runs of
 /// a study: they do not depend on the solver's parameters. Keeps the DM's build time for t_DM.
@@ -47,6 +64,10 @@ class VisibilityCache {
   ~VisibilityCache();
   const ExactVisibility& oracle();
   const DiscontinuityMesh& discontinuityMesh();
+  /// The exact point visibility of the light sources that `v` means: the oracle (kExact), the
+  /// backprojections of the discontinuity mesh (kBp, built on first use), nullptr for kRays (links then
+  /// cast rays between the elements). The one place a visibility choice becomes an object.
+  const SourceVisibility* exactSources(VisibilityChoice v);
   double dmSeconds() const { return m_dmSeconds; }
 
  private:
@@ -58,12 +79,14 @@ class VisibilityCache {
 };
 
 /// One run of a configuration on a scene: the source visibility (with its construction time t_DM for
-/// backprojections), the element hierarchy (t_C, N_init) and the solver.
+/// backprojections), the element hierarchy (t_C, N_init), the solver's link estimator and the solver.
+/// The one factory of the 2×2: the mesh and visibility choices become objects here and nowhere else.
 class ConfiguredRun {
  public:
-  /// Builds the visibility and the hierarchy (timed). Precondition: isAvailable(config). `scene` and
-  /// `caster` must outlive the run.
-  /// `hierarchy` tunes the mixed hierarchy (mesh "dm").
+  /// Builds the visibility and the hierarchy (timed). `scene` and `caster` must outlive the run.
+  /// `hierarchy` tunes the mixed hierarchy (MeshChoice::kDm). With
+  /// SolverOptions::DirectVertices::kMarkedAndLinked the marked vertices are the vertices of the initial
+  /// discontinuity-mesh triangles (Mesh::isDmVertex; none on a quadtree).
   ConfiguredRun(const Scene& scene, const RayCaster& caster, const Configuration& config, SolverOptions options,
                 VisibilityCache* shared = nullptr, const DmHierarchyOptions& hierarchy = {});
   ~ConfiguredRun();
@@ -74,8 +97,9 @@ class ConfiguredRun {
   const Configuration& configuration() const { return m_config; }
   Mesh& mesh() { return *m_mesh; }
   const Solver& solver() const { return *m_solver; }
+  /// The exact point visibility of the sources (visibility exact or bp), else nullptr.
   const SourceVisibility* sources() const { return m_sources; }
-  /// The mixed hierarchy's construction figures (mesh "dm"; zeros otherwise).
+  /// The mixed hierarchy's construction figures (mesh dm; zeros otherwise).
   const DmHierarchyStats& hierarchyStats() const { return m_hierarchyStats; }
   /// The discontinuity mesh with its backprojections (visibility "bp" or mesh "dm"), else nullptr.
   const DiscontinuityMesh* discontinuityMesh() const { return m_dm; }
@@ -93,6 +117,7 @@ class ConfiguredRun {
   const DiscontinuityMesh* m_dm = nullptr;
   const SourceVisibility* m_sources = nullptr;
   std::unique_ptr<Mesh> m_mesh;
+  std::unique_ptr<LinkEstimator> m_links;
   std::unique_ptr<Solver> m_solver;
   double m_dmSeconds = 0, m_hierarchySeconds = 0;
   int m_initialLeaves = 0;

@@ -116,7 +116,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
      << "| radiosity reference | " << fixed(ref.secondsExact, 2) << " | | | | " << ref.leavesExact << " | "
      << truthMd(ref.truth) << " | | | | " << fmt(ref.bfEps, 3) << " |\n";
   for (const ConfigResult& c : r.configs) {
-    const bool dm = c.config.mesh == "dm", bp = c.config.visibility == "bp";
+    const bool dm = c.config.mesh == MeshChoice::kDm, bp = c.config.visibility == VisibilityChoice::kBp;
     csv << c.config.name() << ',' << fmt(c.totalSeconds, 6) << ',' << fmt(c.dmSeconds, 6) << ','
         << fmt(c.hierarchySeconds, 6) << ',' << c.initialLeaves << ',' << c.leaves << ',' << c.links << ',' << c.rays
         << ',' << c.iterations << truthCsv(c.truth) << '\n';
@@ -229,7 +229,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
     << "</td></tr>\n";
   for (const ConfigResult& c : r.configs) {
     // t_DM for the configurations that build the discontinuity mesh, t_C and N_init for the mixed hierarchy
-    const bool dm = c.config.mesh == "dm", bp = c.config.visibility == "bp";
+    const bool dm = c.config.mesh == MeshChoice::kDm, bp = c.config.visibility == VisibilityChoice::kBp;
     h << "<tr><td>" << c.config.name() << (c.matched ? "" : " (unmatched)") << "</td><td>" << fixed(c.totalSeconds, 2)
       << "</td><td>" << (bp || dm ? fixed(c.dmSeconds, 2) : "") << "</td><td>"
       << (dm ? fixed(c.hierarchySeconds, 3) : "") << "</td><td>" << (dm ? std::to_string(c.initialLeaves) : "")

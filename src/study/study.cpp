@@ -238,9 +238,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   result.scene = scene.name;
   result.base = quiet(sceneSolverOptions(scene));
   result.base.seed = options.seed;
-  std::vector<Configuration> configs = options.configs.empty() ? availableConfigurations() : options.configs;
-  for (const Configuration& c : configs)
-    if (!isAvailable(c)) throw InputError(scene.path, 0, "configuration " + c.name() + " is not available yet");
+  std::vector<Configuration> configs = options.configs.empty() ? tableConfigurations() : options.configs;
   RayCaster caster(scene);
   VisibilityCache shared(scene, caster);  // the oracle and the DM, built once for every run
   auto say = [&](const std::string& s) {
@@ -351,7 +349,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   std::unique_ptr<RayCaster> dmCaster;
   std::unique_ptr<VisibilityCache> dmShared;
   for (const Configuration& c : configs) {
-    const bool own = c.mesh == "dm" && options.dmScene != nullptr;
+    const bool own = c.mesh == MeshChoice::kDm && options.dmScene != nullptr;
     if (own && !dmCaster) {
       dmCaster = std::make_unique<RayCaster>(*options.dmScene);
       dmShared = std::make_unique<VisibilityCache>(*options.dmScene, *dmCaster);

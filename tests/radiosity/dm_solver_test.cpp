@@ -22,14 +22,16 @@ namespace {
 /// `scene` (set first), its discontinuity mesh, the mixed hierarchy and a solved DM/RT or DM/BP run.
 struct DmRun : Built {
   std::unique_ptr<Mesh> mesh;
+  std::unique_ptr<LinkEstimator> links;
   std::unique_ptr<Solver> solver;
   void solve(SolverOptions o, bool backprojections) {
     build();
     mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, o.minArea, false));
     buildDmHierarchy(*mesh, *dm);
     o.progress = false;
-    o.sources = backprojections ? dm.get() : nullptr;
-    solver = std::make_unique<Solver>(*mesh, *caster, o);
+    if (backprojections) links = std::make_unique<SourceVisibilityLinks>(*mesh, *caster, *dm, o);
+    else links = std::make_unique<RayLinks>(*mesh, *caster, o);
+    solver = std::make_unique<Solver>(*mesh, *links, o);
     solver->run();
   }
 };

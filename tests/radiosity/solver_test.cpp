@@ -256,8 +256,8 @@ TEST(SolverWithSources, ParallelSquaresMatchHowellC11) {
   UnoccludedLambert sources(s);
   SolverOptions o = fineOptions();
   o.bfEps = 1e-3;
-  o.sources = &sources;
-  Solver solver(mesh, caster, o);
+  SourceVisibilityLinks links(mesh, caster, sources, o);
+  Solver solver(mesh, links, o);
   solver.run();
   EXPECT_TRUE(solver.stats().converged);
   EXPECT_EQ(mesh.element(mesh.root(0)).childCount, 0);  // the source stays whole
@@ -287,8 +287,8 @@ TEST(SolverWithSources, ClosedBoxEnergyBalance) {
   UnoccludedLambert sources(s);  // a closed box has no occluders
   SolverOptions o = fineOptions();
   o.bfEps = 1e-2;
-  o.sources = &sources;
-  Solver solver(mesh, caster, o);
+  SourceVisibilityLinks links(mesh, caster, sources, o);
+  Solver solver(mesh, links, o);
   solver.run();
   const double emitted = ke / 9.0;
   EXPECT_NEAR(solver.totalPower().g, emitted / (1 - rho), 0.03 * emitted / (1 - rho));

@@ -104,10 +104,9 @@ void diagnose(const std::string& name) {
   }
 
   // Links to sources: the QT/BP solver's estimate against one with the oracle on the same mesh
-  SolverOptions so2 = so;
-  so2.sources = &oracle;
   Mesh& m2 = run.mesh();
-  const Solver exactSolver(m2, caster, so2);
+  const SourceVisibilityLinks exactLinks(m2, caster, oracle, so);
+  const Solver exactSolver(m2, exactLinks, so);
   int classDiff = 0, ffDiff = 0;
   double maxRel = 0;
   for (const Link& l : run.solver().links()) {
@@ -197,9 +196,8 @@ TEST(BpExact, DeskChairBackprojectionsAnswerAsTheOracleWhereTheSolverAsks) {
       }
     }
   }
-  SolverOptions withOracle = so;
-  withOracle.sources = &oracle;
-  const Solver exactSolver(run.mesh(), caster, withOracle);
+  const SourceVisibilityLinks exactLinks(run.mesh(), caster, oracle, so);
+  const Solver exactSolver(run.mesh(), exactLinks, so);
   int links = 0;
   for (const Link& l : run.solver().links()) {
     if (!scene.materials[scene.polygons[mesh.element(l.source).polygon].material].isEmitter()) continue;

@@ -20,10 +20,15 @@ TEST(Study, ConfigurationNamesRoundTrip) {
   EXPECT_FALSE(parseConfiguration("QT/XX").has_value());
   EXPECT_FALSE(parseConfiguration("QTRT").has_value());
   EXPECT_EQ(configSlug(*parseConfiguration("QT/exact")), "qt_exact");
-  // What exists in this build is in table order and starts with the baseline.
-  const auto all = availableConfigurations();
-  ASSERT_FALSE(all.empty());
-  EXPECT_EQ(all.front().name(), "QT/RT");
+  // The paper's table, in its order; every name round-trips through the choices' own names.
+  std::vector<std::string> names;
+  for (const Configuration& c : tableConfigurations()) names.push_back(c.name());
+  EXPECT_EQ(names, (std::vector<std::string>{"QT/RT", "QT/exact", "QT/BP", "DM/RT", "DM/BP"}));
+  for (const std::string& m : meshNames()) EXPECT_EQ(meshName(*parseMeshChoice(m)), m);
+  for (const std::string& v : visibilityNames()) EXPECT_EQ(visibilityName(*parseVisibilityChoice(v)), v);
+  EXPECT_EQ(parseMeshChoice("DM"), MeshChoice::kDm);
+  EXPECT_FALSE(parseMeshChoice("qt").has_value());
+  EXPECT_FALSE(parseVisibilityChoice("rt").has_value());
 }
 
 TEST(Study, TuningBracketsAndBisects) {

@@ -1,0 +1,19 @@
+#pragma once
+/// A link of the hierarchical radiosity solver: what one element gathers from another.
+#include <cstdint>
+
+namespace penumbra {
+
+enum class LinkClass : uint8_t { Unoccluded, Partial, Occluded };
+
+/// Energy flows from `source` to `receiver`: the receiver gathers F · B_source (irradiance, W/m²).
+struct Link {
+  int receiver = -1;
+  int source = -1;
+  double formFactor = 0;   ///< F_receiver→source with visibility, the fraction of the receiver's view
+  double unoccluded = 0;   ///< the same estimate without visibility
+  LinkClass cls = LinkClass::Unoccluded;
+  int frontier = -1;       ///< the solver's weighted source frontier (SolverOptions::sourceFrontier), or -1
+};
+
+}  // namespace penumbra

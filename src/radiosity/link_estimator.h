@@ -1,0 +1,90 @@
+#pragma once
+/// The seam between the radiosity solver and the visibility of the light sources: how a link's form
+/// factor and class are estimated. Ray casting between the two elements (RayLinks: QT/RT, DM/RT) and the
+/// exact point visibility of the light, the oracle or the backprojections (SourceVisibilityLinks: QT/exact,
+/// QT/BP, DM/BP), implement it. The solver asks its estimator for every link and for what it can do
+/// (keep sources whole, exact visibility at points), never which one it holds. study::ConfiguredRun is
+/// the factory that picks one. Both are implemented in solver.cpp, beside the solver.
+#include <cstdint>
+#include <vector>
+
+#include "hierarchy/mesh.h"
+#include "radiosity/link.h"
+#include "raycast/ray_caster.h"
+#include "visibility/source_visibility.h"
+
+namespace penumbra {
+
+struct SolverOptions;
+
+/// What estimates cost, added to the solver's statistics.
+struct LinkCost {
+  long rays = 0;               ///< shadow rays cast
+  long sourceEvaluations = 0;  ///< SourceVisibility::evaluate calls
+};
+
+class LinkEstimator {
+ public:
+  virtual ~LinkEstimator() = default;
+  /// The estimate of link receiver ← source (element ids of the mesh the estimator was built on; the
+  /// mesh may have grown since), deterministic in the pair and the seed. Adds its cost to `cost`.
+  /// Thread-safe.
+  virtual Link estimate(int receiver, int source, LinkCost& cost) const = 0;
+  /// True when refinement must not subdivide light sources (the paper keeps the source whole with exact
+  /// visibility: links from it are refined on the receiver side only).
+  virtual bool keepsSourcesWhole() const = 0;
+  /// The exact visibility of the light sources from a point, for the exact direct irradiance at vertices
+  /// (SolverOptions::directAtVertices); nullptr when the estimator has none (ray casting).
+  virtual const SourceVisibility* pointVisibility() const = 0;
+};
+
+/// Every link by shadow rays between SolverOptions::rays jittered stratified pairs of points of its two
+/// elements: the symmetric estimate A_p F_pq ≈ G_pq of docs/algorithms.md (exact point-to-element form
+/// factors at both ends times the ray's visibility; SolverOptions::nearPoints more points for the
+/// unoccluded part of near pairs and of links with a light). Light sources may be split.
+class RayLinks final : public LinkEstimator {
+ public:
+  /// `mesh` and `caster` must outlive the estimator. Reads rays, nearPoints and seed of `options`.
+  RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOptions& options);
+  Link estimate(int receiver, int source, LinkCost& cost) const override;
+  bool keepsSourcesWhole() const override { return false; }
+  const SourceVisibility* pointVisibility() const override { return nullptr; }
+
+ private:
+  bool isLightElement(int e) const { return m_isLight[m_mesh.element(e).polygon]; }
+
+  const Mesh& m_mesh;
+  const RayCaster& m_caster;
+  int m_rays;
+  int m_nearPoints;
+  uint64_t m_seed;
+  std::vector<uint8_t> m_isLight;  ///< per polygon
+};
+
+/// Links from light sources by exact point visibility: F_pq is the mean of the point-to-visible-source
+/// form factors at SolverOptions::sourceQuadrature stratified points of the receiver (each term exact,
+/// only the quadrature over p approximate); the class is proven on the shaft between the receiver's
+/// outline and the source when `sources` is exact, else judged at the points and the corners. Every other
+/// link by RayLinks. Light sources are kept whole.
+class SourceVisibilityLinks final : public LinkEstimator {
+ public:
+  /// `mesh`, `caster` and `sources` must outlive the estimator. Reads rays, nearPoints, seed and
+  /// sourceQuadrature of `options`.
+  SourceVisibilityLinks(const Mesh& mesh, const RayCaster& caster, const SourceVisibility& sources,
+                        const SolverOptions& options);
+  Link estimate(int receiver, int source, LinkCost& cost) const override;
+  bool keepsSourcesWhole() const override { return true; }
+  const SourceVisibility* pointVisibility() const override { return &m_sources; }
+
+ private:
+  Link estimateSourceLink(int receiver, int source, long* evaluations) const;
+
+  RayLinks m_rays;  ///< links between reflectors
+  const Mesh& m_mesh;
+  const SourceVisibility& m_sources;
+  int m_quadrature;
+  uint64_t m_seed;
+  std::vector<uint8_t> m_isLight;  ///< per polygon
+};
+
+}  // namespace penumbra
