@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "radiosity/output.h"
 #include "reference/reference.h"
@@ -67,7 +68,7 @@ Command addCompareCommand(CLI::App& app, const LoadOptions& /*load: no scene*/) 
               std::printf("z of the difference of the means (r, g, b):           %+.2f %+.2f %+.2f\n", agree->meanZ.r,
                           agree->meanZ.g, agree->meanZ.b);
             }
-            if (!opt->json.empty()) writeTextFile(opt->json, j.dump(2) + "\n");
+            if (!opt->json.empty()) writeFileAtomically(opt->json, j.dump(2) + "\n");
             return 0;
           }};
 }

@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "cli/scene_input.h"
 #include "cli/output_dir.h"
+#include "core/atomic_file.h"
 #include "core/timer.h"
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
@@ -49,14 +50,18 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
             if (!dir.empty()) {
               nlohmann::json stats = dm.statsJson();
               stats["scene"] = scene.name;
-              writeTextFile(dir + "/dm_stats.json", stats.dump(2) + "\n");
+              writeFileAtomically(dir + "/dm_stats.json", stats.dump(2) + "\n");
               // One SVG per receiver (and light), named after the receiver polygon.
               for (size_t l = 0; l < dm.lights().size(); ++l)
                 for (size_t r = 0; r < dm.lights()[l].receivers.size(); ++r) {
                   const int poly = dm.lights()[l].receivers[r].polygon;
                   std::string name = "receiver_" + std::to_string(poly);
                   if (dm.lights().size() > 1) name += "_light_" + std::to_string(dm.lights()[l].light);
-                  dm.writeSvg(dir + "/" + name + ".svg", static_cast<int>(l), static_cast<int>(r));
+                  const std::string path = dir + "/" + name + ".svg";
+                  writeFileAtomically(path, [&](const std::string& tmp) {
+                    if (!dm.writeSvg(tmp, static_cast<int>(l), static_cast<int>(r)))
+                      throw OutputError(path, "cannot write the drawing");
+                  });
                 }
               // dm.png: the mesh over the directly lit camera image (the paper's Fig. 1(a)).
               RenderOptions ro;
@@ -99,7 +104,7 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
                           m.formFactorWrong ? "form factor" : "label only", m.receiver, m.face, m.point.x, m.point.y,
                           m.point.z, m.edgeDistance, m.formFactorFace, m.formFactorOracle, m.unoccluded, m.expected.c_str(),
                           m.found.c_str());
-            if (!dir.empty()) writeTextFile(dir + "/dm_check.json", r.toJson().dump(2) + "\n");
+            if (!dir.empty()) writeFileAtomically(dir + "/dm_check.json", r.toJson().dump(2) + "\n");
             std::printf("%s\n", r.passed() ? "PASSED: every sampled point has its face's structure" : "FAILED");
             return r.passed() ? 0 : 1;
           }};

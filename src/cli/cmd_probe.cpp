@@ -10,6 +10,7 @@
 #include "cli/commands.h"
 #include "cli/scene_input.h"
 #include "cli/solver_setup.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "dm/discontinuity_mesh.h"
@@ -201,7 +202,7 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
                 csv << '\n';
               }
             }
-            if (!opt->out.empty()) writeTextFile(opt->out, csv.str());
+            if (!opt->out.empty()) writeFileAtomically(opt->out, csv.str());
             else if (!*grid) std::fputs(csv.str().c_str(), stdout);
 
             if (*grid) {

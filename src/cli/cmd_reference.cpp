@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "cli/scene_input.h"
 #include "cli/output_dir.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "radiosity/output.h"
@@ -110,7 +111,7 @@ Command addReferenceCommand(CLI::App& app, const LoadOptions& load) {
               j["target_error"] = *ro.targetError;
               j["target_reached"] = ref.sigmaE <= *ro.targetError;
             }
-            writeTextFile(dir + "/reference.json", j.dump(2) + "\n");
+            writeFileAtomically(dir + "/reference.json", j.dump(2) + "\n");
             std::fprintf(stderr,
                          "penumbra: reference of %s (%s): %ld spp in %d batches, %.1f s; sigma_E %.3f (split %.3f), "
                          "sigma_rel %.5f; into %s/\n",

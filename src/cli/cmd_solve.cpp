@@ -8,6 +8,7 @@
 #include "cli/output_dir.h"
 #include "cli/scene_input.h"
 #include "cli/solver_setup.h"
+#include "core/atomic_file.h"
 #include "core/timer.h"
 #include "dm/discontinuity_mesh.h"
 #include "radiosity/output.h"
@@ -110,9 +111,8 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
               for (const Element& el : run.mesh().elements()) mixed[el.polygon] |= el.origin != ElementOrigin::Regular;
               prepareOutputDir(dir + "/hierarchy");
               for (size_t p = 0; p < mixed.size(); ++p)
-                if (mixed[p] && !writeHierarchySvg(dir + "/hierarchy/receiver_" + std::to_string(p) + ".svg", run.mesh(),
-                                                   static_cast<int>(p)))
-                  throw InputError(dir + "/hierarchy", 0, "cannot write the hierarchy drawings");
+                if (mixed[p])
+                  writeHierarchySvg(dir + "/hierarchy/receiver_" + std::to_string(p) + ".svg", run.mesh(), static_cast<int>(p));
             }
             run.run();
             const Mesh& mesh = run.mesh();
@@ -179,7 +179,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
             stats["time_s"]["hierarchy"] = run.hierarchySeconds();
             stats["time_s"]["images"] = imageSeconds;
             stats["time_s"]["command"] = total.seconds();
-            writeTextFile(dir + "/stats.json", stats.dump(2) + "\n");
+            writeFileAtomically(dir + "/stats.json", stats.dump(2) + "\n");
             const SolverStats& st = solver.stats();
             std::fprintf(stderr,
                          "penumbra: %s %s: %d leaves, %zu links, %ld rays, %zu iterations (%s), T %.2f s; "

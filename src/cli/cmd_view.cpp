@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "cli/output_dir.h"
 #include "cli/viewer_page.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "radiosity/output.h"
 #include "scene/scene.h"
@@ -100,8 +101,8 @@ Command addViewCommand(CLI::App& app, const LoadOptions&) {
             const std::string licence = fs::is_regular_file(three / "LICENSE") ? readBytes(three / "LICENSE") : "";
             const fs::path out = dir / "viewer";
             prepareOutputDir(out.string());
-            writeTextFile((out / "index.html").string(), page);
-            if (!licence.empty()) writeTextFile((out / "three.js-LICENSE").string(), licence);
+            writeFileAtomically((out / "index.html").string(), page);
+            if (!licence.empty()) writeFileAtomically((out / "three.js-LICENSE").string(), licence);
             std::fprintf(stderr,
                          "penumbra: viewer in %s/index.html (%.1f MB, three.js and the solution inside): open it in a "
                          "browser, e.g. xdg-open %s/index.html; no server or network needed\n",

@@ -93,6 +93,10 @@ int main(int argc, char** argv) {
                                                            : e.file().c_str(),
                  e.message().c_str());
     return 2;
+  } catch (const penumbra::OutputError& e) {
+    // Not bad input: the input was fine, an output could not be written (a full disk, a read-only folder)
+    std::fprintf(stderr, "%s: error: %s\n", e.path().c_str(), e.message().c_str());
+    return 3;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "penumbra: error: %s\n", e.what());
     return 2;

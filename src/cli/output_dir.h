@@ -8,11 +8,12 @@
 
 namespace penumbra::cli {
 
-/// Creates `dir` (and parents) if needed; throws InputError naming it if that fails or it is a file.
+/// Creates `dir` (and parents) if needed; throws OutputError naming it if that fails or it is a file.
 inline std::string prepareOutputDir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) throw InputError(dir, 0, "cannot create output folder");
+  if (ec || !std::filesystem::is_directory(dir))
+    throw OutputError(dir, "cannot create output folder" + (ec ? ": " + ec.message() : std::string()));
   return dir;
 }
 

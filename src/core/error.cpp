@@ -16,6 +16,9 @@ InputError::InputError(std::string file, int line, const std::string& message)
       m_line(line),
       m_message(message) {}
 
+OutputError::OutputError(std::string path, const std::string& message)
+    : std::runtime_error(path + ": " + message), m_path(std::move(path)), m_message(message) {}
+
 void checkFailed(const char* expr, const char* file, int line, const std::string& message) {
   std::fprintf(stderr, "penumbra: internal error: CHECK(%s) failed at %s:%d: %s\n", expr, file, line,
                message.c_str());

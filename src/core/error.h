@@ -2,6 +2,8 @@
 /// Failure mechanisms (docs/numerics.md, STYLE §5):
 ///  - contract violations abort with a message (PENUMBRA_CHECK);
 ///  - bad input throws InputError carrying file:line, caught once in cli/ (exit code 2);
+///  - an output that cannot be written throws OutputError carrying its path, caught once in cli/ (exit
+///    code 3): a full disk or a read-only folder is not bad input;
 ///  - geometric degeneracy is a normal result (std::optional / enums), never an error.
 #include <stdexcept>
 #include <string>
@@ -20,6 +22,20 @@ class InputError : public std::runtime_error {
  private:
   std::string m_file;
   int m_line;
+  std::string m_message;
+};
+
+/// An output file (or folder) that cannot be written. `path` is the file as the caller named it; what()
+/// is the one line the CLI prints: "path: message". Writers leave no partial file under `path`
+/// (core/atomic_file.h).
+class OutputError : public std::runtime_error {
+ public:
+  OutputError(std::string path, const std::string& message);
+  const std::string& path() const { return m_path; }
+  const std::string& message() const { return m_message; }
+
+ private:
+  std::string m_path;
   std::string m_message;
 };
 

@@ -7,33 +7,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/error.h"
+#include "core/atomic_file.h"
 
 namespace penumbra {
 namespace {
-
-void writeAtomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(path, 0, "cannot write file");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw InputError(path, 0, "cannot write file");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path, 0, "cannot write file");
-  }
-}
 
 nlohmann::json rgbJson(const Rgb& c) { return nlohmann::json::array({c.r, c.g, c.b}); }
 
 }  // namespace
 
-void writeTextFile(const std::string& path, const std::string& text) { writeAtomically(path, text); }
-void writeBinaryFile(const std::string& path, const std::string& bytes) { writeAtomically(path, bytes); }
 
 nlohmann::json solverStatsJson(const Solver& solver) {
   const SolverStats& st = solver.stats();
@@ -77,7 +59,7 @@ void writeConvergenceCsv(const std::string& path, const Solver& solver) {
   for (const IterationRecord& r : solver.stats().iterations)
     s << r.iteration << ',' << r.links << ',' << r.leaves << ',' << r.newLinks << ',' << r.rays << ','
       << r.sweeps << ',' << r.seconds << ',' << r.maxDeltaB << '\n';
-  writeAtomically(path, s.str());
+  writeFileAtomically(path, s.str());
 }
 
 }  // namespace penumbra

@@ -11,7 +11,8 @@ namespace penumbra {
 
 /// Writes `path` (PNG): `image` tone-mapped with `exposure`, with every visible DM edge of `dm` drawn
 /// over it. An edge point is visible when the camera ray through it first hits the edge's receiver
-/// within a small relative distance. Throws InputError if the file cannot be written.
+/// within a small relative distance. Throws OutputError if the file cannot be written (atomic: no partial
+/// file).
 void writeDmOverlay(const std::string& path, const Scene& scene, const RayCaster& caster, const CameraDesc& camera,
                     const Image& image, double exposure, const DiscontinuityMesh& dm);
 

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "geometry/polygon.h"
 #include "geometry/tolerances.h"
 #include "radiosity/output.h"
@@ -149,7 +150,7 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
   put<uint32_t>(glb, static_cast<uint32_t>(bin.size()));
   put<uint32_t>(glb, 0x004E4942);  // "BIN\0"
   glb += bin;
-  writeBinaryFile(path, glb);
+  writeFileAtomically(path, glb);
 }
 
 }  // namespace penumbra

@@ -1,14 +1,8 @@
 #include "render/image.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <functional>
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -18,6 +12,7 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "render/tonemap.h"
 
@@ -31,63 +26,6 @@ Image::Image(int width_, int height_) : width(width_), height(height_) {
 namespace {
 
 std::string errnoText() { return std::strerror(errno); }
-
-/// Creates a fresh, empty temporary file beside `path` (same directory, so the final rename stays on one
-/// file system and is atomic) and returns its name. The name is unique per process and call.
-std::string createTemporaryBeside(const std::string& path) {
-  static std::atomic<unsigned long> counter{0};
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  // Hidden name "<dir>/.<file>.tmp-<pid>-<n>" (appended piecewise: GCC 12 warns falsely on "." + string)
-  std::string stem(".");
-  stem += target.filename().string();
-  stem += ".tmp-";
-  stem += std::to_string(getpid());
-  stem += "-";
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    const fs::path tmp = target.parent_path() / (stem + std::to_string(counter.fetch_add(1)));
-    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd >= 0) {
-      ::close(fd);
-      return tmp.string();
-    }
-    if (errno != EEXIST) throw InputError(path, 0, "cannot write image: " + errnoText());
-  }
-  throw InputError(path, 0, "cannot write image: no free temporary file name");
-}
-
-/// Runs `write(tmp)` on a temporary file beside `path`, then renames it to `path`. On any failure the
-/// temporary is removed and InputError(path) thrown, so `path` is never left half-written.
-void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write) {
-  const std::string tmp = createTemporaryBeside(path);
-  try {
-    write(tmp);
-  } catch (const InputError&) {
-    std::remove(tmp.c_str());
-    throw;
-  } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
-    throw InputError(path, 0, std::string("cannot write image: ") + e.what());
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = errnoText();
-    std::remove(tmp.c_str());
-    throw InputError(path, 0, "cannot write image: " + reason);
-  }
-}
-
-/// Writes a whole byte buffer to `file`, throwing InputError(reportedPath) on any short write.
-void writeBytes(const std::string& file, const std::vector<unsigned char>& bytes,
-                const std::string& reportedPath) {
-  std::FILE* f = std::fopen(file.c_str(), "wb");
-  if (!f) throw InputError(reportedPath, 0, "cannot write image: " + errnoText());
-  const size_t written = std::fwrite(bytes.data(), 1, bytes.size(), f);
-  const bool flushed = std::fflush(f) == 0;
-  const std::string reason = errnoText();
-  const bool closed = std::fclose(f) == 0;
-  if (written != bytes.size() || !flushed || !closed)
-    throw InputError(reportedPath, 0, "cannot write image: " + reason);
-}
 
 void appendBytes(void* context, void* data, int size) {
   auto* out = static_cast<std::vector<unsigned char>*>(context);
@@ -147,7 +85,7 @@ void writePng(const std::string& path, int width, int height, std::span<const ui
   std::vector<unsigned char> bytes;
   const int ok = stbi_write_png_to_func(appendBytes, &bytes, width, height, 3, rgb8.data(), 3 * width);
   PENUMBRA_CHECK(ok != 0, "stb_image_write failed to encode a PNG in memory");
-  writeAtomically(path, [&](const std::string& tmp) { writeBytes(tmp, bytes, path); });
+  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 void writePng(const std::string& path, const Image& radiance, double exposure) {
@@ -163,7 +101,7 @@ void writeExr(const std::string& path, const Image& image) {
   std::vector<float> rgb(image.pixels.size() * 3);
   for (size_t i = 0; i < image.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) rgb[3 * i + c] = static_cast<float>(image.pixels[i][c]);
-  writeAtomically(path, [&](const std::string& tmp) {
+  writeFileAtomically(path, [&](const std::string& tmp) {
     Imf::Header header(image.width, image.height);
     const char* names[3] = {"R", "G", "B"};
     const size_t xStride = 3 * sizeof(float);

@@ -31,8 +31,8 @@ struct Image {
 
 /// Writes 8-bit RGB values (interleaved r, g, b; row-major, top row first; rgb8.size() == 3 × width ×
 /// height, a contract) as a PNG file. The values are stored as given: they are sRGB-encoded when they
-/// come from toneMap(). Throws InputError(path) when the file cannot be written; the file is then absent
-/// (or, if it existed before, unchanged).
+/// come from toneMap(). Written atomically (core/atomic_file.h): throws OutputError(path) when the file
+/// cannot be written; the file is then absent (or, if it existed before, unchanged).
 void writePng(const std::string& path, int width, int height, std::span<const uint8_t> rgb8);
 
 /// Tone maps a radiance image with toneMap(image, exposure) (tonemap.h) and writes it as a PNG.
@@ -40,8 +40,8 @@ void writePng(const std::string& path, const Image& radiance, double exposure);
 
 /// Writes the image as an OpenEXR file with 32-bit float channels R, G, B (ZIP compression, lossless):
 /// reading it back gives each value rounded to float, exactly. Precondition: width, height > 0 and
-/// pixels.size() == width × height. Throws InputError(path) when the file cannot be written; the file is
-/// then absent (or, if it existed before, unchanged).
+/// pixels.size() == width × height. Written atomically: throws OutputError(path) when the file cannot be
+/// written; the file is then absent (or, if it existed before, unchanged).
 void writeExr(const std::string& path, const Image& image);
 
 /// An image read from a file.

@@ -40,7 +40,7 @@ Rgb falseColourRamp(double t);
 
 /// Writes a false-colour PNG of `values` (width × height, row-major, top row first) with a legend on the
 /// right: the ramp, labelled decades of the scale and the unit (e.g. "cd/m²"). Cairo. Throws
-/// InputError(path) when the file cannot be written (nothing is then left under that name).
+/// OutputError(path) when the file cannot be written (nothing is then left under that name).
 void writeFalseColourPng(const std::string& path, int width, int height, const std::vector<double>& values,
                          const LogScale& scale, const std::string& unit);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "radiosity/output.h"
 #include "render/tonemap.h"
 
@@ -79,7 +80,7 @@ void writeSolutionPly(const std::string& path, const Solver& solver, double expo
     else
       for (size_t k = 1; k + 1 < ring.size(); ++k) face({ring[0], ring[k], ring[k + 1]}, {});
   }
-  writeBinaryFile(path, bytes);
+  writeFileAtomically(path, bytes);
 }
 
 }  // namespace penumbra

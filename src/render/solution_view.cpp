@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "render/camera.h"
 
 namespace penumbra {
@@ -46,7 +48,10 @@ Image meshImage(const Scene& scene, const RayCaster& caster, const Mesh& mesh, c
   return out;
 }
 
-bool writeHierarchySvg(const std::string& path, const Mesh& mesh, int polygon, double widthPx) {
+namespace {
+
+/// Draws the SVG of writeHierarchySvg into `file`; false when Cairo cannot write it.
+bool drawHierarchySvg(const std::string& file, const Mesh& mesh, int polygon, double widthPx) {
   const Polygon& poly = mesh.scene().polygons[polygon];
   const int drop = dominantAxis(poly.normal);
   const int ax = (drop + 1) % 3, ay = (drop + 2) % 3;
@@ -60,8 +65,7 @@ bool writeHierarchySvg(const std::string& path, const Mesh& mesh, int polygon, d
   const double scale = (widthPx - 20) / span;
   const double heightPx = (hi[1] - lo[1]) * scale + 20;
   auto px = [&](const Vec3& v) { return std::array<double, 2>{10 + (v[ax] - lo[0]) * scale, 10 + (hi[1] - flip * v[ay]) * scale}; };
-  const std::string tmp = path + ".tmp";
-  cairo_surface_t* surface = cairo_svg_surface_create(tmp.c_str(), widthPx, heightPx);
+  cairo_surface_t* surface = cairo_svg_surface_create(file.c_str(), widthPx, heightPx);
   if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(surface);
     return false;
@@ -112,13 +116,15 @@ bool writeHierarchySvg(const std::string& path, const Mesh& mesh, int polygon, d
   cairo_surface_finish(surface);
   const bool ok = cairo_surface_status(surface) == CAIRO_STATUS_SUCCESS;
   cairo_surface_destroy(surface);
-  std::error_code ec;
-  if (!ok) {
-    std::filesystem::remove(tmp, ec);
-    return false;
-  }
-  std::filesystem::rename(tmp, path, ec);
-  return !ec;
+  return ok;
+}
+
+}  // namespace
+
+void writeHierarchySvg(const std::string& path, const Mesh& mesh, int polygon, double widthPx) {
+  writeFileAtomically(path, [&](const std::string& tmp) {
+    if (!drawHierarchySvg(tmp, mesh, polygon, widthPx)) throw OutputError(path, "cannot write the drawing");
+  });
 }
 
 }  // namespace penumbra

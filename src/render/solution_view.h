@@ -22,8 +22,8 @@ Image meshImage(const Scene& scene, const RayCaster& caster, const Mesh& mesh, c
 
 /// SVG drawing of the leaves of polygon `polygon` in its plane (dominant-axis projection), filled by
 /// origin: regular quadtree cells blue, discontinuity-mesh (penumbra/umbra) triangles orange, fill
-/// triangles of the lit shadow region green, with clusters' outlines dashed. Returns false when the file
-/// cannot be written.
-bool writeHierarchySvg(const std::string& path, const Mesh& mesh, int polygon, double widthPx = 800);
+/// triangles of the lit shadow region green, with clusters' outlines dashed. Written atomically
+/// (core/atomic_file.h); throws OutputError when the file cannot be written.
+void writeHierarchySvg(const std::string& path, const Mesh& mesh, int polygon, double widthPx = 800);
 
 }  // namespace penumbra

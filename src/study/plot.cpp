@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace penumbra {
@@ -132,23 +133,21 @@ void draw(cairo_t* cr, const PlotSpec& spec, const std::vector<PlotSeries>& seri
 }  // namespace
 
 void writeLinePlot(const std::string& path, const PlotSpec& spec, const std::vector<PlotSeries>& series) {
-  const std::string tmp = path + ".tmp";
   const bool svg = path.size() >= 4 && path.substr(path.size() - 4) == ".svg";
-  cairo_surface_t* surface = svg ? cairo_svg_surface_create(tmp.c_str(), spec.width, spec.height)
-                                 : cairo_image_surface_create(CAIRO_FORMAT_RGB24, spec.width, spec.height);
-  cairo_t* cr = cairo_create(surface);
-  draw(cr, spec, series);
-  cairo_destroy(cr);
-  cairo_surface_flush(surface);
-  cairo_status_t status = svg ? cairo_surface_status(surface) : cairo_surface_write_to_png(surface, tmp.c_str());
-  cairo_surface_destroy(surface);  // finishes the SVG file
-  std::error_code ec;
-  if (status != CAIRO_STATUS_SUCCESS) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path, 0, std::string("cannot write plot: ") + cairo_status_to_string(status));
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path, 0, "cannot write plot");
+  writeFileAtomically(path, [&](const std::string& tmp) {
+    cairo_surface_t* surface = svg ? cairo_svg_surface_create(tmp.c_str(), spec.width, spec.height)
+                                   : cairo_image_surface_create(CAIRO_FORMAT_RGB24, spec.width, spec.height);
+    cairo_t* cr = cairo_create(surface);
+    draw(cr, spec, series);
+    cairo_destroy(cr);
+    cairo_surface_flush(surface);
+    cairo_status_t status = svg ? cairo_surface_status(surface) : cairo_surface_write_to_png(surface, tmp.c_str());
+    cairo_surface_finish(surface);  // the SVG file is complete here
+    if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface);
+    cairo_surface_destroy(surface);
+    if (status != CAIRO_STATUS_SUCCESS)
+      throw OutputError(path, std::string("cannot write plot: ") + cairo_status_to_string(status));
+  });
 }
 
 }  // namespace penumbra

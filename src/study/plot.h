@@ -16,7 +16,7 @@ struct PlotSpec {
 };
 
 /// Draws the series as polylines with markers, axes with ticks, and a legend. Writes an SVG when `path`
-/// ends in .svg, a PNG otherwise; via a temporary file and a rename. Throws InputError if it cannot.
+/// ends in .svg, a PNG otherwise; atomically (core/atomic_file.h). Throws OutputError if it cannot.
 void writeLinePlot(const std::string& path, const PlotSpec& spec, const std::vector<PlotSeries>& series);
 
 }  // namespace penumbra

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "radiosity/output.h"
 #include "render/tonemap.h"
 #include "study/plot.h"
@@ -86,7 +87,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
       for (double v : g.ratios) rc << ',' << fixed(v, 4);
       rc << '\n';
     }
-    writeTextFile(dir + "/regions.csv", rc.str());
+    writeFileAtomically(dir + "/regions.csv", rc.str());
   }
 
   // table.csv (the columns of the issue) and table.md (laid out like the paper's Table 1)
@@ -145,8 +146,8 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
       md << " |\n";
     }
   }
-  writeTextFile(dir + "/table.csv", csv.str());
-  writeTextFile(dir + "/table.md", md.str());
+  writeFileAtomically(dir + "/table.csv", csv.str());
+  writeFileAtomically(dir + "/table.md", md.str());
 
   // study.json
   nlohmann::json j;
@@ -182,7 +183,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
           {{"iteration", ie.iteration}, {"seconds", ie.seconds}, {"leaves", ie.leaves}, {"E", ie.error}});
     j["configs"].push_back(cj);
   }
-  writeTextFile(dir + "/study.json", j.dump(2) + "\n");
+  writeFileAtomically(dir + "/study.json", j.dump(2) + "\n");
 
   // Convergence plot: error per iteration, one line per configuration (the paper's Fig. 3).
   std::vector<PlotSeries> series;
@@ -269,7 +270,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   }
   h << "<p>Files: <a href=\"table.md\">table.md</a>, <a href=\"table.csv\">table.csv</a>, "
     << "<a href=\"study.json\">study.json</a>, <a href=\"regions.csv\">regions.csv</a>.</p>\n</body></html>\n";
-  writeTextFile(dir + "/report.html", h.str());
+  writeFileAtomically(dir + "/report.html", h.str());
 }
 
 }  // namespace penumbra

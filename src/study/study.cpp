@@ -7,8 +7,10 @@
 #include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/timer.h"
@@ -50,6 +52,55 @@ std::string fileBytes(const fs::path& p) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+std::string hex(uint64_t v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+// A cache entry is a folder (named by its key) of files and one index, written last and atomically, that
+// names the key and every file's size and FNV-1a hash. An entry is used only when its index parses,
+// names this key and every file matches it: a crash mid-write, a concurrent writer or a damaged file is a
+// miss (recomputed and rewritten), never a wrong result.
+
+/// The index `dir/index` if it validates the entry `key` with `files`; nullopt (and `why`) otherwise.
+std::optional<nlohmann::json> readCacheIndex(const fs::path& dir, const std::string& index, const std::string& key,
+                                             const std::vector<std::string>& files, std::string& why) {
+  why.clear();
+  std::error_code ec;
+  if (!fs::exists(dir / index, ec)) return std::nullopt;  // no entry: not worth a word
+  try {
+    nlohmann::json j = nlohmann::json::parse(fileBytes(dir / index));
+    if (j.value("key", std::string()) != key) {
+      why = j.contains("key") ? "its index names another key" : "its index names no key (an older cache)";
+      return std::nullopt;
+    }
+    for (const std::string& f : files) {
+      const nlohmann::json& entry = j.at("files").at(f);
+      const std::string bytes = fileBytes(dir / f);
+      if (bytes.size() != entry.at("size").get<size_t>() || hex(fnv1a(bytes)) != entry.at("fnv1a").get<std::string>()) {
+        why = f + " does not match its index";
+        return std::nullopt;
+      }
+    }
+    return j;
+  } catch (const nlohmann::json::exception& e) {
+    why = std::string("its index is unreadable (") + e.what() + ")";
+    return std::nullopt;
+  }
+}
+
+/// Writes the index of entry `key` (the fields of `j`, plus the key and `files`' sizes and hashes).
+void writeCacheIndex(const fs::path& dir, const std::string& index, const std::string& key, nlohmann::json j,
+                     const std::vector<std::string>& files) {
+  j["key"] = key;
+  for (const std::string& f : files) {
+    const std::string bytes = fileBytes(dir / f);
+    j["files"][f] = {{"size", bytes.size()}, {"fnv1a", hex(fnv1a(bytes))}};
+  }
+  writeFileAtomically((dir / index).string(), j.dump(2) + "\n");
 }
 
 /// Hash of the scene's files (the scene file, and for JSON scenes the OBJ and every MTL next to it).
@@ -103,8 +154,12 @@ void computeTruth(const Scene& scene, const RayCaster& caster, const StudyOption
     truth.key = std::string(scene.name) + "-truth-" + hexKey(params.str(), sceneHash(scene));
   }
   const fs::path cache = fs::path(options.cacheDir) / truth.key;
-  if (fs::exists(cache / "truth.json") && fs::exists(cache / "truth.exr") && fs::exists(cache / "sigma.exr")) {
-    const nlohmann::json j = nlohmann::json::parse(fileBytes(cache / "truth.json"));
+  const std::vector<std::string> truthFiles = {"truth.exr", "sigma.exr"};
+  std::string why;
+  const std::optional<nlohmann::json> index = readCacheIndex(cache, "truth.json", truth.key, truthFiles, why);
+  if (!why.empty()) say("truth cache " + cache.string() + " not used: " + why);
+  if (index) {
+    const nlohmann::json& j = *index;
     truth.spp = j.at("spp");
     truth.batches = j.at("batches");
     truth.seconds = j.at("seconds");
@@ -137,7 +192,7 @@ void computeTruth(const Scene& scene, const RayCaster& caster, const StudyOption
   const nlohmann::json j = {{"spp", truth.spp},           {"batches", truth.batches},
                             {"seconds", truth.seconds},   {"sigma_E", truth.sigmaE},
                             {"sigma_E_split", truth.sigmaESplit}, {"sigma_relative_l2", truth.sigmaRelative}};
-  std::ofstream(cache / "truth.json") << j.dump(2) << '\n';
+  writeCacheIndex(cache, "truth.json", truth.key, j, truthFiles);  // last: it validates the images
 }
 
 /// Per region (object side at pixel centres, at least kMinRegionPixels): the truth's mean and each
@@ -270,9 +325,12 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     ref.key = std::string(scene.name) + "-" + buf;
   }
   const fs::path cache = fs::path(options.cacheDir) / ref.key;
-  if (fs::exists(cache / "reference.json") && fs::exists(cache / "exact.exr") && fs::exists(cache / "rays.exr") &&
-      fs::exists(cache / "exact_indirect.exr") && fs::exists(cache / "direct.exr")) {
-    const nlohmann::json j = nlohmann::json::parse(fileBytes(cache / "reference.json"));
+  const std::vector<std::string> referenceFiles = {"exact.exr", "rays.exr", "exact_indirect.exr", "direct.exr"};
+  std::string why;
+  const std::optional<nlohmann::json> index = readCacheIndex(cache, "reference.json", ref.key, referenceFiles, why);
+  if (!why.empty()) say("reference cache " + cache.string() + " not used: " + why);
+  if (index) {
+    const nlohmann::json& j = *index;
     ref.leavesExact = j.at("leaves_exact");
     ref.leavesRays = j.at("leaves_rays");
     ref.secondsExact = j.at("seconds_exact");
@@ -319,7 +377,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       nlohmann::json j = {{"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
                           {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
                           {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea}};
-      std::ofstream(cache / "reference.json") << j.dump(2) << '\n';
+      writeCacheIndex(cache, "reference.json", ref.key, j, referenceFiles);  // last: it validates the images
     }
   }
   say("reference: " + std::to_string(ref.leavesExact) + " leaves (exact), " + std::to_string(ref.leavesRays) +

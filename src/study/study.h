@@ -101,13 +101,14 @@ struct StudyResult {
   double seconds = 0;
 };
 
-/// Runs the study. Throws InputError for an unavailable configuration. Cost: the reference (cached) plus
+/// Runs the study. Cost: the reference (cached) plus
 /// up to maxTuningRuns solver runs per configuration.
 StudyResult runStudy(const Scene& scene, const StudyOptions& options);
 
 /// Writes table.md, table.csv, study.json, regions.csv, per configuration image_<c>.png, mesh_<c>.png,
 /// diff_<c>.png, ratio_<c>.png, reference.png (radiosity reference), truth.png, truth.exr, truth_sigma.exr,
-/// direct.png, convergence.svg and convergence.png, report.html into `dir` (which must exist).
+/// direct.png, convergence.svg and convergence.png, report.html into `dir` (which must exist), each
+/// atomically; throws OutputError when one cannot be written.
 void writeStudy(const StudyResult& result, const Scene& scene, const std::string& dir);
 
 /// File-name form of a configuration name: "QT/RT" → "qt_rt".

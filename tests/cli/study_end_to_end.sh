@@ -31,6 +31,13 @@ done
 "$penumbra" "${args[@]}" --out "$work/s2" 2>"$work/log2" || fail=1
 grep -q "reference from cache" "$work/log2" || { echo "FAIL: second study did not reuse the cached reference"; fail=1; }
 grep -q "truth from cache" "$work/log2" || { echo "FAIL: second study did not reuse the cached truth"; fail=1; }
+# A damaged cache is not trusted: a changed image and an unreadable index are misses, recomputed
+for f in "$work"/cache/*/exact.exr; do printf 'x' >> "$f"; done
+for f in "$work"/cache/*/truth.json; do head -c 20 "$f" > "$f.cut" && mv "$f.cut" "$f"; done
+"$penumbra" "${args[@]}" --out "$work/s3" 2>"$work/log3" || { echo "FAIL: study on a damaged cache exited $?"; fail=1; }
+grep -q "reference cache .* not used: exact.exr does not match its index" "$work/log3" || { echo "FAIL: damaged reference image used"; fail=1; }
+grep -q "truth cache .* not used: its index is unreadable" "$work/log3" || { echo "FAIL: damaged truth index used"; fail=1; }
+grep -q "reference from cache\|truth from cache" "$work/log3" && { echo "FAIL: a damaged entry was read"; fail=1; }
 # Every row has its truth figures: E_true and its sigma, E_direct, E_indirect, a mean ratio near 1
 /usr/bin/python3 - "$work/s/table.csv" <<'PY' || fail=1
 import csv, sys
@@ -41,5 +48,5 @@ if bad:
     print("FAIL: truth figures of", bad)
 sys.exit(1 if bad else 0)
 PY
-[ $fail -eq 0 ] && echo "study: $n configurations ($(echo $configs)), all outputs present, cache reused"
+[ $fail -eq 0 ] && echo "study: $n configurations ($(echo $configs)), all outputs present, cache reused, a damaged cache recomputed"
 exit $fail
