@@ -1,6 +1,6 @@
 # Penumbra: the two commands of the README, and a few helpers.
 #   make demo   install dependencies, build Release, run the main job on a shipped scene
-#   make test   install dependencies, build, run every test through ctest
+#   make test   install dependencies, build, run every test through ctest (make test-fast: label fast only)
 #   make asan   the same tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench  build and run the benchmarks
 #   make stress the discontinuity mesh and DM/BP solver on 1000 seeded degenerate scenes (STRESS_COUNT=N)
@@ -8,7 +8,7 @@ JOBS ?= $(shell nproc)
 BUILD := build/release
 PENUMBRA := $(BUILD)/src/cli/penumbra
 
-.PHONY: all deps build demo test asan bench stress clean
+.PHONY: all deps build demo test test-fast asan bench stress clean
 
 all: build
 
@@ -29,6 +29,9 @@ demo: build
 test: build
 	@scripts/install-npm-tools.sh
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+test-fast: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) -L fast
 
 asan: deps
 	@cmake --preset asan >/dev/null
