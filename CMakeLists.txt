@@ -50,6 +50,7 @@ endfunction()
 include(CTest)
 
 add_subdirectory(src)
+add_subdirectory(tools)
 
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

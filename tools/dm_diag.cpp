@@ -1,8 +1,6 @@
-// Diagnostics of the completeness check (disabled; run with --gtest_also_run_disabled_tests and
-// DM_DIAG_SCENE=name [DM_DIAG_K=16]): for every mismatching face, the labels that differ between the face's
-// structure and the oracle's, and the EEE triples of the features involved (tagged? traced? runs).
-#include <gtest/gtest.h>
-
+// dm_diag: diagnostics of the discontinuity mesh's completeness check on a shipped scene (printed
+// figures, no assertions; they were disabled GoogleTest cases in tests/dm until issue 13). Usage: see
+// usage() or run without arguments.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,11 +17,22 @@
 #include "geometry/polygon.h"
 
 namespace penumbra {
-namespace {
 
-TEST(DmDiag, DISABLED_Mismatches) {
+int usage() {
+  std::fprintf(stderr,
+               "usage: DM_DIAG_SCENE=NAME dm_diag mismatches|areas|coplanar\n"
+               "  mismatches  per mismatching face of the completeness check: the labels that differ and the EEE\n"
+               "              triples of their features (DM_DIAG_K=16 points per face, DM_DIAG_TRIPLES, DM_DIAG_ONLY=\n"
+               "              receiver:face, DM_DIAG_FULL, DM_DIAG_AT=x,z, DM_DIAG_RADIUS, DM_DIAG_SCAN, DM_DIAG_GEN)\n"
+               "  areas       per receiver (DM_DIAG_RECEIVER), the faces' areas against the receiver's\n"
+               "  coplanar    per receiver, the degenerate coplanar trace pieces (DM_DIAG_LIST: every piece)\n"
+               "NAME is a shipped scene (scenes/NAME/NAME.json).\n");
+  return 2;
+}
+
+int mismatches() {
   const char* name = std::getenv("DM_DIAG_SCENE");
-  if (!name) GTEST_SKIP();
+  if (!name) return usage();
   const int k = std::getenv("DM_DIAG_K") ? std::atoi(std::getenv("DM_DIAG_K")) : 16;
   Built b;
   b.scene = shippedScene(name);
@@ -190,16 +199,15 @@ TEST(DmDiag, DISABLED_Mismatches) {
           std::printf("  %s", dm::describeTriple(ctx, {fv[i], fv[j], fv[l]}, 20000, &m.point).c_str());
         }
   }
+  return 0;
 }
 
-}  // namespace
 }  // namespace penumbra
 
 namespace penumbra {
-namespace {
-TEST(DmDiag, DISABLED_Areas) {
+int areas() {
   const char* name = std::getenv("DM_DIAG_SCENE");
-  if (!name) GTEST_SKIP();
+  if (!name) return usage();
   const int which = std::getenv("DM_DIAG_RECEIVER") ? std::atoi(std::getenv("DM_DIAG_RECEIVER")) : -1;
   Built b;
   b.scene = shippedScene(name);
@@ -245,15 +253,14 @@ TEST(DmDiag, DISABLED_Areas) {
             std::printf("  face %zu area %.3g interior %.17g %.17g %.17g\n", k, r.faces[k].area, r.faces[k].interior.x,
                         r.faces[k].interior.y, r.faces[k].interior.z);
     }
+  return 0;
 }
-}  // namespace
 }  // namespace penumbra
 
 namespace penumbra {
-namespace {
-TEST(DmDiag, DISABLED_CoplanarTraces) {
+int coplanarTraces() {
   const char* name = std::getenv("DM_DIAG_SCENE");
-  if (!name) GTEST_SKIP();
+  if (!name) return usage();
   Scene scene = shippedScene(name);
   const EventSet ev = computeEvents(scene, scene.lights[0], {false});
   for (size_t r = 0; r < ev.traces.size(); ++r) {
@@ -269,6 +276,15 @@ TEST(DmDiag, DISABLED_CoplanarTraces) {
       }
     std::printf("receiver %d: %d coplanar pieces, length %.9f\n", ev.receivers[r], n, total);
   }
+  return 0;
 }
-}  // namespace
 }  // namespace penumbra
+
+int main(int argc, char** argv) {
+  using namespace penumbra;
+  const std::string what = argc == 2 ? argv[1] : "";
+  if (what == "mismatches") return mismatches();
+  if (what == "areas") return areas();
+  if (what == "coplanar") return coplanarTraces();
+  return usage();
+}
