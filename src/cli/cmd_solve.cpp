@@ -73,11 +73,11 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
       ->check(CLI::IsMember(visibilityNames()))->capture_default_str();
   sub->add_option("--quadrature", opt->quadrature, "Points per receiver element for links to sources (exact)")
       ->check(CLI::Range(1, 256))->capture_default_str();
-  sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on B·F (W/m²)")->check(CLI::PositiveNumber);
+  sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on the power a link carries, max_c(B_q) F_pq A_p (W)")->check(CLI::PositiveNumber);
   sub->add_option("--min-area", opt->solver.minArea, "Minimum element area A_ε (scene units²)")->check(CLI::PositiveNumber);
   sub->add_option("--rays", opt->solver.rays, "Shadow rays per link")->check(CLI::Range(1, 1024));
   sub->add_option("--max-iterations", opt->solver.maxIterations, "Refine/solve iterations at most")->check(CLI::Range(1, 1000));
-  sub->add_option("--tolerance", opt->solver.tolerance, "Solve until max |ΔB| < τ max B")->check(CLI::Range(1e-12, 0.5));
+  sub->add_option("--tolerance", opt->solver.tolerance, "Solve until max |ΔB| <= τ max (B - E), the reflected radiosity")->check(CLI::Range(1e-12, 0.5));
   sub->add_option("--contact-split", opt->contactSplit,
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();

@@ -47,7 +47,8 @@ struct SolverOptions {
   int rays = 16;
   /// Refine/solve iterations at most; the run converges earlier when an iteration adds no link.
   int maxIterations = 12;
-  /// τ: the solve of each iteration stops when max |ΔB| < τ · max B over the leaves.
+  /// τ: the solve of each iteration stops when max |ΔB| ≤ τ · max (B − E) over the leaves and channels:
+  /// the change of a sweep against the largest reflected radiosity (the emitters' own Ke excluded).
   double tolerance = 1e-3;
   /// Cap on the gather/push-pull sweeps of one solve.
   int maxSweeps = 500;
@@ -145,9 +146,11 @@ class Solver {
 
   /// Radiosity of element e (W/m²): leaves their own, inner nodes the area-weighted mean of children.
   const Rgb& radiosity(int e) const { return m_radiosity[e]; }
-  /// Radiosity at every mesh vertex for display: the area-weighted mean of the leaves around it, T-vertices
-  /// (midpoints on an unsplit neighbour's edge) set to the linear interpolation along that edge so that
-  /// interpolated shading has no cracks. Indexed by Mesh vertex.
+  /// Radiosity at every mesh vertex for display (the emission, the reflected light gathered at the vertex,
+  /// see vertexGather, and with exact direct at vertices ρ × its exact direct irradiance). T-vertices
+  /// (midpoints on an unsplit neighbour's edge) are vertices of both leaves' boundaries and get their own
+  /// value like any vertex; radiosityAt interpolates over the boundary with mean value coordinates
+  /// (Mesh::boundaryWeights), so shading has no cracks. Indexed by Mesh vertex.
   std::vector<Rgb> vertexRadiosity() const;
   /// Per mesh vertex: the reflected light gathered at the vertex itself, ρ Σ_links F_k(x) b_k over the
   /// links of the leaves around it and their ancestors (F(x → q) for unoccluded links, the link's mean F

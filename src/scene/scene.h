@@ -48,11 +48,11 @@ struct CameraDesc {
 
 /// Solver parameters a scene may suggest; unset ones use the solver's documented defaults.
 struct SolverDefaults {
-  std::optional<double> bfEps;          ///< BF refinement threshold (W/m² × form factor)
+  std::optional<double> bfEps;          ///< ε_BF on the power a link carries, B·F·A (W; SolverOptions)
   std::optional<double> minArea;        ///< minimum element area A_ε (scene units²)
   std::optional<int> rays;              ///< rays per link for ray-cast visibility
   std::optional<int> maxIterations;     ///< refine/solve iterations at most
-  std::optional<double> tolerance;      ///< τ: solve until max |ΔB| < τ max B
+  std::optional<double> tolerance;      ///< τ: solve until max |ΔB| ≤ τ max (B − E) (SolverOptions)
 };
 
 /// One kind of finding or repair of the loader (docs/user-guide.md lists them), counted: the loader
