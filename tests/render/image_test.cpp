@@ -106,19 +106,19 @@ TEST(ImageFile, UnwritablePathThrowsAndLeavesNoFile) {
   fs::path dir = scratchDir("unwritable");
   Image image = floatImage();
   const fs::path missing = dir / "no_such_dir" / "a.exr";
-  EXPECT_THROW(writeExr(missing.string(), image), InputError);
-  EXPECT_THROW(writePng((dir / "no_such_dir" / "a.png").string(), image, 0), InputError);
+  EXPECT_THROW(writeExr(missing.string(), image), OutputError);  // not bad input (exit code 3)
+  EXPECT_THROW(writePng((dir / "no_such_dir" / "a.png").string(), image, 0), OutputError);
   EXPECT_FALSE(fs::exists(missing));
   // A target that is a directory: the temporary is written, the rename fails, nothing is left behind
   fs::create_directory(dir / "taken.exr");
   fs::create_directory(dir / "taken.png");
   try {
     writeExr((dir / "taken.exr").string(), image);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), (dir / "taken.exr").string());
+    FAIL() << "expected OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_EQ(e.path(), (dir / "taken.exr").string());
   }
-  EXPECT_THROW(writePng((dir / "taken.png").string(), image, 0), InputError);
+  EXPECT_THROW(writePng((dir / "taken.png").string(), image, 0), OutputError);
   EXPECT_EQ(entryCount(dir), 2);
   EXPECT_TRUE(fs::is_empty(dir / "taken.exr"));
 }
