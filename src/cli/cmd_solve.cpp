@@ -8,6 +8,7 @@
 #include "cli/output_dir.h"
 #include "cli/scene_input.h"
 #include "cli/solver_setup.h"
+#include "core/atomic_file.h"
 #include "core/timer.h"
 #include "dm/discontinuity_mesh.h"
 #include "radiosity/output.h"
@@ -49,7 +50,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--mesh", opt->mesh,
                   "Element mesh: quadtree (regular), or dm (the mixed hierarchy: quadtrees where the receivers are "
                   "unoccluded, the complete discontinuity mesh's triangles around shadows)")
-      ->check(CLI::IsMember({"quadtree", "dm"}))->capture_default_str();
+      ->check(CLI::IsMember(meshNames()))->capture_default_str();
   sub->add_option("--dm-depth", opt->hierarchy.maxDepth,
                   "Mixed hierarchy: maximum quadtree depth around shadows (default: the deepest whose cells are at "
                   "least 16 A_eps)")
@@ -69,14 +70,14 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                   "Visibility to the light sources: rays (sampled), exact (the oracle: exact form factors at "
                   "quadrature points, exact direct irradiance at vertices) or bp (the same from the "
                   "backprojections of the complete discontinuity mesh)")
-      ->check(CLI::IsMember({"rays", "exact", "bp"}))->capture_default_str();
+      ->check(CLI::IsMember(visibilityNames()))->capture_default_str();
   sub->add_option("--quadrature", opt->quadrature, "Points per receiver element for links to sources (exact)")
       ->check(CLI::Range(1, 256))->capture_default_str();
-  sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on B·F (W/m²)")->check(CLI::PositiveNumber);
+  sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on the power a link carries, max_c(B_q) F_pq A_p (W)")->check(CLI::PositiveNumber);
   sub->add_option("--min-area", opt->solver.minArea, "Minimum element area A_ε (scene units²)")->check(CLI::PositiveNumber);
   sub->add_option("--rays", opt->solver.rays, "Shadow rays per link")->check(CLI::Range(1, 1024));
   sub->add_option("--max-iterations", opt->solver.maxIterations, "Refine/solve iterations at most")->check(CLI::Range(1, 1000));
-  sub->add_option("--tolerance", opt->solver.tolerance, "Solve until max |ΔB| < τ max B")->check(CLI::Range(1e-12, 0.5));
+  sub->add_option("--tolerance", opt->solver.tolerance, "Solve until max |ΔB| <= τ max (B - E), the reflected radiosity")->check(CLI::Range(1e-12, 0.5));
   sub->add_option("--contact-split", opt->contactSplit,
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();
@@ -87,30 +88,31 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                 "Also write luminance.png: the image as luminance (cd/m², 179 lm/W) in false colour with a legend");
   return {sub, [opt, &load]() {
             // The DM bounds contact footprints with its own contact events (dm::traceContactEdges); the
+            // The two choices, from here on as types (CLI11 has checked the names)
+            const Configuration config{*parseMeshChoice(opt->mesh), *parseVisibilityChoice(opt->visibility)};
+            const bool dmMesh = config.mesh == MeshChoice::kDm;
             // split would cost it 15x on desk_chair for nothing it lacks (docs/decisions.md)
-            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit && opt->mesh != "dm");
+            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit && !dmMesh);
             SolverOptions so = solverOptionsFor(scene, opt->solver);
             so.seed = opt->seed;
             so.sourceQuadrature = opt->quadrature;
-            so.directVertices = opt->directVertices == "dm" ? SolverOptions::DirectVertices::kDmAndLinked
+            so.directVertices = opt->directVertices == "dm" ? SolverOptions::DirectVertices::kMarkedAndLinked
                                                             : SolverOptions::DirectVertices::kAll;
             const std::string dir = prepareOutputDir(opt->out);
             Timer total;
 
             // Solve
             RayCaster caster(scene);
-            const Configuration config{opt->mesh, opt->visibility};
             ConfiguredRun run(scene, caster, config, so, nullptr, opt->hierarchy);
             // The initial mixed hierarchy, per receiver with shadows, before the solver refines it.
             const int initialElements = run.mesh().elementCount();
-            if (opt->mesh == "dm") {
+            if (dmMesh) {
               std::vector<char> mixed(scene.polygons.size(), 0);
               for (const Element& el : run.mesh().elements()) mixed[el.polygon] |= el.origin != ElementOrigin::Regular;
               prepareOutputDir(dir + "/hierarchy");
               for (size_t p = 0; p < mixed.size(); ++p)
-                if (mixed[p] && !writeHierarchySvg(dir + "/hierarchy/receiver_" + std::to_string(p) + ".svg", run.mesh(),
-                                                   static_cast<int>(p)))
-                  throw InputError(dir + "/hierarchy", 0, "cannot write the hierarchy drawings");
+                if (mixed[p])
+                  writeHierarchySvg(dir + "/hierarchy/receiver_" + std::to_string(p) + ".svg", run.mesh(), static_cast<int>(p));
             }
             run.run();
             const Mesh& mesh = run.mesh();
@@ -130,7 +132,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
               if (opt->luminance) writeLuminancePng(dir + "/" + cameraFile("luminance", k, cam.name, ".png"), img);
               writePng(dir + "/" + cameraFile("mesh", k, cam.name, ".png"),
                        meshImage(scene, caster, mesh, cam, img, scene.exposure), scene.exposure);
-              if (opt->mesh == "dm")
+              if (dmMesh)
                 writePng(dir + "/" + cameraFile("mesh_initial", k, cam.name, ".png"),
                          meshImage(scene, caster, mesh, cam, img, scene.exposure, initialElements), scene.exposure);
             }
@@ -154,8 +156,8 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                                           {"height", c.height}});
             stats["load_warnings"] = warningsJson(scene);
             stats["config"] = config.name();
-            stats["mesh"] = opt->mesh;
-            stats["visibility"] = opt->visibility;
+            stats["mesh"] = meshName(config.mesh);
+            stats["visibility"] = visibilityName(config.visibility);
             stats["direct_vertices"] = opt->directVertices;
             stats["n_init"] = run.initialLeaves();
             stats["t_dm_s"] = run.dmSeconds();
@@ -164,7 +166,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
               stats["dm_queries"] = {{"fallbacks", dm->fallbacks()},
                                      {"boundary", dm->boundaryQueries()},
                                      {"inconsistent", dm->inconsistentQueries()}};
-            if (opt->mesh == "dm") {
+            if (dmMesh) {
               const DmHierarchyStats& h = run.hierarchyStats();
               stats["dm_hierarchy"] = {{"receivers", h.receivers},         {"max_depth", h.maxDepth},
                                        {"region_cells", h.regionCells},    {"lit_leaves", h.litLeaves},
@@ -177,7 +179,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
             stats["time_s"]["hierarchy"] = run.hierarchySeconds();
             stats["time_s"]["images"] = imageSeconds;
             stats["time_s"]["command"] = total.seconds();
-            writeTextFile(dir + "/stats.json", stats.dump(2) + "\n");
+            writeFileAtomically(dir + "/stats.json", stats.dump(2) + "\n");
             const SolverStats& st = solver.stats();
             std::fprintf(stderr,
                          "penumbra: %s %s: %d leaves, %zu links, %ld rays, %zu iterations (%s), T %.2f s; "

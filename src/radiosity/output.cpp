@@ -7,37 +7,20 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/error.h"
+#include "core/atomic_file.h"
 
 namespace penumbra {
 namespace {
-
-void writeAtomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(path, 0, "cannot write file");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw InputError(path, 0, "cannot write file");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path, 0, "cannot write file");
-  }
-}
 
 nlohmann::json rgbJson(const Rgb& c) { return nlohmann::json::array({c.r, c.g, c.b}); }
 
 }  // namespace
 
-void writeTextFile(const std::string& path, const std::string& text) { writeAtomically(path, text); }
-void writeBinaryFile(const std::string& path, const std::string& bytes) { writeAtomically(path, bytes); }
 
 nlohmann::json solverStatsJson(const Solver& solver) {
   const SolverStats& st = solver.stats();
   const SolverOptions& o = solver.options();
+  const bool exact = solver.linkEstimator().pointVisibility() != nullptr;  // exact visibility of the sources
   nlohmann::json j;
   j["leaves"] = solver.mesh().leafCount();
   j["elements"] = solver.mesh().elementCount();
@@ -64,9 +47,9 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                      {"violations", inv.violations}};
   j["options"] = {{"bf_eps", o.bfEps},     {"min_area", o.minArea},         {"rays", o.rays},
                   {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed},
-                  {"source_quadrature", o.sources ? o.sourceQuadrature : 0},
-                  {"direct_at_vertices", o.sources != nullptr && o.directAtVertices},
-                  {"vertex_mean_leaves", o.sources != nullptr && o.directAtVertices && o.vertexMeanLeaves}};
+                  {"source_quadrature", exact ? o.sourceQuadrature : 0},
+                  {"direct_at_vertices", exact && o.directAtVertices},
+                  {"vertex_mean_leaves", exact && o.directAtVertices && o.vertexMeanLeaves}};
   return j;
 }
 
@@ -76,7 +59,7 @@ void writeConvergenceCsv(const std::string& path, const Solver& solver) {
   for (const IterationRecord& r : solver.stats().iterations)
     s << r.iteration << ',' << r.links << ',' << r.leaves << ',' << r.newLinks << ',' << r.rays << ','
       << r.sweeps << ',' << r.seconds << ',' << r.maxDeltaB << '\n';
-  writeAtomically(path, s.str());
+  writeFileAtomically(path, s.str());
 }
 
 }  // namespace penumbra
