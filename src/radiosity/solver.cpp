@@ -229,13 +229,26 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
     visHi += ffHi[i] * v;
   }
   link.formFactor = scale * (wLo * eLo.area * visLo + wHi * eHi.area * visHi) / n / p.area;
+  if (m_options.kernelVisibility && blockedCount > 0 && blockedCount < segments.size()) {
+    double kSum = 0, kVis = 0;
+    for (size_t i = 0; i < segments.size(); ++i) {
+      const Vec3 d = segments[i].to - segments[i].from;
+      const double r2 = lengthSquared(d);
+      const double k = dot(nLo, d) * -dot(nHi, d) / (r2 * r2);
+      kSum += k;
+      kVis += blocked[i] ? 0.0 : k;
+    }
+    if (kSum > 0) link.formFactor = gUnocc * (kVis / kSum) / p.area;
+  }
   link.cls = blockedCount == 0 ? LinkClass::Unoccluded
                                : (blockedCount == segments.size() ? LinkClass::Occluded : LinkClass::Partial);
   return link;
 }
 
 bool Solver::wantsRefinement(const Link& l) const {
-  const double f = l.cls == LinkClass::Partial
+  const bool judgedPartial = l.cls == LinkClass::Partial ||
+                             (l.cls == LinkClass::Occluded && m_options.refineOccluded && !exactSourceLink(l.source));
+  const double f = judgedPartial
                        ? l.formFactor + m_options.visibilityFactor * (l.unoccluded - l.formFactor)
                        : l.formFactor;
   const double power = m_radiosity[l.source].maxComponent() * f * m_mesh.element(l.receiver).area;

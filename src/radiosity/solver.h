@@ -23,6 +23,15 @@ struct SolverOptions {
   /// B_q · A_p · (F + v·(F_unoccluded − F)), so that v = 1 refines shadow boundaries as if the link were
   /// unoccluded (the error a partial link can make), v = 0 is plain BF.
   double visibilityFactor = 1.0;
+  /// Ray-cast links whose N rays were all blocked ("occluded") are judged like partial ones (on their
+  /// unoccluded form factor times visibilityFactor): experiment (issue 12).
+  bool refineOccluded = false;
+  /// A ray-cast partial link's form factor is its unoccluded estimate × the visible fraction of the
+  /// form factor, Σ K_k V_k / Σ K_k over its shadow rays, K_k = cosθ_x cosθ_y / r² of the ray's pair.
+  /// false: Σ F(x_k → q) V_k / N, which weighs the rays' visibility by area over the source, so a source
+  /// whose near (high-kernel) part is hidden looked too visible and one whose far part is hidden too
+  /// dark (the drawer front under the desk's overhang: −2 %, docs/results.md).
+  bool kernelVisibility = true;
   /// Links from a source q with children gather Σ_n w_n B_n over a frontier of q's subtree (its leaves,
   /// or the deepest level of at most this many nodes), w_n ∝ A_n F(centroid_n → p), instead of q's mean
   /// B_q: the power a link carries is ∫_q B(y) F(y → p) dy, and B_q · F̄ misses the covariance of B and F
@@ -178,6 +187,9 @@ class Solver {
   /// The SolutionInvariants of the solution, checked once at the end of run().
   const SolutionInvariants& invariants() const { return m_invariants; }
   long linkCount(LinkClass c) const;
+  /// The radiosity link k (of links()) gathers: its source's B, or the weighted frontier mean
+  /// (SolverOptions::sourceFrontier).
+  Rgb gatheredRadiosity(size_t k) const;
 
   /// The estimate of link receiver ← source, as refinement computes it (deterministic in the pair).
   /// Adds the shadow rays cast to *rays and the SourceVisibility evaluations to *evaluations.
@@ -199,8 +211,6 @@ class Solver {
   void updateVertexDirect();
   /// Sets Link::frontier of the current links, computing weights where needed (see sourceFrontier).
   void updateSourceWeights();
-  /// The radiosity link k gathers: its source's B, or the weighted frontier mean (sourceFrontier).
-  Rgb gatheredRadiosity(size_t k) const;
   SolutionInvariants checkInvariants() const;  ///< O(elements + vertices)
   bool directMode() const { return m_options.sources && m_options.directAtVertices; }
 

@@ -295,3 +295,43 @@ TEST(SolverWithSources, ClosedBoxEnergyBalance) {
 }
 
 }  // namespace
+
+TEST(Solver, PartialLinkWeighsVisibilityByTheKernel) {
+  // A small receiver under a large source with a blocker half-way that hides the source's centre, the
+  // part with the largest kernel cosθ cosθ'/r²: a quarter of the source's area is hidden but two thirds
+  // of its form factor (issue 12: the drawer front under the desk's overhang sees the ceiling and the
+  // walls through a slit in the same way). The truth: the exact form factor of the source minus that of
+  // the blocker's shadow on it, per receiver point (the shadow of a square at half the height is a
+  // square twice its size), averaged over a grid of the receiver.
+  Scene s;
+  const int grey = addMaterial(s, Rgb(0.5));
+  const int recv = addRectZ(s, -0.05, 0.05, -0.05, 0.05, 0, true, grey);
+  const int src = addRectZ(s, -2, 2, -2, 2, 1, false, grey);
+  addRectZ(s, -0.5, 0.5, -0.5, 0.5, 0.5, false, grey);  // the blocker
+  double truth = 0;
+  const int g = 20;
+  const Vec3 up{0, 0, 1};
+  for (int i = 0; i < g; ++i)
+    for (int j = 0; j < g; ++j) {
+      const Vec3 x{-0.05 + 0.1 * (i + 0.5) / g, -0.05 + 0.1 * (j + 0.5) / g, 0};
+      const std::vector<Vec3> shadow = {
+          {-1 - x.x, -1 - x.y, 1}, {1 - x.x, -1 - x.y, 1}, {1 - x.x, 1 - x.y, 1}, {-1 - x.x, 1 - x.y, 1}};
+      truth += std::fabs(pointPolygonFormFactor(x, up, s.polygons[src].vertices)) -
+               std::fabs(pointPolygonFormFactor(x, up, shadow));
+    }
+  truth /= g * g;  // 0.277 (of an unoccluded 0.831: the hidden quarter of the area carries 2/3 of F)
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  SolverOptions o = fineOptions();
+  o.rays = 256;
+  const Solver solver(mesh, caster, o);
+  const Link l = solver.estimate(mesh.root(recv), mesh.root(src));
+  EXPECT_EQ(l.cls, LinkClass::Partial);
+  // 3 %: the ratio estimator's noise with 256 stratified rays (measured below 1 %); weighting every ray
+  // by the point form factor at the receiver alone gives the visible *area* fraction, 0.75 × 0.831 =
+  // 0.62 (2.2× the truth).
+  EXPECT_NEAR(l.formFactor, truth, 0.03 * truth);
+  o.kernelVisibility = false;
+  const Solver plain(mesh, caster, o);
+  EXPECT_GT(plain.estimate(mesh.root(recv), mesh.root(src)).formFactor, 1.5 * truth);
+}
