@@ -15,7 +15,8 @@
 //
 // Keys: regions=a:-z,b:+y (default: every region of at least 200 pixels), level=1, fg=256 (rays per pixel),
 // bins=0 with axis=x|y|z (a profile of the first region along that axis), split=1, and solver options
-// nearPoints, rays, sourceFrontier, vertexGather, sourceQuadrature, bfEps, minArea (absolute, after level).
+// nearPoints, rays, sourceFrontier, vertexGather, kernelVisibility, sourceQuadrature, bfEps, minArea
+// (absolute, after level), config=QT/exact; dump=OBJECT,x,y,z lists the links gathered at that point.
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -95,8 +96,7 @@ int main(int argc, char** argv) {
   o.rays = static_cast<int>(num("rays", o.rays));
   o.sourceFrontier = static_cast<int>(num("sourceFrontier", o.sourceFrontier));
   o.vertexGather = num("vertexGather", 1) != 0;
-  o.refineOccluded = num("refineOccluded", 0) != 0;
-  o.kernelVisibility = num("kernelVisibility", 0) != 0;
+  o.kernelVisibility = num("kernelVisibility", 1) != 0;
   o.sourceQuadrature = static_cast<int>(num("sourceQuadrature", o.sourceQuadrature));
   o.bfEps = num("bfEps", o.bfEps);
   o.minArea = num("minArea", o.minArea);
@@ -141,6 +141,40 @@ int main(int argc, char** argv) {
   for (const Link& l : links) ++begin[l.receiver + 1];
   for (int e = 0; e < mesh.elementCount(); ++e) begin[e + 1] += begin[e];
 
+  if (kv.count("dump")) {  // the links gathered at one point: dump=polygonObject,x,y,z
+    std::stringstream ss(kv["dump"]);
+    std::string ob, c;
+    std::getline(ss, ob, ',');
+    Vec3 x;
+    for (int a = 0; a < 3; ++a) std::getline(ss, c, ','), x[a] = std::stod(c);
+    int poly = -1;
+    for (size_t i = 0; i < scene.polygons.size(); ++i)
+      if (scene.polygons[i].object == ob && mesh.locateLeaf(static_cast<int>(i), x) >= 0) {
+        const Polygon& P = scene.polygons[i];
+        if (std::fabs(dot(P.normal, x - P.vertices[0])) > 1e-9) continue;
+        const int leaf = mesh.locateLeaf(static_cast<int>(i), x);
+        (void)leaf;
+        bool inside = true;  // the point is inside this (convex) piece
+        for (size_t k = 0; k < P.vertices.size(); ++k) {
+          const Vec3& a = P.vertices[k];
+          const Vec3& b = P.vertices[(k + 1) % P.vertices.size()];
+          inside = inside && dot(cross(b - a, x - a), P.normal) >= -1e-12;
+        }
+        if (inside) poly = static_cast<int>(i);
+      }
+    std::printf("dump at (%g %g %g) on polygon %d\n", x.x, x.y, x.z, poly);
+    for (int el = mesh.locateLeaf(poly, x); el >= 0; el = mesh.element(el).parent)
+      for (size_t kk = begin[el]; kk < begin[el + 1]; ++kk) {
+        const Link& l = links[kk];
+        const Element& q = mesh.element(l.source);
+        const Rgb bq = solver.gatheredRadiosity(kk);
+        std::printf("  recv %d (area %.5f depth %d) <- %s elem %d (area %.4f depth %d) %s F %.5f Fu %.5f Fpt %.5f B %.4f  FB %.6f\n",
+                    el, mesh.element(el).area, mesh.element(el).depth, scene.polygons[q.polygon].object.c_str(),
+                    l.source, q.area, q.depth, l.cls == LinkClass::Unoccluded ? "U" : l.cls == LinkClass::Partial ? "P" : "O",
+                    l.formFactor, l.unoccluded, mesh.pointFormFactor(x, scene.polygons[poly].normal, l.source),
+                    bq.sum() / 3, l.formFactor * bq.sum() / 3);
+      }
+  }
   std::printf("%-28s %6s %9s %8s %8s | %7s %8s | %9s %8s %8s %8s\n", "region", "pixels", "truth", "display", "fg",
               "dir/tr", "dDir/dir", "E_ind tr", "fg/tr", "links/tr", "lpoint/tr");
   for (const std::string& region : regions) {

@@ -246,9 +246,7 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
 }
 
 bool Solver::wantsRefinement(const Link& l) const {
-  const bool judgedPartial = l.cls == LinkClass::Partial ||
-                             (l.cls == LinkClass::Occluded && m_options.refineOccluded && !exactSourceLink(l.source));
-  const double f = judgedPartial
+  const double f = l.cls == LinkClass::Partial
                        ? l.formFactor + m_options.visibilityFactor * (l.unoccluded - l.formFactor)
                        : l.formFactor;
   const double power = m_radiosity[l.source].maxComponent() * f * m_mesh.element(l.receiver).area;

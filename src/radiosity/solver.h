@@ -23,9 +23,6 @@ struct SolverOptions {
   /// B_q · A_p · (F + v·(F_unoccluded − F)), so that v = 1 refines shadow boundaries as if the link were
   /// unoccluded (the error a partial link can make), v = 0 is plain BF.
   double visibilityFactor = 1.0;
-  /// Ray-cast links whose N rays were all blocked ("occluded") are judged like partial ones (on their
-  /// unoccluded form factor times visibilityFactor): experiment (issue 12).
-  bool refineOccluded = false;
   /// A ray-cast partial link's form factor is its unoccluded estimate × the visible fraction of the
   /// form factor, Σ K_k V_k / Σ K_k over its shadow rays, K_k = cosθ_x cosθ_y / r² of the ray's pair.
   /// false: Σ F(x_k → q) V_k / N, which weighs the rays' visibility by area over the source, so a source
