@@ -44,7 +44,8 @@ class LinkEstimator {
 /// unoccluded part of near pairs and of links with a light). Light sources may be split.
 class RayLinks final : public LinkEstimator {
  public:
-  /// `mesh` and `caster` must outlive the estimator. Reads rays, nearPoints and seed of `options`.
+  /// `mesh` and `caster` must outlive the estimator. Reads rays, nearPoints, seed and kernelVisibility of
+  /// `options`.
   RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOptions& options);
   Link estimate(int receiver, int source, LinkCost& cost) const override;
   bool keepsSourcesWhole() const override { return false; }
@@ -58,6 +59,7 @@ class RayLinks final : public LinkEstimator {
   int m_rays;
   int m_nearPoints;
   uint64_t m_seed;
+  bool m_kernelVisibility;         ///< partial links: visibility weighted by each ray's kernel
   std::vector<uint8_t> m_isLight;  ///< per polygon
 };
 

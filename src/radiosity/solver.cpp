@@ -92,7 +92,7 @@ Solver::Solver(Mesh& mesh, std::unique_ptr<LinkEstimator> own, SolverOptions opt
 
 RayLinks::RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOptions& options)
     : m_mesh(mesh), m_caster(caster), m_rays(options.rays), m_nearPoints(options.nearPoints), m_seed(options.seed),
-      m_isLight(lightPolygons(mesh.scene())) {
+      m_kernelVisibility(options.kernelVisibility), m_isLight(lightPolygons(mesh.scene())) {
   PENUMBRA_CHECK(m_rays >= 1, "rays per link must be at least 1");
 }
 
@@ -271,6 +271,17 @@ Link RayLinks::estimate(int receiver, int source, LinkCost& cost) const {
     visHi += ffHi[i] * v;
   }
   link.formFactor = scale * (wLo * eLo.area * visLo + wHi * eHi.area * visHi) / n / p.area;
+  if (m_kernelVisibility && blockedCount > 0 && blockedCount < segments.size()) {
+    double kSum = 0, kVis = 0;
+    for (size_t i = 0; i < segments.size(); ++i) {
+      const Vec3 d = segments[i].to - segments[i].from;
+      const double r2 = lengthSquared(d);
+      const double k = dot(nLo, d) * -dot(nHi, d) / (r2 * r2);
+      kSum += k;
+      kVis += blocked[i] ? 0.0 : k;
+    }
+    if (kSum > 0) link.formFactor = gUnocc * (kVis / kSum) / p.area;
+  }
   link.cls = blockedCount == 0 ? LinkClass::Unoccluded
                                : (blockedCount == segments.size() ? LinkClass::Occluded : LinkClass::Partial);
   return link;
