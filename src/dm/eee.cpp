@@ -267,14 +267,19 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
   // lines between two table legs reaching the floor over 2e-5 of u, between runs on each leg). Each
   // transition is bisected from both sides; a third state just past it is sampled, and its own
   // transitions examined in the next pass.
+  // Both ends of each bisection are kept as samples, so that the runs' ends below need no second
+  // bisection.
   for (int pass = 0; pass < 4; ++pass) {
     std::vector<double> extra;
+    bool third = false;
     auto across = [&](double good, double bad, const LineState& from, const LineState& to) {
       for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
         const double m = 0.5 * (good + bad);
         (surface.at(m) == from ? good : bad) = m;
       }
-      if (!(surface.at(bad) == to)) extra.push_back(bad);
+      extra.push_back(good);
+      extra.push_back(bad);
+      if (!(surface.at(bad) == to)) third = true;
     };
     for (size_t i = 0; i + 1 < us.size(); ++i) {
       if (states[i] == states[i + 1]) continue;
@@ -295,6 +300,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     }
     us.swap(sortedU);
     states.swap(sortedS);
+    if (!third) break;
   }
   // Runs of valid lines on one receiver, their ends located by bisection
   size_t k = 0;
