@@ -153,13 +153,10 @@ TEST(DmDegenerate, LightEdgeInReceiverPlaneHasOneHorizon) {
   expectComplete(b, 16);
 }
 
-// Stress seed 72, reduced (rotated grid, millimetres): a panel whose plane contains a light vertex
-// exactly and another 5e-20 in front of it, under a tilted plate whose edge crosses the panel's plane.
-// Before the horizon was the receiver's plane, the oracle saw the light crossing the panel's plane
-// between the two vertices at some points (label-only); with the exact clip, the vertex an ulp in front
-// is on the horizon for the in-plane events (their pencils see the receiver edge-on).
-TEST(DmDegenerate, LightVertexAnUlpInFrontOfReceiverPlane) {
-  Built b;
+/// Stress seed 72 (millimetres, rotated grid): a light, a tilted plate, a panel whose plane contains one
+/// light vertex exactly and another 5e-20 in front of it, and, with `topPlate`, a plate on the panel
+/// sharing its top edge.
+void addSeed72Panel(Built& b, bool topPlate) {
   Scene& s = b.scene;
   const int lamp = addMaterial(s, Rgb(0), Rgb(100));
   const int grey = addMaterial(s, Rgb(0.5));
@@ -169,10 +166,23 @@ TEST(DmDegenerate, LightVertexAnUlpInFrontOfReceiverPlane) {
                  {-0.00011154345732670937, 0.00067117588102940913, -0.00021958178274666723},
                  {-0.00043409973744238268, 0.00078919809676774688, 0.00071958178274666735},
                  {-0.00077771675648328218, -0.00014991177125912373, 0.00071958178274666735}}, grey);
+  if (topPlate)
+    addPolygon(s, {{-0.00085408973659613417, 0.00064121425579999878, 0.001}, {-0.00088926021380999153, 0.00052126410977028554, 0.001},
+                   {-0.00040945962969113835, 0.00038058220091485606, 0.001}, {-0.000374289152477281, 0.00050053234694456925, 0.001}}, grey);
   addPolygon(s, {{-0.000374289152477281, 0.00050053234694456925, 0.00050000000000000001},
                  {-0.00085408973659613417, 0.00064121425579999878, 0.00050000000000000001},
                  {-0.00085408973659613417, 0.00064121425579999878, 0.001},
                  {-0.000374289152477281, 0.00050053234694456925, 0.001}}, grey);
+}
+
+// Stress seed 72, reduced (rotated grid, millimetres): a panel whose plane contains a light vertex
+// exactly and another 5e-20 in front of it, under a tilted plate whose edge crosses the panel's plane.
+// Before the horizon was the receiver's plane, the oracle saw the light crossing the panel's plane
+// between the two vertices at some points (label-only); with the exact clip, the vertex an ulp in front
+// is on the horizon for the in-plane events (their pencils see the receiver edge-on).
+TEST(DmDegenerate, LightVertexAnUlpInFrontOfReceiverPlane) {
+  Built b;
+  addSeed72Panel(b, false);
   expectComplete(b, 16);
 }
 
@@ -183,21 +193,7 @@ TEST(DmDegenerate, LightVertexAnUlpInFrontOfReceiverPlane) {
 // counts light edges in the receiver's plane as horizon lines, as it did occluder edges.
 TEST(DmDegenerate, LightEdgeOnTheHorizonNamesOneCorner) {
   Built b;
-  Scene& s = b.scene;
-  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
-  const int grey = addMaterial(s, Rgb(0.5));
-  addPolygon(s, {{-0.00048794625006941928, 0.0014456948007941343, 0.00125}, {-0.00024804595800999275, 0.0013753538463664196, 0.00125},
-                 {-0.00049423929850699424, 0.00053570282415842671, 0.00125}, {-0.00073413959056642083, 0.00060604377858614143, 0.00125}}, lamp);
-  addPolygon(s, {{-0.00045516047636760896, -0.00026793398699746128, -0.00021958178274666723},
-                 {-0.00011154345732670937, 0.00067117588102940913, -0.00021958178274666723},
-                 {-0.00043409973744238268, 0.00078919809676774688, 0.00071958178274666735},
-                 {-0.00077771675648328218, -0.00014991177125912373, 0.00071958178274666735}}, grey);
-  addPolygon(s, {{-0.00085408973659613417, 0.00064121425579999878, 0.001}, {-0.00088926021380999153, 0.00052126410977028554, 0.001},
-                 {-0.00040945962969113835, 0.00038058220091485606, 0.001}, {-0.000374289152477281, 0.00050053234694456925, 0.001}}, grey);
-  addPolygon(s, {{-0.000374289152477281, 0.00050053234694456925, 0.00050000000000000001},
-                 {-0.00085408973659613417, 0.00064121425579999878, 0.00050000000000000001},
-                 {-0.00085408973659613417, 0.00064121425579999878, 0.001},
-                 {-0.000374289152477281, 0.00050053234694456925, 0.001}}, grey);
+  addSeed72Panel(b, true);
   expectComplete(b, 16);
 }
 
