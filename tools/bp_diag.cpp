@@ -16,6 +16,7 @@
 #include "scene/scene.h"
 #include "study/configuration.h"
 #include "support/built_dm.h"
+#include "support/qt_bp_run.h"
 #include "visibility/exact_visibility.h"
 
 using namespace penumbra;
@@ -41,15 +42,13 @@ struct Diff {
 };
 
 void diagnose(const std::string& name) {
-  const Scene scene = shippedScene(name);
-  const RayCaster caster(scene);
-  VisibilityCache cache(scene, caster);
-  const ExactVisibility& oracle = cache.oracle();
-  const DiscontinuityMesh& dm = cache.discontinuityMesh();
-  SolverOptions so = sceneSolverOptions(scene);
-  so.progress = false;
-  ConfiguredRun run(scene, caster, *parseConfiguration("QT/BP"), so, &cache);
-  run.run();
+  QtBpRun qb(name);
+  const Scene& scene = qb.scene;
+  const RayCaster& caster = qb.caster;
+  const ExactVisibility& oracle = qb.cache.oracle();
+  const DiscontinuityMesh& dm = qb.cache.discontinuityMesh();
+  const SolverOptions& so = qb.options;
+  ConfiguredRun& run = qb.run;
   const Mesh& mesh = run.mesh();
   std::printf("%s: %d leaves, %zu links, fallbacks %llu boundary %llu\n", name.c_str(), mesh.leafCount(), run.solver().links().size(),
               static_cast<unsigned long long>(dm.fallbacks()), static_cast<unsigned long long>(dm.boundaryQueries()));

@@ -15,6 +15,7 @@
 #include "scene/scene.h"
 #include "study/configuration.h"
 #include "support/built_dm.h"
+#include "support/qt_bp_run.h"
 #include "visibility/exact_visibility.h"
 
 using namespace penumbra;
@@ -28,15 +29,13 @@ namespace {
 // the backrest's corners 7.5e-17 inside a chair post (F = 0.029 against the exact 0): L2 1.07 between
 // the QT/BP and QT/exact images.
 TEST(BpExact, DeskChairBackprojectionsAnswerAsTheOracleWhereTheSolverAsks) {
-  const Scene scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/desk_chair/desk_chair.json");
-  const RayCaster caster(scene);
-  VisibilityCache cache(scene, caster);
-  const ExactVisibility& oracle = cache.oracle();
-  const DiscontinuityMesh& dm = cache.discontinuityMesh();
-  SolverOptions so = sceneSolverOptions(scene);
-  so.progress = false;
-  ConfiguredRun run(scene, caster, *parseConfiguration("QT/BP"), so, &cache);
-  run.run();
+  QtBpRun qb("desk_chair");
+  const Scene& scene = qb.scene;
+  const RayCaster& caster = qb.caster;
+  const ExactVisibility& oracle = qb.cache.oracle();
+  const DiscontinuityMesh& dm = qb.cache.discontinuityMesh();
+  const SolverOptions& so = qb.options;
+  ConfiguredRun& run = qb.run;
   const Mesh& mesh = run.mesh();
   // |F_bp − F_oracle| relative to the unoccluded F, and to F where F ≥ 1e-6 F_unoccluded
   auto expectSame = [](double bp, double ex, double fu, const std::string& what) {
