@@ -4,10 +4,7 @@
 # they load repaired (tests/cli/tolerant_inputs.sh).
 # Usage: bad_inputs.sh PENUMBRA SOURCE_DIR
 set -u
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 fail=0
 
 # input | file:line the message must start with | word the message must contain | global options

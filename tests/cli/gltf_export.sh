@@ -5,10 +5,7 @@
 # the PLY's radiosity; every index names a vertex.
 # Usage: gltf_export.sh PENUMBRA SOURCE_DIR
 set -u
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 "$penumbra" solve "$src/scenes/cornell_box/cornell_box.json" --max-iterations 3 --samples 1 --out "$work/s" \
   >/dev/null 2>"$work/stderr" || { echo "FAIL solve: $(cat "$work/stderr")"; exit 1; }
 /usr/bin/python3 - "$work/s/solution.glb" "$work/s/solution.ply" <<'PY'

@@ -2,10 +2,7 @@
 # `solve --luminance` and `render --direct --luminance` write luminance.png beside image.png: the picture
 # in false colour (cd/m², 179 lm/W) with a legend to its right (110 px); without the flag there is none.
 set -u
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 fail=0
 scene="$src/tests/data/closed_box/closed_box.json"
 "$penumbra" solve "$scene" --samples 1 --luminance --out "$work/solve" 2>/dev/null || { echo "FAIL: solve --luminance"; fail=1; }

@@ -2,10 +2,7 @@
 # An output that cannot be written is not bad input: exit code 3 (bad input is 2), one line naming the
 # path, and no partial file or temporary left behind (every writer goes through core/atomic_file.h).
 set -u
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 fail=0
 scene="$src/scenes/occluder/occluder.json"
 echo "not a folder" > "$work/file"

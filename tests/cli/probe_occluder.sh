@@ -3,10 +3,7 @@
 # 0.165979 at the origin and 0.175585 at (0.6, 0.3, 0); the grid summary is printed; bad points files
 # name their line and exit 2.
 set -u
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 fail=0
 printf 'x,y,z,nx,ny,nz\n0,0,0,0,0,1\n0.6,0.3,0,0,0,1\n' >"$work/points.csv"
 out=$("$penumbra" probe "$src/scenes/occluder/occluder.json" --points "$work/points.csv" --visibility exact) || fail=1

@@ -6,10 +6,7 @@
 # direct illuminance on the desk equals the luminaire's exitance × the point-to-panel form factor
 # integrated numerically here; the room reflects more than the luminaire emits (total power > 2 x).
 set -u
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 fail=0
 scene="$src/scenes/reading_room/reading_room.json"
 

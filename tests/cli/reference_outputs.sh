@@ -5,10 +5,7 @@
 # Cornell box so that it takes a fraction of a second.
 # Usage: reference_outputs.sh PENUMBRA SOURCE_DIR
 set -eu
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 cat >"$work/small.json" <<JSON
 {"obj": "$src/scenes/cornell_box/cornell_box.obj",
  "cameras": [{"name": "main", "position": [0.278, 0.273, -0.8], "look_at": [0.278, 0.273, 0.2796],

@@ -3,10 +3,7 @@
 # 1 and 2 worker threads, and change with the seed.
 # Usage: same_seed_same_bytes.sh PENUMBRA SOURCE_DIR
 set -eu
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 scene="$src/scenes/cornell_box/cornell_box.json"
 args=(solve "$scene" --bf-eps 0.001 --min-area 0.0005 --samples 1)
 "$penumbra" --threads 1 "${args[@]}" --out "$work/a" 2>/dev/null

@@ -2,10 +2,7 @@
 # penumbra solve --mesh dm: the mixed hierarchy's outputs exist and stats.json carries its figures
 # (t_dm_s, t_c_s, n_init ≤ leaves, the hierarchy's counts), for DM/RT and DM/BP.
 set -u
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 fail=0
 for vis in rays bp; do
   out="$work/$vis"

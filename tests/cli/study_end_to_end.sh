@@ -2,10 +2,7 @@
 # An end-to-end study of a tiny scene: every output exists, the table has one row per configuration,
 # report.html refers only to files that exist, and a second run reuses the cached reference.
 set -u
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 fail=0
 scene="$src/scenes/degenerate_contact/degenerate_contact.json"
 args=(study "$scene" --reference-level 0 --samples 1 --max-tuning-runs 6 --target-leaves 300 --cache "$work/cache"

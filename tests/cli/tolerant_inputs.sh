@@ -4,10 +4,7 @@
 # (exit 2, one line, nothing written); --strict (global, before the command) refuses repairs.
 # Usage: tolerant_inputs.sh PENUMBRA SOURCE_DIR
 set -u
-penumbra=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/lib/prologue.bash"
 fail=0
 say() { echo "FAIL $*"; fail=1; }
 
