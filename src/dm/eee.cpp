@@ -7,8 +7,6 @@
 #include <optional>
 #include <set>
 #include <string>
-#include <cstdio>
-#include <cstdlib>
 
 #include <tbb/parallel_for.h>
 
@@ -17,6 +15,64 @@
 namespace penumbra::dm {
 
 namespace {
+
+/// The real roots in [0, 1] of c[0] + c[1] u + c[2] u² + c[3] u³, each to within a few ulps: the
+/// interval is split at the roots of the derivative into monotone pieces, and each piece with a sign
+/// change is bisected. A polynomial that is zero to rounding everywhere (a fourth line in the surface's
+/// regulus) has no isolated root and gives none.
+std::vector<double> cubicRootsInUnit(const double c[4]) {
+  std::vector<double> roots;
+  const double scale = std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]) + std::fabs(c[3]);
+  if (!(scale > 0) || !std::isfinite(scale)) return roots;
+  const auto f = [&](double u) { return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]; };
+  std::vector<double> cuts{0.0};
+  // f' = c1 + 2 c2 u + 3 c3 u²
+  const double qa = 3 * c[3], qb = 2 * c[2], qc = c[1];
+  if (qa != 0) {
+    const double disc = qb * qb - 4 * qa * qc;
+    if (disc >= 0) {
+      const double sq = std::sqrt(disc);
+      const double q = -0.5 * (qb + std::copysign(sq, qb));
+      for (double r : {q / qa, q != 0 ? qc / q : NAN})
+        if (r > 0 && r < 1) cuts.push_back(r);
+    }
+  } else if (qb != 0) {
+    const double r = -qc / qb;
+    if (r > 0 && r < 1) cuts.push_back(r);
+  }
+  cuts.push_back(1.0);
+  std::sort(cuts.begin(), cuts.end());
+  const double zero = 1e-13 * scale;  // rounding of the coefficients' evaluation
+  for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+    double lo = cuts[i], hi = cuts[i + 1];
+    double flo = f(lo), fhi = f(hi);
+    if (std::fabs(flo) <= zero && std::fabs(fhi) <= zero) continue;  // flat: no isolated root
+    if (std::fabs(flo) <= zero) {
+      roots.push_back(lo);
+      continue;
+    }
+    if (std::fabs(fhi) <= zero) {
+      roots.push_back(hi);
+      continue;
+    }
+    if ((flo < 0) == (fhi < 0)) continue;
+    // Newton's method kept inside the bracket (a bisection step whenever it would leave it or stall)
+    double u = lo - flo * (hi - lo) / (fhi - flo);
+    for (int it = 0; it < 100; ++it) {
+      const double fu = f(u);
+      if (fu == 0) break;
+      ((fu < 0) == (flo < 0) ? lo : hi) = u;
+      if (!(hi - lo > 4e-16 * std::max(1.0, std::fabs(u)))) break;
+      const double df = (3 * c[3] * u + 2 * c[2]) * u + c[1];
+      double next = df != 0 ? u - fu / df : NAN;
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      if (next == u) break;
+      u = next;
+    }
+    roots.push_back(u);
+  }
+  return roots;
+}
 
 /// The state of one line of an EEE surface.
 struct LineState {
@@ -27,6 +83,18 @@ struct LineState {
   int receiver = -1;  ///< index into LightContext::receivers
   Vec3 p;             ///< the line's point on the receiver
   bool operator==(const LineState& o) const { return valid == o.valid && receiver == o.receiver; }
+  /// Invalid lines told apart by what stops them once they are on the surface's three segments and on
+  /// the light (obstructed by a polygon, reaching nothing, reaching a polygon that does not receive):
+  /// between two such lines a run of valid lines may be hidden, where the line passes the edge of one
+  /// polygon and reaches a receiver before another (stress seed 270: lines obstructed by a shelf, then
+  /// passing over the receiver's top, with a strip of the receiver above the shelf between them).
+  bool sameOutcome(const LineState& o) const {
+    if (!(*this == o)) return false;
+    if (valid) return true;
+    const bool stopped = reason >= 7, otherStopped = o.reason >= 7;
+    if (stopped != otherStopped) return false;
+    return !stopped || (reason == o.reason && blocker == o.blocker);
+  }
 };
 
 struct Segment3 {
@@ -64,6 +132,72 @@ class EeeSurface {
     const double nn = dot(n, n);
     if (!(nn > 0)) return NAN;
     return dot(cross(p - m_edges[0].a, d), n) / nn;
+  }
+
+  /// The parameters in [0, 1] where a line of the surface may change its state: where it meets a fourth
+  /// edge (of an occluder, a receiver or the light) within that edge, or passes an end of one of the two
+  /// other generator segments, or its light point crosses a receiver's plane. Between two consecutive ones
+  /// the first polygon the line reaches, and whether it is obstructed, stay the same, so one sample on each
+  /// side of each of them finds every run of valid lines, however narrow (a strip of a receiver between
+  /// a shelf piercing it and its top, 3e-7 of u wide: stress seed 270). A line X(u) + t w(u) meets the line
+  /// (a, d) where det[X − a, w, d] = 0; X is linear in u and w = n1 × n2 quadratic, so that is a cubic
+  /// (the lines meeting four lines are two, the third root is where w vanishes).
+  std::vector<double> criticalParameters() const {
+    std::vector<double> out;
+    const Vec3 X0 = m_edges[0].a, Dx = m_edges[0].b - m_edges[0].a;
+    const Vec3 da = m_edges[1].b - m_edges[1].a, db = m_edges[2].b - m_edges[2].a;
+    // na(u) = da × (a1 − X(u)) = A0 + u A1, likewise nb; w = na × nb = W0 + u W1 + u² W2
+    const Vec3 A0 = cross(da, m_edges[1].a - X0), A1 = -cross(da, Dx);
+    const Vec3 B0 = cross(db, m_edges[2].a - X0), B1 = -cross(db, Dx);
+    const Vec3 W0 = cross(A0, B0), W1 = cross(A0, B1) + cross(A1, B0), W2 = cross(A1, B1);
+    auto meets = [&](const Vec3& a, const Vec3& d, bool segment) {
+      const Vec3 C0 = cross(W0, d), C1 = cross(W1, d), C2 = cross(W2, d);
+      const Vec3 P0 = X0 - a;
+      const double c[4] = {dot(P0, C0), dot(P0, C1) + dot(Dx, C0), dot(P0, C2) + dot(Dx, C1), dot(Dx, C2)};
+      for (double u : cubicRootsInUnit(c)) {
+        if (segment) {
+          const Vec3 X = X0 + Dx * u, w = W0 + W1 * u + W2 * (u * u);
+          const Vec3 cw = cross(d, w);
+          const double cc = dot(cw, cw);
+          if (!(cc > 0)) continue;
+          const double s = dot(cross(X - a, w), cw) / cc;
+          if (s < -1e-6 || s > 1 + 1e-6) continue;  // a margin: a sample too many is harmless
+        }
+        out.push_back(u);
+      }
+    };
+    const auto isGenerator = [&](const Vec3& a, const Vec3& b) {
+      for (const Segment3& g : m_edges)
+        if ((g.a == a && g.b == b) || (g.a == b && g.b == a)) return true;
+      return false;
+    };
+    for (const Occluder& o : m_ctx.occluders)
+      for (size_t i = 0; i < o.vertices.size(); ++i) {
+        const Vec3 a = o.vertices[i], b = o.vertices[(i + 1) % o.vertices.size()];
+        if (!isGenerator(a, b)) meets(a, b - a, true);
+      }
+    const auto& L = m_ctx.lightVertices;
+    for (size_t i = 0; i < L.size(); ++i)
+      if (!isGenerator(L[i], L[(i + 1) % L.size()])) meets(L[i], L[(i + 1) % L.size()] - L[i], true);
+    for (const Receiver& r : m_ctx.receivers) {  // the light point crossing the receiver's plane
+      const Vec3 d = cross(r.plane.n, m_ctx.lightPlane.n);
+      const double dd = dot(d, d);
+      if (!(dd > 0)) continue;
+      const Vec3 a = cross(r.plane.n * m_ctx.lightPlane.d - m_ctx.lightPlane.n * r.plane.d, d) / dd;
+      meets(a, d, false);
+    }
+    // The line through an end P of generator k meeting the other generator's line: X(u) in the plane of P
+    // and that line
+    for (int k = 1; k < 3; ++k)
+      for (const Vec3& P : {m_edges[k].a, m_edges[k].b}) {
+        const Segment3& other = m_edges[3 - k];
+        const Vec3 N = cross(other.a - P, other.b - other.a);
+        const double den = dot(Dx, N);
+        if (den == 0) continue;
+        const double u = -dot(X0 - P, N) / den;
+        if (u >= 0 && u <= 1) out.push_back(u);
+      }
+    return out;
   }
 
   /// The line through the parameter edge's point at u meeting the other two edges' lines.
@@ -232,7 +366,7 @@ bool degenerateTriple(const LightContext& ctx, const std::array<int, 3>& triple)
 
 TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& triple, const std::vector<Seed>& seeds,
                          double chord) {
-  constexpr int kSamples = 128;
+  constexpr int kSamples = 32;  // besides the critical parameters: a safety net
   constexpr int kMaxDepth = 24;
   TripleResult result;
   if (degenerateTriple(ctx, triple)) return result;
@@ -258,6 +392,10 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     for (double du : {0.0, 1e-15, 1e-13, 1e-11, 1e-9, 1e-7, 1e-5, 1e-3})
       for (double sign : {-1.0, 1.0}) us.push_back(std::clamp(u + sign * du, 0.0, 1.0));
   }
+  // Both sides of every parameter where the state may change (a few ulps away: the state there is decided
+  // with the validity test's tolerances, which move its change by about that much)
+  for (double c : surface.criticalParameters())
+    for (double sign : {-1.0, 1.0}) us.push_back(std::clamp(c + sign * 4e-16, 0.0, 1.0));
   std::sort(us.begin(), us.end());
   us.erase(std::unique(us.begin(), us.end()), us.end());
   std::vector<LineState> states;
@@ -275,14 +413,14 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     auto across = [&](double good, double bad, const LineState& from, const LineState& to) {
       for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
         const double m = 0.5 * (good + bad);
-        (surface.at(m) == from ? good : bad) = m;
+        (surface.at(m).sameOutcome(from) ? good : bad) = m;
       }
       extra.push_back(good);
       extra.push_back(bad);
-      if (!(surface.at(bad) == to)) third = true;
+      if (!surface.at(bad).sameOutcome(to)) third = true;
     };
     for (size_t i = 0; i + 1 < us.size(); ++i) {
-      if (states[i] == states[i + 1]) continue;
+      if (states[i].sameOutcome(states[i + 1])) continue;
       across(us[i], us[i + 1], states[i], states[i + 1]);
       across(us[i + 1], us[i], states[i + 1], states[i]);
     }

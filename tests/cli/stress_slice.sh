@@ -9,4 +9,4 @@ src=$2
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 /usr/bin/python3 "$src/scripts/stress/run.py" --penumbra "$penumbra" --count 100 --jobs 2 --timeout 60 \
-  --out "$out" --max-mismatching 21
+  --out "$out" --max-mismatching 18

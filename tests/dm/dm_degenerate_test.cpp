@@ -256,6 +256,26 @@ TEST(DmDegenerate, EeeSurfaceEndingWhereAnEdgePiercesTheReceiver) {
   expectComplete(b, 16);
 }
 
+// Stress seed 270, reduced (scale 1000, noise 1.2e-3): a shelf (st1_5) piercing a box side (st0_1) 0.7
+// below its top, a ceiling edge 0.84 below a flush light and 0.67 beside its edge. The EEE surface of a
+// light edge, the ceiling edge and the upper box's vertical edge reaches the box side twice: below the
+// shelf, and on the strip between the shelf and the top, 3e-7 of the light edge wide, where on both sides
+// the lines reach the shelf's back (the same outcome). The samples never fell in the strip (F wrong by
+// 3e-3 of the unoccluded value there). The tracer now samples both sides of every parameter where a line
+// of the surface meets a fourth edge.
+TEST(DmDegenerate, EeeRunOnAStripBetweenAShelfAndTheTop) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-1125.288728881744, -2250.1492200932539, 3000.7307756009491}, {-1125.288728881744, -1875.1492200932537, 3000.7307756009491}, {-500.28872888174391, -1875.1492200932537, 3000.7307756009491}, {-500.28872888174391, -2250.1492200932539, 3000.7307756009491}}, lamp);  // light
+  addPolygon(s, {{-499.61971095701682, -2874.8108104867706, 2999.8931391069427}, {-499.61971095701682, 2875.1891895132294, 2999.8931391069427}, {2875.3802890429833, 2875.1891895132294, 2999.8931391069427}, {2875.3802890429833, -2874.8108104867706, 2999.8931391069427}}, grey);  // ceiling_c_e
+  addPolygon(s, {{1500.7162944796878, -1749.3870214397655, 0.25596847123648309}, {1750.7162944796878, -1749.3870214397655, 0.25596847123648309}, {1750.7162944796878, -1749.3870214397655, 375.25596847123649}, {1500.7162944796878, -1749.3870214397655, 375.25596847123649}}, grey);  // st0_1
+  addPolygon(s, {{1624.9668330452723, -1750.5914741595341, 375.58815099210858}, {1874.9668330452723, -1750.5914741595341, 375.58815099210858}, {1874.9668330452723, -1750.5914741595341, 875.58815099210847}, {1624.9668330452723, -1750.5914741595341, 875.58815099210847}}, grey);  // st1_1
+  addPolygon(s, {{1625.3977866367463, -1124.8664280588337, 374.55817432939904}, {1875.3977866367463, -1124.8664280588337, 374.55817432939904}, {1875.3977866367463, -1749.8664280588337, 374.55817432939904}, {1625.3977866367463, -1749.8664280588337, 374.55817432939904}}, grey);  // st1_5
+  expectComplete(b, 16);
+}
+
 // Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
 // y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
 // (`ray.valid()`). Every DM edge must lie on its receiver.
