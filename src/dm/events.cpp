@@ -213,6 +213,18 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
   touch = tol::kTouch * scale;
   eeeTouch = tol::kEeeTouch * scale;
 
+  // The light's plane as the oracle decides it: a coordinate plane when every light vertex has the same
+  // coordinate along the normal's dominant axis, else the plane through the first vertex
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::fabs(L.normal[k]) > std::fabs(L.normal[axis])) axis = k;
+  bool axisAligned = true;
+  for (const Vec3& v : L.vertices) axisAligned &= v[axis] == L.vertices[0][axis];
+  const auto strictlyInFrontOfLight = [&](const Vec3& v) {
+    if (axisAligned) return L.normal[axis] > 0 ? v[axis] > L.vertices[0][axis] : v[axis] < L.vertices[0][axis];
+    return planeSide(L.normal, L.vertices[0], v) > 0;
+  };
+
   // Occluders: every polygon but the light, except those lying in the light's plane or behind it
   for (int p = 0; p < static_cast<int>(scene.polygons.size()); ++p) {
     if (p == light) continue;
@@ -244,6 +256,14 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
     Receiver r;
     r.polygon = p;
     r.plane = {P.normal, dot(P.normal, P.vertices[0])};
+    // A receiver with no vertex strictly in front of the light's plane (a ceiling panel exactly in the
+    // plane of a flush light) sees the light edge-on or from behind at every point: nothing reaches it,
+    // as the oracle answers at points not strictly in front (stress seed 187: a rotated scene whose
+    // ceiling panel kept the light's z exactly). Decided exactly, like the oracle: by the coordinate for
+    // a light in a coordinate plane, else by the sign of n·(v − l0).
+    bool inFront = false;
+    for (const Vec3& v : P.vertices) inFront |= strictlyInFrontOfLight(v);
+    if (!inFront) continue;
     r.front = clipToHalfSpace(P.vertices, L.vertices[0], L.normal);
     r.sPrime = clipToHalfSpace(L.vertices, P.vertices[0], P.normal);
     if (r.front.size() < 3 || r.sPrime.size() < 3) continue;
@@ -463,7 +483,84 @@ int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3&
       ++pieces;
     }
   }
+  if (gen.type == DmEventType::kVE || gen.type == DmEventType::kEV || gen.type == DmEventType::kEVNonSource)
+    tagUnobstructedCrossings(pencil, base, g0, g1, gen, blockers, haveBlockers);
   return pieces;
+}
+
+/// EEE seeds that do not depend on the receivers: an occluder edge e2 crossing the pencil's plane inside
+/// the wedge, where the critical line is unobstructed from the light to the farthest of its centre, its
+/// generator point and the crossing, starts an EEE surface through that line, whatever the line reaches
+/// beyond. The tags made while tracing on each receiver need the line to reach that receiver; the lines
+/// of an EEE surface through an edge's end may all pass below a wall whose lines further along the
+/// surface reach it (stress seed 270: a light box's bottom end, a ceiling edge beside a flush light; the
+/// surface lit a quarter of the wall and was never traced). The tracer decides where its lines are valid.
+void LightContext::tagUnobstructedCrossings(const Pencil& pencil, const Intervals& base, const Vec3& g0, const Vec3& g1,
+                                            DmGenerator gen, std::vector<Blocker>& blockers, bool haveBlockers) const {
+  if (!haveBlockers) blockersInPlane(Plane{normalize(cross(pencil.e0, pencil.e1)), dot(normalize(cross(pencil.e0, pencil.e1)), pencil.c)}, blockers);
+  const Vec3& c = pencil.c;
+  const Vec3 pn = cross(pencil.e0, pencil.e1);
+  // The parameter t along c + t·dir where the line meets the line through A and B (in the plane), and
+  // the parameter s along [A, B]
+  const auto meet = [&](const Vec3& dir, const Vec3& A, const Vec3& B, double& t, double& s) {
+    const Vec3 ab = B - A;
+    const double den = dot(cross(dir, ab), pn);
+    if (den == 0) return false;
+    t = dot(cross(A - c, ab), pn) / den;
+    s = dot(cross(A - c, dir), pn) / den;
+    return true;
+  };
+  const int nlv = static_cast<int>(lightVertices.size());
+  for (const Blocker& b : blockers)
+    for (int k = 0; k < 2; ++k) {
+      const int e2 = k == 0 ? b.edgeA : b.edgeB;
+      if (e2 < 0 || !edges[e2].potential) continue;
+      const Vec3 q = k == 0 ? b.a : b.b;
+      const double phi = pencil.angle(q);
+      bool inWedge = false;
+      for (const auto& [lo, hi] : base) inWedge = inWedge || (phi >= lo && phi <= hi);
+      if (!inWedge) continue;
+      const Vec3 dir = pencil.e0 * std::cos(phi) + pencil.e1 * std::sin(phi);
+      const double den = dot(lightPlane.n, dir);
+      if (den == 0) continue;
+      const double tl = (lightPlane.d - dot(lightPlane.n, c)) / den;
+      double tg = 0, sg = 0;
+      if (!meet(dir, g0, g1, tg, sg)) tg = 0;
+      const double tq = dot(q - c, dir);
+      const double t0 = std::min({tl, 0.0, tg, tq}), t1 = std::max({tl, 0.0, tg, tq});
+      const double slack = touch;  // dir is a unit vector: t is a length
+      bool obstructed = false;
+      for (const Blocker& o : blockers) {
+        double t, s;
+        if (!meet(dir, o.a, o.b, t, s)) continue;
+        const double len = length(o.b - o.a);
+        if (!(len > 0)) continue;
+        if (s * len <= touch || (1 - s) * len <= touch) continue;  // at an end of the cut: touching
+        if (t <= t0 + slack || t >= t1 - slack) continue;         // beyond the part that matters
+        if (std::fabs(t - tq) <= slack || std::fabs(t) <= slack || std::fabs(t - tg) <= slack) continue;  // at a generator
+        obstructed = true;
+        break;
+      }
+      if (obstructed) continue;
+      auto tag = [&](int x, int y, int z) {
+        if (x == y || y == z || x == z) return;
+        std::array<int, 3> t{x, y, z};
+        std::sort(t.begin(), t.end());
+        if (t[1] < 0) return;
+        auto& seeds = eeeTags[t];
+        if (seeds.size() < kMaxSeeds) seeds.push_back({c, q - c});
+      };
+      if (gen.type == DmEventType::kVE) {
+        tag(-1 - gen.a, gen.b, e2);
+        tag(-1 - ((gen.a + nlv - 1) % nlv), gen.b, e2);
+      } else if (gen.type == DmEventType::kEV) {
+        for (int ev : vertexEdges[gen.b])
+          if (edges[ev].potential) tag(-1 - gen.a, e2, ev);
+      } else {
+        for (int ev : vertexEdges[gen.b])
+          if (edges[ev].potential) tag(gen.a, e2, ev);
+      }
+    }
 }
 
 /// Two coplanar edges (of one face, or parallel / crossing edges of different occluders): from a point

@@ -276,6 +276,43 @@ TEST(DmDegenerate, EeeRunOnAStripBetweenAShelfAndTheTop) {
   expectComplete(b, 16);
 }
 
+// Stress seed 187, reduced (rotated about the vertical): a ceiling panel sharing a flush light's edge and
+// its z exactly. Every point of the panel sees the light edge-on (F = 0, the oracle: nothing); the mesh
+// made it a receiver with one face seeing the whole light (F 1.8e-17 from rounding, over 2.7 % of the
+// scene's receiving area). Such a receiver is no receiver of that light.
+TEST(DmDegenerate, ReceiverInTheLightsPlaneReceivesNothing) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{0.27951722873149298, -0.4841178770116491, 1.875}, {-0.45068940540075153, -0.0020149093073854318, 1.875}, {-0.10633014275484892, 0.51956125792993202, 1.875}, {0.62387649137739554, 0.037458290225668378, 1.875}}, lamp);  // light
+  addPolygon(s, {{-0.45068940540075153, -0.0020149093073854318, 1.875}, {-1.4938417398753865, 0.68670361598441987, 1.875}, {-1.1494824772294838, 1.2082797832217373, 1.875}, {-0.10633014275484892, 0.51956125792993202, 1.875}}, grey);  // ceiling panel
+  b.build();
+  EXPECT_LT(b.dm->lights()[0].receiverOf[1], 0);
+  // and the oracle agrees that nothing reaches it
+  const VisibleSource v = b.oracle->visibleSource({-0.8, 0.6, 1.875}, s.polygons[1].normal, 1, 0, VisibleSourceDetail::kNumbers);
+  EXPECT_EQ(v.formFactor, 0.0);
+}
+
+// Stress seed 270, reduced again (scale 1000, noise 1.2e-3): a wall, a ceiling edge 0.84 below a flush
+// light and 0.67 beside its edge, a light box hanging from the ceiling. The EEE surface of a light edge,
+// the ceiling edge and the light box's vertical edge lights a quarter of the wall (the region's F off by
+// 6 % of the unoccluded value without it), but its only lines through an edge's end, the box's bottom
+// corner, pass below the wall: no pencil line through them reaches a receiver, so nothing tagged it.
+// Crossings where the line is unobstructed from the light to the crossing now tag their triples
+// whatever the line reaches.
+TEST(DmDegenerate, EeeSurfaceWhoseEdgeEndLinesMissEveryReceiver) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-1125.288728881744, -2250.1492200932539, 3000.7307756009491}, {-1125.288728881744, -1875.1492200932537, 3000.7307756009491}, {-500.28872888174391, -1875.1492200932537, 3000.7307756009491}, {-500.28872888174391, -2250.1492200932539, 3000.7307756009491}}, lamp);  // light
+  addPolygon(s, {{2875.487112575177, -2874.6252706130781, 0.44630438444168702}, {-2874.512887424823, -2874.6252706130781, 0.44630438444168702}, {-2874.512887424823, -2874.6252706130781, 3000.4463043844416}, {2875.487112575177, -2874.6252706130781, 3000.4463043844416}}, grey);  // wall-y
+  addPolygon(s, {{-499.61971095701682, -2874.8108104867706, 2999.8931391069427}, {-499.61971095701682, 2875.1891895132294, 2999.8931391069427}, {2875.3802890429833, 2875.1891895132294, 2999.8931391069427}, {2875.3802890429833, -2874.8108104867706, 2999.8931391069427}}, grey);  // ceiling_c_e
+  addPolygon(s, {{0.33660754953492433, -2500.2286137883921, 2374.3766339608487}, {0.33660754953492433, -2375.2286137883921, 2374.3766339608487}, {0.33660754953492433, -2375.2286137883921, 2999.3766339608487}, {0.33660754953492433, -2500.2286137883921, 2999.3766339608487}}, grey);  // lightbox_2
+  expectComplete(b, 16);
+}
+
 // Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
 // y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
 // (`ray.valid()`). Every DM edge must lie on its receiver.
