@@ -175,6 +175,7 @@ nlohmann::json DmCheckResult::toJson() const {
   j["max_relative_form_factor_difference"] = maxRelativeFormFactorDiff;
   j["max_form_factor_difference_of_unoccluded"] = maxFormFactorDiffOfUnoccluded;
   j["horizon_equivalent_points"] = horizonEquivalentPoints;
+  j["edge_on_points"] = edgeOnPoints;
   j["sliver_faces"] = sliverFaces;
   j["sliver_area"] = sliverArea;
   j["structural_regions"] = structuralRegions;
@@ -275,7 +276,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
           total += a;
           cum.push_back(total);
         }
-        uint64_t points = 0, bad = 0, excused = 0, horizon = 0, ffWrong = 0, labelOnly = 0, withinResolution = 0;
+        uint64_t points = 0, bad = 0, excused = 0, horizon = 0, edgeOn = 0, ffWrong = 0, labelOnly = 0, withinResolution = 0;
         double maxMismatchDiff = 0;
         double maxDiff = 0, maxDiffUnoccluded = 0;
         Vec3 maxAt;
@@ -315,6 +316,10 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
                   kLabelOnlyTolerance * vs.unoccludedFormFactor;
           if (equivalent) {
             ++horizon;
+          } else if (!same && std::fabs(vs.unoccludedFormFactor) <= kEdgeOnFormFactor &&
+                     std::fabs(vs.formFactor) <= kEdgeOnFormFactor &&
+                     std::fabs(face.backprojection.formFactor(x, r.normal)) <= kEdgeOnFormFactor) {
+            ++edgeOn;
           } else if (!same) {
             bool nearEee = false;
             for (const DmEdge2* e : eee) nearEee = nearEee || segmentDistance(q, e->a, e->b) <= l.events.eeeChord;
@@ -349,6 +354,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
         result.points += points;
         result.excusedPoints += excused;
         result.horizonEquivalentPoints += horizon;
+        result.edgeOnPoints += edgeOn;
         result.maxFormFactorDiffOfUnoccluded = std::max(result.maxFormFactorDiffOfUnoccluded, maxDiffUnoccluded);
         if (maxDiff > result.maxRelativeFormFactorDiff) {
           result.maxRelativeFormFactorDiff = maxDiff;

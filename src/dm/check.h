@@ -17,6 +17,11 @@ namespace penumbra {
 /// (Lambert's terms, of size F_unoccluded, agree to their rounding, ~1e-12 in the shipped scenes).
 inline constexpr double kLabelOnlyTolerance = 1e-9;
 
+/// An absolute form factor below which the light is seen edge-on: Lambert's sum has terms up to 1/4,
+/// each rounded to ~1e-17, so a form factor under 1e-15 is zero to rounding (a point 1e-11 off the plane
+/// of a light parallel to its receiver: F ~ 1e-22).
+inline constexpr double kEdgeOnFormFactor = 1e-15;
+
 struct DmCheckOptions {
   int samplesPerFace = 16;  ///< K
   uint64_t seed = 1;
@@ -64,6 +69,11 @@ struct DmCheckResult {
   /// receiver's plane projects onto the horizon, and the oracle names a vertex on that line by either,
   /// depending on rounding (receivers whose plane cuts the light only). Same region, same form factor.
   uint64_t horizonEquivalentPoints = 0;
+  /// Points that see the light edge-on: the oracle's unoccluded form factor and the face's form factor
+  /// are both zero to rounding (below kEdgeOnFormFactor), so whatever the two structures say, no light
+  /// of any measure reaches the point (a receiver 1e-11 below a flush light and parallel to it). Counted
+  /// apart, like the horizon-equivalent points, not as mismatches.
+  uint64_t edgeOnPoints = 0;
   double sliverArea = 0;
   /// Output size against what the visibility structure requires (issue 11, item 5): faces sharing an
   /// edge whose backprojections have the same structure are one region of constant structure split
