@@ -8,6 +8,7 @@
 #include "cli/scene_input.h"
 #include "cli/output_dir.h"
 #include "core/atomic_file.h"
+#include "core/memory.h"
 #include "core/timer.h"
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
@@ -50,6 +51,7 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
             if (!dir.empty()) {
               nlohmann::json stats = dm.statsJson();
               stats["scene"] = scene.name;
+              stats["peak_memory_mb"] = peakMemoryMiB();
               writeFileAtomically(dir + "/dm_stats.json", stats.dump(2) + "\n");
               // One SVG per receiver (and light), named after the receiver polygon.
               for (size_t l = 0; l < dm.lights().size(); ++l)
