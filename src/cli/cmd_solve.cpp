@@ -78,6 +78,10 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--rays", opt->solver.rays, "Shadow rays per link")->check(CLI::Range(1, 1024));
   sub->add_option("--max-iterations", opt->solver.maxIterations, "Refine/solve iterations at most")->check(CLI::Range(1, 1000));
   sub->add_option("--tolerance", opt->solver.tolerance, "Solve until max |ΔB| <= τ max (B - E), the reflected radiosity")->check(CLI::Range(1e-12, 0.5));
+  sub->add_option("--clustering", opt->solver.clustering,
+                  "Volume clusters above the input polygons: the initial link is the root cluster's self-link, "
+                  "opened where the power a pair can carry reaches eps_BF (docs/algorithms.md, Clustering)")
+      ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
   sub->add_option("--contact-split", opt->contactSplit,
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();

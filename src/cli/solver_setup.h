@@ -1,6 +1,7 @@
 #pragma once
 /// Solver options of a command: command line over the scene file's "solver" block over built-in defaults.
 #include <optional>
+#include <string>
 
 #include "radiosity/solver.h"
 #include "scene/scene.h"
@@ -10,6 +11,7 @@ namespace penumbra::cli {
 struct SolverOverrides {
   std::optional<double> bfEps, minArea, tolerance;
   std::optional<int> rays, maxIterations;
+  std::string clustering = "off";  ///< --clustering on|off (SolverOptions::clustering)
 };
 
 /// The scene's options (sceneSolverOptions) with the command line's overrides.
@@ -20,6 +22,7 @@ inline SolverOptions solverOptionsFor(const Scene& scene, const SolverOverrides&
   s.rays = o.rays.value_or(s.rays);
   s.maxIterations = o.maxIterations.value_or(s.maxIterations);
   s.tolerance = o.tolerance.value_or(s.tolerance);
+  s.clustering = o.clustering == "on";
   return s;
 }
 

@@ -36,6 +36,9 @@ class LinkEstimator {
   /// The exact visibility of the light sources from a point, for the exact direct irradiance at vertices
   /// (SolverOptions::directAtVertices); nullptr when the estimator has none (ray casting).
   virtual const SourceVisibility* pointVisibility() const = 0;
+  /// The ray caster the estimator casts its shadow rays with, which the solver's cluster links share
+  /// (SolverOptions::clustering); nullptr when it has none.
+  virtual const RayCaster* rayCaster() const { return nullptr; }
 };
 
 /// Every link by shadow rays between SolverOptions::rays jittered stratified pairs of points of its two
@@ -50,6 +53,7 @@ class RayLinks final : public LinkEstimator {
   Link estimate(int receiver, int source, LinkCost& cost) const override;
   bool keepsSourcesWhole() const override { return false; }
   const SourceVisibility* pointVisibility() const override { return nullptr; }
+  const RayCaster* rayCaster() const override { return &m_caster; }
 
  private:
   bool isLightElement(int e) const { return m_isLight[m_mesh.element(e).polygon]; }
@@ -77,6 +81,7 @@ class SourceVisibilityLinks final : public LinkEstimator {
   Link estimate(int receiver, int source, LinkCost& cost) const override;
   bool keepsSourcesWhole() const override { return true; }
   const SourceVisibility* pointVisibility() const override { return &m_sources; }
+  const RayCaster* rayCaster() const override { return m_rays.rayCaster(); }
 
  private:
   Link estimateSourceLink(int receiver, int source, long* evaluations) const;

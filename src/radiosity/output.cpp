@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/memory.h"
 
 namespace penumbra {
 namespace {
@@ -25,6 +26,7 @@ nlohmann::json solverStatsJson(const Solver& solver) {
   j["leaves"] = solver.mesh().leafCount();
   j["elements"] = solver.mesh().elementCount();
   j["links"] = solver.links().size();
+  j["cluster_links"] = solver.clusterLinks().size();
   j["links_by_class"] = {{"unoccluded", solver.linkCount(LinkClass::Unoccluded)},
                          {"partial", solver.linkCount(LinkClass::Partial)},
                          {"occluded", solver.linkCount(LinkClass::Occluded)}};
@@ -37,6 +39,7 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                  {"refine", st.refineSeconds},
                  {"solve", st.solveSeconds},
                  {"direct_at_vertices", st.directSeconds}};
+  j["peak_memory_mb"] = peakMemoryMiB();  // the whole process so far (getrusage ru_maxrss)
   j["emitted_power"] = rgbJson(solver.emittedPower());
   j["total_power"] = rgbJson(solver.totalPower());
   const SolutionInvariants& inv = solver.invariants();
@@ -46,7 +49,7 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                      {"rho_max", inv.rhoMax},
                      {"violations", inv.violations}};
   j["options"] = {{"bf_eps", o.bfEps},     {"min_area", o.minArea},         {"rays", o.rays},
-                  {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed},
+                  {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed}, {"clustering", o.clustering},
                   {"source_quadrature", exact ? o.sourceQuadrature : 0},
                   {"direct_at_vertices", exact && o.directAtVertices},
                   {"vertex_mean_leaves", exact && o.directAtVertices && o.vertexMeanLeaves}};

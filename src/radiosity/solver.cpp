@@ -296,9 +296,114 @@ bool Solver::wantsRefinement(const Link& l) const {
   return canSplit(l.receiver) || canSplit(l.source);
 }
 
+void Solver::updateNodePower() {
+  // Bottom-up over the tree (parents are stored before their children).
+  const int nodes = m_tree->nodeCount();
+  m_nodeReflected.assign(nodes, Rgb());
+  m_nodeEmitted.assign(nodes, Rgb());
+  const Scene& scene = m_mesh.scene();
+  for (int n = nodes - 1; n >= 0; --n) {
+    const ClusterNode& nd = m_tree->node(n);
+    if (nd.isLeaf()) {
+      const int poly = m_tree->polygonOf(n);
+      const double a = scene.polygons[poly].area;
+      const Rgb& b = m_radiosity[m_mesh.root(poly)];
+      m_nodeEmitted[n] = m_emission[poly] * a;
+      m_nodeReflected[n] = (b - m_emission[poly]) * a;
+    } else {
+      m_nodeReflected[n] = m_nodeReflected[nd.left] + m_nodeReflected[nd.right];
+      m_nodeEmitted[n] = m_nodeEmitted[nd.left] + m_nodeEmitted[nd.right];
+    }
+  }
+}
+
+long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vector<std::pair<int, int>>& elementPairs) {
+  const Scene& scene = m_mesh.scene();
+  std::vector<std::pair<int, int>> kept;
+  while (!pending.empty()) {
+    const auto [a, b] = pending.back();
+    pending.pop_back();
+    const ClusterNode& na = m_tree->node(a);
+    const ClusterNode& nb = m_tree->node(b);
+    // A node's self pair: every ordered pair of its children's (a polygon does not see itself).
+    if (a == b) {
+      if (na.isLeaf()) continue;
+      for (int x : {na.left, na.right})
+        for (int y : {na.left, na.right}) pending.emplace_back(x, y);
+      continue;
+    }
+    // Two polygons: an ordinary element link between their roots, when they face each other and the
+    // receiver reflects (as without clustering).
+    if (na.isLeaf() && nb.isLeaf()) {
+      const int i = m_tree->polygonOf(a), j = m_tree->polygonOf(b);
+      if (m_reflectance[i].maxComponent() > 0 && facesTowards(scene.polygons[i], scene.polygons[j]) &&
+          facesTowards(scene.polygons[j], scene.polygons[i]))
+        elementPairs.emplace_back(m_mesh.root(i), m_mesh.root(j));
+      continue;
+    }
+    // The most power the pair can carry: Φ_b Ω/π (ClusterTree::transferBound).
+    const double power = (m_nodeReflected[b] + m_nodeEmitted[b]).maxComponent() * m_tree->transferBound(a, b);
+    if (power < m_options.bfEps) {
+      kept.emplace_back(a, b);
+      continue;
+    }
+    // Open the larger node (a polygon is opened by the element links only).
+    const bool openA = !na.isLeaf() && (nb.isLeaf() || na.radius >= nb.radius);
+    if (openA) {
+      pending.emplace_back(na.left, b);
+      pending.emplace_back(na.right, b);
+    } else {
+      pending.emplace_back(a, nb.left);
+      pending.emplace_back(a, nb.right);
+    }
+  }
+  // Transfers of the new cluster links, in parallel (deterministic per pair).
+  const RayCaster* caster = m_estimator->rayCaster();
+  PENUMBRA_CHECK(caster != nullptr, "clustering needs a link estimator with a ray caster");
+  const size_t first = m_clusterLinks.size();
+  m_clusterLinks.resize(first + kept.size());
+  std::vector<long> rays(kept.size(), 0);
+  tbb::parallel_for(size_t(0), kept.size(), [&](size_t k) {
+    ClusterLink& l = m_clusterLinks[first + k];
+    l.receiver = kept[k].first;
+    l.source = kept[k].second;
+    l.transfer = m_tree->transfer(m_mesh, *caster, l.receiver, l.source, m_options.rays, m_options.seed, &rays[k]);
+    const Vec3 d = m_tree->node(l.source).centre - m_tree->node(l.receiver).centre;
+    l.direction = lengthSquared(d) > 0 ? normalize(d) : Vec3{};
+  });
+  m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
+  return static_cast<long>(kept.size());
+}
+
+Rgb Solver::clusterIrradiance(int polygon, bool reflectedOnly) const {
+  if (m_clusterH.empty()) return Rgb();
+  return reflectedOnly ? m_clusterH[polygon] : m_clusterH[polygon] + m_clusterHd[polygon];
+}
+
 void Solver::initialLinks() {
   const Scene& scene = m_mesh.scene();
   const int n = m_mesh.rootCount();
+  if (m_options.clustering) {
+    // One self-link of the root cluster, opened where the sources' power demands.
+    if (!m_tree) m_tree = std::make_unique<ClusterTree>(scene);
+    m_clusterLinks.clear();
+    m_clusterH.assign(n, Rgb());
+    m_clusterHd.assign(n, Rgb());
+    updateNodePower();
+    std::vector<std::pair<int, int>> pairs;
+    openClusterPairs({{m_tree->root(), m_tree->root()}}, pairs);
+    std::vector<Link> links(pairs.size());
+    std::vector<long> rays(pairs.size(), 0), evaluations(pairs.size(), 0);
+    tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
+      links[k] = estimate(pairs[k].first, pairs[k].second, &rays[k], &evaluations[k]);
+    });
+    m_links.clear();
+    for (const Link& l : links)
+      if (l.unoccluded > 0) m_links.push_back(l);
+    m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
+    m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
+    return;
+  }
   // Candidate pairs of roots that face each other; receivers that reflect nothing gather nothing.
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
@@ -348,6 +453,26 @@ long Solver::refine() {
   for (const Link& l : m_links) {
     if (wantsRefinement(l)) split(l, work);
     else kept.push_back(l);
+  }
+  // Cluster links whose bound now reaches ε_BF (the receivers' reflected light has grown) are opened;
+  // the element pairs they reach are estimated and decided with the rest of this generation.
+  if (m_tree) {
+    updateNodePower();
+    std::vector<ClusterLink> stay;
+    std::vector<std::pair<int, int>> reopen;
+    stay.reserve(m_clusterLinks.size());
+    for (const ClusterLink& l : m_clusterLinks) {
+      const double power =
+          (m_nodeReflected[l.source] + m_nodeEmitted[l.source]).maxComponent() * m_tree->transferBound(l.receiver, l.source);
+      if (power < m_options.bfEps) stay.push_back(l);
+      else reopen.emplace_back(l.receiver, l.source);
+    }
+    m_clusterLinks.swap(stay);
+    std::reverse(reopen.begin(), reopen.end());  // openClusterPairs takes from the back: keep the order
+    if (!reopen.empty()) newLinks += openClusterPairs(std::move(reopen), work);
+    std::sort(m_clusterLinks.begin(), m_clusterLinks.end(), [](const ClusterLink& a, const ClusterLink& b) {
+      return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
+    });
   }
   // Breadth-first: estimate a whole generation in parallel, then decide serially in a fixed order, so the
   // result does not depend on the number of threads.
@@ -547,6 +672,60 @@ IterationRecord Solver::solve() {
       m_gathered[e] = h;
       m_gatheredDirect[e] = hd;
     });
+    // Cluster links: each receiver node gathers transfer × Φ_source (reflected and emitted apart), and
+    // the irradiance is pushed down the tree: every polygon's root receives the sum over its ancestors.
+    if (m_tree) {
+      updateNodePower();
+      const int nodes = m_tree->nodeCount();
+      std::vector<Rgb> h(nodes), hd(nodes);
+      std::vector<Vec3> dir(nodes);
+      std::vector<double> weight(nodes, 0);
+      for (const ClusterLink& l : m_clusterLinks) {
+        h[l.receiver] += m_nodeReflected[l.source] * l.transfer;
+        hd[l.receiver] += m_nodeEmitted[l.source] * l.transfer;
+        const Rgb phi = m_nodeReflected[l.source] + m_nodeEmitted[l.source];
+        const double w = l.transfer * (phi.r + phi.g + phi.b);
+        dir[l.receiver] += l.direction * w;
+        weight[l.receiver] += w;
+      }
+      // Per receiving node: its anisotropy a, mean direction ω and the normaliser Σ_j A_j c_j of the
+      // shares c_j = (1 − a)/4 + a cos⁺(n_j · ω), so that Σ_j A_j E_j is the power the node received.
+      const Scene& sc = m_mesh.scene();
+      const std::vector<int>& order = m_tree->polygons();
+      std::vector<double> aniso(nodes, 0), norm(nodes, 0);
+      auto share = [&](int nd, int poly) {
+        const double c = std::max(0.0, dot(sc.polygons[poly].normal, dir[nd]));
+        return (1 - aniso[nd]) * 0.25 + aniso[nd] * c;
+      };
+      tbb::parallel_for(0, nodes, [&](int nd) {
+        if (!(weight[nd] > 0)) return;
+        const ClusterNode& node = m_tree->node(nd);
+        const double len = length(dir[nd]);
+        if (m_options.clusterOrientation && len > 0) {
+          aniso[nd] = std::min(1.0, len / weight[nd]);
+          dir[nd] = dir[nd] / len;
+        }
+        double sum = 0;
+        for (int k = node.first; k < node.first + node.count; ++k) sum += sc.polygons[order[k]].area * share(nd, order[k]);
+        if (!(sum > 0)) {  // every polygon faces away from the mean direction: spread it evenly
+          aniso[nd] = 0;
+          sum = 0.25 * node.area;
+        }
+        norm[nd] = node.area / sum;
+      });
+      // Each polygon: the sum over the nodes above it of their irradiance times its share.
+      tbb::parallel_for(0, m_mesh.rootCount(), [&](int poly) {
+        Rgb e, ed;
+        for (int nd = m_tree->leafOf(poly); nd >= 0; nd = m_tree->node(nd).parent) {
+          if (!(weight[nd] > 0) && h[nd].maxComponent() == 0 && hd[nd].maxComponent() == 0) continue;
+          const double g = norm[nd] > 0 ? share(nd, poly) * norm[nd] : 1.0;
+          e += h[nd] * g;
+          ed += hd[nd] * g;
+        }
+        m_clusterH[poly] = e;
+        m_clusterHd[poly] = ed;
+      });
+    }
     // Push/pull: irradiance down to the leaves, B = E + ρ H there, area-weighted means back up.
     previous = m_radiosity;
     auto pushPull = [&](auto&& self, int e, const Rgb& down, const Rgb& downDirect) -> Rgb {
@@ -564,7 +743,11 @@ IterationRecord Solver::solve() {
       m_radiosity[e] = b;
       return b;
     };
-    tbb::parallel_for(0, m_mesh.rootCount(), [&](int r) { pushPull(pushPull, m_mesh.root(r), Rgb(), Rgb()); });
+    tbb::parallel_for(0, m_mesh.rootCount(), [&](int r) {
+      // What the polygon receives over cluster links comes down from above its root.
+      const Rgb reflected = clusterIrradiance(r, true), emitted = clusterIrradiance(r, false) - reflected;
+      pushPull(pushPull, m_mesh.root(r), separateDirect ? reflected : reflected + emitted, separateDirect ? emitted : Rgb());
+    });
     // Convergence of the solve: max |ΔB| over the leaves against τ · max B, with B the reflected
     // radiosity B − E (the emitters' own Ke would otherwise make τ meaningless for the light that matters).
     double maxDelta = 0, maxB = 0;
@@ -601,7 +784,7 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   Timer phase;
   initialLinks();
   m_stats.linkSeconds = phase.seconds();
-  long initial = static_cast<long>(m_links.size());
+  long initial = static_cast<long>(m_links.size() + m_clusterLinks.size());
 
   for (int it = 1; it <= m_options.maxIterations; ++it) {
     const long raysBefore = m_stats.rays;
@@ -616,6 +799,7 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
     rec.links = static_cast<long>(m_links.size());
     rec.leaves = m_mesh.leafCount();
     rec.newLinks = created;
+    rec.clusterLinks = static_cast<long>(m_clusterLinks.size());
     rec.rays = m_stats.rays - raysBefore;
     rec.seconds = total.seconds() - callbackSeconds;
     m_stats.refineSeconds += rec.refineSeconds;
@@ -623,7 +807,8 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
     m_stats.iterations.push_back(rec);
     if (m_options.progress)
       logInfo("iteration " + std::to_string(it) + ": " + std::to_string(rec.leaves) + " leaves, " +
-              std::to_string(rec.links) + " links (" + std::to_string(rec.newLinks) + " new), " +
+              std::to_string(rec.links) + " links (" + std::to_string(rec.newLinks) + " new" +
+              (m_tree ? ", " + std::to_string(rec.clusterLinks) + " between clusters" : std::string()) + "), " +
               std::to_string(rec.sweeps) + " sweeps, " + std::to_string(rec.seconds).substr(0, 6) + " s");
     if (onIteration) {
       Timer callback;
@@ -684,6 +869,7 @@ std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
           // visibility varies over the receiver; one mean visibility at a point would misplace light)
           h += b * (l.cls == LinkClass::Unoccluded ? m_mesh.pointFormFactor(x, n, l.source) : l.formFactor);
         }
+      h += clusterIrradiance(el.polygon, reflectorsOnly || directMode());  // uniform over the polygon
       out[j] = rho * h;
     }
   });
@@ -757,6 +943,8 @@ std::vector<Rgb> Solver::gatheredFromReflectors() const {
     if (isLightElement(l.source)) b -= m_emission[m_mesh.element(l.source).polygon];  // what it reflects
     g[l.receiver] += b * l.formFactor;
   }
+  if (!m_clusterH.empty())
+    for (int r = 0; r < m_mesh.rootCount(); ++r) g[m_mesh.root(r)] += m_clusterH[r];
   return g;
 }
 

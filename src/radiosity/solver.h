@@ -10,6 +10,7 @@
 
 #include "core/rgb.h"
 #include "hierarchy/mesh.h"
+#include "radiosity/clusters.h"
 #include "radiosity/link.h"
 #include "radiosity/link_estimator.h"
 #include "raycast/ray_caster.h"
@@ -58,6 +59,16 @@ struct SolverOptions {
   double tolerance = 1e-3;
   /// Cap on the gather/push-pull sweeps of one solve.
   int maxSweeps = 500;
+  /// Volume clusters above the input polygons (radiosity/clusters.h; docs/algorithms.md, "Clustering"):
+  /// the initial link is the self-link of the root cluster, opened wherever the power a node pair can
+  /// carry (its bound Φ_source Ω/π) reaches bfEps; pairs below stay cluster links, pairs of polygons
+  /// become the ordinary element links. false (default): every facing pair of input polygons is linked.
+  bool clustering = false;
+  /// How a cluster distributes what it receives over its polygons (the power is the same either way):
+  /// true: in proportion to (1 − a)/4 + a cos⁺(n · ω), ω the power-weighted mean direction of its
+  /// incoming cluster links and a ∈ [0, 1] the length of that mean (1: light from one direction, 0: from
+  /// all sides alike); false: isotropic, every polygon the cluster's mean irradiance.
+  bool clusterOrientation = false;
   uint64_t seed = 1;
   bool progress = true;  ///< progress line on stderr for long runs
 
@@ -94,7 +105,8 @@ struct IterationRecord {
   int iteration = 0;
   long links = 0;
   long leaves = 0;
-  long newLinks = 0;       ///< links created by refinement in this iteration
+  long newLinks = 0;       ///< links created by refinement in this iteration (cluster links included)
+  long clusterLinks = 0;   ///< cluster links (SolverOptions::clustering), not counted in `links`
   long rays = 0;           ///< shadow rays cast in this iteration
   int sweeps = 0;          ///< gather/push-pull sweeps of the solve
   double maxDeltaB = 0;    ///< max |ΔB| of the last sweep (W/m²)
@@ -148,6 +160,12 @@ class Solver {
   const SolverStats& stats() const { return m_stats; }
   const SolverOptions& options() const { return m_options; }
   const std::vector<Link>& links() const { return m_links; }
+  /// The links between clusters (SolverOptions::clustering; empty otherwise) and the tree they link.
+  const std::vector<ClusterLink>& clusterLinks() const { return m_clusterLinks; }
+  const ClusterTree* clusterTree() const { return m_tree.get(); }
+  /// Per polygon: the irradiance (W/m²) its root receives over cluster links, from reflected light and
+  /// from the sources' emission (both zero without clustering).
+  Rgb clusterIrradiance(int polygon, bool reflectedOnly) const;
   const LinkEstimator& linkEstimator() const { return *m_estimator; }
 
   /// Radiosity of element e (W/m²): leaves their own, inner nodes the area-weighted mean of children.
@@ -194,6 +212,13 @@ class Solver {
  private:
   Solver(Mesh& mesh, std::unique_ptr<LinkEstimator> own, SolverOptions options);  ///< owns `own` (may be null)
   void initialLinks();
+  /// Cluster linking: decides each node pair of `pending` (and those they open into): self pairs open
+  /// into their children's four pairs, pairs whose bound reaches bfEps open the larger node, pairs of
+  /// two polygons go to `elementPairs` (root ids, when they face each other), the rest become cluster
+  /// links, appended to m_clusterLinks with their transfer estimated. Returns the cluster links made.
+  long openClusterPairs(std::vector<std::pair<int, int>> pending, std::vector<std::pair<int, int>>& elementPairs);
+  /// Per cluster node: Σ A (B − E) and Σ A E over its polygons, from the roots' current radiosity.
+  void updateNodePower();
   long refine();   ///< one refinement pass over all links with the current B; returns new links
   IterationRecord solve();
   bool wantsRefinement(const Link& l) const;
@@ -224,6 +249,10 @@ class Solver {
     std::vector<double> weights;  ///< their shares of its form factor, summing to 1
   };
   std::vector<Frontier> m_frontiers;  ///< Link::frontier indexes it (append-only during a run)
+  std::unique_ptr<ClusterTree> m_tree;        ///< with clustering
+  std::vector<ClusterLink> m_clusterLinks;    ///< sorted by receiver node after each refinement
+  std::vector<Rgb> m_nodeReflected, m_nodeEmitted;  ///< per node: Σ A (B − E), Σ A E (W)
+  std::vector<Rgb> m_clusterH, m_clusterHd;   ///< per polygon: irradiance over cluster links (reflected, emitted)
   SolverStats m_stats;
   SolutionInvariants m_invariants;
 };

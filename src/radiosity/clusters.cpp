@@ -1,0 +1,130 @@
+#include "radiosity/clusters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "core/error.h"
+#include "core/rng.h"
+
+namespace penumbra {
+namespace {
+
+double axisOf(const Vec3& v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
+
+}  // namespace
+
+ClusterTree::ClusterTree(const Scene& scene) {
+  const int n = static_cast<int>(scene.polygons.size());
+  PENUMBRA_CHECK(n > 0, "a cluster tree needs polygons");
+  std::vector<Vec3> centroids(n);
+  m_order.resize(n);
+  for (int i = 0; i < n; ++i) {
+    Vec3 c;
+    for (const Vec3& v : scene.polygons[i].vertices) c += v;
+    centroids[i] = c / static_cast<double>(scene.polygons[i].vertices.size());
+    m_order[i] = i;
+  }
+  m_nodes.reserve(2 * n);
+  build(scene, centroids, 0, n);
+  m_areaPrefix.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) m_areaPrefix[i + 1] = m_areaPrefix[i] + scene.polygons[m_order[i]].area;
+  m_leafOf.assign(n, -1);
+  for (int k = 0; k < nodeCount(); ++k)
+    if (m_nodes[k].isLeaf()) m_leafOf[polygonOf(k)] = k;
+}
+
+int ClusterTree::build(const Scene& scene, std::vector<Vec3>& centroids, int first, int count) {
+  const int id = static_cast<int>(m_nodes.size());
+  m_nodes.emplace_back();
+  // Bounds of the vertices (the sphere must hold every point of every polygon) and of the centroids
+  // (which the split sorts).
+  Bounds3 box, cbox;
+  double area = 0;
+  for (int i = first; i < first + count; ++i) {
+    const Polygon& p = scene.polygons[m_order[i]];
+    for (const Vec3& v : p.vertices) box.extend(v);
+    cbox.extend(centroids[m_order[i]]);
+    area += p.area;
+  }
+  ClusterNode node;
+  node.lo = box.lo;
+  node.hi = box.hi;
+  node.centre = box.center();
+  node.radius = 0.5 * length(box.diagonal());
+  node.area = area;
+  node.first = first;
+  node.count = count;
+  if (count > 1) {
+    // Median split of the centroids along the longest axis of their box.
+    const Vec3 d = cbox.diagonal();
+    const int axis = d.x >= d.y && d.x >= d.z ? 0 : (d.y >= d.z ? 1 : 2);
+    const int half = count / 2;
+    std::nth_element(m_order.begin() + first, m_order.begin() + first + half, m_order.begin() + first + count,
+                     [&](int a, int b) {
+                       const double ca = axisOf(centroids[a], axis), cb = axisOf(centroids[b], axis);
+                       return ca != cb ? ca < cb : a < b;
+                     });
+    node.left = build(scene, centroids, first, half);
+    node.right = build(scene, centroids, first + half, count - half);
+  }
+  node.parent = m_nodes[id].parent;
+  m_nodes[id] = node;
+  if (node.left >= 0) m_nodes[node.left].parent = m_nodes[node.right].parent = id;
+  return id;
+}
+
+double ClusterTree::transferBound(int a, int b) const {
+  // Solid angle of a's bounding sphere seen from the nearest point of b's: 2π (1 − √(1 − R²/D²)).
+  const ClusterNode& na = m_nodes[a];
+  const ClusterNode& nb = m_nodes[b];
+  const double d = length(na.centre - nb.centre) - nb.radius;
+  if (d <= na.radius * (1 + 1e-9)) return 1;
+  const double s = na.radius / d;
+  const double omega = 2 * std::numbers::pi * (1 - std::sqrt(1 - s * s));
+  return std::min(1.0, omega / std::numbers::pi);
+}
+
+int ClusterTree::pickPolygon(int n, double u) const {
+  const ClusterNode& nd = m_nodes[n];
+  const double target = m_areaPrefix[nd.first] + u * nd.area;
+  const auto begin = m_areaPrefix.begin() + nd.first + 1, end = m_areaPrefix.begin() + nd.first + nd.count;
+  const int k = static_cast<int>(std::upper_bound(begin, end, target) - begin);
+  return m_order[nd.first + std::min(k, nd.count - 1)];
+}
+
+double ClusterTree::transfer(const Mesh& mesh, const RayCaster& caster, int a, int b, int samples, uint64_t seed,
+                             long* rays) const {
+  // Point pairs (x, y): polygon by area (the u coordinate stratified), point uniform in it; the kernel
+  // cos⁺θ_x cos⁺θ_y / (π r²) at each, times the visibility of the segment x → y.
+  const Scene& scene = mesh.scene();
+  Rng rng(mixSeed(seed, static_cast<uint64_t>(a), static_cast<uint64_t>(b) + 0x636c7573ULL));
+  std::vector<Segment> segments;
+  std::vector<double> kernels;
+  segments.reserve(samples);
+  kernels.reserve(samples);
+  for (int k = 0; k < samples; ++k) {
+    const int pa = pickPolygon(a, (k + rng.uniform()) / samples);
+    const int pb = pickPolygon(b, (k + rng.uniform()) / samples);
+    const Vec3 x = mesh.samplePoint(mesh.root(pa), rng.uniform(), rng.uniform());
+    const Vec3 y = mesh.samplePoint(mesh.root(pb), rng.uniform(), rng.uniform());
+    const Vec3 d = y - x;
+    const double r2 = lengthSquared(d);
+    const double cx = dot(scene.polygons[pa].normal, d), cy = -dot(scene.polygons[pb].normal, d);
+    if (!(r2 > 0) || cx <= 0 || cy <= 0) continue;  // the pair cannot exchange light: kernel 0
+    kernels.push_back(cx * cy / (std::numbers::pi * r2 * r2));
+    segments.push_back({x, y, pa, pb});
+  }
+  if (segments.empty()) return 0;
+  std::unique_ptr<bool[]> out(new bool[segments.size()]);
+  caster.occluded(std::span<const Segment>(segments), std::span<bool>(out.get(), segments.size()));
+  if (rays) *rays += static_cast<long>(segments.size());
+  double sum = 0;
+  for (size_t i = 0; i < segments.size(); ++i) sum += out[i] ? 0.0 : kernels[i];
+  // The kernel is singular where the two nodes come close: a few samples there can overshoot any
+  // physical value. The fraction of b's power reaching a, A_a · transfer, is at most transferBound.
+  return std::min(sum / samples, transferBound(a, b) / m_nodes[a].area);
+}
+
+}  // namespace penumbra

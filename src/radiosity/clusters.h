@@ -1,0 +1,75 @@
+#pragma once
+/// Volume clusters above the input polygons (issue 15, item 1; after Smits, Arvo & Greenberg 1994 and
+/// Sillion 1995): a binary tree of the polygons' bounding boxes built by median splits, whose leaves are
+/// single polygons. The solver links pairs of nodes (cluster links) where the power a link can carry is
+/// below ε_BF and pairs of polygons (element links, the ordinary hierarchy below) where it is not.
+#include <cstdint>
+#include <vector>
+
+#include "core/rgb.h"
+#include "geometry/vec3.h"
+#include "hierarchy/mesh.h"
+#include "raycast/ray_caster.h"
+
+namespace penumbra {
+
+struct ClusterNode {
+  Vec3 lo, hi;          ///< bounding box of the polygons' vertices
+  Vec3 centre;          ///< of the box (bounding sphere)
+  double radius = 0;    ///< half the box's diagonal: every polygon lies in the sphere (centre, radius)
+  double area = 0;      ///< Σ of the polygons' areas (m²)
+  int first = 0;        ///< the polygons are ClusterTree::polygons()[first, first + count)
+  int count = 0;
+  int left = -1, right = -1;  ///< children (-1, -1 for a leaf: exactly one polygon)
+  int parent = -1;            ///< -1 for the root; nodes are stored parents first
+  bool isLeaf() const { return left < 0; }
+};
+
+/// A link between two nodes: the receiver node gathers transfer × Φ_source (W/m² on each of its polygons),
+/// Φ_source = Σ A_j B_j over the source node's polygons.
+struct ClusterLink {
+  int receiver = -1, source = -1;  ///< node ids
+  double transfer = 0;             ///< mean kernel E[cos⁺θ_x cos⁺θ_y V / (π r²)] over the two nodes' areas (m⁻²)
+  Vec3 direction;                  ///< unit vector from the receiver's centre to the source's
+};
+
+class ClusterTree {
+ public:
+  /// The tree over every polygon of `scene`. Median split of the polygons' centroids along the longest
+  /// axis of their box, down to one polygon per leaf. O(N log N).
+  explicit ClusterTree(const Scene& scene);
+
+  int root() const { return 0; }
+  const ClusterNode& node(int n) const { return m_nodes[n]; }
+  int nodeCount() const { return static_cast<int>(m_nodes.size()); }
+  /// The polygons in tree order (every node's a contiguous range).
+  const std::vector<int>& polygons() const { return m_order; }
+  /// The polygon of leaf n.
+  int polygonOf(int n) const { return m_order[m_nodes[n].first]; }
+  /// The leaf node of polygon p.
+  int leafOf(int p) const { return m_leafOf[p]; }
+  /// Upper bound of the fraction of a source node's power that can reach receiver node a from source
+  /// node b: Ω/π, Ω the solid angle of a's bounding sphere from the nearest point of b's (a Lambertian
+  /// emitter's intensity is at most B A / π, so the power onto anything within Ω is at most Φ Ω / π).
+  /// 1 when the spheres are not separated.
+  double transferBound(int a, int b) const;
+  /// The transfer of link a ← b: the mean over `samples` stratified-by-area point pairs (x on a's
+  /// polygons, y on b's) of cos⁺θ_x cos⁺θ_y V(x, y) / (π r²), V by shadow rays (counted in *rays). Then
+  /// a gathers ∫_a∫_b B cos cos V/(π r²) / A_a ≈ transfer · Φ_b when b's radiosity is uniform.
+  /// Clamped to transferBound(a, b) / A_a (the kernel is singular where the nodes come close).
+  /// Deterministic in (a, b, seed). Thread-safe.
+  double transfer(const Mesh& mesh, const RayCaster& caster, int a, int b, int samples, uint64_t seed,
+                  long* rays) const;
+
+ private:
+  int build(const Scene& scene, std::vector<Vec3>& centroids, int first, int count);
+  /// A polygon of node n chosen with probability ∝ area by u ∈ [0, 1).
+  int pickPolygon(int n, double u) const;
+
+  std::vector<ClusterNode> m_nodes;
+  std::vector<int> m_order;
+  std::vector<double> m_areaPrefix;  ///< Σ areas of m_order[0, i)
+  std::vector<int> m_leafOf;         ///< per polygon
+};
+
+}  // namespace penumbra
