@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
   SolverOptions o = sceneSolverOptions(scene);
   o.progress = false;
   o.seed = 1;
+  o.srcEps = 0;  // the study's reference judges every link by ε_BF
   const double shrink = std::pow(4.0, num("level", 1));
   o.minArea /= shrink;
   o.bfEps /= shrink;

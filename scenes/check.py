@@ -127,6 +127,7 @@ def parse_obj(path):
 
 TOP_KEYS = {"description", "obj", "cameras", "exposure", "solver"}
 CAM_KEYS = {"name", "position", "look_at", "up", "fov_y_deg", "width", "height"}
+OPTIONAL_SOLVER_KEYS = {"src_eps"}  # the solver defaults it (scale-free)
 SOLVER_KEYS = {"bf_eps", "min_area", "rays", "max_iterations", "tolerance"}
 
 
@@ -156,9 +157,9 @@ def parse_json(path):
                 raise InputError("unknown_key", path, key_line(text, k), k)
         assert set(cam) == CAM_KEYS, cam
     for k in doc["solver"]:
-        if k not in SOLVER_KEYS:
+        if k not in SOLVER_KEYS and k not in OPTIONAL_SOLVER_KEYS:
             raise InputError("unknown_key", path, key_line(text, k), k)
-    assert set(doc["solver"]) == SOLVER_KEYS
+    assert set(doc["solver"]) - OPTIONAL_SOLVER_KEYS == SOLVER_KEYS
     obj = os.path.join(os.path.dirname(path), doc["obj"])
     if not os.path.exists(obj):
         raise InputError("missing_obj", path, key_line(text, "obj"), obj)

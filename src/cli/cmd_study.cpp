@@ -19,6 +19,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
     std::string out = "out/study";
     std::string configs;
     std::optional<int> targetLeaves;
+    std::string srcRefine = "power";
     StudyOptions study;
   };
   auto opt = std::make_shared<Options>();
@@ -48,6 +49,14 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--contact-split", opt->contactSplit,
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();
+  sub->add_option("--src-eps", opt->study.srcEps,
+                  "Refinement threshold of links from the light sources, a fraction of the source's power, fixed "
+                  "while ε_BF is tuned (default: the scene's src_eps, else 2e-4; 0: judged by ε_BF)")
+      ->check(CLI::Range(0.0, 0.999999));
+  sub->add_option("--src-refine", opt->srcRefine,
+                  "What links from the light sources are refined on: power, or irradiance (the exact "
+                  "configurations: the exact irradiance's departure from the element's interpolation)")
+      ->check(CLI::IsMember({"power", "irradiance"}))->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   return {sub, [opt, &load]() {
             const Scene input = loadInput(opt->scene, load);
@@ -55,6 +64,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
             StudyOptions so = opt->study;
             if (opt->contactSplit) so.dmScene = &input;  // the DM rows mesh the input (docs/decisions.md)
             so.targetLeaves = opt->targetLeaves;
+            so.sourceRefinement = *parseSourceRefinement(opt->srcRefine);
             std::stringstream ss(opt->configs);
             std::string name;
             while (std::getline(ss, name, ',')) {

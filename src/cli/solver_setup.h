@@ -8,14 +8,17 @@
 namespace penumbra::cli {
 
 struct SolverOverrides {
-  std::optional<double> bfEps, minArea, tolerance;
+  std::optional<double> bfEps, srcEps, minArea, tolerance;
   std::optional<int> rays, maxIterations;
+  std::string srcRefine = "power";  ///< SolverOptions::SourceRefinement by name (CLI11 checks it)
 };
 
 /// The scene's options (sceneSolverOptions) with the command line's overrides.
 inline SolverOptions solverOptionsFor(const Scene& scene, const SolverOverrides& o) {
   SolverOptions s = sceneSolverOptions(scene);
   s.bfEps = o.bfEps.value_or(s.bfEps);
+  s.srcEps = o.srcEps.value_or(s.srcEps);
+  s.sourceRefinement = parseSourceRefinement(o.srcRefine).value_or(SolverOptions::SourceRefinement::kPower);
   s.minArea = o.minArea.value_or(s.minArea);
   s.rays = o.rays.value_or(s.rays);
   s.maxIterations = o.maxIterations.value_or(s.maxIterations);

@@ -70,8 +70,8 @@ class RayLinks final : public LinkEstimator {
 /// link by RayLinks. Light sources are kept whole.
 class SourceVisibilityLinks final : public LinkEstimator {
  public:
-  /// `mesh`, `caster` and `sources` must outlive the estimator. Reads rays, nearPoints, seed and
-  /// sourceQuadrature of `options`.
+  /// `mesh`, `caster` and `sources` must outlive the estimator. Reads rays, nearPoints, seed,
+  /// sourceQuadrature, and srcEps, sourceRefinement and irradianceGrid (the irradiance criterion) of `options`.
   SourceVisibilityLinks(const Mesh& mesh, const RayCaster& caster, const SourceVisibility& sources,
                         const SolverOptions& options);
   Link estimate(int receiver, int source, LinkCost& cost) const override;
@@ -80,11 +80,15 @@ class SourceVisibilityLinks final : public LinkEstimator {
 
  private:
   Link estimateSourceLink(int receiver, int source, long* evaluations) const;
+  /// Link::interpolationError of receiver ← source (SolverOptions::SourceRefinement::kIrradiance): -1 for
+  /// elements without corners. Costs corners + irradianceGrid² evaluations.
+  double interpolationError(int receiver, int source, long* evaluations) const;
 
   RayLinks m_rays;  ///< links between reflectors
   const Mesh& m_mesh;
   const SourceVisibility& m_sources;
   int m_quadrature;
+  int m_irradianceGrid;  ///< interior points per axis of the irradiance criterion, 0 when it is off
   uint64_t m_seed;
   std::vector<uint8_t> m_isLight;  ///< per polygon
 };

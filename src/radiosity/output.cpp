@@ -45,7 +45,9 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                      {"non_finite", inv.nonFinite},
                      {"rho_max", inv.rhoMax},
                      {"violations", inv.violations}};
-  j["options"] = {{"bf_eps", o.bfEps},     {"min_area", o.minArea},         {"rays", o.rays},
+  j["options"] = {{"bf_eps", o.bfEps},     {"src_eps", o.srcEps},
+                  {"src_refine", sourceRefinementName(o.sourceRefinement)},
+                  {"min_area", o.minArea},         {"rays", o.rays},
                   {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed},
                   {"source_quadrature", exact ? o.sourceQuadrature : 0},
                   {"direct_at_vertices", exact && o.directAtVertices},

@@ -54,11 +54,22 @@ SolverOptions sceneSolverOptions(const Scene& scene) {
     maxArea = std::max(maxArea, p.area);
   }
   s.bfEps = scene.solver.bfEps.value_or(2e-4 * (emitted > 0 ? emitted : 1));
+  s.srcEps = scene.solver.srcEps.value_or(kDefaultSrcEps);
   s.minArea = scene.solver.minArea.value_or(maxArea / 4096);
   s.rays = scene.solver.rays.value_or(16);
   s.maxIterations = scene.solver.maxIterations.value_or(12);
   s.tolerance = scene.solver.tolerance.value_or(1e-3);
   return s;
+}
+
+std::string sourceRefinementName(SolverOptions::SourceRefinement r) {
+  return r == SolverOptions::SourceRefinement::kIrradiance ? "irradiance" : "power";
+}
+
+std::optional<SolverOptions::SourceRefinement> parseSourceRefinement(const std::string& name) {
+  if (name == "power") return SolverOptions::SourceRefinement::kPower;
+  if (name == "irradiance") return SolverOptions::SourceRefinement::kIrradiance;
+  return std::nullopt;
 }
 
 namespace {
@@ -86,6 +97,7 @@ Solver::Solver(Mesh& mesh, std::unique_ptr<LinkEstimator> own, SolverOptions opt
     m_emission.push_back(scene.materials[p.material].emission);
     m_reflectance.push_back(scene.materials[p.material].reflectance);
     m_isLight.push_back(scene.materials[p.material].isEmitter());
+    m_sourcePower.push_back(scene.materials[p.material].emission.maxComponent() * p.area);
   }
   PENUMBRA_CHECK(m_options.sourceQuadrature >= 1, "source quadrature needs at least one point");
 }
@@ -99,8 +111,44 @@ RayLinks::RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOption
 SourceVisibilityLinks::SourceVisibilityLinks(const Mesh& mesh, const RayCaster& caster, const SourceVisibility& sources,
                                              const SolverOptions& options)
     : m_rays(mesh, caster, options), m_mesh(mesh), m_sources(sources), m_quadrature(options.sourceQuadrature),
+      m_irradianceGrid(options.srcEps > 0 && options.sourceRefinement == SolverOptions::SourceRefinement::kIrradiance
+                           ? options.irradianceGrid
+                           : 0),
       m_seed(options.seed), m_isLight(lightPolygons(mesh.scene())) {
   PENUMBRA_CHECK(m_quadrature >= 1, "source quadrature needs at least one point");
+  PENUMBRA_CHECK(m_irradianceGrid >= 0, "the irradiance criterion needs a grid of at least one point");
+}
+
+double SourceVisibilityLinks::interpolationError(int receiver, int source, long* evaluations) const {
+  // mean_k |F(x_k) − Σ_i w_i(x_k) F(v_i)| over a g × g grid of interior points x_k (at the centres of the
+  // parameter cells, mapped as samplePoint maps them), with the element's own interpolation weights: bilinear in
+  // (u, v) for quads, barycentric (1 − √u, √u (1 − v), √u v) for triangles (samplePoint's warp).
+  const Element& p = m_mesh.element(receiver);
+  const Element& q = m_mesh.element(source);
+  const Vec3& np = m_mesh.scene().polygons[p.polygon].normal;
+  const bool quad = p.shape == ElementShape::Quad && p.cornerCount == 4;
+  if (!quad && !(p.shape == ElementShape::Triangle && p.cornerCount == 3)) return -1;
+  auto exactAt = [&](const Vec3& x, uint64_t k) {
+    return m_sources.evaluate(x, np, p.polygon, q.polygon, mixSeed(m_seed, static_cast<uint64_t>(receiver), k)).formFactor;
+  };
+  std::array<double, 4> fc{};
+  for (int i = 0; i < p.cornerCount; ++i) fc[i] = exactAt(m_mesh.vertex(p.corners[i]), 200 + i);
+  const int g = m_irradianceGrid;
+  double err = 0;
+  for (int a = 0; a < g; ++a)
+    for (int b = 0; b < g; ++b) {
+      const double u = (a + 0.5) / g, v = (b + 0.5) / g;
+      double interp;
+      if (quad) {
+        interp = fc[0] * (1 - u) * (1 - v) + fc[1] * u * (1 - v) + fc[2] * u * v + fc[3] * (1 - u) * v;
+      } else {
+        const double su = std::sqrt(u);
+        interp = fc[0] * (1 - su) + fc[1] * su * (1 - v) + fc[2] * su * v;
+      }
+      err += std::fabs(exactAt(m_mesh.samplePoint(receiver, u, v), 300 + a * g + b) - interp);
+    }
+  if (evaluations) *evaluations += p.cornerCount + g * g;
+  return err / (g * g);
 }
 
 Link SourceVisibilityLinks::estimate(int receiver, int source, LinkCost& cost) const {
@@ -163,6 +211,10 @@ Link SourceVisibilityLinks::estimateSourceLink(int receiver, int source, long* e
       case ShaftClass::kPartial: link.cls = LinkClass::Partial; break;
     }
   }
+  // The irradiance criterion (SourceRefinement::kIrradiance): nothing to misplace where the source is
+  // wholly hidden
+  if (m_irradianceGrid > 0)
+    link.interpolationError = link.cls == LinkClass::Occluded ? 0.0 : interpolationError(receiver, source, evaluations);
   return link;
 }
 
@@ -288,11 +340,22 @@ Link RayLinks::estimate(int receiver, int source, LinkCost& cost) const {
 }
 
 bool Solver::wantsRefinement(const Link& l) const {
+  const double b = m_radiosity[l.source].maxComponent();
+  const double area = m_mesh.element(l.receiver).area;
+  // Links from a light source against their own threshold, a fraction of the source's power (srcEps)
+  const bool fromSource = m_options.srcEps > 0 && isLightElement(l.source);
+  double threshold = m_options.bfEps;
+  if (fromSource) threshold = m_options.srcEps * m_sourcePower[m_mesh.element(l.source).polygon];
+  // The irradiance criterion: the power that interpolating the exact irradiance over p misplaces
+  if (fromSource && l.interpolationError >= 0) {
+    if (b * l.interpolationError * area < threshold) return false;
+    return canSplit(l.receiver) || canSplit(l.source);
+  }
+  // BF: the power the link carries (partial links as if unoccluded, by the visibility factor)
   const double f = l.cls == LinkClass::Partial
                        ? l.formFactor + m_options.visibilityFactor * (l.unoccluded - l.formFactor)
                        : l.formFactor;
-  const double power = m_radiosity[l.source].maxComponent() * f * m_mesh.element(l.receiver).area;
-  if (power < m_options.bfEps) return false;
+  if (b * f * area < threshold) return false;
   return canSplit(l.receiver) || canSplit(l.source);
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,26 @@ struct SolverOptions {
   /// carries (W; "the mutual form factor multiplied by the power on the link", the paper §4.4). It
   /// shrinks whichever element is split, so it also works when the source is kept whole.
   double bfEps = 1e-3;
+  /// ε_src: links that leave a light source q are judged by their own threshold, relative to the
+  /// source: link p←q is refined while the power it carries (or, with SourceRefinement::kIrradiance, the
+  /// power its interpolation misplaces) is at least srcEps × Φ_q, Φ_q = max_c(Ke_q) × A of q's polygon,
+  /// i.e. while p receives at least that fraction of q's power. Scale-free (areas, distances and
+  /// emission cancel), independent of ε_BF, which then governs the links between reflectors only.
+  /// ≤ 0: source links are judged by bfEps like every link (the solver before issue 14; tests and the
+  /// study's reference use it). sceneSolverOptions sets 2e-4 (docs/algorithms.md, "Refinement").
+  double srcEps = 0;
+  /// What a link from a light source is refined on (with srcEps > 0).
+  /// kPower: the power it carries, max_c(B_q) F_pq A_p (the paper's BF, with the visibility factor).
+  /// kIrradiance (the paper §4.4's proposal; needs an estimator with exact point visibility, else it
+  /// falls back to kPower): the power misplaced by interpolating the exact irradiance over the receiver,
+  /// A_p max_c(B_q) × mean_k |F(x_k) − Σ_i w_i(x_k) F(v_i)| over irradianceGrid² interior points x_k,
+  /// F the exact point-to-visible-source factors, v_i the element's corners, w_i its bilinear /
+  /// barycentric weights; links proven occluded (the shaft) are never refined, links proven unoccluded
+  /// only where the irradiance is not linear. Elements without corners (clusters) use kPower.
+  enum class SourceRefinement : uint8_t { kPower, kIrradiance };
+  SourceRefinement sourceRefinement = SourceRefinement::kPower;
+  /// Interior points per axis of the irradiance criterion (kIrradiance).
+  int irradianceGrid = 3;
   /// Visibility factor (after Hanrahan et al. 1991): a *partial* link is judged on
   /// B_q · A_p · (F + v·(F_unoccluded − F)), so that v = 1 refines shadow boundaries as if the link were
   /// unoccluded (the error a partial link can make), v = 0 is plain BF.
@@ -86,9 +107,15 @@ struct SolverOptions {
 
 /// The options a scene suggests (its JSON "solver" block) over the built-in defaults: ε_BF = 2e-4 × the
 /// emitted power Σ A·Ke (the threshold is on the power a link carries, so relative to the sources it is
-/// scale-free),
+/// scale-free), ε_src = 2e-4 (a fraction of each source's power),
 /// A_ε = the largest polygon's area / 4096 (six quadtree levels on it), 16 rays, 12 iterations, τ = 1e-3.
 SolverOptions sceneSolverOptions(const Scene& scene);
+/// The default ε_src of sceneSolverOptions (a fraction of each source's power).
+inline constexpr double kDefaultSrcEps = 2e-4;
+/// The command-line names of SolverOptions::SourceRefinement ("power", "irradiance"), and the choice a
+/// name means (nullopt if none).
+std::string sourceRefinementName(SolverOptions::SourceRefinement r);
+std::optional<SolverOptions::SourceRefinement> parseSourceRefinement(const std::string& name);
 
 struct IterationRecord {
   int iteration = 0;
@@ -215,6 +242,7 @@ class Solver {
   std::vector<Rgb> m_emission;    ///< per polygon
   std::vector<Rgb> m_reflectance; ///< per polygon
   std::vector<bool> m_isLight;    ///< per polygon
+  std::vector<double> m_sourcePower;  ///< per polygon: Φ = max_c(Ke) × A (W), zero for non-emitters
   std::vector<Rgb> m_vertexDirect;     ///< per mesh vertex: exact direct irradiance (directAtVertices)
   std::vector<uint8_t> m_vertexDone;   ///< per mesh vertex: m_vertexDirect computed (exactly)
   std::vector<Rgb> m_leafDirect;       ///< per element: the leaf's direct irradiance (see vertexMeanLeaves)

@@ -359,7 +359,7 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
   SolverDefaults solver;
   if (j.contains("solver")) {
     const nlohmann::json& s = j["solver"];
-    r.allowOnly(s, "/solver", {"bf_eps", "min_area", "rays", "max_iterations", "tolerance"});
+    r.allowOnly(s, "/solver", {"bf_eps", "src_eps", "min_area", "rays", "max_iterations", "tolerance"});
     auto positive = [&](const char* key) -> std::optional<double> {
       if (!s.contains(key)) return std::nullopt;
       std::string p = std::string("/solver/") + key;
@@ -375,6 +375,8 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
       return v;
     };
     solver.bfEps = positive("bf_eps");
+    solver.srcEps = positive("src_eps");
+    if (solver.srcEps && *solver.srcEps >= 1) r.fail("/solver/src_eps", "'src_eps' (a fraction of a source's power) must be below 1");
     solver.minArea = positive("min_area");
     solver.tolerance = positive("tolerance");
     if (solver.tolerance && *solver.tolerance >= 1) r.fail("/solver/tolerance", "'tolerance' must be below 1");

@@ -49,6 +49,8 @@ struct CameraDesc {
 /// Solver parameters a scene may suggest; unset ones use the solver's documented defaults.
 struct SolverDefaults {
   std::optional<double> bfEps;          ///< ε_BF on the power a link carries, B·F·A (W; SolverOptions)
+  /// ε_src: links that leave a light source, as a fraction of that source's power (SolverOptions::srcEps)
+  std::optional<double> srcEps;
   std::optional<double> minArea;        ///< minimum element area A_ε (scene units²)
   std::optional<int> rays;              ///< rays per link for ray-cast visibility
   std::optional<int> maxIterations;     ///< refine/solve iterations at most

@@ -154,7 +154,8 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   j["scene"] = r.scene;
   j["target_leaves"] = r.targetLeaves;
   j["seconds"] = r.seconds;
-  j["base"] = {{"bf_eps", r.base.bfEps}, {"min_area", r.base.minArea}, {"rays", r.base.rays},
+  j["base"] = {{"bf_eps", r.base.bfEps}, {"src_eps", r.base.srcEps},
+               {"src_refine", sourceRefinementName(r.base.sourceRefinement)}, {"min_area", r.base.minArea}, {"rays", r.base.rays},
                {"tolerance", r.base.tolerance}, {"max_iterations", r.base.maxIterations}};
   const auto truthJson = [](const TruthError& t) {
     return nlohmann::json{{"E", t.e},           {"E_true", t.eTrue},         {"E_true_sigma", t.eTrueSigma},

@@ -172,7 +172,7 @@ void computeTruth(const Scene& scene, const RayCaster& caster, const StudyOption
     say("truth from cache " + cache.string());
     return;
   }
-  say("truth: path tracing to σ_E " + std::to_string(*ro.targetError) + " (batches of " +
+  say("truth (cache " + cache.string() + "): path tracing to σ_E " + std::to_string(*ro.targetError) + " (batches of " +
       std::to_string(ro.samplesPerBatch) + " spp, at most " + std::to_string(options.truthMaxSpp) + " spp)");
   const PathTracer tracer(scene, caster);
   const ReferenceImage ref = renderReference(tracer, scene.cameras.front(), ro);
@@ -293,6 +293,8 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   result.scene = scene.name;
   result.base = quiet(sceneSolverOptions(scene));
   result.base.seed = options.seed;
+  if (options.srcEps) result.base.srcEps = *options.srcEps;
+  result.base.sourceRefinement = options.sourceRefinement;
   std::vector<Configuration> configs = options.configs.empty() ? tableConfigurations() : options.configs;
   RayCaster caster(scene);
   VisibilityCache shared(scene, caster);  // the oracle and the DM, built once for every run
@@ -303,6 +305,8 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   // Reference: a finer quadtree to convergence, with exact and with many-ray visibility; cached.
   ReferenceResult& ref = result.reference;
   SolverOptions refOptions = result.base;
+  refOptions.srcEps = 0;  // every link by ε_BF, as the reference was defined (and cached) before ε_src
+  refOptions.sourceRefinement = SolverOptions::SourceRefinement::kPower;
   const double shrink = std::pow(4.0, options.referenceLevel);
   refOptions.minArea /= shrink;
   refOptions.bfEps /= shrink;
@@ -343,7 +347,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     ref.fromCache = true;
     say("reference from cache " + cache.string());
   } else {
-    say("reference (exact visibility), ε_BF " + std::to_string(refOptions.bfEps) + ", A_ε " +
+    say("reference (cache " + cache.string() + ", exact visibility), ε_BF " + std::to_string(refOptions.bfEps) + ", A_ε " +
         std::to_string(refOptions.minArea));
     {
       ConfiguredRun run(scene, caster, *parseConfiguration("QT/exact"), refOptions, &shared);
@@ -458,7 +462,8 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     r.truth = measureAgainstTruth(r.image, r.indirect, truth, runScene.exposure);
     r.error = r.truth.e;
     r.relativeError = r.truth.relative;
-    say(c.name() + ": ε_BF " + std::to_string(r.bfEps) + ", " + std::to_string(r.leaves) + " leaves, E " +
+    say(c.name() + ": ε_BF " + std::to_string(r.bfEps) + ", ε_src " + std::to_string(o.srcEps) + " (" +
+        sourceRefinementName(o.sourceRefinement) + "), " + std::to_string(r.leaves) + " leaves, E " +
         std::to_string(r.error) + ", E_true " + std::to_string(r.truth.eTrue) + ", E_direct " +
         std::to_string(r.truth.eDirect) + ", E_indirect " + std::to_string(r.truth.eIndirect) + ", T " + std::to_string(r.totalSeconds) + " s (" + std::to_string(r.tuningRuns) +
         " tuning runs)");

@@ -32,6 +32,13 @@ struct StudyOptions {
   int truthMinBatches = 8;
   long truthMaxSpp = 1024;
   std::string cacheDir = "out/cache";
+  /// ε_src of every configuration's links from the light sources (SolverOptions::srcEps; a fraction of
+  /// the source's power, fixed while ε_BF is tuned); unset: the scene's (sceneSolverOptions). The
+  /// radiosity reference keeps judging them by ε_BF (its cache stays valid).
+  std::optional<double> srcEps;
+  /// What those links are refined on (SolverOptions::SourceRefinement; kIrradiance acts on the exact
+  /// configurations, the ray-cast ones fall back to the power).
+  SolverOptions::SourceRefinement sourceRefinement = SolverOptions::SourceRefinement::kPower;
   uint64_t seed = 1;
   bool progress = true;
   /// The scene the discontinuity-mesh configurations (DM/RT, DM/BP) mesh, when it is not runStudy's

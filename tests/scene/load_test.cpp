@@ -126,9 +126,10 @@ TEST_F(LoadTest, JsonSceneWithCameraAndSolver) {
                             "  \"cameras\": [{\"name\": \"a\", \"position\": [0.5, 0.5, -2], \"look_at\": [0.5, 0.5, 0],\n"
                             "                \"fov_y_deg\": 40, \"width\": 64, \"height\": 32}],\n"
                             "  \"exposure\": -1.5,\n"
-                            "  \"solver\": {\"bf_eps\": 0.01, \"min_area\": 0.001, \"rays\": 9}\n"
+                            "  \"solver\": {\"bf_eps\": 0.01, \"src_eps\": 0.0005, \"min_area\": 0.001, \"rays\": 9}\n"
                             "}\n"));
   EXPECT_EQ(s.name, "scene");
+  EXPECT_DOUBLE_EQ(*s.solver.srcEps, 0.0005);
   ASSERT_EQ(s.cameras.size(), 1u);
   EXPECT_EQ(s.cameras[0].name, "a");
   EXPECT_EQ(s.cameras[0].width, 64);

@@ -53,6 +53,9 @@ TEST(Study, TuningReachesTheTargetOnARealScene) {
   SolverOptions base = sceneSolverOptions(scene);
   base.progress = false;
   base.minArea = 1e-4;
+  // Every link by ε_BF, the one parameter tuned here: with the scene's ε_src (issue 14) the light's own
+  // links alone make 1085 leaves, whatever ε_BF is
+  base.srcEps = 0;
   const Configuration qtrt = *parseConfiguration("QT/RT");
   auto leavesFor = [&](double eps) {
     SolverOptions o = base;
