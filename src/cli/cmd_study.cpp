@@ -51,7 +51,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
       ->capture_default_str();
   sub->add_option("--src-eps", opt->study.srcEps,
                   "Refinement threshold of links from the light sources, a fraction of the source's power, fixed "
-                  "while ε_BF is tuned (default: the scene's src_eps, else 2e-4; 0: judged by ε_BF)")
+                  "while ε_BF is tuned (default: the scene's src_eps, else its bf_eps / its emitted power, else 2e-4; 0: judged by ε_BF)")
       ->check(CLI::Range(0.0, 0.999999));
   sub->add_option("--src-refine", opt->srcRefine,
                   "What links from the light sources are refined on: power, or irradiance (the exact "

@@ -54,7 +54,10 @@ SolverOptions sceneSolverOptions(const Scene& scene) {
     maxArea = std::max(maxArea, p.area);
   }
   s.bfEps = scene.solver.bfEps.value_or(2e-4 * (emitted > 0 ? emitted : 1));
-  s.srcEps = scene.solver.srcEps.value_or(kDefaultSrcEps);
+  // ε_src: the scene's, else a scene's own ε_BF as a fraction of its emitted power (its source links then
+  // refine at its own parameters as they did when ε_BF judged them), else kDefaultSrcEps
+  const double own = scene.solver.bfEps && emitted > 0 ? std::min(*scene.solver.bfEps / emitted, 0.5) : kDefaultSrcEps;
+  s.srcEps = scene.solver.srcEps.value_or(own);
   s.minArea = scene.solver.minArea.value_or(maxArea / 4096);
   s.rays = scene.solver.rays.value_or(16);
   s.maxIterations = scene.solver.maxIterations.value_or(12);

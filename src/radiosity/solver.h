@@ -107,7 +107,8 @@ struct SolverOptions {
 
 /// The options a scene suggests (its JSON "solver" block) over the built-in defaults: ε_BF = 2e-4 × the
 /// emitted power Σ A·Ke (the threshold is on the power a link carries, so relative to the sources it is
-/// scale-free), ε_src = 2e-4 (a fraction of each source's power),
+/// scale-free), ε_src = the scene's src_eps, else the scene's bf_eps / Σ A·Ke (a fraction of each
+/// source's power: a shipped scene's source links refine at its own parameters as before), else 2e-4,
 /// A_ε = the largest polygon's area / 4096 (six quadtree levels on it), 16 rays, 12 iterations, τ = 1e-3.
 SolverOptions sceneSolverOptions(const Scene& scene);
 /// The default ε_src of sceneSolverOptions (a fraction of each source's power).

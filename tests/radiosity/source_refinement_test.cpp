@@ -226,3 +226,16 @@ TEST(SourceRefinement, SourceLinksFollowEpsSrcAndNotEpsBf) {
   EXPECT_EQ(leavesWith(1e-1, 1e-3), base);
   EXPECT_LT(leavesWith(1e-3, 1e-1), base);
 }
+
+TEST(SourceRefinement, AScenesOwnBfEpsSetsEpsSrc) {
+  // A scene file's bf_eps (W) without src_eps: ε_src is that threshold as a fraction of the emitted
+  // power, so the scene's source links refine at its own parameters as when ε_BF judged them; its
+  // src_eps wins; neither: the default.
+  Scene s = occluderScene(1.0);
+  const double phi = 1.0 * 0.2 * 0.2;
+  EXPECT_EQ(sceneSolverOptions(s).srcEps, kDefaultSrcEps);
+  s.solver.bfEps = 4e-6;
+  EXPECT_NEAR(sceneSolverOptions(s).srcEps, 4e-6 / phi, 1e-15);
+  s.solver.srcEps = 3e-3;
+  EXPECT_EQ(sceneSolverOptions(s).srcEps, 3e-3);
+}
