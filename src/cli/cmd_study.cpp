@@ -19,7 +19,9 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
     std::string out = "out/study";
     std::string configs;
     std::optional<int> targetLeaves;
-    std::string srcRefine = "power";
+    // irradiance: with ε_src fixed, the power criterion's source links alone make 11-12 k leaves on
+    // desk_chair's exact rows, so they could not be matched (docs/results.md, issue 14)
+    std::string srcRefine = "irradiance";
     StudyOptions study;
   };
   auto opt = std::make_shared<Options>();

@@ -37,7 +37,8 @@ struct StudyOptions {
   /// radiosity reference keeps judging them by ε_BF (its cache stays valid).
   std::optional<double> srcEps;
   /// What those links are refined on (SolverOptions::SourceRefinement; kIrradiance acts on the exact
-  /// configurations, the ray-cast ones fall back to the power).
+  /// configurations, the ray-cast ones fall back to the power). `penumbra study` passes kIrradiance
+  /// unless told otherwise.
   SolverOptions::SourceRefinement sourceRefinement = SolverOptions::SourceRefinement::kPower;
   uint64_t seed = 1;
   bool progress = true;
