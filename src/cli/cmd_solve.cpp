@@ -75,7 +75,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
       ->check(CLI::Range(1, 256))->capture_default_str();
   sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on the power a link carries, max_c(B_q) F_pq A_p (W)")->check(CLI::PositiveNumber);
   sub->add_option("--src-eps", opt->solver.srcEps,
-                  "Refinement threshold of links that leave a light source, as a fraction of that source's power "
+                  "Refinement threshold of links that leave a light source, as a fraction of the emitted power "
                   "(default: the scene's src_eps, else its bf_eps / its emitted power, else 2e-4; 0: judged by --bf-eps like every link)")
       ->check(CLI::Range(0.0, 0.999999));
   sub->add_option("--src-refine", opt->solver.srcRefine,

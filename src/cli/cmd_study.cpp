@@ -52,7 +52,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();
   sub->add_option("--src-eps", opt->study.srcEps,
-                  "Refinement threshold of links from the light sources, a fraction of the source's power, fixed "
+                  "Refinement threshold of links from the light sources, a fraction of the emitted power, fixed "
                   "while ε_BF is tuned (default: the scene's src_eps, else its bf_eps / its emitted power, else 2e-4; 0: judged by ε_BF)")
       ->check(CLI::Range(0.0, 0.999999));
   sub->add_option("--src-refine", opt->srcRefine,

@@ -102,6 +102,12 @@ Solver::Solver(Mesh& mesh, std::unique_ptr<LinkEstimator> own, SolverOptions opt
     m_isLight.push_back(scene.materials[p.material].isEmitter());
     m_sourcePower.push_back(scene.materials[p.material].emission.maxComponent() * p.area);
   }
+  // ε_src is relative to the scene's emitted power Σ_q Φ_q (what ε_BF's default and a scene's own bf_eps
+  // are relative to), the same for every source: a dim light's links are not refined more finely than
+  // a bright one's would be
+  const double emitted = std::accumulate(m_sourcePower.begin(), m_sourcePower.end(), 0.0);
+  for (double& phi : m_sourcePower)
+    if (phi > 0) phi = emitted;
   PENUMBRA_CHECK(m_options.sourceQuadrature >= 1, "source quadrature needs at least one point");
 }
 

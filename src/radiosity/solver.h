@@ -24,8 +24,8 @@ struct SolverOptions {
   double bfEps = 1e-3;
   /// ε_src: links that leave a light source q are judged by their own threshold, relative to the
   /// source: link p←q is refined while the power it carries (or, with SourceRefinement::kIrradiance, the
-  /// power its interpolation misplaces) is at least srcEps × Φ_q, Φ_q = max_c(Ke_q) × A of q's polygon,
-  /// i.e. while p receives at least that fraction of q's power. Scale-free (areas, distances and
+  /// power its interpolation misplaces) is at least srcEps × Φ, Φ = Σ_lights max_c(Ke) × A the scene's
+  /// emitted power (for one light: while p receives at least that fraction of its power). Scale-free (areas, distances and
   /// emission cancel), independent of ε_BF, which then governs the links between reflectors only.
   /// ≤ 0: source links are judged by bfEps like every link (the solver before issue 14; tests and the
   /// study's reference use it). sceneSolverOptions sets 2e-4 (docs/algorithms.md, "Refinement").
@@ -108,10 +108,10 @@ struct SolverOptions {
 /// The options a scene suggests (its JSON "solver" block) over the built-in defaults: ε_BF = 2e-4 × the
 /// emitted power Σ A·Ke (the threshold is on the power a link carries, so relative to the sources it is
 /// scale-free), ε_src = the scene's src_eps, else the scene's bf_eps / Σ A·Ke (a fraction of each
-/// source's power: a shipped scene's source links refine at its own parameters as before), else 2e-4,
+/// emitted power: a shipped scene's source links refine at its own parameters as before), else 2e-4,
 /// A_ε = the largest polygon's area / 4096 (six quadtree levels on it), 16 rays, 12 iterations, τ = 1e-3.
 SolverOptions sceneSolverOptions(const Scene& scene);
-/// The default ε_src of sceneSolverOptions (a fraction of each source's power).
+/// The default ε_src of sceneSolverOptions (a fraction of the emitted power).
 inline constexpr double kDefaultSrcEps = 2e-4;
 /// The command-line names of SolverOptions::SourceRefinement ("power", "irradiance"), and the choice a
 /// name means (nullopt if none).

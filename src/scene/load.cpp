@@ -376,7 +376,7 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
     };
     solver.bfEps = positive("bf_eps");
     solver.srcEps = positive("src_eps");
-    if (solver.srcEps && *solver.srcEps >= 1) r.fail("/solver/src_eps", "'src_eps' (a fraction of a source's power) must be below 1");
+    if (solver.srcEps && *solver.srcEps >= 1) r.fail("/solver/src_eps", "'src_eps' (a fraction of the emitted power) must be below 1");
     solver.minArea = positive("min_area");
     solver.tolerance = positive("tolerance");
     if (solver.tolerance && *solver.tolerance >= 1) r.fail("/solver/tolerance", "'tolerance' must be below 1");

@@ -49,7 +49,7 @@ struct CameraDesc {
 /// Solver parameters a scene may suggest; unset ones use the solver's documented defaults.
 struct SolverDefaults {
   std::optional<double> bfEps;          ///< ε_BF on the power a link carries, B·F·A (W; SolverOptions)
-  /// ε_src: links that leave a light source, as a fraction of that source's power (SolverOptions::srcEps)
+  /// ε_src: links that leave a light source, as a fraction of the emitted power (SolverOptions::srcEps)
   std::optional<double> srcEps;
   std::optional<double> minArea;        ///< minimum element area A_ε (scene units²)
   std::optional<int> rays;              ///< rays per link for ray-cast visibility

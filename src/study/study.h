@@ -33,7 +33,7 @@ struct StudyOptions {
   long truthMaxSpp = 1024;
   std::string cacheDir = "out/cache";
   /// ε_src of every configuration's links from the light sources (SolverOptions::srcEps; a fraction of
-  /// the source's power, fixed while ε_BF is tuned); unset: the scene's (sceneSolverOptions). The
+  /// the emitted power, fixed while ε_BF is tuned); unset: the scene's (sceneSolverOptions). The
   /// radiosity reference keeps judging them by ε_BF (its cache stays valid).
   std::optional<double> srcEps;
   /// What those links are refined on (SolverOptions::SourceRefinement; kIrradiance acts on the exact
