@@ -19,6 +19,9 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
     std::string out = "out/study";
     std::string configs;
     std::optional<int> targetLeaves;
+    // irradiance: with ε_src fixed, the power criterion's source links alone make 11-12 k leaves on
+    // desk_chair's exact rows, so they could not be matched (docs/results.md, issue 14)
+    std::string srcRefine = "irradiance";
     StudyOptions study;
   };
   auto opt = std::make_shared<Options>();
@@ -48,6 +51,14 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--contact-split", opt->contactSplit,
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();
+  sub->add_option("--src-eps", opt->study.srcEps,
+                  "Refinement threshold of links from the light sources, a fraction of the emitted power, fixed "
+                  "while ε_BF is tuned (default: the scene's src_eps, else its bf_eps / its emitted power, else 2e-4; 0: judged by ε_BF)")
+      ->check(CLI::Range(0.0, 0.999999));
+  sub->add_option("--src-refine", opt->srcRefine,
+                  "What links from the light sources are refined on: power, or irradiance (the exact "
+                  "configurations: the exact irradiance's departure from the element's interpolation)")
+      ->check(CLI::IsMember({"power", "irradiance"}))->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   return {sub, [opt, &load]() {
             const Scene input = loadInput(opt->scene, load);
@@ -55,6 +66,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
             StudyOptions so = opt->study;
             if (opt->contactSplit) so.dmScene = &input;  // the DM rows mesh the input (docs/decisions.md)
             so.targetLeaves = opt->targetLeaves;
+            so.sourceRefinement = *parseSourceRefinement(opt->srcRefine);
             std::stringstream ss(opt->configs);
             std::string name;
             while (std::getline(ss, name, ',')) {
