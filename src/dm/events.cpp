@@ -437,26 +437,7 @@ int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3&
           bool seen = false;
           for (const auto& [lo, hi] : d) seen = seen || (phi >= lo - 1e-9 && phi <= hi + 1e-9);
           if (!seen) continue;
-          const Vec3 seedPoint = k == 0 ? b.a : b.b;
-          auto tag = [&](int x, int y, int z) {
-            if (x == y || y == z || x == z) return;
-            std::array<int, 3> t{x, y, z};
-            std::sort(t.begin(), t.end());
-            auto& seeds = eeeTags[t];
-            if (seeds.size() < kMaxSeeds) seeds.push_back({c, seedPoint - c});
-          };
-          const int nlv = static_cast<int>(lightVertices.size());
-          if (gen.type == DmEventType::kVE) {
-            // Lines through light vertex a: light edges a−1 and a
-            tag(-1 - gen.a, gen.b, e2);
-            tag(-1 - ((gen.a + nlv - 1) % nlv), gen.b, e2);
-          } else if (gen.type == DmEventType::kEV) {
-            for (int ev : vertexEdges[gen.b])
-              if (edges[ev].potential) tag(-1 - gen.a, e2, ev);
-          } else {
-            for (int ev : vertexEdges[gen.b])
-              if (edges[ev].potential) tag(gen.a, e2, ev);
-          }
+          tagCrossing(gen, e2, c, k == 0 ? b.a : b.b);
         }
     }
 
@@ -484,7 +465,7 @@ int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3&
     }
   }
   if (gen.type == DmEventType::kVE || gen.type == DmEventType::kEV || gen.type == DmEventType::kEVNonSource)
-    tagUnobstructedCrossings(pencil, base, g0, g1, gen, blockers, haveBlockers);
+    tagUnobstructedCrossings(pencil, pi, base, g0, g1, gen, blockers, haveBlockers);
   return pieces;
 }
 
@@ -495,11 +476,12 @@ int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3&
 /// of an EEE surface through an edge's end may all pass below a wall whose lines further along the
 /// surface reach it (stress seed 270: a light box's bottom end, a ceiling edge beside a flush light; the
 /// surface lit a quarter of the wall and was never traced). The tracer decides where its lines are valid.
-void LightContext::tagUnobstructedCrossings(const Pencil& pencil, const Intervals& base, const Vec3& g0, const Vec3& g1,
-                                            DmGenerator gen, std::vector<Blocker>& blockers, bool haveBlockers) const {
-  if (!haveBlockers) blockersInPlane(Plane{normalize(cross(pencil.e0, pencil.e1)), dot(normalize(cross(pencil.e0, pencil.e1)), pencil.c)}, blockers);
+void LightContext::tagUnobstructedCrossings(const Pencil& pencil, const Plane& pi, const Intervals& base, const Vec3& g0,
+                                            const Vec3& g1, DmGenerator gen, std::vector<Blocker>& blockers,
+                                            bool haveBlockers) const {
+  if (!haveBlockers) blockersInPlane(pi, blockers);
   const Vec3& c = pencil.c;
-  const Vec3 pn = cross(pencil.e0, pencil.e1);
+  const Vec3& pn = pi.n;
   // The parameter t along c + t·dir where the line meets the line through A and B (in the plane), and
   // the parameter s along [A, B]
   const auto meet = [&](const Vec3& dir, const Vec3& A, const Vec3& B, double& t, double& s) {
@@ -510,7 +492,6 @@ void LightContext::tagUnobstructedCrossings(const Pencil& pencil, const Interval
     s = dot(cross(A - c, dir), pn) / den;
     return true;
   };
-  const int nlv = static_cast<int>(lightVertices.size());
   for (const Blocker& b : blockers)
     for (int k = 0; k < 2; ++k) {
       const int e2 = k == 0 ? b.edgeA : b.edgeB;
@@ -542,25 +523,34 @@ void LightContext::tagUnobstructedCrossings(const Pencil& pencil, const Interval
         break;
       }
       if (obstructed) continue;
-      auto tag = [&](int x, int y, int z) {
-        if (x == y || y == z || x == z) return;
-        std::array<int, 3> t{x, y, z};
-        std::sort(t.begin(), t.end());
-        if (t[1] < 0) return;
-        auto& seeds = eeeTags[t];
-        if (seeds.size() < kMaxSeeds) seeds.push_back({c, q - c});
-      };
-      if (gen.type == DmEventType::kVE) {
-        tag(-1 - gen.a, gen.b, e2);
-        tag(-1 - ((gen.a + nlv - 1) % nlv), gen.b, e2);
-      } else if (gen.type == DmEventType::kEV) {
-        for (int ev : vertexEdges[gen.b])
-          if (edges[ev].potential) tag(-1 - gen.a, e2, ev);
-      } else {
-        for (int ev : vertexEdges[gen.b])
-          if (edges[ev].potential) tag(gen.a, e2, ev);
-      }
+      tagCrossing(gen, e2, c, q);
     }
+}
+
+/// The EEE triples of the critical lines of pencil `gen` (centre c) through occluder edge e2's crossing
+/// q: VE (s, e): the light edges at s with e and e2; EV (σ, v): σ, e2 and each edge at v; non-source EV
+/// (e, v): e, e2 and each edge at v. Each is tagged with the seed line (c, q − c).
+void LightContext::tagCrossing(DmGenerator gen, int e2, const Vec3& c, const Vec3& q) const {
+  auto tag = [&](int x, int y, int z) {
+    if (x == y || y == z || x == z) return;
+    std::array<int, 3> t{x, y, z};
+    std::sort(t.begin(), t.end());
+    if (t[1] < 0) return;  // at most one light edge
+    auto& seeds = eeeTags[t];
+    if (seeds.size() < kMaxSeeds) seeds.push_back({c, q - c});
+  };
+  const int nlv = static_cast<int>(lightVertices.size());
+  if (gen.type == DmEventType::kVE) {
+    // Lines through light vertex a: light edges a−1 and a
+    tag(-1 - gen.a, gen.b, e2);
+    tag(-1 - ((gen.a + nlv - 1) % nlv), gen.b, e2);
+  } else if (gen.type == DmEventType::kEV) {
+    for (int ev : vertexEdges[gen.b])
+      if (edges[ev].potential) tag(-1 - gen.a, e2, ev);
+  } else {
+    for (int ev : vertexEdges[gen.b])
+      if (edges[ev].potential) tag(gen.a, e2, ev);
+  }
 }
 
 /// Two coplanar edges (of one face, or parallel / crossing edges of different occluders): from a point

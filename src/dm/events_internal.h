@@ -107,8 +107,9 @@ struct LightContext {
   void blockersInPlane(const Plane& pi, std::vector<Blocker>& out) const;
   int tracePencil(const Vec3& c, bool centreOnLight, const Vec3& g0, const Vec3& g1, const Vec3* sigma,
                   DmGenerator gen, EventSet& out, std::vector<Blocker>& blockers) const;
-  void tagUnobstructedCrossings(const Pencil& pencil, const Intervals& base, const Vec3& g0, const Vec3& g1,
-                                DmGenerator gen, std::vector<Blocker>& blockers, bool haveBlockers) const;
+  void tagUnobstructedCrossings(const Pencil& pencil, const Plane& pi, const Intervals& base, const Vec3& g0,
+                                const Vec3& g1, DmGenerator gen, std::vector<Blocker>& blockers, bool haveBlockers) const;
+  void tagCrossing(DmGenerator gen, int e2, const Vec3& c, const Vec3& q) const;
 };
 
 /// computeEvents on a context built by the caller (diagnostics: the context keeps the EEE tags).

@@ -455,6 +455,7 @@ Rgb Solver::clusterIrradiance(int polygon, bool reflectedOnly) const {
 void Solver::initialLinks() {
   const Scene& scene = m_mesh.scene();
   const int n = m_mesh.rootCount();
+  std::vector<std::pair<int, int>> pairs;
   if (m_options.clustering) {
     // One self-link of the root cluster, opened where the sources' power demands.
     if (!m_tree) m_tree = std::make_unique<ClusterTree>(scene);
@@ -462,28 +463,16 @@ void Solver::initialLinks() {
     m_clusterH.assign(n, Rgb());
     m_clusterHd.assign(n, Rgb());
     updateNodePower();
-    std::vector<std::pair<int, int>> pairs;
     openClusterPairs({{m_tree->root(), m_tree->root()}}, pairs);
-    std::vector<Link> links(pairs.size());
-    std::vector<long> rays(pairs.size(), 0), evaluations(pairs.size(), 0);
-    tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
-      links[k] = estimate(pairs[k].first, pairs[k].second, &rays[k], &evaluations[k]);
-    });
-    m_links.clear();
-    for (const Link& l : links)
-      if (l.unoccluded > 0) m_links.push_back(l);
-    m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
-    m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
-    return;
-  }
-  // Candidate pairs of roots that face each other; receivers that reflect nothing gather nothing.
-  std::vector<std::pair<int, int>> pairs;
-  for (int i = 0; i < n; ++i) {
-    if (m_reflectance[i].maxComponent() == 0) continue;
-    for (int j = 0; j < n; ++j) {
-      if (i == j) continue;
-      if (facesTowards(scene.polygons[i], scene.polygons[j]) && facesTowards(scene.polygons[j], scene.polygons[i]))
-        pairs.emplace_back(m_mesh.root(i), m_mesh.root(j));
+  } else {
+    // Candidate pairs of roots that face each other; receivers that reflect nothing gather nothing.
+    for (int i = 0; i < n; ++i) {
+      if (m_reflectance[i].maxComponent() == 0) continue;
+      for (int j = 0; j < n; ++j) {
+        if (i == j) continue;
+        if (facesTowards(scene.polygons[i], scene.polygons[j]) && facesTowards(scene.polygons[j], scene.polygons[i]))
+          pairs.emplace_back(m_mesh.root(i), m_mesh.root(j));
+      }
     }
   }
   std::vector<Link> links(pairs.size());
