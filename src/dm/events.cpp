@@ -367,6 +367,14 @@ void LightContext::blockersInPlane(const Plane& pi, std::vector<Blocker>& out) c
 /// Traces one pencil of critical lines (centre c, in the plane of c and the generator segment g) on
 /// every receiver. `sigma`: the chord of the light in the pencil's plane (unused when c is on the
 /// light). Returns the number of trace pieces.
+/// The pencils whose critical lines through a third edge's crossing tag EEE triples: VE, EV, non-source
+/// EV, and the pencils centred where an edge in the light's plane crosses a light edge (generator
+/// (edge, −1, −6)).
+static bool tagsEee(const DmGenerator& gen) {
+  return gen.type == DmEventType::kVE || gen.type == DmEventType::kEV || gen.type == DmEventType::kEVNonSource ||
+         (gen.type == DmEventType::kDegenerate && gen.c == -6);
+}
+
 int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3& g0, const Vec3& g1,
                               const Vec3* sigma, DmGenerator gen, EventSet& out,
                               std::vector<Blocker>& blockers) const {
@@ -428,7 +436,7 @@ int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3&
 
     // EEE seeds: an occluder edge crossing the wedge plane where the critical line is unobstructed
     // starts EEE surfaces through this line
-    if (gen.type == DmEventType::kVE || gen.type == DmEventType::kEV || gen.type == DmEventType::kEVNonSource) {
+    if (tagsEee(gen)) {
       for (const Blocker& b : blockers)
         for (int k = 0; k < 2; ++k) {
           const int e2 = k == 0 ? b.edgeA : b.edgeB;
@@ -464,7 +472,7 @@ int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3&
       ++pieces;
     }
   }
-  if (gen.type == DmEventType::kVE || gen.type == DmEventType::kEV || gen.type == DmEventType::kEVNonSource)
+  if (tagsEee(gen))
     tagUnobstructedCrossings(pencil, pi, base, g0, g1, gen, blockers, haveBlockers);
   return pieces;
 }
@@ -540,6 +548,31 @@ void LightContext::tagCrossing(DmGenerator gen, int e2, const Vec3& c, const Vec
     if (seeds.size() < kMaxSeeds) seeds.push_back({c, q - c});
   };
   const int nlv = static_cast<int>(lightVertices.size());
+  // A centre on the light (a light vertex, an occluder vertex on the light, the crossing of an edge in
+  // the light's plane with a light edge): its lines leave the light from that point, so they are lines
+  // of the EEE surfaces of every light edge and every edge in the light's plane through it, with the
+  // pencil's edge and e2 (stress seed 122: a wall's top corner on a light edge; the surface of that light
+  // edge, a light box's vertical edge and a box top, lit from between the wall and the box, was found by
+  // nothing else)
+  if (gen.type != DmEventType::kEV && std::fabs(lightPlane.value(c)) <= touch) {
+    const int pencilEdge = gen.type == DmEventType::kVE ? gen.b : gen.a;
+    const auto through = [&](const Vec3& a, const Vec3& b) {
+      const Vec3 ab = b - a;
+      const double len2 = dot(ab, ab);
+      if (!(len2 > 0)) return false;
+      const double t = dot(c - a, ab) / len2;
+      return t >= -touch / std::sqrt(len2) && t <= 1 + touch / std::sqrt(len2) && distanceToLine(c, a, b) <= touch;
+    };
+    for (int k = 0; k < nlv; ++k)
+      if (through(lightVertices[k], lightVertices[(k + 1) % nlv])) tag(-1 - k, pencilEdge, e2);
+    for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
+      if (!edges[e].potential || e == pencilEdge || e == e2) continue;
+      const Vec3 a = vertices[edges[e].a], b = vertices[edges[e].b];
+      if (std::fabs(lightPlane.value(a)) <= touch && std::fabs(lightPlane.value(b)) <= touch && through(a, b))
+        tag(e, pencilEdge, e2);
+    }
+    if (gen.type == DmEventType::kDegenerate) return;
+  }
   if (gen.type == DmEventType::kVE) {
     // Lines through light vertex a: light edges a−1 and a
     tag(-1 - gen.a, gen.b, e2);
@@ -1209,7 +1242,14 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
   }
   out.counts.secondsPencils = timer.seconds();
   timer.reset();
-  traceCoplanarPairs(ctx, clipped, usable, out);
+  {
+    // An edge lying on the light (a wall's top through it) pairs with the occluder edges parallel to it as
+    // a light edge would: lines meeting both lie in their plane (stress seed 122: a wall's top edge on the
+    // light and a box's top edge parallel to it)
+    std::vector<bool> pairable(usable);
+    for (size_t e = 0; e < pairable.size(); ++e) pairable[e] = pairable[e] || edgeOnLight[e];
+    traceCoplanarPairs(ctx, clipped, pairable, out);
+  }
   out.counts.secondsCoplanar = timer.seconds();
   timer.reset();
   traceInPlane(ctx, out);

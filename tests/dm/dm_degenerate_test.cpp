@@ -313,6 +313,29 @@ TEST(DmDegenerate, EeeSurfaceWhoseEdgeEndLinesMissEveryReceiver) {
   expectComplete(b, 16);
 }
 
+// Stress seed 122, reduced (8 snapped polygons, scale 10): a partition whose plane cuts a flush light
+// and whose top corner lies on a light edge; a light box whose face touches the light; a box on the floor
+// and one stacked. The EEE surface of that light edge, the light box's vertical edge and the box's top edge
+// lights the floor from between the partition and the stacked box: its runs end where the line passes the
+// partition's corner on the light edge and where it grazes the stacked box, and nothing tagged it (the
+// pencil centred at the corner tagged the partition's edges, not the light edge the corner lies on; F of
+// the face 1e-4 of F_unoccluded off). A pencil centred on the light tags the light edges through its centre.
+TEST(DmDegenerate, EeeSurfaceFromAWallCornerOnALightEdge) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-18.75, 16.25, 21.25}, {-18.75, 18.75, 21.25}, {-8.75, 18.75, 21.25}, {-8.75, 16.25, 21.25}}, lamp);  // light
+  addPolygon(s, {{-28.75, -28.75, 0}, {28.75, -28.75, 0}, {28.75, 28.75, 0}, {-28.75, 28.75, 0}}, grey);  // floor
+  addPolygon(s, {{17.5, 2.5, 0}, {17.5, 10, 0}, {17.5, 10, 5}, {17.5, 2.5, 5}}, grey);       // box side
+  addPolygon(s, {{8.75, 10, 5}, {8.75, 2.5, 5}, {8.75, 2.5, 10}, {8.75, 10, 10}}, grey);     // stacked box side
+  addPolygon(s, {{-13.75, 6.25, 0}, {-13.75, 18.75, 0}, {-13.75, 18.75, 21.25}, {-13.75, 6.25, 21.25}}, grey);  // partition
+  addPolygon(s, {{-8.75, 20, 15}, {-10, 20, 15}, {-10, 20, 21.25}, {-8.75, 20, 21.25}}, grey);  // light box
+  addPolygon(s, {{-10, 20, 15}, {-10, 17.5, 15}, {-10, 17.5, 21.25}, {-10, 20, 21.25}}, grey);
+  addPolygon(s, {{-10, 20, 15}, {-8.75, 20, 15}, {-8.75, 17.5, 15}, {-10, 17.5, 15}}, grey);
+  expectComplete(b, 16);
+}
+
 // Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
 // y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
 // (`ray.valid()`). Every DM edge must lie on its receiver.
