@@ -545,7 +545,9 @@ void LightContext::tagCrossing(DmGenerator gen, int e2, const Vec3& c, const Vec
     std::sort(t.begin(), t.end());
     if (t[1] < 0) return;  // at most one light edge
     auto& seeds = eeeTags[t];
-    if (seeds.size() < kMaxSeeds) seeds.push_back({c, q - c});
+    const std::pair<Vec3, Vec3> seed{c, q - c};
+    // The same line tags a triple once (a centre on the light reaches it through several rules)
+    if (seeds.size() < kMaxSeeds && std::find(seeds.begin(), seeds.end(), seed) == seeds.end()) seeds.push_back(seed);
   };
   const int nlv = static_cast<int>(lightVertices.size());
   // A centre on the light (a light vertex, an occluder vertex on the light, the crossing of an edge in
@@ -563,8 +565,9 @@ void LightContext::tagCrossing(DmGenerator gen, int e2, const Vec3& c, const Vec
       const double t = dot(c - a, ab) / len2;
       return t >= -touch / std::sqrt(len2) && t <= 1 + touch / std::sqrt(len2) && distanceToLine(c, a, b) <= touch;
     };
-    for (int k = 0; k < nlv; ++k)
-      if (through(lightVertices[k], lightVertices[(k + 1) % nlv])) tag(-1 - k, pencilEdge, e2);
+    if (gen.type != DmEventType::kVE)  // a light vertex's two edges: tagged below
+      for (int k = 0; k < nlv; ++k)
+        if (through(lightVertices[k], lightVertices[(k + 1) % nlv])) tag(-1 - k, pencilEdge, e2);
     for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
       if (!edges[e].potential || e == pencilEdge || e == e2) continue;
       const Vec3 a = vertices[edges[e].a], b = vertices[edges[e].b];

@@ -336,6 +336,26 @@ TEST(DmDegenerate, EeeSurfaceFromAWallCornerOnALightEdge) {
   expectComplete(b, 16);
 }
 
+// Stress seed 122, reduced from the whole scene (6 snapped polygons): the partition's top edge lies on the
+// light, parallel to the top edge of a box on the floor. Every line meeting both lies in their plane, a
+// critical plane like that of a light edge and an occluder edge parallel to it; the edge on the light was
+// never paired, and the floor's faces across that plane's trace had the structure of one side (a stacked
+// box's edge piercing the plane bounds the piece of it that is lit). Edges on the light now pair with the
+// occluder edges parallel to them.
+TEST(DmDegenerate, EdgeOnTheLightParallelToAnOccluderEdge) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-18.75, 16.25, 21.25}, {-18.75, 18.75, 21.25}, {-8.75, 18.75, 21.25}, {-8.75, 16.25, 21.25}}, lamp);  // light
+  addPolygon(s, {{-28.75, -28.75, 0}, {28.75, -28.75, 0}, {28.75, 28.75, 0}, {-28.75, 28.75, 0}}, grey);  // floor
+  addPolygon(s, {{17.5, 2.5, 0}, {17.5, 10, 0}, {17.5, 10, 5}, {17.5, 2.5, 5}}, grey);       // box side
+  addPolygon(s, {{16.25, 10, 5}, {8.75, 10, 5}, {8.75, 10, 10}, {16.25, 10, 10}}, grey);     // stacked box side
+  addPolygon(s, {{-13.75, 6.25, 0}, {-13.75, 18.75, 0}, {-13.75, 18.75, 21.25}, {-13.75, 6.25, 21.25}}, grey);  // partition
+  addPolygon(s, {{-10, 20, 15}, {-10, 17.5, 15}, {-10, 17.5, 21.25}, {-10, 20, 21.25}}, grey);  // light box side
+  expectComplete(b, 16);
+}
+
 // Stress seed 587 (45 polygons, snapped, scale 100): a trace piece nearly parallel to the floor reached
 // y = −3.4e18; the mixed hierarchy made a mesh vertex there and Embree aborted on the ray to it
 // (`ray.valid()`). Every DM edge must lie on its receiver.
