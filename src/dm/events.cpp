@@ -766,8 +766,15 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
           out.generators.push_back({DmEventType::kDegenerate, i, j, -2});
           out.counts.surfaces[static_cast<int>(DmEventType::kDegenerate)]++;
         }
+        // Each piece's ends extended by the EEE chord tolerance (conservative: a dangling end splits
+        // nothing): an end inside the chord is where the plane's lines start crossing an occluder, i.e.
+        // where EEE surfaces meet the plane, whose polylines are placed only to that tolerance; short of
+        // them, faces leaked round the end (stress seed 247: a pair of parallel bar edges and two EEE
+        // curves ending on their plane within 1e-6 of each other)
+        const double ext = tol::kEeeChord * ctx.scale / std::sqrt(rl2);
         for (const auto& [plo, phi] : pieces) {
-          out.traces[ri].push_back({rho0 + rd * plo, rho0 + rd * phi, genId});
+          const double tlo = std::max(0.0, plo - ext), thi = std::min(1.0, phi + ext);
+          out.traces[ri].push_back({rho0 + rd * tlo, rho0 + rd * thi, genId});
           out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
         }
       }
