@@ -1,10 +1,12 @@
 #include "render/ply.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "core/atomic_file.h"
 #include "radiosity/output.h"
+#include "render/leaf_triangles.h"
 #include "render/tonemap.h"
 
 namespace penumbra {
@@ -23,16 +25,25 @@ void writeSolutionPly(const std::string& path, const Solver& solver, double expo
   const double scale = std::exp2(exposure);
   std::vector<int> leaves = mesh.leaves();
   // A face per leaf over its boundary (corners and T-vertices, so that the PLY has no cracks either);
-  // boundaries longer than a PLY list of uchar length are written as triangle fans.
+  // boundaries longer than a PLY list of uchar length are written as triangles (triangulateLeafRing:
+  // every boundary point a triangle vertex).
   const LeafBoundaries& lb = mesh.leafBoundaries();
   // Compact vertex numbering over the vertices the leaves use.
   std::vector<int> remap(mesh.vertexCount(), -1);
   std::vector<int> used;
   size_t faces = 0;
+  std::map<int, std::vector<std::array<int, 3>>> long_rings;
   for (int e : leaves) {
     const auto ring = lb.of(e);
     if (ring.size() < 3) continue;
-    faces += ring.size() <= 255 ? 1 : ring.size() - 2;
+    if (ring.size() <= 255) {
+      ++faces;
+    } else {
+      std::vector<Vec3> points;
+      for (int v : ring) points.push_back(mesh.vertex(v));
+      long_rings[e] = triangulateLeafRing(points);
+      faces += long_rings[e].size();
+    }
     for (int v : ring)
       if (remap[v] < 0) {
         remap[v] = static_cast<int>(used.size());
@@ -78,7 +89,7 @@ void writeSolutionPly(const std::string& path, const Solver& solver, double expo
     };
     if (ring.size() <= 255) face({}, ring);
     else
-      for (size_t k = 1; k + 1 < ring.size(); ++k) face({ring[0], ring[k], ring[k + 1]}, {});
+      for (const auto& t : long_rings[e]) face({ring[t[0]], ring[t[1]], ring[t[2]]}, {});
   }
   writeFileAtomically(path, bytes);
 }

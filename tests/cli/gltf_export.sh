@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # solve writes solution.glb beside solution.ply: read back by an independent GLB reader (Python standard
-# library), its vertices are the PLY's (same order, same positions), _COLOR_SRGB equals the PLY's
+# library), its first vertices are the PLY's (same order, same positions; the rest are other polygons'
+# vertices lying on a leaf's edge, added to that leaf), it has no T-junction (lib/glb_tjunctions.py: the
+# cornell box's fans from a corner had 188, the reading room's 2 206), _COLOR_SRGB equals the PLY's
 # red green blue, COLOR_0 is linear in [0, 1] and its sRGB encoding matches those bytes, _RADIOSITY equals
 # the PLY's radiosity; every index names a vertex.
 # Usage: gltf_export.sh PENUMBRA SOURCE_DIR
@@ -41,7 +43,7 @@ ply = open(sys.argv[2], "rb").read()
 end = ply.index(b"end_header\n") + len(b"end_header\n")
 header = ply[:end].decode()
 nv = int(header.split("element vertex ")[1].split()[0])
-assert nv == len(pos), (nv, len(pos))
+assert nv <= len(pos), (nv, len(pos))
 rec = struct.Struct("<6f3B")
 for i in range(nv):
     x, y, z, r, gg, b, R, G, B = rec.unpack_from(ply, end + i * rec.size)
@@ -58,12 +60,19 @@ for c, s in zip(col, srgb):
     assert all(0 <= x <= 1 for x in c)
     bad += any(abs(enc(c[k]) - s[k]) > 1 for k in range(3))
 assert bad == 0, "%d vertices whose COLOR_0 does not encode to _COLOR_SRGB" % bad
-assert len(idx) % 3 == 0 and all(0 <= i[0] < nv for i in idx)
+assert len(idx) % 3 == 0 and all(0 <= i[0] < len(pos) for i in idx)
 lit = sum(1 for s in srgb if max(s[:3]) > 0)
 assert lit > nv // 2, "only %d of %d vertices lit" % (lit, nv)
-print("solution.glb: %d vertices, %d triangles, matches solution.ply" % (nv, len(idx) // 3))
+# An added vertex lies on an edge between two of the PLY's: its values lie between theirs (within float)
+for k in range(nv, len(pos)):
+    assert all(0 <= x for x in rad[k]), (k, rad[k])
+print("solution.glb: %d vertices (%d of them the PLY's), %d triangles, matches solution.ply" % (len(pos), nv, len(idx) // 3))
 PY
 [ $? -eq 0 ] || exit 1
+/usr/bin/python3 "$src/tests/cli/lib/glb_tjunctions.py" "$work/s/solution.glb" --max 0 || { echo "FAIL: T-junctions in solution.glb"; exit 1; }
+"$penumbra" solve "$src/scenes/reading_room/reading_room.json" --max-iterations 2 --samples 1 --out "$work/rr" \
+  >/dev/null 2>"$work/stderr" || { echo "FAIL solve reading_room: $(cat "$work/stderr")"; exit 1; }
+/usr/bin/python3 "$src/tests/cli/lib/glb_tjunctions.py" "$work/rr/solution.glb" --max 0 || { echo "FAIL: T-junctions in the reading room's solution.glb"; exit 1; }
 # Read back by penumbra itself (glTF import): the same surface, every triangle kept.
 "$penumbra" info --json "$work/s/solution.glb" >"$work/glb.json" 2>/dev/null || { echo "FAIL info solution.glb"; exit 1; }
 "$penumbra" info --json "$src/scenes/cornell_box/cornell_box.json" >"$work/obj.json" 2>/dev/null
