@@ -432,7 +432,9 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
   }
   scene.path = path;
   scene.name = fs::path(path).stem().string();
-  scene.cameras = cameras.empty() ? std::vector<CameraDesc>{defaultCamera(scene)} : cameras;
+  // The scene file's cameras, else the model's (glTF), else the default one
+  if (!cameras.empty()) scene.cameras = cameras;
+  else if (scene.cameras.empty()) scene.cameras = {defaultCamera(scene)};
   scene.exposure = exposure;
   scene.solver = solver;
   return scene;
@@ -535,7 +537,7 @@ Scene loadScene(const std::string& path, const LoadOptions& options) {
     scene = loadJson(path, options, warnings);
   } else if (ext == ".obj" || ext == ".gltf" || ext == ".glb") {
     scene = loadModel(path, options, warnings);
-    scene.cameras = {defaultCamera(scene)};
+    if (scene.cameras.empty()) scene.cameras = {defaultCamera(scene)};
   } else {
     throw InputError(path, 0, "unknown scene file type '" + ext + "' (expected .json, .obj, .gltf or .glb)");
   }

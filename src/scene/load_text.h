@@ -72,8 +72,9 @@ void addModelFace(const std::string& path, int line, std::vector<Vec3> v, int ma
                   const LoadOptions& options, WarningSink& warnings, std::vector<Polygon>& out);
 
 /// Loads a glTF 2.0 file (.gltf or .glb; gltf_load.cpp, through tinygltf): the triangles of every mesh
-/// of the default scene under their node transforms, base colours as reflectances, emissive materials as
-/// light sources. No cameras, no lights list.
+/// of the default scene under their node transforms, base colours (× the texture and COLOR_0 averaged over
+/// the material's triangles) as reflectances, emissive materials as light sources, perspective cameras.
+/// No lights list.
 Scene loadGltf(const std::string& path, const LoadOptions& options, WarningSink& warnings);
 
 /// Validates the text of a JSON file (depth, syntax) with errors naming the line (load.cpp).

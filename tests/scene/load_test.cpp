@@ -607,6 +607,72 @@ TEST_F(LoadTest, GltfMeshesUnderNodeTransformsWithMaterialsAndEmission) {
   EXPECT_THROW(loadScene(write("wrong.gltf", wrong)), InputError);
 }
 
+TEST_F(LoadTest, GltfCamerasTexturesAndVertexColours) {
+  // The unit quad of the test above with UVs u = x / 2, v = z (the left half of a 2 × 1 texture whose left
+  // texel is sRGB 188, linear 0.50289, and right texel black) as "floor"; the same quad with COLOR_0
+  // (0.5, 0.25, 1) as "wall"; a perspective camera (yfov 0.8 rad, aspect 1.5) at (0.5, 1, 3) looking along −z.
+  std::string bin;
+  for (float x : {0.f, 0.f, 0.f, 0.f, 0.f, 1.f, 1.f, 0.f, 1.f, 1.f, 0.f, 0.f}) bin.append(reinterpret_cast<char*>(&x), 4);
+  for (uint16_t i : {0, 1, 2, 0, 2, 3}) bin.append(reinterpret_cast<char*>(&i), 2);
+  for (float x : {0.f, 0.f, 0.f, 1.f, .5f, 1.f, .5f, 0.f}) bin.append(reinterpret_cast<char*>(&x), 4);
+  for (int k = 0; k < 4; ++k)
+    for (float x : {.5f, .25f, 1.f}) bin.append(reinterpret_cast<char*>(&x), 4);
+  std::ofstream(m_dir / "tex.bin", std::ios::binary) << bin;
+  const std::string gltf = R"({
+  "asset": {"version": "2.0"},
+  "scene": 0,
+  "scenes": [{"nodes": [0, 1, 2]}],
+  "nodes": [{"name": "floor", "mesh": 0}, {"name": "wall", "mesh": 1, "translation": [0, 1, 0]},
+            {"name": "eye", "camera": 0, "translation": [0.5, 1, 3]}],
+  "cameras": [{"name": "view", "type": "perspective", "perspective": {"yfov": 0.8, "aspectRatio": 1.5, "znear": 0.01}}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 2}, "indices": 1, "material": 0}]},
+             {"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 3}, "indices": 1, "material": 1}]}],
+  "materials": [{"name": "parquet", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1], "baseColorTexture": {"index": 0}}},
+                {"name": "paint", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1]}}],
+  "textures": [{"source": 0}],
+  "images": [{"uri": "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAIAAAABCAIAAAB7QOjdAAAAD0lEQVR4nGPYs2cPAwMDAAsLAjV9T/1pAAAAAElFTkSuQmCC"}],
+  "buffers": [{"uri": "tex.bin", "byteLength": 140}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12},
+                  {"buffer": 0, "byteOffset": 60, "byteLength": 32}, {"buffer": 0, "byteOffset": 92, "byteLength": 48}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 0, 1]},
+                {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"},
+                {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"},
+                {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC3"}]
+})";
+  Scene s = loadScene(write("tex.gltf", gltf));
+  ASSERT_EQ(s.polygons.size(), 4u);
+  // The texture over the part the UVs cover (the left texel), not the image's mean (half that)
+  EXPECT_NEAR(s.materialOf(0).reflectance.r, 0.8 * 0.5028864580325687, 1e-12);
+  EXPECT_NEAR(s.materialOf(2).reflectance.r, 0.4, 1e-7);
+  EXPECT_NEAR(s.materialOf(2).reflectance.g, 0.2, 1e-7);
+  EXPECT_NEAR(s.materialOf(2).reflectance.b, 0.8, 1e-7);
+  const LoadWarning* w = findWarning(s, "colour_averaged");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->count, 2);
+  ASSERT_EQ(s.cameras.size(), 1u);
+  const CameraDesc& c = s.cameras[0];
+  EXPECT_EQ(c.name, "view");
+  EXPECT_NEAR(c.fovYDeg, 0.8 * 180 / M_PI, 1e-12);
+  EXPECT_EQ(c.width, 768);
+  EXPECT_EQ(c.height, 512);
+  EXPECT_EQ(c.position.x, 0.5);
+  EXPECT_EQ(c.position.y, 1.0);
+  EXPECT_EQ(c.position.z, 3.0);
+  EXPECT_NEAR(c.lookAt.z, 0.5, 1e-12);  // the point of the view axis nearest the centre (0.5, 0.5, 0.5)
+  EXPECT_EQ(c.lookAt.x, 0.5);
+  EXPECT_NEAR(c.up.y, 1.0, 1e-15);
+  // A scene file without cameras keeps the model's; with cameras, its own
+  EXPECT_EQ(loadScene(write("tex.json", "{\"obj\": \"tex.gltf\"}")).cameras[0].name, "view");
+  EXPECT_EQ(loadScene(write("tex2.json", "{\"obj\": \"tex.gltf\", \"cameras\": [{\"name\": \"mine\", \"position\": [0, 1, 5], "
+                                         "\"look_at\": [0, 0, 0]}]}")).cameras[0].name, "mine");
+  // An image that cannot be decoded: the factor alone, with a warning
+  std::string broken = gltf;
+  broken.replace(broken.find("iVBOR"), 5, "AAAAA");
+  Scene b = loadScene(write("broken.gltf", broken));
+  EXPECT_DOUBLE_EQ(b.materialOf(0).reflectance.r, 0.8);
+  EXPECT_NE(findWarning(b, "texture_ignored"), nullptr);
+}
+
 // --- the shipped scenes load without warnings
 
 TEST(ShippedScenes, LoadCleanly) {
