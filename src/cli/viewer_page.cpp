@@ -104,15 +104,18 @@ const uniforms = {
 };
 const material = new THREE.ShaderMaterial({
   uniforms,
-  polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,  // the wireframe in front
+  side: THREE.DoubleSide,
   vertexShader: `
     attribute vec3 radiosity;
     attribute vec3 irradiance;
+    attribute float oneSided;
     varying vec3 vB;
     varying vec3 vE;
+    varying float vOneSided;
     void main() {
       vB = radiosity;
       vE = irradiance;
+      vOneSided = oneSided;
       gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
     }`,
   fragmentShader: `
@@ -123,6 +126,7 @@ const material = new THREE.ShaderMaterial({
     uniform float efficacy;
     varying vec3 vB;
     varying vec3 vE;
+    varying float vOneSided;
     vec3 srgb(vec3 v) {
       v = clamp(v, 0.0, 1.0);
       return mix(12.92 * v, 1.055 * pow(v, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), v));
@@ -138,6 +142,13 @@ const material = new THREE.ShaderMaterial({
       return mix(a, b, x - float(i));
     }
     void main() {
+      // Back faces as image.png draws them: one-sided ones black and opaque (a wall seen from behind hides
+      // what lies beyond it), two-sided ones not at all (their coincident twin shows that side)
+      if (!gl_FrontFacing) {
+        if (vOneSided < 0.5) discard;
+        gl_FragColor = vec4(0.0, 0.0, 0.0, 1.0);
+        return;
+      }
       if (mode == 0) {
         gl_FragColor = vec4(srgb(vB / 3.14159265358979 * scale), 1.0);
       } else {
@@ -147,7 +158,8 @@ const material = new THREE.ShaderMaterial({
       }
     }`,
 });
-const wireMaterial = new THREE.MeshBasicMaterial({ color: 0xff3030, wireframe: true });
+const wireMaterial = new THREE.MeshBasicMaterial({ color: 0xff3030, wireframe: true,  // pulled in front
+  polygonOffset: true, polygonOffsetFactor: -1, polygonOffsetUnits: -1 });
 let wire = null;
 
 // Cameras: the scene's, else one framing the solution
@@ -260,6 +272,8 @@ new GLTFLoader().parse(bytes('solution-glb').buffer, '', (gltf) => {
   const geometry = mesh.geometry;
   geometry.setAttribute('radiosity', geometry.getAttribute('_radiosity'));
   geometry.setAttribute('irradiance', geometry.getAttribute('_irradiance'));
+  const oneSided = geometry.getAttribute('_one_sided');  // solution.glb files before it: all one-sided
+  geometry.setAttribute('oneSided', oneSided || new THREE.Float32BufferAttribute(new Float32Array(geometry.getAttribute('position').count).fill(1), 1));
   scene.add(new THREE.Mesh(geometry, material));
   wire = new THREE.Mesh(geometry, wireMaterial);
   wire.visible = document.getElementById('wireframe').checked;
@@ -293,6 +307,24 @@ new GLTFLoader().parse(bytes('solution-glb').buffer, '', (gltf) => {
     move(walkDirection(new Set(['w'])).multiplyScalar(Number(params.get('walk'))));
   }
   setDisplay();
+  // ?exposure=E: as if the slider were moved to E (through its own input handler)
+  if (params.get('exposure') !== null) {
+    exposure.value = params.get('exposure');
+    exposure.dispatchEvent(new Event('input'));
+  }
+  // ?drag=DX,DY: a left-button mouse drag of DX, DY pixels from the view's centre, as pointer events
+  // through OrbitControls' own handlers (the test of the orbit control)
+  if (params.get('drag')) {
+    const [dx, dy] = params.get('drag').split(',').map(Number);
+    const el = renderer.domElement, x = el.clientWidth / 2, y = el.clientHeight / 2;
+    const ev = (type, px, py, buttons) => new PointerEvent(type, { pointerId: 1, pointerType: 'mouse', isPrimary: true,
+      button: 0, buttons, clientX: px, clientY: py, bubbles: true });
+    el.setPointerCapture = () => {};  // a synthetic pointer cannot be captured
+    el.releasePointerCapture = () => {};
+    el.dispatchEvent(ev('pointerdown', x, y, 1));
+    document.dispatchEvent(ev('pointermove', x + dx, y + dy, 1));
+    document.dispatchEvent(ev('pointerup', x + dx, y + dy, 0));
+  }
   status.textContent = `${geometry.index.count / 3} triangles; illuminance scale ${uniforms.lo.value}–${uniforms.hi.value} lux`;
   redraw();
   document.body.dataset.ready = '1';

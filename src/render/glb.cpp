@@ -165,6 +165,11 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
     }
   }
   accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}});
+  // One-sided: 1 where the vertex's polygon has no twin (its back is black and opaque, as in image.png),
+  // 0 on two-sided faces, whose back is the twin's front (viewers draw nothing there)
+  begin = bin.size();
+  for (size_t i = 0; i < n; ++i) put<float>(bin, scene.polygons[polygonOf[i]].twin < 0 ? 1.0f : 0.0f);
+  accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5126}, {"count", n}, {"type", "SCALAR"}});
   begin = bin.size();
   for (uint32_t i : indices) put<uint32_t>(bin, i);
   accessors.push_back({{"bufferView", view(begin, 34963)}, {"componentType", 5125}, {"count", indices.size()},
@@ -185,8 +190,8 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
       {"meshes",
        {{{"name", "leaves"},
          {"primitives",
-          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"COLOR_0", 2}, {"_COLOR_SRGB", 3}, {"_RADIOSITY", 4}, {"_IRRADIANCE", 5}}},
-            {"indices", 6},
+          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"COLOR_0", 2}, {"_COLOR_SRGB", 3}, {"_RADIOSITY", 4}, {"_IRRADIANCE", 5}, {"_ONE_SIDED", 6}}},
+            {"indices", 7},
             {"material", 0},
             {"mode", 4}}}}}}},
       {"buffers", {{{"byteLength", bin.size()}}}},

@@ -18,7 +18,9 @@ namespace penumbra {
 ///    red green blue;
 ///  - _RADIOSITY (float): the interpolated vertex radiosity in W/m², unclamped;
 ///  - _IRRADIANCE (float): the irradiance in W/m² the vertex receives, (B − Ke) / ρ per channel of its
-///    polygon's material (0 where ρ is 0), for illuminance pictures (the viewer's lux).
+///    polygon's material (0 where ρ is 0), for illuminance pictures (the viewer's lux);
+///  - _ONE_SIDED (float): 1 on one-sided faces (seen from behind they are black and hide what lies beyond,
+///    as in image.png), 0 on two-sided ones (their back is their twin, a coincident face of its own).
 /// Writes nothing partial: the bytes are assembled first.
 void writeSolutionGlb(const std::string& path, const Solver& solver, double exposure);
 

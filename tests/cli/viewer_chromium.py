@@ -10,12 +10,21 @@ solve's image.png:
   100 %; at 512 x 512 the same screenshot shifted by 3 pixels gave 74 %, by 10 pixels 49 %, zoomed by 5 %
   18 %). Mean luminance ratio measured 0.995.
 
-Walk: the screenshot after walking 0.3 m forward (?walk=0.3) against image.png of a solve of the same
-scene from the camera moved 0.3 m forward, by the same measures (measured: 0.999, 98.7 %, 99.9 %).
+The controls, each through its own event handler, each screenshot against image.png of a solve from the
+camera it should give: walk 0.3 m forward (?walk=0.3; measured 0.999, 98.3 %, 100 %), the exposure slider
+one stop up (?exposure=E: an input event on the slider; 0.994, 97.6 %, 99.4 %), an orbit drag of 16 pixels
+(?drag=16,0: pointer events into OrbitControls, which turn the camera by 2 pi 16 / 256 about its target,
+past the red wall's plane, so that wall is seen from behind: black and opaque in both; before the viewer
+drew back faces three.js culled it and the test failed there, 79 % / 73 %, ratio 1.14; now 0.995, 96.1 %,
+92.0 %); the reading room, whose walls are two-sided (coincident twins; 0.995, 95.4 %, 92.2 %); the
+wireframe checkbox (?wireframe=1: ten times the red pixels). Controls that the measure can fail: the
+walked, brightened and dragged screenshots against the unmoved image.png must be rejected (framing
+13 % / 29 %, ratio 1.89, framing 32 % / 59 %).
 
 Skips (exit 77) only when Chromium is absent (scripts/install-deps.sh installs chromium-headless-shell);
 three.js must be in build/npm (scripts/install-npm-tools.sh, which make test runs)."""
 import json
+import math
 import os
 import shutil
 import struct
@@ -110,54 +119,113 @@ def main():
         base = json.load(open(os.path.join(src, 'scenes/cornell_box/cornell_box.json')))
         base['obj'] = os.path.join(src, 'scenes/cornell_box', base['obj'])
         base['cameras'][0].update(width=256, height=256)
+        cam = base['cameras'][0]
         walked = json.loads(json.dumps(base))
         for key in ('position', 'look_at'):
             walked['cameras'][0][key][2] += 0.3
-        solves = []
-        for name, scene in (('cornell', base), ('walked', walked)):
-            open(os.path.join(work, name + '.json'), 'w').write(json.dumps(scene))
-            solves.append(subprocess.Popen([penumbra, 'solve', os.path.join(work, name + '.json'), '--samples', '1',
-                                            '--out', os.path.join(work, name)], stderr=subprocess.DEVNULL))
-        assert all(p.wait() == 0 for p in solves), 'solve failed'
+        brighter = json.loads(json.dumps(base))
+        brighter['exposure'] = base.get('exposure', 0) + 1
+        # A drag of 16 pixels to the right turns the camera about its target by 2 pi 16 / 256 about +y
+        # (OrbitControls: theta -= angle), 22.5 degrees: the eye moves beyond the red wall's plane and sees it
+        # from behind, black in both (before the viewer drew back faces, three.js culled them and showed
+        # the room through the wall: edges 79 % / 73 %, luminance ratio 1.14)
+        turned = json.loads(json.dumps(base))
+        a = 2 * math.pi * 16 / 256
+        ox, oz = (cam['position'][0] - cam['look_at'][0], cam['position'][2] - cam['look_at'][2])
+        turned['cameras'][0]['position'][0] = cam['look_at'][0] + ox * math.cos(a) - oz * math.sin(a)
+        turned['cameras'][0]['position'][2] = cam['look_at'][2] + ox * math.sin(a) + oz * math.cos(a)
+        # The reading room: two-sided walls (twins, coincident faces back to back) seen from inside
+        room = json.load(open(os.path.join(src, 'scenes/reading_room/reading_room.json')))
+        room['obj'] = os.path.join(src, 'scenes/reading_room', room['obj'])
+        room['cameras'][0].update(width=256, height=192)
+        room['solver']['max_iterations'] = 3
+        names = ('cornell', 'walked', 'brighter', 'turned', 'room')
+        for pair in ((0, 1), (2, 3), (4,)):  # two jobs at a time
+            solves = []
+            for k in pair:
+                name, scene = names[k], (base, walked, brighter, turned, room)[k]
+                open(os.path.join(work, name + '.json'), 'w').write(json.dumps(scene))
+                solves.append(subprocess.Popen([penumbra, 'solve', os.path.join(work, name + '.json'), '--samples', '1',
+                                                '--out', os.path.join(work, name)], stderr=subprocess.DEVNULL))
+            assert all(p.wait() == 0 for p in solves), 'solve failed'
         out = os.path.join(work, 'cornell')
         subprocess.run([penumbra, 'view', out], check=True, stderr=subprocess.DEVNULL)
+        subprocess.run([penumbra, 'view', os.path.join(work, 'room')], check=True, stderr=subprocess.DEVNULL)
         assert sorted(os.listdir(os.path.join(out, 'viewer'))) == ['index.html', 'three.js-LICENSE']
         html = open(os.path.join(out, 'viewer/index.html')).read()
         assert 'http://' not in html and 'https://' not in html and 'src=' not in html, 'the page loads something'
-        # Both screenshots at once, from the file:// URL
-        cases = (('camera', '?ui=0', os.path.join(out, 'image.png')),
-                 ('walk 0.3 m', '?ui=0&walk=0.3', os.path.join(work, 'walked', 'image.png')))
+        # The screenshots, from the file:// URL, two at a time: the scene's camera; walked 0.3 m forward; the
+        # exposure slider one stop up; dragged 16 pixels to the right (orbit)
+        image_of = lambda name: os.path.join(work, name, 'image.png')
+        cases = (('camera', '?ui=0', image_of('cornell')),
+                 ('walk 0.3 m', '?ui=0&walk=0.3', image_of('walked')),
+                 ('exposure +1', '?ui=0&exposure=%g' % brighter['exposure'], image_of('brighter')),
+                 ('orbit drag', '?ui=0&drag=16,0', image_of('turned')),
+                 ('two-sided room', '?ui=0', image_of('room')),
+                 ('wireframe', '?ui=0&wireframe=1', None))
+        pages = [out] * 4 + [os.path.join(work, 'room'), out]
+        sizes = ['256,256'] * 4 + ['256,192', '256,256']
         t = time.time()
         shots = []
-        for k, (what, query, image) in enumerate(cases):
-            shot = os.path.join(work, f'shot{k}.png')
-            shots.append((shot, subprocess.Popen(
-                [chromium, '--headless', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-                 '--hide-scrollbars', '--window-size=256,256', '--virtual-time-budget=15000', f'--screenshot={shot}',
-                 'file://' + os.path.join(out, 'viewer/index.html') + query],
-                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)))
-        assert all(p.wait(timeout=60) == 0 for _, p in shots), 'chromium failed'
+        for pair in ((0, 1), (2, 3), (4, 5)):
+            running = []
+            for k in pair:
+                what, query, _ = cases[k]
+                shot = os.path.join(work, f'shot{k}.png')
+                running.append(subprocess.Popen(
+                    [chromium, '--headless', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+                     '--hide-scrollbars', f'--window-size={sizes[k]}', '--virtual-time-budget=15000', f'--screenshot={shot}',
+                     'file://' + os.path.join(pages[k], 'viewer/index.html') + query],
+                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+                shots.append(shot)
+            assert all(p.wait(timeout=60) == 0 for p in running), 'chromium failed'
         seconds = time.time() - t
-        ok = True
-        for (what, query, image), (shot, _) in zip(cases, shots):
+
+        def measure(shot, image):
             w, h, ref = read_png(image)
             sw, sh, got = read_png(shot)
             assert (sw, sh) == (w, h), f'screenshot {sw}x{sh}, image {w}x{h}'
-            ratio = mean_luminance(got) / mean_luminance(ref)
             e_ref, e_got = edges(w, h, ref), edges(w, h, got)
-            ref_in_got, got_in_ref = covered(e_ref, e_got), covered(e_got, e_ref)
-            print(f'viewer ({what}) against image.png: mean luminance ratio {ratio:.4f}, edges of image.png found in '
-                  f'the screenshot {100 * ref_in_got:.1f} %, of the screenshot in image.png {100 * got_in_ref:.1f} % '
-                  f'({len(e_ref)} / {len(e_got)} edge pixels)')
-            if not (abs(ratio - 1) <= 0.05 and ref_in_got >= 0.85 and got_in_ref >= 0.85):
+            return (mean_luminance(got) / mean_luminance(ref), covered(e_ref, e_got), covered(e_got, e_ref),
+                    len(e_ref), len(e_got))
+
+        def matches(m):
+            return abs(m[0] - 1) <= 0.05 and m[1] >= 0.85 and m[2] >= 0.85
+
+        ok = True
+        for (what, query, image), shot in zip(cases, shots):
+            if image is None:
+                continue
+            m = measure(shot, image)
+            print(f'viewer ({what}) against image.png: mean luminance ratio {m[0]:.4f}, edges of image.png found in '
+                  f'the screenshot {100 * m[1]:.1f} %, of the screenshot in image.png {100 * m[2]:.1f} % '
+                  f'({m[3]} / {m[4]} edge pixels)')
+            if not matches(m):
                 kept = os.path.join(tempfile.gettempdir(), f'penumbra_viewer_failed_{what[:4]}.png')
                 shutil.copy(shot, kept)
                 print(f'FAIL: the screenshot ({what}) does not match image.png (kept as {kept})')
                 ok = False
-        print(f'Chromium: {seconds:.1f} s for both screenshots')
+        # The wireframe checkbox: the leaves' edges drawn red over the picture
+        red = lambda shot: sum(1 for row in read_png(shot)[2] for r, g, b in row if r > 200 and g < 90 and b < 90)
+        plain, wired = red(shots[0]), red(shots[5])
+        print(f'wireframe: {wired} red pixels, {plain} without')
+        if not wired > 10 * plain + 1000:
+            print('FAIL: the wireframe is not drawn')
+            ok = False
+        # The comparison can fail: each moved or brightened screenshot against the scene camera's image.png
+        # must not match (framing for the walk and the drag, brightness for the exposure)
+        for k, why in ((1, 'framing'), (2, 'brightness'), (3, 'framing')):
+            m = measure(shots[k], image_of('cornell'))
+            failed = (m[1] < 0.85 or m[2] < 0.85) if why == 'framing' else abs(m[0] - 1) > 0.05
+            print(f'control: {cases[k][0]} against the unmoved image.png: ratio {m[0]:.4f}, edges {100 * m[1]:.1f} % / '
+                  f'{100 * m[2]:.1f} %: {"rejected" if failed else "ACCEPTED"} on {why}')
+            if not failed:
+                print(f'FAIL: the comparison does not tell {cases[k][0]} from the unmoved view')
+                ok = False
+        print(f'Chromium: {seconds:.1f} s for the screenshots')
         return 0 if ok else 1
     finally:
-        shutil.rmtree(work, ignore_errors=True)
+        shutil.rmtree(work, ignore_errors=True) if not os.environ.get("PENUMBRA_KEEP_WORK") else print(work)
 
 
 if __name__ == '__main__':
