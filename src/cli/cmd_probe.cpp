@@ -134,7 +134,7 @@ Command addProbeCommand(CLI::App& app, const LoadOptions& load) {
   CLI::Option* points = sub->add_option("--points", opt->points, "CSV of points: header x,y,z,nx,ny,nz");
   CLI::Option* grid = sub->add_option("--grid", opt->grid, "Object name (OBJ o/g) whose polygons carry a calculation grid");
   points->excludes(grid);
-  sub->add_option("--spacing", opt->spacing, "Grid spacing (scene units)")->check(CLI::PositiveNumber)->needs(grid);
+  sub->add_option("--spacing", opt->spacing, "Grid spacing (scene units)")->check(positiveNumber())->needs(grid);
   sub->add_option("--visibility", opt->visibility,
                   "rays, exact (the oracle) or bp (the same exact answers from the backprojections of the "
                   "complete discontinuity mesh, built once)")

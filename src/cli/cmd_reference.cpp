@@ -39,7 +39,7 @@ Command addReferenceCommand(CLI::App& app, const LoadOptions& load) {
                          ->check(CLI::Range(2L, 1L << 24))->capture_default_str();
   sub->add_option("--target-error", opt->targetError,
                   "Add batches of --batch-spp until the standard error of E (8-bit RMS) is at most this")
-      ->check(CLI::PositiveNumber)->excludes(spp);
+      ->check(positiveNumber())->excludes(spp);
   sub->add_option("--batches", opt->batches, "Independent batches (with --target-error: the minimum)")
       ->check(CLI::Range(2, 4096))->capture_default_str();
   sub->add_option("--batch-spp", opt->batchSpp, "Samples per pixel and batch with --target-error")

@@ -73,7 +73,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
       ->check(CLI::IsMember(visibilityNames()))->capture_default_str();
   sub->add_option("--quadrature", opt->quadrature, "Points per receiver element for links to sources (exact)")
       ->check(CLI::Range(1, 256))->capture_default_str();
-  sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on the power a link carries, max_c(B_q) F_pq A_p (W)")->check(CLI::PositiveNumber);
+  sub->add_option("--bf-eps", opt->solver.bfEps, "BF refinement threshold ε_BF on the power a link carries, max_c(B_q) F_pq A_p (W)")->check(positiveNumber());
   sub->add_option("--src-eps", opt->solver.srcEps,
                   "Refinement threshold of links that leave a light source, as a fraction of the emitted power "
                   "(default: the scene's src_eps, else its bf_eps / its emitted power, else 2e-4; 0: judged by --bf-eps like every link)")
@@ -83,7 +83,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                   "exact or bp visibility: the power misplaced by interpolating the exact irradiance over the "
                   "receiver; the paper's §4.4)")
       ->check(CLI::IsMember({"power", "irradiance"}))->capture_default_str();
-  sub->add_option("--min-area", opt->solver.minArea, "Minimum element area A_ε (scene units²)")->check(CLI::PositiveNumber);
+  sub->add_option("--min-area", opt->solver.minArea, "Minimum element area A_ε (scene units²)")->check(positiveNumber());
   sub->add_option("--rays", opt->solver.rays, "Shadow rays per link")->check(CLI::Range(1, 1024));
   sub->add_option("--max-iterations", opt->solver.maxIterations, "Refine/solve iterations at most")->check(CLI::Range(1, 1000));
   sub->add_option("--tolerance", opt->solver.tolerance, "Solve until max |ΔB| <= τ max (B - E), the reflected radiosity")->check(CLI::Range(1e-12, 0.5));

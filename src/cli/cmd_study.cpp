@@ -42,7 +42,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
       ->check(CLI::Range(1, 100))->capture_default_str();
   sub->add_option("--truth-target-error", opt->study.truthTargetError,
                   "Path-traced truth: add batches until the standard error of E is at most this")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(positiveNumber())->capture_default_str();
   sub->add_option("--truth-batch-spp", opt->study.truthBatchSpp, "Path-traced truth: samples per pixel and batch")
       ->check(CLI::Range(1, 4096))->capture_default_str();
   sub->add_option("--truth-max-spp", opt->study.truthMaxSpp, "Path-traced truth: samples per pixel at most")
