@@ -61,6 +61,8 @@ for c in "solve $work/wrap.obj|wrap.obj:8: error: " "solve $work/huge.obj|huge.o
          "solve $src/scenes/occluder/occluder.json --tolerance nan|nan" \
          "solve $src/scenes/occluder/occluder.json --min-area nan|nan" \
          "solve $src/scenes/occluder/occluder.json --bf-eps nan|nan" \
+         "solve $src/scenes/occluder/occluder.json --bf-eps inf|--bf-eps: 'inf' is not a finite number" \
+         "solve $src/scenes/occluder/occluder.json --min-area -1|--min-area: '-1' is not positive" \
          "solve $src/scenes/occluder/occluder.json --seed 99999999999999999999999|out of range"; do
   IFS='|' read -r args want <<<"$c"
   # shellcheck disable=SC2086
