@@ -51,8 +51,10 @@ Command addInfoCommand(CLI::App& app, const LoadOptions& load) {
     std::printf("light sources   %zu (total area %.6g)\n", scene.lights.size(), lightArea);
     for (int l : scene.lights) {
       const Material& m = scene.materialOf(l);
-      std::printf("  polygon %d (%s, line %d): area %.6g, Ke %.6g %.6g %.6g\n", l, m.name.c_str(),
-                  scene.polygons[l].sourceLine, scene.polygons[l].area, m.emission.r, m.emission.g, m.emission.b);
+      const int line = scene.polygons[l].sourceLine;  // 0: a glTF file, which has no lines
+      const std::string where = line > 0 ? ", line " + std::to_string(line) : "";
+      std::printf("  polygon %d (%s%s): area %.6g, Ke %.6g %.6g %.6g\n", l, m.name.c_str(), where.c_str(),
+                  scene.polygons[l].area, m.emission.r, m.emission.g, m.emission.b);
     }
     std::printf("materials       %zu\n", scene.materials.size());
     std::printf("cameras         %zu\n", scene.cameras.size());
