@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Debian's assimp-testmodels OBJ suite (/usr/share/assimp/models/OBJ and invalid/; installed by
 # scripts/install-deps.sh): every file loads with warnings or fails with one line naming file:line, as
-# tabled in docs/real-scenes.md; every file that loads solves (quickly: none has a light source, so the
+# tabled in docs/real-scenes.md (the table is checked against this list, and this list against the
+# package's files); every file that loads solves (quickly: none has a light source, so the
 # solver stops at once). Exit 77 (skipped) only when the package is absent.
 # Usage: assimp_obj_suite.sh PENUMBRA SOURCE_DIR
 set -u
 penumbra=$1
+src=$2
 models=/usr/share/assimp/models
 if [ ! -d "$models/OBJ" ]; then
   echo "SKIP: $models/OBJ not found (Debian package assimp-testmodels; scripts/install-deps.sh installs it)"
@@ -44,6 +46,44 @@ expected=(
   "invalid/malformed.obj|2|23|face refers to vertex 12, which does not exist (the file has 8 vertices)"
   "invalid/malformed2.obj|0|5|undefined_material:6@23,degenerate_face:1@23,no_light:1@0"
 )
+# The table of docs/real-scenes.md says the same, row for row, its summary counts them, and the package
+# holds no OBJ file the table misses.
+/usr/bin/python3 - "$src/docs/real-scenes.md" "$models" "${expected[@]}" <<'PY' || fail=1
+import glob, os, re, sys
+doc, models, expected = sys.argv[1], sys.argv[2], sys.argv[3:]
+rows = []
+for line in open(doc, encoding="utf-8"):
+    m = re.match(r"\| `([^`]+)` \| (loads|fails) \|\s*(\d*)\s*\| (.*) \|$", line.strip())
+    if not m:
+        continue
+    file, result, polygons, detail = m.groups()
+    if result == "loads":
+        kinds = []
+        for w in detail.split("; "):
+            k = re.fullmatch(r"(\w+): (\d+)(?:, line (\d+))?", w)
+            assert k, (file, w)
+            kinds.append("%s:%s@%s" % (k.group(1), k.group(2), k.group(3) or 0))
+        rows.append("%s|0|%s|%s" % (file, polygons, ",".join(kinds)))
+    else:
+        k = re.fullmatch(r"(?:line (\d+): |\(no line: [^)]*\) )`(.*)`", detail)
+        assert k, (file, detail)
+        rows.append("%s|2|%s|%s" % (file, k.group(1) or "", k.group(2)))
+bad = 0
+for a, b in zip(rows, expected):
+    if a != b:
+        print("FAIL docs/real-scenes.md: %s\n  the test expects %s" % (a, b)); bad = 1
+if len(rows) != len(expected):
+    print("FAIL docs/real-scenes.md has %d rows, the test %d" % (len(rows), len(expected))); bad = 1
+present = sorted(os.path.relpath(f, models) for f in glob.glob(models + "/OBJ/*.obj") + glob.glob(models + "/invalid/*.obj"))
+listed = sorted(e.split("|")[0] for e in expected)
+if present != listed:
+    print("FAIL the package's OBJ files and the table differ: %s" % sorted(set(present) ^ set(listed))); bad = 1
+loads = sum(1 for e in expected if e.split("|")[1] == "0")
+summary = "of %d files, **%d load**" % (len(expected), loads)
+if summary not in open(doc, encoding="utf-8").read():
+    print("FAIL docs/real-scenes.md's summary does not say '%s'" % summary); bad = 1
+sys.exit(bad)
+PY
 for e in "${expected[@]}"; do
   IFS='|' read -r file rc what detail <<<"$e"
   path="$models/$file"
@@ -70,7 +110,7 @@ PY
   out="$work/solve_$(basename "$file" .obj)"
   "$penumbra" solve "$path" --samples 1 --out "$out" >/dev/null 2>"$work/stderr" || { say "$file: solve failed: $(tail -1 "$work/stderr")"; continue; }
   grep -q "warning: no light source" "$work/stderr" || say "$file: solve did not say it has no light source"
-  for f in image.png solution.ply stats.json; do [ -s "$out/$f" ] || say "$file: solve wrote no $f"; done
+  for f in image.png solution.ply solution.glb stats.json; do [ -s "$out/$f" ] || say "$file: solve wrote no $f"; done
   /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); sys.exit(0 if s['links']==0 and s['time_s']['command']<30 else 1)" \
     "$out/stats.json" || say "$file: solve linked pairs or took 30 s or more"
 done
