@@ -8,9 +8,8 @@ namespace penumbra {
 
 /// The leaf mesh as one glTF 2.0 binary file: one node, one mesh, one triangle primitive (each leaf
 /// triangulated over its boundary with every T-vertex a triangle vertex: triangulateLeafRing, no cracks), with a KHR_materials_unlit material so viewers
-/// show the vertex colours as computed. Other polygons' vertices lying inside a leaf's edge are added to that
-/// leaf (as vertices of its polygon, values interpolated along the edge), so the mesh has no T-junction.
-/// Vertex attributes, writeSolutionPly's vertices first in its order, then the added ones:
+/// show the vertex colours as computed. The vertices and leaf boundaries are LeafMesh's (no T-junction), the
+/// PLY's vertices in its order. Vertex attributes:
 ///  - POSITION (float, scene units, glTF's +y up as in our scenes), NORMAL (the polygon's unit normal);
 ///  - COLOR_0 (float, linear, in [0, 1]): the displayed radiance B/π × 2^exposure, clamped — viewers
 ///    encode it to sRGB, so it shows like image.png;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # solve writes solution.glb beside solution.ply: read back by an independent GLB reader (Python standard
-# library), its first vertices are the PLY's (same order, same positions; the rest are other polygons'
-# vertices lying on a leaf's edge, added to that leaf), it has no T-junction (lib/glb_tjunctions.py: the
+# library), its vertices are the PLY's (same order, same positions; among them other polygons' vertices
+# lying on a leaf's edge, added to that leaf), it has no T-junction (lib/glb_tjunctions.py: the
 # cornell box's fans from a corner had 188, the reading room's 2 206), _COLOR_SRGB equals the PLY's
 # red green blue, COLOR_0 is linear in [0, 1] and its sRGB encoding matches those bytes, _RADIOSITY equals
 # the PLY's radiosity; every index names a vertex.
@@ -43,7 +43,7 @@ ply = open(sys.argv[2], "rb").read()
 end = ply.index(b"end_header\n") + len(b"end_header\n")
 header = ply[:end].decode()
 nv = int(header.split("element vertex ")[1].split()[0])
-assert nv <= len(pos), (nv, len(pos))
+assert nv == len(pos), (nv, len(pos))
 rec = struct.Struct("<6f3B")
 for i in range(nv):
     x, y, z, r, gg, b, R, G, B = rec.unpack_from(ply, end + i * rec.size)
@@ -63,10 +63,7 @@ assert bad == 0, "%d vertices whose COLOR_0 does not encode to _COLOR_SRGB" % ba
 assert len(idx) % 3 == 0 and all(0 <= i[0] < len(pos) for i in idx)
 lit = sum(1 for s in srgb if max(s[:3]) > 0)
 assert lit > nv // 2, "only %d of %d vertices lit" % (lit, nv)
-# An added vertex lies on an edge between two of the PLY's: its values lie between theirs (within float)
-for k in range(nv, len(pos)):
-    assert all(0 <= x for x in rad[k]), (k, rad[k])
-print("solution.glb: %d vertices (%d of them the PLY's), %d triangles, matches solution.ply" % (len(pos), nv, len(idx) // 3))
+print("solution.glb: %d vertices, %d triangles, matches solution.ply" % (nv, len(idx) // 3))
 PY
 [ $? -eq 0 ] || exit 1
 /usr/bin/python3 "$src/tests/cli/lib/glb_tjunctions.py" "$work/s/solution.glb" --max 0 || { echo "FAIL: T-junctions in solution.glb"; exit 1; }
