@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
-#include "geometry/polygon.h"
-#include "geometry/tolerances.h"
 #include "radiosity/output.h"
+#include "render/leaf_mesh.h"
+#include "render/leaf_triangles.h"
 #include "render/tonemap.h"
 
 namespace penumbra {
@@ -28,35 +28,23 @@ void pad(std::string& s, char with) {
 void writeSolutionGlb(const std::string& path, const Solver& solver, double exposure) {
   const Mesh& mesh = solver.mesh();
   const Scene& scene = mesh.scene();
-  const std::vector<Rgb> vertexValues = solver.vertexRadiosity();
   const double scale = std::exp2(exposure);
-  const LeafBoundaries& lb = mesh.leafBoundaries();
 
-  // Vertices the leaves use (numbered as in the PLY), their polygon's normal, and the fan triangles.
-  std::vector<int> remap(mesh.vertexCount(), -1), used, polygonOf;
+  const LeafMesh lm = buildLeafMesh(solver);
+  const std::vector<Vec3>& positions = lm.positions;
+  const std::vector<Rgb>& values = lm.values;
+  const std::vector<int>& polygonOf = lm.polygonOf;
   std::vector<Vec3> normals;
+  for (int p : polygonOf) normals.push_back(scene.polygons[p].normal);
+  // Every boundary point a triangle vertex: no T-junction between neighbouring leaves, hence no crack
   std::vector<uint32_t> indices;
-  for (int e : mesh.leaves()) {
-    const auto ring = lb.of(e);
-    if (ring.size() < 3) continue;
-    const Vec3 n = scene.polygons[mesh.element(e).polygon].normal;
-    for (int v : ring)
-      if (remap[v] < 0) {
-        remap[v] = static_cast<int>(used.size());
-        used.push_back(v);
-        normals.push_back(n);
-        polygonOf.push_back(mesh.element(e).polygon);
-      }
-    for (size_t k = 1; k + 1 < ring.size(); ++k) {
-      const std::vector<Vec3> tri{mesh.vertex(ring[0]), mesh.vertex(ring[k]), mesh.vertex(ring[k + 1])};
-      // T-vertices on a fan's edge: nothing to cover (the loader's zero-area test, so that reading the
-      // file back drops nothing)
-      const double d = polygonDiameter(tri);
-      if (!(polygonArea(tri) > 4 * tol::kDegenerateArea * d * d)) continue;
-      for (int v : {ring[0], ring[k], ring[k + 1]}) indices.push_back(static_cast<uint32_t>(remap[v]));
-    }
+  for (const std::vector<int>& ring : lm.rings) {
+    std::vector<Vec3> points;
+    for (int v : ring) points.push_back(positions[v]);
+    for (const auto& t : triangulateLeafRing(points))
+      for (int k : t) indices.push_back(static_cast<uint32_t>(ring[k]));
   }
-  const size_t n = used.size();
+  const size_t n = positions.size();
 
   // Binary chunk: one buffer view per attribute, each 4-byte aligned.
   std::string bin;
@@ -67,8 +55,7 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
   };
   float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   size_t begin = bin.size();
-  for (int v : used) {
-    const Vec3& p = mesh.vertex(v);
+  for (const Vec3& p : positions) {
     const float c[3] = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
     for (int k = 0; k < 3; ++k) {
       put<float>(bin, c[k]);
@@ -83,20 +70,19 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
     for (double x : {nv.x, nv.y, nv.z}) put<float>(bin, static_cast<float>(x));
   accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}});
   begin = bin.size();
-  for (int v : used)
-    for (int k = 0; k < 3; ++k)
-      put<float>(bin, static_cast<float>(std::clamp(vertexValues[v][k] / M_PI * scale, 0.0, 1.0)));
+  for (const Rgb& b : values)
+    for (int k = 0; k < 3; ++k) put<float>(bin, static_cast<float>(std::clamp(b[k] / M_PI * scale, 0.0, 1.0)));
   accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}});
   begin = bin.size();
-  for (int v : used) {
-    for (int k = 0; k < 3; ++k) put<uint8_t>(bin, toneMapValue(vertexValues[v][k] / M_PI, scale));
+  for (const Rgb& b : values) {
+    for (int k = 0; k < 3; ++k) put<uint8_t>(bin, toneMapValue(b[k] / M_PI, scale));
     put<uint8_t>(bin, 255);
   }
   accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5121}, {"normalized", true},
                        {"count", n}, {"type", "VEC4"}});
   begin = bin.size();
-  for (int v : used)
-    for (int k = 0; k < 3; ++k) put<float>(bin, static_cast<float>(vertexValues[v][k]));
+  for (const Rgb& b : values)
+    for (int k = 0; k < 3; ++k) put<float>(bin, static_cast<float>(b[k]));
   accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}});
   // Irradiance H = (B − Ke) / ρ per channel (B = Ke + ρ H), 0 where a channel reflects nothing
   begin = bin.size();
@@ -104,10 +90,15 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
     const Material& m = scene.materialOf(polygonOf[i]);
     for (int k = 0; k < 3; ++k) {
       const double rho = m.reflectance[k];
-      put<float>(bin, static_cast<float>(rho > 0 ? std::max(0.0, vertexValues[used[i]][k] - m.emission[k]) / rho : 0.0));
+      put<float>(bin, static_cast<float>(rho > 0 ? std::max(0.0, values[i][k] - m.emission[k]) / rho : 0.0));
     }
   }
   accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}});
+  // One-sided: 1 where the vertex's polygon has no twin (its back is black and opaque, as in image.png),
+  // 0 on two-sided faces, whose back is the twin's front (viewers draw nothing there)
+  begin = bin.size();
+  for (size_t i = 0; i < n; ++i) put<float>(bin, scene.polygons[polygonOf[i]].twin < 0 ? 1.0f : 0.0f);
+  accessors.push_back({{"bufferView", view(begin, 34962)}, {"componentType", 5126}, {"count", n}, {"type", "SCALAR"}});
   begin = bin.size();
   for (uint32_t i : indices) put<uint32_t>(bin, i);
   accessors.push_back({{"bufferView", view(begin, 34963)}, {"componentType", 5125}, {"count", indices.size()},
@@ -128,8 +119,8 @@ void writeSolutionGlb(const std::string& path, const Solver& solver, double expo
       {"meshes",
        {{{"name", "leaves"},
          {"primitives",
-          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"COLOR_0", 2}, {"_COLOR_SRGB", 3}, {"_RADIOSITY", 4}, {"_IRRADIANCE", 5}}},
-            {"indices", 6},
+          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"COLOR_0", 2}, {"_COLOR_SRGB", 3}, {"_RADIOSITY", 4}, {"_IRRADIANCE", 5}, {"_ONE_SIDED", 6}}},
+            {"indices", 7},
             {"material", 0},
             {"mode", 4}}}}}}},
       {"buffers", {{{"byteLength", bin.size()}}}},
