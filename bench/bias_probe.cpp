@@ -176,8 +176,10 @@ int main(int argc, char** argv) {
                     bq.sum() / 3, l.formFactor * bq.sum() / 3);
       }
   }
-  std::printf("%-28s %6s %9s %8s %8s | %7s %8s | %9s %8s %8s %8s\n", "region", "pixels", "truth", "display", "fg",
-              "dir/tr", "dDir/dir", "E_ind tr", "fg/tr", "links/tr", "lpoint/tr");
+  // "exDir": the display with its direct part replaced by the exact direct light at the pixel (the study's
+  // radiosity reference: exact direct + the solution's interreflected light)
+  std::printf("%-28s %6s %9s %8s %8s %8s | %7s %8s | %9s %8s %8s %8s\n", "region", "pixels", "truth", "display",
+              "exDir", "fg", "dir/tr", "dDir/dir", "E_ind tr", "fg/tr", "links/tr", "lpoint/tr");
   for (const std::string& region : regions) {
     const std::vector<size_t>& idx = pixels[region];
     if (idx.empty()) continue;
@@ -246,8 +248,9 @@ int main(int argc, char** argv) {
         }
     });
     auto print = [&](const std::string& name, const Acc& s) {
-      std::printf("%-28s %6ld %9.5f %8.4f %8.4f | %7.4f %8.4f | %9.5f %8.4f %8.4f %8.4f\n", name.c_str(), s.n,
-                  s.truth / s.n, s.display / s.truth, s.fg / s.truth, s.direct / s.truth,
+      std::printf("%-28s %6ld %9.5f %8.4f %8.4f %8.4f | %7.4f %8.4f | %9.5f %8.4f %8.4f %8.4f\n", name.c_str(), s.n,
+                  s.truth / s.n, s.display / s.truth, (s.display - s.displayDirect + s.direct) / s.truth,
+                  s.fg / s.truth, s.direct / s.truth,
                   s.direct > 0 ? s.displayDirect / s.direct : 0, s.eTruth / s.n, s.eFg / s.eTruth, s.eLinks / s.eTruth,
                   s.eLinksPoint / s.eTruth);
     };

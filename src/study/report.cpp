@@ -130,7 +130,11 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   md << "\nReference: quadtree with ε_BF " << fmt(ref.bfEps, 3) << ", A_ε " << fmt(ref.minArea, 3) << ": "
      << ref.leavesExact << " leaves with exact visibility of the sources (" << fixed(ref.secondsExact, 1) << " s), "
      << ref.leavesRays << " with ray casting (" << fixed(ref.secondsRays, 1) << " s). The L2 error between these two "
-     << "radiosity references: " << fixed(ref.uncertainty, 2) << ".\n\nTruth: " << truth.spp << " spp in "
+     << "radiosity references' displays: " << fixed(ref.uncertainty, 2) << ". The reference row is the exact direct "
+     << "light at every pixel sample plus the fine solution's interreflected light; the fine solution's own display "
+     << "(direct light at the vertices, interpolated): E " << fixed(ref.displayTruth.e, 2) << ", E_true "
+     << fixed(ref.displayTruth.eTrue, 2) << ", E_direct " << fixed(ref.displayTruth.eDirect, 2) << ", mean ratio "
+     << fixed(ref.displayTruth.meanRatio, 4) << ".\n\nTruth: " << truth.spp << " spp in "
      << truth.batches << " batches (" << fixed(truth.seconds, 1) << " s when computed" << (truth.fromCache ? ", cached" : "")
      << "), σ_E " << fixed(truth.sigmaE, 3) << " (from split halves " << fixed(truth.sigmaESplit, 3)
      << "), σ of the relative L2 error " << fmt(truth.sigmaRelative, 3) << ".\n";
@@ -165,7 +169,8 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   j["reference"] = {{"key", ref.key},           {"from_cache", ref.fromCache},   {"bf_eps", ref.bfEps},
                     {"min_area", ref.minArea},  {"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
                     {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
-                    {"uncertainty", ref.uncertainty}, {"against_truth", truthJson(ref.truth)}};
+                    {"uncertainty", ref.uncertainty}, {"against_truth", truthJson(ref.truth)},
+                    {"display_against_truth", truthJson(ref.displayTruth)}};
   j["truth"] = {{"key", truth.key}, {"from_cache", truth.fromCache}, {"spp", truth.spp}, {"batches", truth.batches},
                 {"seconds", truth.seconds}, {"sigma_E", truth.sigmaE}, {"sigma_E_split", truth.sigmaESplit},
                 {"sigma_relative_l2", truth.sigmaRelative}};

@@ -390,6 +390,14 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   const TruthResult& truth = result.truth;
   say("truth: " + std::to_string(truth.spp) + " spp, σ_E " + std::to_string(truth.sigmaE) + " (split " +
       std::to_string(truth.sigmaESplit) + ")");
+  // The radiosity reference row: the exact direct light at every pixel sample plus the fine solution's
+  // interreflected light; its own display (vertex-interpolated direct light) is kept beside it.
+  ref.display = ref.exact;
+  ref.displayTruth = measureAgainstTruth(ref.display, ref.exactIndirect, truth, scene.exposure);
+  PENUMBRA_CHECK(truth.direct.pixels.size() == ref.exactIndirect.pixels.size(), "reference and direct images differ in size");
+  for (size_t i = 0; i < ref.exact.pixels.size(); ++i) ref.exact.pixels[i] = truth.direct.pixels[i] + ref.exactIndirect.pixels[i];
+  say("radiosity reference's own display against the truth: E_true " + std::to_string(ref.displayTruth.eTrue) +
+      ", E_direct " + std::to_string(ref.displayTruth.eDirect) + ", mean ratio " + std::to_string(ref.displayTruth.meanRatio));
   ref.truth = measureAgainstTruth(ref.exact, ref.exactIndirect, truth, scene.exposure);
   say("radiosity reference against the truth: E " + std::to_string(ref.truth.e) + ", E_true " +
       std::to_string(ref.truth.eTrue) + " ± " + std::to_string(ref.truth.eTrueSigma) + ", mean ratio " +

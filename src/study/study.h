@@ -80,10 +80,16 @@ struct ReferenceResult {
   long leavesExact = 0, leavesRays = 0;
   double secondsExact = 0, secondsRays = 0;
   double uncertainty = 0;        ///< L2 image error between the ray-cast and the exact reference
-  Image exact;                   ///< the radiosity reference image (exact visibility)
-  Image exactIndirect;           ///< its indirect part
+  /// The radiosity reference image: the exact direct light at every pixel sample (TruthResult::direct)
+  /// plus the fine solution's interreflected light (exactIndirect). docs/decisions.md: a reference
+  /// answers what radiosity converges to, and the direct light's mesh resolution is what the
+  /// configurations measure (E_direct), not what the reference should carry.
+  Image exact;
+  Image exactIndirect;           ///< its indirect part (the fine solution's, vertex-interpolated)
+  Image display;                 ///< the fine solution's own display (vertex-interpolated direct light too)
   Image rays;
-  TruthError truth;              ///< the exact radiosity reference against the truth
+  TruthError truth;              ///< the radiosity reference (exact direct + indirect) against the truth
+  TruthError displayTruth;       ///< the fine solution's own display against the truth
 };
 
 /// Mean radiance of one region (an object's side seen at pixel centres) against the truth.

@@ -43,7 +43,16 @@ bad = [r["config"] for r in rows if not (float(r["E_true"]) >= 0 and float(r["E_
        and float(r["E_direct"]) >= 0 and float(r["E_indirect"]) >= 0 and 0.8 < float(r["mean_ratio"]) < 1.2)]
 if bad:
     print("FAIL: truth figures of", bad)
+# The radiosity reference is the exact direct image plus the solution's indirect part, so its direct
+# part is the exact direct image itself: (direct + indirect) − indirect in doubles can move a value
+# sitting on an 8-bit rounding boundary by one level, nothing more (a few such pixels give E ~0.01; a
+# vertex-interpolated direct part gives E_direct of whole levels)
+ref = [r for r in rows if r["config"] == "radiosity reference"]
+if not ref or float(ref[0]["E_direct"]) > 0.05:
+    print("FAIL: the radiosity reference's direct part is not the exact direct image:", ref and ref[0]["E_direct"])
+    bad = True
 sys.exit(1 if bad else 0)
 PY
+grep -q '"display_against_truth"' "$work/s/study.json" || { echo "FAIL: study.json lacks the reference's own display figures"; fail=1; }
 [ $fail -eq 0 ] && echo "study: $n configurations ($(echo $configs)), all outputs present, cache reused, a damaged cache recomputed"
 exit $fail
