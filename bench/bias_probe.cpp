@@ -7,6 +7,8 @@
 // and, at the pixel centres of each region (object:side as the study names them), compares with the
 // truth (TRUTH_DIR/truth.exr, a study cache entry):
 //   display  the solution's image (vertex-interpolated radiosity),
+//   exDir    the display with its direct part replaced by the exact direct light at the pixel (the study's
+//            radiosity reference row: exact direct + the solution's interreflected light),
 //   fg       a final gather: the exact direct light plus ρ/π ∫ L_solution cos dω by cosine-weighted rays
 //            into the solution's displayed radiance (the receiver's own links are not used),
 //   links    the indirect irradiance the receiver's leaf gathers over its links (and its ancestors'),
