@@ -69,6 +69,22 @@ Backprojection::LinePlane Backprojection::linePlane(const Scene& scene, const Fe
 Backprojection::Backprojection(const Scene& scene, int light, const VisibleSource& structure,
                                const std::optional<BackprojectionReceiver>& receiver)
     : m_structure(structure) {
+  // Every feature must name a polygon of the scene, and a vertex or edge of it where it names one
+  const auto known = [&](const Feature& f) {
+    if (f.type == FType::kHorizon) return true;
+    if (f.polygon < 0 || f.polygon >= static_cast<int>(scene.polygons.size())) return false;
+    if (f.type == FType::kOccluderTrace) return true;
+    return f.index >= 0 && f.index < static_cast<int>(scene.polygons[f.polygon].vertices.size());
+  };
+  for (const VisiblePolygon& poly : structure.polygons) {
+    auto check = [&](const VisibleLoop& loop) {
+      for (const VertexLabel& label : loop.labels)
+        m_valid = m_valid && known(label.a) && (label.kind == Kind::kSourceVertex || label.kind == Kind::kOccluderVertex || known(label.b));
+    };
+    check(poly.outer);
+    for (const VisibleLoop& hole : poly.holes) check(hole);
+  }
+  if (!m_valid) return;
   const Polygon& L = scene.polygons[light];
   m_lightNormal = L.normal;
   m_lightOffset = dot(L.normal, L.vertices[0]);

@@ -46,6 +46,9 @@ class Backprojection {
 
   const VisibleSource& structure() const { return m_structure; }
   bool empty() const { return m_loops.empty(); }
+  /// False when a label of the structure names no feature of the scene (the oracle could not name a
+  /// vertex of the visible region: `T(-1)`); nothing is compiled then, and the caller must ask the oracle
+  bool valid() const { return m_valid; }
 
  private:
   /// A line feature as a plane whose cut with the light's plane is the line, at the query point x.
@@ -69,6 +72,7 @@ class Backprojection {
   Vec3 m_lightNormal;
   double m_lightOffset = 0;
   std::vector<std::vector<Instruction>> m_loops;
+  bool m_valid = true;
 };
 
 }  // namespace penumbra

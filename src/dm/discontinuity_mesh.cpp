@@ -286,7 +286,8 @@ const DmFace* DiscontinuityMesh::locate(const Vec3& x, int receiver, int light) 
 
 SourceSample DiscontinuityMesh::evaluate(const Vec3& x, const Vec3& n, int receiver, int light, uint64_t seed) const {
   const DmFace* face = locate(x, receiver, light);
-  if (!face) {
+  // No face, or one whose structure the oracle could not label (no backprojection): the oracle answers
+  if (!face || !face->backprojection.valid()) {
     m_fallbacks.fetch_add(1, std::memory_order_relaxed);
     return m_oracle.evaluate(x, n, receiver, light, seed);
   }

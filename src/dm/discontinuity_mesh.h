@@ -99,7 +99,8 @@ class DiscontinuityMesh : public SourceVisibility {
 
   /// The backprojection of the face of `receiver` containing x, evaluated at x: exact form factor,
   /// unoccluded form factor, visible fraction. Points off the mesh (receiver −1 or not meshed for this
-  /// light, light not in Scene::lights, x in no face) go to the oracle and are counted (fallbacks()).
+  /// light, light not in Scene::lights, x in no face, a face whose structure the oracle could not label)
+  /// go to the oracle and are counted (fallbacks()).
   /// So do points within the weld tolerance of the receiver's boundary (boundaryQueries()), where the
   /// receiver meets the polygons around it: contacts are closed only to rounding (the desk_chair
   /// backrest's ends lie on the chair posts' faces, and the OBJ parser's doubles put its corners 7.5e-17

@@ -10,6 +10,7 @@
 
 #include "core/rng.h"
 #include "support/built_dm.h"
+#include "dm/backprojection.h"
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
 #include "geometry/polygon.h"
@@ -107,6 +108,29 @@ TEST(DmProperties, OffMeshQueriesFallBackToTheOracle) {
   const SourceSample s = b.dm->evaluate({0, 0, 0.5}, {0, 0, 1}, -1, light, 0);
   EXPECT_EQ(b.dm->fallbacks(), 1u);
   EXPECT_EQ(s.formFactor, b.oracle->evaluate({0, 0, 0.5}, {0, 0, 1}, -1, light, 0).formFactor);
+}
+
+// The oracle names a vertex of the visible region it cannot label `T(-1)` (a kTrace label of polygon
+// −1); a backprojection compiled from such a structure segfaulted in linePlane (issue 11's crash,
+// reached again by stress seed 275 with an experimental trace extension). It must compile to nothing,
+// say so, and answer 0 without touching the scene.
+TEST(DmProperties, UnlabelledStructureGivesNoBackprojection) {
+  const auto built = shipped("occluder");
+  Built& b = *built;
+  const int light = b.scene.lights[0];
+  VisibleSource vs = b.oracle->visibleSource({0.3, 0.2, 0}, {0, 0, 1}, 0, light, VisibleSourceDetail::kLabels);
+  ASSERT_FALSE(vs.polygons.empty());
+  const Backprojection good(b.scene, light, vs);
+  EXPECT_TRUE(good.valid());
+  EXPECT_GT(good.formFactor({0.3, 0.2, 0}, {0, 0, 1}), 0.0);
+  VertexLabel unknown;
+  unknown.kind = VertexLabel::Kind::kTrace;
+  unknown.a = unknown.b = {Feature::Type::kOccluderTrace, -1, -1};
+  vs.polygons[0].outer.labels[0] = unknown;
+  const Backprojection bad(b.scene, light, vs);
+  EXPECT_FALSE(bad.valid());
+  EXPECT_TRUE(bad.empty());
+  EXPECT_EQ(bad.formFactor({0.3, 0.2, 0}, {0, 0, 1}), 0.0);
 }
 
 /// A quad light at z = 2 facing down, a floor, and `count` random occluders: axis-aligned boxes resting
