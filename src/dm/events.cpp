@@ -364,9 +364,6 @@ void LightContext::blockersInPlane(const Plane& pi, std::vector<Blocker>& out) c
   }
 }
 
-/// Traces one pencil of critical lines (centre c, in the plane of c and the generator segment g) on
-/// every receiver. `sigma`: the chord of the light in the pencil's plane (unused when c is on the
-/// light). Returns the number of trace pieces.
 /// The pencils whose critical lines through a third edge's crossing tag EEE triples: VE, EV, non-source
 /// EV, and the pencils centred where an edge in the light's plane crosses a light edge (generator
 /// (edge, −1, −6)).
@@ -375,6 +372,9 @@ static bool tagsEee(const DmGenerator& gen) {
          (gen.type == DmEventType::kDegenerate && gen.c == -6);
 }
 
+/// Traces one pencil of critical lines (centre c, in the plane of c and the generator segment g) on
+/// every receiver. `sigma`: the chord of the light in the pencil's plane (unused when c is on the
+/// light). Returns the number of trace pieces.
 int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3& g0, const Vec3& g1,
                               const Vec3* sigma, DmGenerator gen, EventSet& out,
                               std::vector<Blocker>& blockers) const {
@@ -537,7 +537,9 @@ void LightContext::tagUnobstructedCrossings(const Pencil& pencil, const Plane& p
 
 /// The EEE triples of the critical lines of pencil `gen` (centre c) through occluder edge e2's crossing
 /// q: VE (s, e): the light edges at s with e and e2; EV (σ, v): σ, e2 and each edge at v; non-source EV
-/// (e, v): e, e2 and each edge at v. Each is tagged with the seed line (c, q − c).
+/// (e, v): e, e2 and each edge at v; a centre on the light also gives the light edges and the edges in
+/// the light's plane through it, with the pencil's edge and e2 (the only triples of a crossing centre
+/// (e, −1, −6)). Each is tagged with the seed line (c, q − c), once.
 void LightContext::tagCrossing(DmGenerator gen, int e2, const Vec3& c, const Vec3& q) const {
   auto tag = [&](int x, int y, int z) {
     if (x == y || y == z || x == z) return;
