@@ -9,6 +9,8 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/log.h"
+#include "core/memory.h"
 
 namespace {
 
@@ -55,6 +57,21 @@ int main(int argc, char** argv) {
   int threads = 0;
   app.add_option("--threads", threads, "Worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));
+  // Global options may follow the subcommand too (`penumbra solve SCENE --memory-limit 4G`)
+  app.fallthrough();
+  std::string memoryLimit;
+  app.add_option("--memory-limit", memoryLimit,
+                 "Stop refining (with a warning, outputs still written) when the resident memory passes SIZE: "
+                 "bytes, or with a suffix K, M, G, T (KiB, MiB, GiB, TiB), e.g. 4G, 500M")
+      ->type_name("SIZE")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            return penumbra::parseByteSize(s) ? std::string()
+                                              : "'" + s + "' is not a size (bytes, or a number with K, M, G or T: 4G, 500M)";
+          },
+          "SIZE"));
+  bool quiet = false;
+  app.add_flag("--quiet,-q", quiet, "No progress bars or lines and no per-iteration lines (warnings and errors still)");
   penumbra::LoadOptions load;
   app.add_flag("--strict", load.strict,
                "Refuse imperfect input that is otherwise repaired with a warning (repeated vertices, zero-area, "
@@ -82,6 +99,8 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   }
+  if (!memoryLimit.empty()) penumbra::setMemoryLimitBytes(*penumbra::parseByteSize(memoryLimit));
+  if (quiet) penumbra::setProgressMode(penumbra::ProgressMode::kNone);
   std::unique_ptr<tbb::global_control> threadLimit;
   if (threads > 0)
     threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);

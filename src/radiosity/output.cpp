@@ -40,6 +40,14 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                  {"solve", st.solveSeconds},
                  {"direct_at_vertices", st.directSeconds}};
   j["peak_memory_mb"] = peakMemoryMiB();  // the whole process so far (getrusage ru_maxrss)
+  // --memory-limit: whether refinement stopped at it, the limit (MiB; null without one)
+  j["memory_limited"] = st.memoryLimited;
+  j["memory_limit_mb"] = st.memoryLimitBytes > 0 ? nlohmann::json(static_cast<double>(st.memoryLimitBytes) / (1024.0 * 1024.0))
+                                                 : nlohmann::json(nullptr);
+  if (st.memoryLimited) {
+    j["memory_limited_iteration"] = st.memoryLimitedIteration;
+    j["resident_at_limit_mb"] = st.residentAtLimitMiB;
+  }
   j["emitted_power"] = rgbJson(solver.emittedPower());
   j["total_power"] = rgbJson(solver.totalPower());
   const SolutionInvariants& inv = solver.invariants();

@@ -415,7 +415,8 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
     }
     // The most power the pair can carry: Φ_b Ω/π (ClusterTree::transferBound).
     const double power = (m_nodeReflected[b] + m_nodeEmitted[b]).maxComponent() * m_tree->transferBound(a, b);
-    if (power < m_options.bfEps) {
+    // At the memory limit the pair stays one cluster link (it carries its transfer, only less finely).
+    if (power < m_options.bfEps || m_budget.exceeded()) {
       kept.emplace_back(a, b);
       continue;
     }
@@ -477,9 +478,14 @@ void Solver::initialLinks() {
   }
   std::vector<Link> links(pairs.size());
   std::vector<long> rays(pairs.size(), 0), evaluations(pairs.size(), 0);
-  tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
-    links[k] = estimate(pairs[k].first, pairs[k].second, &rays[k], &evaluations[k]);
-  });
+  {
+    Progress progress("linking: pairs of polygons", static_cast<long>(pairs.size()), m_options.progress);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pairs.size()), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k != r.end(); ++k)
+        links[k] = estimate(pairs[k].first, pairs[k].second, &rays[k], &evaluations[k]);
+      if (m_options.progress) progress.advance(static_cast<long>(r.size()));
+    });
+  }
   m_links.clear();
   for (const Link& l : links)
     if (l.unoccluded > 0) m_links.push_back(l);
@@ -511,8 +517,10 @@ long Solver::refine() {
     for (int c = first; c < first + count; ++c) out.emplace_back(splitReceiver ? c : l.receiver, splitReceiver ? l.source : c);
   };
 
+  // At the memory limit (checked now and every 1024 splits) links stay as they are: no new elements.
+  m_budget.check();
   for (const Link& l : m_links) {
-    if (wantsRefinement(l)) split(l, work);
+    if (wantsRefinement(l) && !m_budget.exceeded()) split(l, work);
     else kept.push_back(l);
   }
   // Cluster links whose bound now reaches ε_BF (the receivers' reflected light has grown) are opened;
@@ -525,7 +533,7 @@ long Solver::refine() {
     for (const ClusterLink& l : m_clusterLinks) {
       const double power =
           (m_nodeReflected[l.source] + m_nodeEmitted[l.source]).maxComponent() * m_tree->transferBound(l.receiver, l.source);
-      if (power < m_options.bfEps) stay.push_back(l);
+      if (power < m_options.bfEps || m_budget.hasExceeded()) stay.push_back(l);
       else reopen.emplace_back(l.receiver, l.source);
     }
     m_clusterLinks.swap(stay);
@@ -537,18 +545,27 @@ long Solver::refine() {
   }
   // Breadth-first: estimate a whole generation in parallel, then decide serially in a fixed order, so the
   // result does not depend on the number of threads.
-  while (!work.empty()) {
+  // At the memory limit the generation under way is still estimated (its parents' links are gone, so
+  // its links carry their transfer) and kept whole: no link of it is split.
+  for (int generation = 1; !work.empty(); ++generation) {
+    m_budget.check();
     std::vector<Link> estimates(work.size());
     std::vector<long> rays(work.size(), 0), evaluations(work.size(), 0);
-    tbb::parallel_for(size_t(0), work.size(), [&](size_t k) {
-      estimates[k] = estimate(work[k].first, work[k].second, &rays[k], &evaluations[k]);
-    });
+    {
+      Progress progress(m_progressLabel + "refine, generation " + std::to_string(generation),
+                        static_cast<long>(work.size()));
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, work.size()), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t k = r.begin(); k != r.end(); ++k)
+          estimates[k] = estimate(work[k].first, work[k].second, &rays[k], &evaluations[k]);
+        if (m_options.progress) progress.advance(static_cast<long>(r.size()));
+      });
+    }
     m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
     m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
     std::vector<std::pair<int, int>> next;
     for (const Link& l : estimates) {
       if (l.unoccluded <= 0) continue;  // the two elements do not see each other at all
-      if (wantsRefinement(l)) {
+      if (wantsRefinement(l) && !m_budget.exceeded()) {
         split(l, next);
       } else {
         kept.push_back(l);
@@ -716,7 +733,9 @@ IterationRecord Solver::solve() {
   const bool pushDirect = !(separateDirect && m_options.vertexMeanLeaves);
   m_gatheredDirect.assign(count, Rgb());
   std::vector<Rgb> previous;
+  Progress progress(m_progressLabel + "gather and push/pull, sweeps", 0);
   for (int sweep = 0; sweep < m_options.maxSweeps; ++sweep) {
+    if (m_options.progress) progress.update(sweep);
     // Gather: H_p = Σ_links F_pq B_q with the radiosities of the previous sweep (Jacobi).
     tbb::parallel_for(0, count, [&](int e) {
       Rgb h, hd;
@@ -830,6 +849,8 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   double callbackSeconds = 0;  // time spent in onIteration, excluded from the solver's figures
   m_stats = {};
   m_frontiers.clear();
+  m_stats.memoryLimitBytes = m_options.memoryLimitBytes > 0 ? m_options.memoryLimitBytes : memoryLimitBytes();
+  m_budget = MemoryBudget(m_stats.memoryLimitBytes);
   // Before the first refinement only the emitters have radiosity.
   m_radiosity.assign(m_mesh.elementCount(), Rgb());
   m_gathered.assign(m_mesh.elementCount(), Rgb());
@@ -849,6 +870,7 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
 
   for (int it = 1; it <= m_options.maxIterations; ++it) {
     const long raysBefore = m_stats.rays;
+    m_progressLabel = "iteration " + std::to_string(it) + ": ";
     phase.reset();
     long created = refine() + (it == 1 ? initial : 0);
     const double refineSeconds = phase.seconds();
@@ -875,6 +897,20 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
       Timer callback;
       onIteration(rec);
       callbackSeconds += callback.seconds();
+    }
+    // Over the memory limit: this iteration's solve has run on the links made; refine no further.
+    if (m_budget.hasExceeded()) {
+      m_stats.memoryLimited = true;
+      m_stats.memoryLimitedIteration = it;
+      m_stats.residentAtLimitMiB = static_cast<double>(m_budget.residentAtStop()) / (1024.0 * 1024.0);
+      char text[400];
+      std::snprintf(text, sizeof text,
+                    "memory limit %.0f MiB reached (resident %.0f MiB) in iteration %d: refinement stopped, the "
+                    "solution is that of the %ld links and %ld leaves made so far (coarser than --bf-eps asks)",
+                    static_cast<double>(m_budget.limit()) / (1024.0 * 1024.0), m_stats.residentAtLimitMiB, it,
+                    rec.links, rec.leaves);
+      logWarning(text);
+      break;
     }
     if (created == 0) {
       m_stats.converged = true;

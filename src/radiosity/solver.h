@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/memory.h"
 #include "core/rgb.h"
 #include "hierarchy/mesh.h"
 #include "radiosity/clusters.h"
@@ -91,7 +92,14 @@ struct SolverOptions {
   /// all sides alike); false: isotropic, every polygon the cluster's mean irradiance.
   bool clusterOrientation = false;
   uint64_t seed = 1;
-  bool progress = true;  ///< progress line on stderr for long runs
+  bool progress = true;  ///< progress on stderr (per-iteration lines, bars of long phases; core/log.h)
+  /// Stop refining when the process's resident memory passes this many bytes (core/memory.h
+  /// MemoryBudget, read every 1024 element splits and at every generation and iteration): no new
+  /// elements or links; the links already estimated are kept, the iteration's solve (gather and
+  /// push/pull) runs to the end and the run stops with SolverStats::memoryLimited. The limit is soft:
+  /// what one refinement generation has already produced is finished. 0: the process-wide
+  /// memoryLimitBytes() (`--memory-limit`), itself 0 when there is none.
+  uint64_t memoryLimitBytes = 0;
 
   /// Points per receiver element in the quadrature of links to a light source (SourceVisibilityLinks).
   int sourceQuadrature = 4;
@@ -153,6 +161,10 @@ struct SolverStats {
   long rays = 0;
   long sourceEvaluations = 0;  ///< SourceVisibility::evaluate calls (link quadrature + vertices)
   double directSeconds = 0;    ///< time spent evaluating the direct irradiance at vertices
+  uint64_t memoryLimitBytes = 0;  ///< the limit the run obeyed (0: none; SolverOptions::memoryLimitBytes)
+  bool memoryLimited = false;     ///< refinement stopped at the memory limit
+  int memoryLimitedIteration = 0; ///< the iteration whose refinement stopped (memoryLimited)
+  double residentAtLimitMiB = 0;  ///< the resident size that passed the limit (MiB)
 };
 
 /// The physical invariants of a solution (Solver::invariants), checked after every run and reported in
@@ -284,6 +296,8 @@ class Solver {
   std::vector<Rgb> m_clusterH, m_clusterHd;   ///< per polygon: irradiance over cluster links (reflected, emitted)
   SolverStats m_stats;
   SolutionInvariants m_invariants;
+  MemoryBudget m_budget{0};
+  std::string m_progressLabel;  ///< "iteration k: ", the prefix of the progress bars of the phases  ///< the run's memory limit (SolverOptions::memoryLimitBytes)
 };
 
 }  // namespace penumbra
