@@ -608,6 +608,7 @@ void Solver::updateVertexDirect() {
         pending.emplace_back(el.corners[k], el.polygon);
       }
   }
+  Progress progress(m_progressLabel + "exact direct light at vertices", static_cast<long>(pending.size()));
   tbb::parallel_for(size_t(0), pending.size(), [&](size_t i) {
     const auto [v, poly] = pending[i];
     Rgb e;
@@ -617,7 +618,9 @@ void Solver::updateVertexDirect() {
                                                     mixSeed(m_options.seed, static_cast<uint64_t>(v), 0x7665727465ULL))
                .formFactor;
     m_vertexDirect[v] = e;
+    if (m_options.progress) progress.advance();
   });
+  progress.finish();
   m_stats.sourceEvaluations += static_cast<long>(pending.size() * scene.lights.size());
   // Leaves take the mean of their corners (the paper: "these values are then averaged").
   if (!m_options.vertexMeanLeaves) {
@@ -903,12 +906,18 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
       m_stats.memoryLimited = true;
       m_stats.memoryLimitedIteration = it;
       m_stats.residentAtLimitMiB = static_cast<double>(m_budget.residentAtStop()) / (1024.0 * 1024.0);
+      auto size = [](uint64_t bytes) {
+        char t[64];
+        if (bytes >= (uint64_t(1) << 30)) std::snprintf(t, sizeof t, "%.2f GiB", static_cast<double>(bytes) / (1 << 30));
+        else if (bytes >= (uint64_t(1) << 20)) std::snprintf(t, sizeof t, "%.0f MiB", static_cast<double>(bytes) / (1 << 20));
+        else std::snprintf(t, sizeof t, "%llu bytes", static_cast<unsigned long long>(bytes));
+        return std::string(t);
+      };
       char text[400];
       std::snprintf(text, sizeof text,
-                    "memory limit %.0f MiB reached (resident %.0f MiB) in iteration %d: refinement stopped, the "
-                    "solution is that of the %ld links and %ld leaves made so far (coarser than --bf-eps asks)",
-                    static_cast<double>(m_budget.limit()) / (1024.0 * 1024.0), m_stats.residentAtLimitMiB, it,
-                    rec.links, rec.leaves);
+                    "memory limit %s reached (resident %s) in iteration %d: refinement stopped, the solution is "
+                    "that of the %ld links and %ld leaves made so far (coarser than --bf-eps asks)",
+                    size(m_budget.limit()).c_str(), size(m_budget.residentAtStop()).c_str(), it, rec.links, rec.leaves);
       logWarning(text);
       break;
     }
