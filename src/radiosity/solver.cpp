@@ -476,6 +476,16 @@ void Solver::initialLinks() {
       }
     }
   }
+  // The initial links cannot be left out (each pair carries its light), so a memory limit cannot stop
+  // them: say so before, when they alone would pass it.
+  if (m_budget.enabled()) {
+    const double need = static_cast<double>(pairs.size()) * static_cast<double>(sizeof(Link) + 2 * sizeof(long));
+    if (static_cast<double>(residentBytes()) + need > static_cast<double>(m_budget.limit()))
+      logWarning("the initial linking of " + std::to_string(pairs.size()) + " pairs of polygons needs about " +
+                 std::to_string(static_cast<long>(need / (1024 * 1024))) +
+                 " MiB, which passes the memory limit; it cannot stop part way (every pair carries light). " +
+                 (m_options.clustering ? std::string() : std::string("--clustering on links far fewer pairs")));
+  }
   std::vector<Link> links(pairs.size());
   std::vector<long> rays(pairs.size(), 0), evaluations(pairs.size(), 0);
   {
@@ -486,9 +496,10 @@ void Solver::initialLinks() {
       if (m_options.progress) progress.advance(static_cast<long>(r.size()));
     });
   }
-  m_links.clear();
-  for (const Link& l : links)
-    if (l.unoccluded > 0) m_links.push_back(l);
+  // Kept in place (no second array of them at the peak): the pairs that see each other, in order.
+  std::vector<std::pair<int, int>>().swap(pairs);
+  links.erase(std::remove_if(links.begin(), links.end(), [](const Link& l) { return !(l.unoccluded > 0); }), links.end());
+  m_links = std::move(links);
   m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
   m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
 }
