@@ -505,8 +505,9 @@ void Solver::initialLinks() {
 }
 
 long Solver::refine() {
-  std::vector<Link> kept;
-  kept.reserve(m_links.size());
+  // The links that stay are compacted in place in m_links (a second array of them would double the
+  // peak memory); the new ones are appended after the first pass.
+  std::vector<Link> added;
   std::vector<std::pair<int, int>> work;
   long newLinks = 0;
 
@@ -530,10 +531,13 @@ long Solver::refine() {
 
   // At the memory limit (checked now and every 1024 splits) links stay as they are: no new elements.
   m_budget.check();
-  for (const Link& l : m_links) {
+  size_t keep = 0;
+  for (size_t k = 0; k < m_links.size(); ++k) {
+    const Link& l = m_links[k];
     if (wantsRefinement(l) && !m_budget.exceeded()) split(l, work);
-    else kept.push_back(l);
+    else m_links[keep++] = l;
   }
+  m_links.resize(keep);
   // Cluster links whose bound now reaches ε_BF (the receivers' reflected light has grown) are opened;
   // the element pairs they reach are estimated and decided with the rest of this generation.
   if (m_tree) {
@@ -579,17 +583,18 @@ long Solver::refine() {
       if (wantsRefinement(l) && !m_budget.exceeded()) {
         split(l, next);
       } else {
-        kept.push_back(l);
+        added.push_back(l);
         ++newLinks;
       }
     }
     work.swap(next);
   }
   // Group links by receiver (gather order), deterministically.
-  std::sort(kept.begin(), kept.end(), [](const Link& a, const Link& b) {
+  m_links.insert(m_links.end(), added.begin(), added.end());
+  std::vector<Link>().swap(added);
+  std::sort(m_links.begin(), m_links.end(), [](const Link& a, const Link& b) {
     return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
   });
-  m_links.swap(kept);
   return newLinks;
 }
 
