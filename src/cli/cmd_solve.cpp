@@ -198,7 +198,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                          "penumbra: %s %s: %d leaves, %zu links, %ld rays, %zu iterations (%s), T %.2f s; "
                          "outputs in %s/\n",
                          scene.name.c_str(), config.name().c_str(), mesh.leafCount(), solver.links().size(), st.rays, st.iterations.size(),
-                         st.converged ? "converged" : "not converged", run.totalSeconds(), dir.c_str());
+                         st.converged ? "converged" : st.memoryLimited ? "stopped at the memory limit" : "not converged", run.totalSeconds(), dir.c_str());
             return 0;
           }};
 }

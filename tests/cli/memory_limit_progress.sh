@@ -16,6 +16,7 @@ args=(solve "$scene" --samples 1)
   || { echo "FAIL: solve --memory-limit 1M exited $?"; fail=1; }
 n=$(grep -c "warning: memory limit 1 MiB reached" "$work/lim.err")
 [ "$n" = 1 ] || { echo "FAIL: $n memory-limit warnings:"; cat "$work/lim.err"; fail=1; }
+grep -q "iterations (stopped at the memory limit)" "$work/lim.err" || { echo "FAIL: the summary line does not say the run stopped at the limit"; fail=1; }
 grep -q "memory limit" "$work/free.err" && { echo "FAIL: a warning without a limit"; fail=1; }
 for f in image.png image.exr mesh.png solution.ply solution.glb stats.json convergence.csv; do
   [ -s "$work/lim/$f" ] || { echo "FAIL: limited run wrote no $f"; fail=1; }
