@@ -415,7 +415,8 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
     }
     // The most power the pair can carry: Φ_b Ω/π (ClusterTree::transferBound).
     const double power = (m_nodeReflected[b] + m_nodeEmitted[b]).maxComponent() * m_tree->transferBound(a, b);
-    if (power < m_options.bfEps) {
+    // At the memory limit the pair stays one cluster link (it carries its transfer, only less finely).
+    if (power < m_options.bfEps || m_budget.exceeded()) {
       kept.emplace_back(a, b);
       continue;
     }
@@ -475,21 +476,38 @@ void Solver::initialLinks() {
       }
     }
   }
+  // The initial links cannot be left out (each pair carries its light), so a memory limit cannot stop
+  // them: say so before, when they alone would pass it.
+  if (m_budget.enabled()) {
+    const double need = static_cast<double>(pairs.size()) * static_cast<double>(sizeof(Link) + 2 * sizeof(long));
+    if (static_cast<double>(residentBytes()) + need > static_cast<double>(m_budget.limit()))
+      logWarning("the initial linking of " + std::to_string(pairs.size()) + " pairs of polygons needs about " +
+                 std::to_string(static_cast<long>(need / (1024 * 1024))) +
+                 " MiB, which passes the memory limit; it cannot stop part way (every pair carries light). " +
+                 (m_options.clustering ? std::string() : std::string("--clustering on links far fewer pairs")));
+  }
   std::vector<Link> links(pairs.size());
   std::vector<long> rays(pairs.size(), 0), evaluations(pairs.size(), 0);
-  tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
-    links[k] = estimate(pairs[k].first, pairs[k].second, &rays[k], &evaluations[k]);
-  });
-  m_links.clear();
-  for (const Link& l : links)
-    if (l.unoccluded > 0) m_links.push_back(l);
+  {
+    Progress progress("linking: pairs of polygons", static_cast<long>(pairs.size()), m_options.progress);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pairs.size()), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k != r.end(); ++k)
+        links[k] = estimate(pairs[k].first, pairs[k].second, &rays[k], &evaluations[k]);
+      if (m_options.progress) progress.advance(static_cast<long>(r.size()));
+    });
+  }
+  // Kept in place (no second array of them at the peak): the pairs that see each other, in order.
+  std::vector<std::pair<int, int>>().swap(pairs);
+  links.erase(std::remove_if(links.begin(), links.end(), [](const Link& l) { return !(l.unoccluded > 0); }), links.end());
+  m_links = std::move(links);
   m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
   m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
 }
 
 long Solver::refine() {
-  std::vector<Link> kept;
-  kept.reserve(m_links.size());
+  // The links that stay are compacted in place in m_links (a second array of them would double the
+  // peak memory); the new ones are appended after the first pass.
+  std::vector<Link> added;
   std::vector<std::pair<int, int>> work;
   long newLinks = 0;
 
@@ -511,10 +529,15 @@ long Solver::refine() {
     for (int c = first; c < first + count; ++c) out.emplace_back(splitReceiver ? c : l.receiver, splitReceiver ? l.source : c);
   };
 
-  for (const Link& l : m_links) {
-    if (wantsRefinement(l)) split(l, work);
-    else kept.push_back(l);
+  // At the memory limit (checked now and every 1024 splits) links stay as they are: no new elements.
+  m_budget.check();
+  size_t keep = 0;
+  for (size_t k = 0; k < m_links.size(); ++k) {
+    const Link& l = m_links[k];
+    if (wantsRefinement(l) && !m_budget.exceeded()) split(l, work);
+    else m_links[keep++] = l;
   }
+  m_links.resize(keep);
   // Cluster links whose bound now reaches ε_BF (the receivers' reflected light has grown) are opened;
   // the element pairs they reach are estimated and decided with the rest of this generation.
   if (m_tree) {
@@ -525,7 +548,7 @@ long Solver::refine() {
     for (const ClusterLink& l : m_clusterLinks) {
       const double power =
           (m_nodeReflected[l.source] + m_nodeEmitted[l.source]).maxComponent() * m_tree->transferBound(l.receiver, l.source);
-      if (power < m_options.bfEps) stay.push_back(l);
+      if (power < m_options.bfEps || m_budget.hasExceeded()) stay.push_back(l);
       else reopen.emplace_back(l.receiver, l.source);
     }
     m_clusterLinks.swap(stay);
@@ -537,31 +560,41 @@ long Solver::refine() {
   }
   // Breadth-first: estimate a whole generation in parallel, then decide serially in a fixed order, so the
   // result does not depend on the number of threads.
-  while (!work.empty()) {
+  // At the memory limit the generation under way is still estimated (its parents' links are gone, so
+  // its links carry their transfer) and kept whole: no link of it is split.
+  for (int generation = 1; !work.empty(); ++generation) {
+    m_budget.check();
     std::vector<Link> estimates(work.size());
     std::vector<long> rays(work.size(), 0), evaluations(work.size(), 0);
-    tbb::parallel_for(size_t(0), work.size(), [&](size_t k) {
-      estimates[k] = estimate(work[k].first, work[k].second, &rays[k], &evaluations[k]);
-    });
+    {
+      Progress progress(m_progressLabel + "refine, generation " + std::to_string(generation),
+                        static_cast<long>(work.size()));
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, work.size()), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t k = r.begin(); k != r.end(); ++k)
+          estimates[k] = estimate(work[k].first, work[k].second, &rays[k], &evaluations[k]);
+        if (m_options.progress) progress.advance(static_cast<long>(r.size()));
+      });
+    }
     m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
     m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
     std::vector<std::pair<int, int>> next;
     for (const Link& l : estimates) {
       if (l.unoccluded <= 0) continue;  // the two elements do not see each other at all
-      if (wantsRefinement(l)) {
+      if (wantsRefinement(l) && !m_budget.exceeded()) {
         split(l, next);
       } else {
-        kept.push_back(l);
+        added.push_back(l);
         ++newLinks;
       }
     }
     work.swap(next);
   }
   // Group links by receiver (gather order), deterministically.
-  std::sort(kept.begin(), kept.end(), [](const Link& a, const Link& b) {
+  m_links.insert(m_links.end(), added.begin(), added.end());
+  std::vector<Link>().swap(added);
+  std::sort(m_links.begin(), m_links.end(), [](const Link& a, const Link& b) {
     return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
   });
-  m_links.swap(kept);
   return newLinks;
 }
 
@@ -591,6 +624,7 @@ void Solver::updateVertexDirect() {
         pending.emplace_back(el.corners[k], el.polygon);
       }
   }
+  Progress progress(m_progressLabel + "exact direct light at vertices", static_cast<long>(pending.size()));
   tbb::parallel_for(size_t(0), pending.size(), [&](size_t i) {
     const auto [v, poly] = pending[i];
     Rgb e;
@@ -600,7 +634,9 @@ void Solver::updateVertexDirect() {
                                                     mixSeed(m_options.seed, static_cast<uint64_t>(v), 0x7665727465ULL))
                .formFactor;
     m_vertexDirect[v] = e;
+    if (m_options.progress) progress.advance();
   });
+  progress.finish();
   m_stats.sourceEvaluations += static_cast<long>(pending.size() * scene.lights.size());
   // Leaves take the mean of their corners (the paper: "these values are then averaged").
   if (!m_options.vertexMeanLeaves) {
@@ -716,7 +752,9 @@ IterationRecord Solver::solve() {
   const bool pushDirect = !(separateDirect && m_options.vertexMeanLeaves);
   m_gatheredDirect.assign(count, Rgb());
   std::vector<Rgb> previous;
+  Progress progress(m_progressLabel + "gather and push/pull, sweeps", 0);
   for (int sweep = 0; sweep < m_options.maxSweeps; ++sweep) {
+    if (m_options.progress) progress.update(sweep);
     // Gather: H_p = Σ_links F_pq B_q with the radiosities of the previous sweep (Jacobi).
     tbb::parallel_for(0, count, [&](int e) {
       Rgb h, hd;
@@ -830,6 +868,8 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   double callbackSeconds = 0;  // time spent in onIteration, excluded from the solver's figures
   m_stats = {};
   m_frontiers.clear();
+  m_stats.memoryLimitBytes = m_options.memoryLimitBytes > 0 ? m_options.memoryLimitBytes : memoryLimitBytes();
+  m_budget = MemoryBudget(m_stats.memoryLimitBytes);
   // Before the first refinement only the emitters have radiosity.
   m_radiosity.assign(m_mesh.elementCount(), Rgb());
   m_gathered.assign(m_mesh.elementCount(), Rgb());
@@ -849,6 +889,7 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
 
   for (int it = 1; it <= m_options.maxIterations; ++it) {
     const long raysBefore = m_stats.rays;
+    m_progressLabel = "iteration " + std::to_string(it) + ": ";
     phase.reset();
     long created = refine() + (it == 1 ? initial : 0);
     const double refineSeconds = phase.seconds();
@@ -875,6 +916,26 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
       Timer callback;
       onIteration(rec);
       callbackSeconds += callback.seconds();
+    }
+    // Over the memory limit: this iteration's solve has run on the links made; refine no further.
+    if (m_budget.hasExceeded()) {
+      m_stats.memoryLimited = true;
+      m_stats.memoryLimitedIteration = it;
+      m_stats.residentAtLimitMiB = static_cast<double>(m_budget.residentAtStop()) / (1024.0 * 1024.0);
+      auto size = [](uint64_t bytes) {
+        char t[64];
+        if (bytes >= (uint64_t(1) << 30)) std::snprintf(t, sizeof t, "%.2f GiB", static_cast<double>(bytes) / (1 << 30));
+        else if (bytes >= (uint64_t(1) << 20)) std::snprintf(t, sizeof t, "%.0f MiB", static_cast<double>(bytes) / (1 << 20));
+        else std::snprintf(t, sizeof t, "%llu bytes", static_cast<unsigned long long>(bytes));
+        return std::string(t);
+      };
+      char text[400];
+      std::snprintf(text, sizeof text,
+                    "memory limit %s reached (resident %s) in iteration %d: refinement stopped, the solution is "
+                    "that of the %ld links and %ld leaves made so far (coarser than --bf-eps asks)",
+                    size(m_budget.limit()).c_str(), size(m_budget.residentAtStop()).c_str(), it, rec.links, rec.leaves);
+      logWarning(text);
+      break;
     }
     if (created == 0) {
       m_stats.converged = true;
