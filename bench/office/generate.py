@@ -17,6 +17,7 @@ alike whatever the room's size. Standard library only.
 """
 
 import argparse
+import importlib.util
 import json
 import math
 import os
@@ -25,15 +26,21 @@ import random
 CELL = 4.0
 HEIGHT = 2.7
 
-BOX_FACES = {
-    "-x": [(0, 0, 0), (0, 0, 1), (0, 1, 1), (0, 1, 0)],
-    "+x": [(1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1)],
-    "-y": [(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)],
-    "+y": [(0, 1, 0), (0, 1, 1), (1, 1, 1), (1, 1, 0)],
-    "-z": [(0, 0, 0), (0, 1, 0), (1, 1, 0), (1, 0, 0)],
-    "+z": [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
-}
-BOX_ORDER = ["-y", "+y", "-z", "+z", "-x", "+x"]
+
+def _shipped_generator():
+    """scenes/generate.py (the shipped scenes' generator), loaded by path: both files are generate.py."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scenes", "generate.py")
+    spec = importlib.util.spec_from_file_location("penumbra_scenes_generate", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+# Box faces in local corner coordinates and their order: the shipped generator's, so that the office's
+# furniture is modelled exactly as scenes/desk_chair's
+_SHIPPED = _shipped_generator()
+BOX_FACES = _SHIPPED.BOX_FACES
+BOX_ORDER = _SHIPPED.BOX_ORDER
 
 MATERIALS = [
     ("wall", (0.75, 0.75, 0.75), (0, 0, 0)),
