@@ -337,6 +337,10 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
   vertexPotential.assign(vertices.size(), false);
   for (size_t v = 0; v < vertices.size(); ++v)
     for (int e : vertexEdges[v]) vertexPotential[v] = vertexPotential[v] || edges[e].potential;
+  for (size_t e = 0; e < edges.size(); ++e)
+    if (edges[e].potential && std::fabs(lightPlane.value(vertices[edges[e].a])) <= touch &&
+        std::fabs(lightPlane.value(vertices[edges[e].b])) <= touch)
+      edgesInLightPlane.push_back(static_cast<int>(e));
 }
 
 void LightContext::blockersInPlane(const Plane& pi, std::vector<Blocker>& out) const {
@@ -570,12 +574,8 @@ void LightContext::tagCrossing(DmGenerator gen, int e2, const Vec3& c, const Vec
     if (gen.type != DmEventType::kVE)  // a light vertex's two edges: tagged below
       for (int k = 0; k < nlv; ++k)
         if (through(lightVertices[k], lightVertices[(k + 1) % nlv])) tag(-1 - k, pencilEdge, e2);
-    for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
-      if (!edges[e].potential || e == pencilEdge || e == e2) continue;
-      const Vec3 a = vertices[edges[e].a], b = vertices[edges[e].b];
-      if (std::fabs(lightPlane.value(a)) <= touch && std::fabs(lightPlane.value(b)) <= touch && through(a, b))
-        tag(e, pencilEdge, e2);
-    }
+    for (int e : edgesInLightPlane)
+      if (e != pencilEdge && e != e2 && through(vertices[edges[e].a], vertices[edges[e].b])) tag(e, pencilEdge, e2);
     if (gen.type == DmEventType::kDegenerate) return;
   }
   if (gen.type == DmEventType::kVE) {
@@ -1068,11 +1068,9 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
   // VE). The oracle names them by the occluder's trace on the light.
   auto onLightPlane = [&](const Vec3& p) { return std::fabs(ctx.lightPlane.value(p)) <= ctx.touch; };
   std::vector<bool> edgeOnLight(ctx.edges.size(), false);
-  for (size_t e = 0; e < ctx.edges.size(); ++e) {
-    const Vec3 a = ctx.vertices[ctx.edges[e].a], b = ctx.vertices[ctx.edges[e].b];
-    if (!ctx.edges[e].potential || !onLightPlane(a) || !onLightPlane(b)) continue;
+  for (int e : ctx.edgesInLightPlane) {
     edgeOnLight[e] = true;
-    clipped[e] = {a, b};
+    clipped[e] = {ctx.vertices[ctx.edges[e].a], ctx.vertices[ctx.edges[e].b]};
   }
   std::vector<bool> vertexOnLight(ctx.vertices.size(), false);
   for (size_t v = 0; v < ctx.vertices.size(); ++v)

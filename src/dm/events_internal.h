@@ -89,6 +89,9 @@ struct LightContext {
   std::vector<Vec3> vertices;  ///< canonical occluder vertices
   std::vector<Edge> edges;
   std::vector<std::vector<int>> vertexEdges;
+  /// Potential edges lying in the light's plane (both ends within `touch`): they bound the visible part
+  /// of the light as its own edges do
+  std::vector<int> edgesInLightPlane;
   std::vector<bool> vertexPotential;
   /// per occluder, per edge of Occluder::vertices (the polygon clipped to the light's front, whose edges
   /// are numbered on their own): canonical edge id
