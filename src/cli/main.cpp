@@ -76,6 +76,11 @@ int main(int argc, char** argv) {
   app.add_flag("--strict", load.strict,
                "Refuse imperfect input that is otherwise repaired with a warning (repeated vertices, zero-area, "
                "non-planar or self-intersecting faces, undefined materials, a missing mtllib, Kd >= 1)");
+  app.add_option("--snap", load.snap,
+                 "Along each axis, make vertex coordinates closer than REL x the scene's diagonal equal, so that "
+                 "near contacts (1e-12...1e-7 gaps or overlaps) are exact (default 1e-6; 0 turns it off)")
+      ->type_name("REL")
+      ->check(CLI::NonNegativeNumber);
   const std::vector<penumbra::cli::Command> commands = {
       penumbra::cli::addInfoCommand(app, load),
       penumbra::cli::addRenderCommand(app, load),

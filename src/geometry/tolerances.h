@@ -13,6 +13,15 @@ inline constexpr double kPlanarity = 1e-6;
 /// make normals meaningless.
 inline constexpr double kDegenerateArea = 1e-10;
 
+/// Coordinate snapping on load (scene/snap.cpp, docs/decisions.md): along each axis, vertex coordinates
+/// closer than kSnap × (scene bounding box diagonal) to each other are made equal, so that contacts a
+/// model meant (a box on the floor, a light flush with the ceiling, faces meeting at an edge) are exact
+/// coincidences and not gaps or overlaps of 1e-12…1e-7 that the discontinuity mesh cannot resolve against
+/// the exact oracle (issue 11: stress seeds with such noise failed the check 36–81 % of the time, the
+/// same scenes snapped ~0 %). 1e-6 is 6 µm in a 6 m room: a hundred times below the 0.1 mm that modelling
+/// tools merge vertices at, and far below anything a lighting result can show. `--snap 0` turns it off.
+inline constexpr double kSnap = 1e-6;
+
 /// Ray offsets: a shadow ray between two surface points starts and stops kRayEpsilon × (scene bounding
 /// box diagonal) away from its ends, on top of ignoring the two polygons themselves.
 inline constexpr double kRayEpsilon = 1e-7;

@@ -17,6 +17,7 @@
 #include "geometry/tolerances.h"
 #include "scene/load_text.h"
 #include "scene/scene.h"
+#include "scene/snap.h"
 
 namespace fs = std::filesystem;
 
@@ -459,6 +460,22 @@ void addTwins(Scene& scene) {
   }
 }
 
+/// Near-coincident coordinates made equal (snap.cpp), reported as one counted warning.
+void snapOnLoad(Scene& scene, const LoadOptions& options, WarningSink& warnings) {
+  const detail::SnapReport r = detail::snapCoordinates(scene.polygons, options.snap);
+  if (r.movedVertices == 0) return;
+  std::ostringstream what, detail;
+  what << "coordinates within " << options.snap << " of the scene's diagonal (" << r.distance
+       << " scene units) of each other made equal, so that near contacts are exact";
+  detail << "largest move " << r.largestMove << " in " << r.snappedPolygons << " polygons";
+  if (r.keptPolygons > 0) detail << "; " << r.keptPolygons << " polygons kept as given, snapping would bend them";
+  if (r.ambiguousRuns > 0) detail << "; " << r.ambiguousRuns << " runs of close coordinates wider than 4 snap distances left alone";
+  detail << "; --snap 0 turns it off";
+  warnings.add("snapped_coordinates", scene.path, 0, "vertex moved", "vertices moved", what.str(),
+               r.movedVertices);
+  warnings.setDetail("snapped_coordinates", detail.str());
+}
+
 /// Faces are one-sided: a room modelled as a box with outward normals receives nothing inside. Seen from
 /// inside the scene's bounding box — from the largest light source (just in front of it) and from every
 /// camera — most of a room's surface must face the viewer; warns when more than half of the area faces
@@ -541,6 +558,7 @@ Scene loadScene(const std::string& path, const LoadOptions& options) {
   } else {
     throw InputError(path, 0, "unknown scene file type '" + ext + "' (expected .json, .obj, .gltf or .glb)");
   }
+  snapOnLoad(scene, options, warnings);
   // Two-sided faces and light sources, once every material is final
   addTwins(scene);
   for (int i = 0; i < static_cast<int>(scene.polygons.size()); ++i)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/rgb.h"
+#include "geometry/tolerances.h"
 #include "geometry/vec3.h"
 
 namespace penumbra {
@@ -76,6 +77,10 @@ struct LoadOptions {
   /// self-intersecting faces, faces of fewer than 3 or more than 255 vertices, undefined materials, a
   /// missing mtllib, Kd >= 1), each an InputError naming its line.
   bool strict = false;
+  /// Coordinate snapping (scene/snap.cpp): along each axis, vertex coordinates closer than snap × the
+  /// scene's bounding-box diagonal are made equal, reported as the warning "snapped_coordinates"; 0
+  /// turns it off. Independent of `strict`: it repairs no error, it makes near-coincidences exact.
+  double snap = tol::kSnap;
 };
 
 /// Largest diffuse reflectance channel the tolerant loader keeps: a Kd channel >= 1 (no energy

@@ -20,7 +20,7 @@ say() { echo "FAIL $*"; fail=1; }
 
 # file | exit code | polygons (loads) or error line (fails) | warning kinds:count@line, or error text
 expected=(
-  "OBJ/WusonOBJ.obj|0|3732|no_material:3732@4205,no_light:1@0"
+  "OBJ/WusonOBJ.obj|0|3732|no_material:3732@4205,snapped_coordinates:1013@0,no_light:1@0"
   "OBJ/box.obj|0|6|undefined_material:6@23,no_light:1@0"
   "OBJ/box_UTF16BE.obj|0|6|utf16:1@0,undefined_material:6@23,no_light:1@0"
   "OBJ/box_longline.obj|0|6|undefined_material:6@24,repeated_vertex:1@24,no_light:1@0"
@@ -31,14 +31,14 @@ expected=(
   "OBJ/cube_usemtl.obj|0|12|reflectance_clamped:2@3,undefined_material:2@22,no_light:1@0"
   "OBJ/cube_with_vertexcolors.obj|0|12|no_material:12@19,no_light:1@0"
   "OBJ/cube_with_vertexcolors_uni.obj|0|12|no_material:12@19,no_light:1@0"
-  "OBJ/empty_mat.obj|0|256|nameless_material:1@3,no_light:1@0"
+  "OBJ/empty_mat.obj|0|256|nameless_material:1@3,snapped_coordinates:449@0,no_light:1@0"
   "OBJ/multiple_spaces.obj|0|1|no_material:1@11,no_light:1@0"
   "OBJ/number_formats.obj|2|11|vertex coordinate '3.1+e2' is not a number"
   "OBJ/point_cloud.obj|2|17|the OBJ file has no faces (end of file reached after 3 vertices)"
-  "OBJ/regr01.obj|0|2706|zero_area_face:4@2356,no_light:1@0"
+  "OBJ/regr01.obj|0|2706|zero_area_face:4@2356,snapped_coordinates:2544@0,no_light:1@0"
   "OBJ/regr_3429812.obj|0|4|reflectance_clamped:1@6,non_planar_face:1@8,no_light:1@0"
   "OBJ/space_in_material_name.obj|0|64|repeated_vertex:1@77,no_light:1@0"
-  "OBJ/spider.obj|0|1312|repeated_vertex:56@2902,degenerate_face:56@2902,no_light:1@0"
+  "OBJ/spider.obj|0|1312|repeated_vertex:56@2902,degenerate_face:56@2902,snapped_coordinates:67@0,no_light:1@0"
   "OBJ/testline.obj|2|15|the OBJ file has no faces, only points and lines (the first here)"
   "OBJ/testmixed.obj|0|6|points_and_lines:12@15,undefined_material:6@25,no_light:1@0"
   "OBJ/testpoints.obj|2|15|the OBJ file has no faces, only points and lines (the first here)"

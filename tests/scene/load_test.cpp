@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "geometry/polygon.h"
 #include "scene/scene.h"
+#include "scene/snap.h"
 
 namespace fs = std::filesystem;
 using namespace penumbra;
@@ -674,6 +675,77 @@ TEST_F(LoadTest, GltfCamerasTexturesAndVertexColours) {
 }
 
 // --- the shipped scenes load without warnings
+
+// A unit cube's floor face and a box side standing on it, both offset by noise of 1e-10 (the stress
+// corpus's "noise" scenes, issue 11): the loader makes the contact exact.
+TEST_F(LoadTest, NearContactsAreSnappedExact) {
+  const std::string obj =
+      "mtllib m.mtl\n"
+      "v 0 0 0\nv 4 0 0\nv 4 0 4\nv 0 0 4\n"                                  // floor, y = 0
+      "v 1 1.0000000001 1.0000000003\nv 2 1.0000000001 1.0000000003\n"      // box side's top edge
+      "v 2 0.0000000001 1.0000000003\nv 1 0.0000000001 1.0000000003\n"      // its bottom, 1e-10 above
+      "v 0 3 2\nv 1 3 2\nv 1 3 3\nv 0 3 3\n"                                  // light
+      "usemtl white\nf 1 4 3 2\nf 5 6 7 8\nusemtl light\nf 9 10 11 12\n";
+  Scene s = loadScene(write("contact.obj", obj));
+  ASSERT_EQ(s.polygons.size(), 3u);
+  // The side's bottom vertices are on the floor's plane exactly (the floor's y = 0 is held by more
+  // vertices than 1e-10); its top edge, far from every other y, is kept as written.
+  EXPECT_EQ(s.polygons[1].vertices[2].y, 0.0);
+  EXPECT_EQ(s.polygons[1].vertices[3].y, 0.0);
+  EXPECT_EQ(s.polygons[1].vertices[0].y, 1.0000000001);
+  EXPECT_EQ(s.polygons[1].vertices[0].z, 1.0000000003);  // z: no other coordinate within the snap distance
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_EQ(s.warnings[0].kind, "snapped_coordinates");
+  EXPECT_EQ(s.warnings[0].count, 2);  // the two bottom vertices, moved by 1e-10 each
+  // The side is still a planar quad of its old area to rounding (1 × 1 - 1e-10).
+  EXPECT_NEAR(s.polygons[1].area, 1.0000000001, 1e-15);
+  EXPECT_NEAR(planarityDeviation(s.polygons[1].vertices), 0, 1e-15);
+  // --snap 0 keeps the input as written.
+  LoadOptions off;
+  off.snap = 0;
+  Scene raw = loadScene(write("contact.obj", obj), off);
+  EXPECT_EQ(raw.polygons[1].vertices[2].y, 0.0000000001);
+  EXPECT_TRUE(raw.warnings.empty());
+}
+
+TEST(Snap, RunsWiderThanFourSnapDistancesAndFarCoordinatesAreLeftAlone) {
+  // Diagonal 10·√3 ≈ 17.3: snap distance 1.73e-5 at 1e-6. x = 5, 5 + 1e-5, 5 + 2e-5, …, 5 + 1e-4: a chain
+  // of steps under the snap distance but 1e-4 wide (> 4 × 1.73e-5): no one value stands for it.
+  std::vector<Polygon> ps;
+  auto tri = [&](Vec3 a, Vec3 b, Vec3 c) {
+    Polygon p;
+    p.vertices = {a, b, c};
+    p.normal = normalize(newellNormal(p.vertices));
+    p.area = polygonArea(p.vertices);
+    ps.push_back(p);
+  };
+  tri({0, 0, 0}, {10, 0, 0}, {10, 10, 10});
+  for (int k = 0; k <= 10; ++k) tri({5 + 1e-5 * k, 1, 1}, {5 + 1e-5 * k, 2, 1}, {5 + 1e-5 * k, 1, 2});
+  tri({7, 3, 3}, {7.0001, 4, 3}, {7, 3, 4});  // 1e-4 apart: farther than the snap distance
+  const std::vector<Polygon> before = ps;
+  const detail::SnapReport r = detail::snapCoordinates(ps, 1e-6);
+  EXPECT_NEAR(r.distance, 1e-6 * std::sqrt(300.0), 1e-18);
+  EXPECT_EQ(r.ambiguousRuns, 1);
+  EXPECT_EQ(r.movedVertices, 0);
+  for (size_t i = 0; i < ps.size(); ++i) EXPECT_EQ(ps[i].vertices, before[i].vertices);
+}
+
+TEST(Snap, TiltedFaceThatWouldBendKeepsItsCoordinates) {
+  // A tilted quad (plane x + z = 4) whose corner x = 3 + 1e-9 lies 1e-9 from another polygon's x = 3
+  // (the quad's other corners are farther than the snap distance, 8.5e-6, from it): snapping that one
+  // vertex would bend the quad out of its plane by ~5e-10, so the quad keeps its input; the triangle is
+  // not moved either (its 3 is the value most vertices hold).
+  std::vector<Polygon> ps(2);
+  ps[0].vertices = {{3 + 1e-9, 0, 1 - 1e-9}, {4, 0, 0}, {4, 1, 0}, {3 + 3e-5, 1, 1 - 3e-5}};
+  ps[1].vertices = {{3, 5, 5}, {3, 6, 5}, {3, 5, 6}};
+  for (Polygon& p : ps) p.normal = normalize(newellNormal(p.vertices)), p.area = polygonArea(p.vertices);
+  const std::vector<Polygon> before = ps;
+  const detail::SnapReport r = detail::snapCoordinates(ps, 1e-6);
+  EXPECT_EQ(r.keptPolygons, 1);
+  EXPECT_EQ(r.movedVertices, 0);
+  EXPECT_EQ(ps[0].vertices, before[0].vertices);
+  EXPECT_EQ(ps[1].vertices, before[1].vertices);
+}
 
 TEST(ShippedScenes, LoadCleanly) {
   const fs::path scenes = fs::path(PENUMBRA_SOURCE_DIR) / "scenes";
