@@ -100,6 +100,8 @@ def one_seed(args, seed):
     path = os.path.join(d, "scene.json")
     results = {}
     base = [args.penumbra, "--threads", str(args.threads)]
+    if args.snap is not None:
+        base += ["--snap", repr(args.snap)]
     if "dm" in args.commands:
         cmd = base + ["dm", path, "--check", str(args.check)]
         rc, out, err, secs = run(cmd, args.timeout)
@@ -188,6 +190,9 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--threads", type=int, default=1, help="--threads of each penumbra run")
     ap.add_argument("--timeout", type=float, default=60)
+    ap.add_argument("--snap", type=float, default=None,
+                    help="penumbra's --snap for every run (default: penumbra's own, 1e-6; 0: the input as "
+                         "generated, to measure the discontinuity mesh's own robustness to near-coincidences)")
     ap.add_argument("--check", type=int, default=4, help="points per face of dm --check")
     ap.add_argument("--commands", default="dm,solve")
     ap.add_argument("--out", default="out/stress")

@@ -244,13 +244,15 @@ class EeeSurface {
     // Unobstructed from the light to the last generator; the first polygon beyond it receives
     double hitT = INFINITY;
     int hitOcc = -1;
+    thread_local std::vector<std::pair<double, int>> hits;  // (t, occluder) of hits beyond the generators
+    hits.clear();
     for (int o = 0; o < static_cast<int>(m_ctx.occluders.size()); ++o) {
       const Occluder& oc = m_ctx.occluders[o];
       const double den = dot(oc.plane.n, w);
       if (std::fabs(den) < 1e-14) continue;
       const double t = (oc.plane.d - dot(oc.plane.n, l)) / den;
       if (t <= m_ctx.eeeTouch) continue;
-      if (t > far + m_ctx.eeeTouch && t >= hitT) continue;  // neither obstructing nor the nearest hit
+      if (t > far + m_ctx.eeeTouch && t > hitT + m_ctx.eeeTouch) continue;  // neither obstructing nor nearest
       const Vec3 q = l + w * t;
       const double inside = insideMargin(oc, q);
       if (inside < -m_ctx.eeeTouch) continue;
@@ -261,27 +263,38 @@ class EeeSurface {
         return st;
       }
       if (t <= far + m_ctx.eeeTouch && nearGenerator(q)) continue;
+      if (t < hitT + m_ctx.eeeTouch) hits.push_back({t, o});
       if (t < hitT) hitT = t, hitOcc = o;
     }
     st.reason = 8;
     if (hitOcc < 0) return st;
     st.reason = 9;
     st.blocker = hitOcc;  // (the receiver: a change of receiver is a line grazing one of its edges)
-    const int poly = m_ctx.occluders[hitOcc].polygon;
-    for (int r = 0; r < static_cast<int>(m_ctx.receivers.size()); ++r)
-      if (m_ctx.receivers[r].polygon == poly) {
-        st.reason = 10;
-        if (m_ctx.receivers[r].plane.value(l) < -m_ctx.eeeTouch) return st;  // light point behind it
-        st.reason = 0;
-        st.valid = true;
-        st.receiver = r;
-        st.p = l + w * hitT;
-        return st;
-      }
+    // Polygons hit at the same point (to eeeTouch) lie in one plane there: a table leg's top flush with
+    // the table's underside. The one facing the light receives the line (the other, facing away, is in
+    // the receiver's plane and no occluder of it, as for the oracle: stress seed 50 snapped).
+    for (const auto& [t, o] : hits) {
+      if (t > hitT + m_ctx.eeeTouch) continue;
+      const int r = receiverOf(m_ctx.occluders[o].polygon);
+      if (r < 0 || m_ctx.receivers[r].plane.value(l) < -m_ctx.eeeTouch) continue;  // light point behind it
+      st.reason = 0;
+      st.valid = true;
+      st.blocker = o;
+      st.receiver = r;
+      st.p = l + w * hitT;
+      return st;
+    }
+    st.reason = receiverOf(m_ctx.occluders[hitOcc].polygon) >= 0 ? 10 : 9;
     return st;
   }
 
  private:
+  /// The receiver of a polygon, -1 if it is none.
+  int receiverOf(int polygon) const {
+    for (int r = 0; r < static_cast<int>(m_ctx.receivers.size()); ++r)
+      if (m_ctx.receivers[r].polygon == polygon) return r;
+    return -1;
+  }
   bool insideLight(const Vec3& l) const {
     const auto& L = m_ctx.lightVertices;
     for (size_t i = 0; i < L.size(); ++i) {

@@ -399,5 +399,26 @@ TEST(DmDegenerate, TracesStayOnTheirReceiver) {
     }
 }
 
+// Stress seed 50 snapped (issue 11, session 8; reduced to 8 polygons, here on its grid): a table leg's top
+// lies in the plane of the table's underside, inside it and facing the other way. An EEE line (a light
+// edge, the screen's vertical edge, the table top's edge) reaching the leg's top hits both polygons at the
+// same point; the first in the list, the underside, facing away, was taken as the receiving polygon and
+// the line as invalid, so the curve was never traced on the leg. The polygon facing the light receives.
+TEST(DmDegenerate, EeeLineHittingTwoCoplanarPolygonsReachesTheOneFacingTheLight) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{14, -15, 16}, {14, -8, 16}, {17, -8, 16}, {17, -15, 16}}, lamp);  // light
+  addPolygon(s, {{21, -21, 0}, {-21, -21, 0}, {-21, -21, 19}, {21, -21, 19}}, grey);  // wall
+  addPolygon(s, {{13, 15, 0}, {13, -8, 0}, {13, -8, 16}, {13, 15, 16}}, grey);  // screen
+  addPolygon(s, {{-13, 2, 1}, {-13, -2, 1}, {-13, -2, 5}, {-13, 2, 5}}, grey);  // stacked box side
+  addPolygon(s, {{-13, 2, 1}, {-10, 2, 1}, {-10, -2, 1}, {-13, -2, 1}}, grey);  // stacked box bottom
+  addPolygon(s, {{-18, -6, 4}, {-11, -6, 4}, {-11, -1, 4}, {-18, -1, 4}}, grey);  // table top
+  addPolygon(s, {{-18, -1, 3}, {-11, -1, 3}, {-11, -6, 3}, {-18, -6, 3}}, grey);  // table underside (faces down)
+  addPolygon(s, {{-18, -6, 3}, {-17, -6, 3}, {-17, -5, 3}, {-18, -5, 3}}, grey);  // leg top, flush with the underside (faces up)
+  expectComplete(b, 16);
+}
+
 }  // namespace
 }  // namespace penumbra
