@@ -7,7 +7,7 @@ set(PENUMBRA_TEST_DATA ${PROJECT_SOURCE_DIR})
 # (measured for issue 13: together 9 of the suite's 11 minutes of test time).
 set(PENUMBRA_SLOW_TESTS
     cli.stress_slice cli.study_end_to_end cli.assimp_obj_suite cli.viewer_chromium cli.gltf_validator
-    cli.clustering_office
+    cli.clustering_office cli.study_curves
     dm.DmComplete.Books dm.DmComplete.DeskChair dm.DmScenes.EeeTest
     hierarchy.DmHierarchy.BooksLocatesEveryLeaf hierarchy.DmHierarchy.DeskChairPartitionsEveryReceiver
     study.BpExact.DeskChairBackprojectionsAnswerAsTheOracleWhereTheSolverAsks

@@ -60,6 +60,15 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
                   "configurations: the exact irradiance's departure from the element's interpolation)")
       ->check(CLI::IsMember({"power", "irradiance"}))->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
+  sub->add_option("--points", opt->study.points,
+                  "Error-cost curves: thresholds per configuration, the matched (ε_BF, ε_src) times "
+                  "step^j (1: the matched run alone; 2 adds a coarser one, 3 a coarser and a finer one, ...)")
+      ->check(CLI::Range(1, 32))->capture_default_str();
+  sub->add_option("--sweep-step", opt->study.sweepStep, "Error-cost curves: the factor between neighbouring thresholds")
+      ->check(CLI::Range(1.01, 100.0))->capture_default_str();
+  sub->add_option("--seeds", opt->study.seeds,
+                  "Error-cost curves: solver seeds per threshold of the ray-cast configurations (QT/RT, DM/RT)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
   return {sub, [opt, &load]() {
             const Scene input = loadInput(opt->scene, load);
             Scene scene = solverScene(input, opt->contactSplit);

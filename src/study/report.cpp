@@ -1,5 +1,7 @@
 // The study's outputs: tables (Markdown, CSV), study.json, images, the convergence plot and report.html.
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -52,6 +54,153 @@ std::string htmlEscape(const std::string& s) {
   std::string o;
   for (char c : s) o += c == '<' ? "&lt;" : (c == '>' ? "&gt;" : (c == '&' ? "&amp;" : std::string(1, c)));
   return o;
+}
+
+/// The cost the "matched T" table is read at: the median of the configurations' T at matched N (their
+/// table runs), so that about half the curves reach it from below and half from above.
+double matchedSeconds(const StudyResult& r) {
+  std::vector<double> t;
+  for (const ConfigResult& c : r.configs) t.push_back(c.totalSeconds);
+  if (t.empty()) return 0;
+  std::sort(t.begin(), t.end());
+  return t.size() % 2 ? t[t.size() / 2] : std::sqrt(t[t.size() / 2 - 1] * t[t.size() / 2]);
+}
+
+/// "3.15 ± 0.01 (seeds ± 0.05)" or "— (range a–b)".
+std::string curveCell(const CurvePoint& p) {
+  if (!p.inRange)
+    return "— (measured " + fmt(p.xMin, 3) + "–" + fmt(p.xMax, 3) + ")";
+  std::string s = fixed(p.eTrue, 2) + " ± " + fixed(p.eTrueSigma, 2);
+  if (p.seedSpread > 0) s += " (seeds sd " + fixed(p.seedSpread, 2) + ")";
+  return s;
+}
+
+const char* costName(CurveCost c) {
+  switch (c) {
+    case CurveCost::kLeaves: return "N";
+    case CurveCost::kLinks: return "links";
+    case CurveCost::kSeconds: return "T (s)";
+  }
+  return "";
+}
+
+/// The curves' section of table.md: matched N, matched T, the Pareto fronts (Markdown).
+std::string curvesMarkdown(const StudyResult& r) {
+  std::ostringstream md;
+  const double tStar = matchedSeconds(r);
+  md << "\n## Error–cost curves (" << r.points << " threshold" << (r.points > 1 ? "s" : "") << " per configuration, step "
+     << fmt(r.sweepStep, 3) << ", " << r.seeds << " seed" << (r.seeds > 1 ? "s" : "") << " for the ray-cast ones; "
+     << r.curves.size() << " runs, curves.csv)\n\n"
+     << "Interpolated on each configuration's curve (seeds averaged), linearly in (log cost, log E); '—': the cost lies "
+     << "outside the measured range (10 % beyond an end is extrapolated). ± is the truth's noise; seeds sd the standard "
+     << "deviation over solver seeds.\n\n"
+     << "| configuration | E_true at N = " << r.targetLeaves << " | E_direct at N | E_true at T = " << fmt(tStar, 3)
+     << " s | E_direct at T |\n|---|---:|---:|---:|---:|\n";
+  for (const ConfigResult& c : r.configs) {
+    const CurvePoint n = interpolateCurve(r.curves, c.config, CurveCost::kLeaves, r.targetLeaves);
+    const CurvePoint t = interpolateCurve(r.curves, c.config, CurveCost::kSeconds, tStar);
+    md << "| " << c.config.name() << " | " << curveCell(n) << " | " << (n.inRange ? fixed(n.eDirect, 2) : "")
+       << " | " << curveCell(t) << " | " << (t.inRange ? fixed(t.eDirect, 2) : "") << " |\n";
+  }
+  for (CurveCost cost : {CurveCost::kLeaves, CurveCost::kSeconds}) {
+    md << "\nPareto front in (" << costName(cost) << ", E_true): the runs no other run beats on both\n\n"
+       << "| configuration | seed | ε_src | ε_BF | N | links | T (s) | E_true | E_direct |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const CurveRun& f : paretoFront(r.curves, cost))
+      md << "| " << f.config.name() << " | " << f.seed << " | " << fmt(f.srcEps, 3) << " | " << fmt(f.bfEps, 3) << " | "
+         << f.leaves << " | " << f.links << " | " << fixed(f.seconds, 2) << " | " << fixed(f.truth.eTrue, 2) << " ± "
+         << fixed(f.truth.eTrueSigma, 2) << " | " << fixed(f.truth.eDirect, 2) << " |\n";
+  }
+  return md.str();
+}
+
+/// The same as HTML.
+std::string curvesHtml(const StudyResult& r) {
+  std::ostringstream h;
+  const double tStar = matchedSeconds(r);
+  h << "<h2>Error–cost curves</h2>\n<p>" << r.points << " threshold" << (r.points > 1 ? "s" : "")
+    << " per configuration (the matched pair (ε<sub>BF</sub>, ε<sub>src</sub>) times " << fmt(r.sweepStep, 3)
+    << "<sup>j</sup>), " << r.seeds << " solver seed" << (r.seeds > 1 ? "s" : "") << " for the ray-cast configurations; "
+    << r.curves.size() << " runs (<a href=\"curves.csv\">curves.csv</a>). Solid: E<sub>true</sub> (band ± its σ from the "
+    << "truth's noise, bars the range over seeds); dashed: E<sub>direct</sub>; grey: the radiosity reference's "
+    << "E<sub>true</sub>.</p>\n<img src=\"curves.svg\" alt=\"error-cost curves\" width=\"1380\">\n"
+    << "<p>Interpolated on the curves (seeds averaged, linear in log cost and log E; — outside the measured range):</p>\n"
+    << "<table><tr><th>configuration</th><th>E<sub>true</sub> at N = " << r.targetLeaves
+    << "</th><th>E<sub>direct</sub> at N</th><th>E<sub>true</sub> at T = " << fmt(tStar, 3)
+    << " s</th><th>E<sub>direct</sub> at T</th></tr>\n";
+  for (const ConfigResult& c : r.configs) {
+    const CurvePoint n = interpolateCurve(r.curves, c.config, CurveCost::kLeaves, r.targetLeaves);
+    const CurvePoint t = interpolateCurve(r.curves, c.config, CurveCost::kSeconds, tStar);
+    h << "<tr><td>" << c.config.name() << "</td><td>" << curveCell(n) << "</td><td>"
+      << (n.inRange ? fixed(n.eDirect, 2) : "") << "</td><td>" << curveCell(t) << "</td><td>"
+      << (t.inRange ? fixed(t.eDirect, 2) : "") << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  for (CurveCost cost : {CurveCost::kLeaves, CurveCost::kSeconds}) {
+    h << "<p>Pareto front in (" << costName(cost) << ", E<sub>true</sub>):</p>\n<table><tr><th>configuration</th>"
+      << "<th>seed</th><th>ε<sub>src</sub></th><th>ε<sub>BF</sub></th><th>N</th><th>links</th><th>T (s)</th>"
+      << "<th>E<sub>true</sub></th><th>E<sub>direct</sub></th></tr>\n";
+    for (const CurveRun& f : paretoFront(r.curves, cost))
+      h << "<tr><td>" << f.config.name() << "</td><td>" << f.seed << "</td><td>" << fmt(f.srcEps, 3) << "</td><td>"
+        << fmt(f.bfEps, 3) << "</td><td>" << f.leaves << "</td><td>" << f.links << "</td><td>" << fixed(f.seconds, 2)
+        << "</td><td>" << fixed(f.truth.eTrue, 2) << " ± " << fixed(f.truth.eTrueSigma, 2) << "</td><td>"
+        << fixed(f.truth.eDirect, 2) << "</td></tr>\n";
+    h << "</table>\n";
+  }
+  return h.str();
+}
+
+/// curves.svg / curves.png: E_true (solid, band ± σ, bars over seeds) and E_direct (dashed) against N,
+/// links and T, one colour per configuration; the radiosity reference's E_true as a grey level.
+void writeCurvesFigure(const std::string& path, const StudyResult& r) {
+  std::vector<PlotPanel> panels;
+  for (CurveCost cost : {CurveCost::kLeaves, CurveCost::kLinks, CurveCost::kSeconds}) {
+    PlotPanel p;
+    p.spec.title = cost == CurveCost::kLeaves ? "E against N: " + r.scene : std::string("E against ") + costName(cost);
+    p.spec.xLabel = cost == CurveCost::kLeaves ? "N (leaves)" : costName(cost);
+    p.spec.yLabel = "L2 image error (8-bit sRGB)";
+    p.spec.logX = true;
+    p.spec.width = 460;
+    p.spec.height = 440;
+    p.spec.legend = cost == CurveCost::kSeconds;
+    if (p.spec.legend) p.spec.width += 170;
+    const TruthError& ref = r.reference.truth;
+    p.spec.levels.push_back({"radiosity reference", ref.eTrue, ref.eTrue - ref.eTrueSigma, ref.eTrue + ref.eTrueSigma});
+    for (size_t k = 0; k < r.configs.size(); ++k) {
+      const Configuration& c = r.configs[k].config;
+      // Per threshold: the mean over seeds and the range
+      std::map<double, std::vector<const CurveRun*>> byFactor;
+      for (const CurveRun& run : r.curves)
+        if (run.config == c) byFactor[run.factor].push_back(&run);
+      struct Node { double x, e, lo, hi, s, d; };
+      std::vector<Node> nodes;
+      for (const auto& [f, g] : byFactor) {
+        Node n{0, 0, INFINITY, -INFINITY, 0, 0};
+        for (const CurveRun* run : g) {
+          const double x = cost == CurveCost::kLeaves ? run->leaves : (cost == CurveCost::kLinks ? run->links : run->seconds);
+          n.x += x / g.size(), n.e += run->truth.eTrue / g.size(), n.s += run->truth.eTrueSigma / g.size();
+          n.d += run->truth.eDirect / g.size();
+          n.lo = std::min(n.lo, run->truth.eTrue), n.hi = std::max(n.hi, run->truth.eTrue);
+        }
+        nodes.push_back(n);
+      }
+      std::sort(nodes.begin(), nodes.end(), [](const Node& a, const Node& b) { return a.x < b.x; });
+      PlotSeries e, d;
+      e.label = c.name() + " E_true";
+      d.label = c.name() + " E_direct";
+      e.colour = d.colour = static_cast<int>(k);
+      d.dashed = true;
+      for (const Node& n : nodes) {
+        e.x.push_back(n.x), e.y.push_back(n.e), e.yLo.push_back(n.lo), e.yHi.push_back(n.hi);
+        e.bandLo.push_back(n.e - n.s), e.bandHi.push_back(n.e + n.s);
+        d.x.push_back(n.x), d.y.push_back(n.d);
+      }
+      p.series.push_back(e);
+      p.series.push_back(d);
+    }
+    panels.push_back(p);
+  }
+  writePlotPanels(path, panels);
 }
 
 }  // namespace
@@ -150,8 +299,21 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
       md << " |\n";
     }
   }
+  md << curvesMarkdown(r);
   writeFileAtomically(dir + "/table.csv", csv.str());
   writeFileAtomically(dir + "/table.md", md.str());
+  // curves.csv: one row per measured run (the table's and the sweeps'; the tuning runs are not measured)
+  {
+    std::ostringstream cc;
+    cc << "config,seed,eps_src,eps_bf,N,links,T_s,E_true,E_true_sigma,E_direct\n";
+    for (const CurveRun& c : r.curves)
+      cc << c.config.name() << ',' << c.seed << ',' << fmt(c.srcEps, 6) << ',' << fmt(c.bfEps, 6) << ',' << c.leaves << ','
+         << c.links << ',' << fmt(c.seconds, 6) << ',' << fmt(c.truth.eTrue, 6) << ',' << fmt(c.truth.eTrueSigma, 3) << ','
+         << fmt(c.truth.eDirect, 6) << '\n';
+    writeFileAtomically(dir + "/curves.csv", cc.str());
+  }
+  writeCurvesFigure(dir + "/curves.svg", r);
+  writeCurvesFigure(dir + "/curves.png", r);
 
   // study.json
   nlohmann::json j;
@@ -189,6 +351,11 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
           {{"iteration", ie.iteration}, {"seconds", ie.seconds}, {"leaves", ie.leaves}, {"E", ie.error}});
     j["configs"].push_back(cj);
   }
+  j["curves"] = {{"points", r.points}, {"seeds", r.seeds}, {"sweep_step", r.sweepStep}, {"matched_T_s", matchedSeconds(r)}};
+  for (const CurveRun& c : r.curves)
+    j["curves"]["runs"].push_back({{"config", c.config.name()}, {"seed", c.seed}, {"eps_src", c.srcEps},
+                                   {"eps_bf", c.bfEps}, {"factor", c.factor}, {"N", c.leaves}, {"links", c.links},
+                                   {"T_s", c.seconds}, {"against_truth", truthJson(c.truth)}});
   writeFileAtomically(dir + "/study.json", j.dump(2) + "\n");
 
   // Convergence plot: error per iteration, one line per configuration (the paper's Fig. 3).
@@ -256,6 +423,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
     }
     h << "</table>\n";
   }
+  h << curvesHtml(r);
   h << "<h2>Error per iteration</h2>\n<img src=\"convergence.svg\" alt=\"convergence plot\" width=\"720\">\n"
     << "<h2>Images</h2>\n<figure><img src=\"truth.png\" alt=\"truth\"><figcaption>truth (path traced, " << truth.spp
     << " spp)</figcaption></figure>\n<figure><img src=\"direct.png\" alt=\"exact direct\"><figcaption>exact direct "
@@ -275,6 +443,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
       << "red +10 %)</figcaption></figure>\n";
   }
   h << "<p>Files: <a href=\"table.md\">table.md</a>, <a href=\"table.csv\">table.csv</a>, "
+    << "<a href=\"curves.csv\">curves.csv</a>, "
     << "<a href=\"study.json\">study.json</a>, <a href=\"regions.csv\">regions.csv</a>.</p>\n</body></html>\n";
   writeFileAtomically(dir + "/report.html", h.str());
 }

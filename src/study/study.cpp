@@ -1,5 +1,6 @@
 #include "study/study.h"
 
+#include <algorithm>
 #include <memory>
 #include <cmath>
 #include <cstdio>
@@ -112,6 +113,29 @@ uint64_t sceneHash(const Scene& scene) {
     if (e.path().extension() == ".obj" || e.path().extension() == ".mtl") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   for (const fs::path& f : files) h = fnv1a(f.filename().string() + fileBytes(f), h);
+  // A JSON scene's OBJ in another folder (scenes/variants.py: ../desk_chair/desk_chair.obj), and the MTL
+  // files that OBJ names outside the scene's folder: hashed too, after the folder's own (so that a scene
+  // whose files all lie in its folder keeps its key)
+  if (fs::path(scene.path).extension() != ".json") return h;
+  std::vector<fs::path> outside;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(fileBytes(scene.path));
+    const fs::path obj = dir / j.at("obj").get<std::string>();
+    outside.push_back(obj);
+    std::istringstream lines(fileBytes(obj));
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("mtllib ", 0) == 0) {
+        std::string name = line.substr(7);
+        while (!name.empty() && (name.back() == '\r' || name.back() == ' ')) name.pop_back();
+        outside.push_back(obj.parent_path() / name);
+      }
+  } catch (const nlohmann::json::exception&) {
+    return h;  // the loader has read it already; nothing more to hash
+  }
+  std::error_code ec;
+  for (const fs::path& f : outside)
+    if (fs::weakly_canonical(f.parent_path(), ec) != fs::weakly_canonical(dir.empty() ? fs::path(".") : dir, ec))
+      h = fnv1a(f.lexically_normal().string() + fileBytes(f), h);
   return h;
 }
 
@@ -284,6 +308,98 @@ TuneResult tuneBfEps(const std::function<long(double)>& leavesFor, long target, 
   best.runs = runs;
   best.matched = within(best.leaves);
   return best;
+}
+
+namespace {
+
+double costOf(const CurveRun& r, CurveCost cost) {
+  switch (cost) {
+    case CurveCost::kLeaves: return static_cast<double>(r.leaves);
+    case CurveCost::kLinks: return static_cast<double>(r.links);
+    case CurveCost::kSeconds: return r.seconds;
+  }
+  return 0;
+}
+
+/// A threshold's runs averaged over seeds.
+struct CurveNode {
+  double x = 0, eTrue = 0, eTrueSigma = 0, eDirect = 0, spread = 0;
+};
+
+std::vector<CurveNode> curveNodes(const std::vector<CurveRun>& runs, const Configuration& config, CurveCost cost) {
+  std::map<double, std::vector<const CurveRun*>> byFactor;
+  for (const CurveRun& r : runs)
+    if (r.config == config) byFactor[r.factor].push_back(&r);
+  std::vector<CurveNode> nodes;
+  for (const auto& [factor, group] : byFactor) {
+    CurveNode n;
+    const double m = static_cast<double>(group.size());
+    for (const CurveRun* r : group) {
+      n.x += costOf(*r, cost) / m;
+      n.eTrue += r->truth.eTrue / m;
+      n.eTrueSigma += r->truth.eTrueSigma / m;
+      n.eDirect += r->truth.eDirect / m;
+    }
+    if (group.size() > 1) {
+      double v = 0;
+      for (const CurveRun* r : group) v += (r->truth.eTrue - n.eTrue) * (r->truth.eTrue - n.eTrue);
+      n.spread = std::sqrt(v / (m - 1));
+    }
+    nodes.push_back(n);
+  }
+  std::sort(nodes.begin(), nodes.end(), [](const CurveNode& a, const CurveNode& b) { return a.x < b.x; });
+  return nodes;
+}
+
+}  // namespace
+
+CurvePoint interpolateCurve(const std::vector<CurveRun>& runs, const Configuration& config, CurveCost cost, double x) {
+  CurvePoint p;
+  p.x = x;
+  std::vector<CurveNode> nodes = curveNodes(runs, config, cost);
+  std::erase_if(nodes, [](const CurveNode& n) { return !(n.x > 0); });
+  if (nodes.empty() || !(x > 0)) return p;
+  p.xMin = nodes.front().x;
+  p.xMax = nodes.back().x;
+  if (x < p.xMin / 1.1 || x > p.xMax * 1.1) return p;
+  p.inRange = true;
+  if (nodes.size() == 1) {
+    const CurveNode& n = nodes.front();
+    p.eTrue = n.eTrue, p.eTrueSigma = n.eTrueSigma, p.eDirect = n.eDirect, p.seedSpread = n.spread;
+    return p;
+  }
+  // The segment containing x (or the end segment, for the 10 % beyond an end)
+  size_t i = 1;
+  while (i + 1 < nodes.size() && nodes[i].x < x) ++i;
+  const CurveNode& a = nodes[i - 1];
+  const CurveNode& b = nodes[i];
+  const double t = b.x > a.x ? std::log(x / a.x) / std::log(b.x / a.x) : 0.5;
+  // log-log for the errors (a power law between thresholds), linear for σ and the spread
+  const auto logLerp = [&](double u, double v) {
+    return u > 0 && v > 0 ? std::exp(std::log(u) + t * (std::log(v) - std::log(u))) : u + t * (v - u);
+  };
+  p.eTrue = logLerp(a.eTrue, b.eTrue);
+  p.eDirect = logLerp(a.eDirect, b.eDirect);
+  p.eTrueSigma = std::max(0.0, a.eTrueSigma + t * (b.eTrueSigma - a.eTrueSigma));
+  p.seedSpread = std::max(0.0, a.spread + t * (b.spread - a.spread));
+  return p;
+}
+
+std::vector<CurveRun> paretoFront(const std::vector<CurveRun>& runs, CurveCost cost) {
+  std::vector<CurveRun> sorted = runs;
+  std::sort(sorted.begin(), sorted.end(), [&](const CurveRun& a, const CurveRun& b) {
+    const double ca = costOf(a, cost), cb = costOf(b, cost);
+    return ca != cb ? ca < cb : a.truth.eTrue < b.truth.eTrue;
+  });
+  // In increasing cost, a run is on the front when it is better than every cheaper run
+  std::vector<CurveRun> front;
+  double best = INFINITY;
+  for (const CurveRun& r : sorted)
+    if (r.truth.eTrue < best) {
+      best = r.truth.eTrue;
+      front.push_back(r);
+    }
+  return front;
 }
 
 StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
@@ -475,8 +591,59 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
         std::to_string(r.error) + ", E_true " + std::to_string(r.truth.eTrue) + ", E_direct " +
         std::to_string(r.truth.eDirect) + ", E_indirect " + std::to_string(r.truth.eIndirect) + ", T " + std::to_string(r.totalSeconds) + " s (" + std::to_string(r.tuningRuns) +
         " tuning runs)");
+    // The error–cost curve: the matched run, then the other thresholds and seeds (StudyOptions::points)
+    CurveRun matched;
+    matched.config = c;
+    matched.seed = o.seed;
+    matched.srcEps = o.srcEps;
+    matched.bfEps = o.bfEps;
+    matched.leaves = r.leaves;
+    matched.links = r.links;
+    matched.seconds = r.totalSeconds;
+    matched.truth = r.truth;
+    result.curves.push_back(matched);
+    const int seeds = c.visibility == VisibilityChoice::kRays ? std::max(options.seeds, 1) : 1;
+    const int centre = std::max(options.points, 1) / 2;
+    for (int k = 0; k < std::max(options.points, 1); ++k) {
+      const double factor = std::pow(options.sweepStep, centre - k);
+      for (int s = 0; s < seeds; ++s) {
+        if (k == centre && s == 0) continue;  // the table's run
+        CurveRun cr = matched;
+        cr.factor = factor;
+        cr.seed = options.seed + static_cast<uint64_t>(s);
+        SolverOptions so = o;
+        so.bfEps = o.bfEps * factor;
+        so.srcEps = o.srcEps * factor;
+        so.seed = cr.seed;
+        cr.bfEps = so.bfEps;
+        cr.srcEps = so.srcEps;
+        ConfiguredRun sweep(runScene, runCaster, c, so, &runShared);
+        sweep.run();
+        cr.leaves = sweep.mesh().leafCount();
+        cr.links = static_cast<long>(sweep.solver().links().size());
+        cr.seconds = sweep.totalSeconds();
+        cr.truth = measureAgainstTruth(renderSolution(runScene, runCaster, sweep.solver(), options),
+                                       renderIndirect(runScene, runCaster, sweep.solver(), options), truth,
+                                       runScene.exposure);
+        say(c.name() + " curve: ε_BF " + std::to_string(cr.bfEps) + ", seed " + std::to_string(cr.seed) + ", " +
+            std::to_string(cr.leaves) + " leaves, " + std::to_string(cr.links) + " links, E_true " +
+            std::to_string(cr.truth.eTrue) + ", E_direct " + std::to_string(cr.truth.eDirect) + ", T " +
+            std::to_string(cr.seconds) + " s");
+        result.curves.push_back(cr);
+      }
+    }
     result.configs.push_back(std::move(r));
   }
+  result.points = std::max(options.points, 1);
+  result.seeds = std::max(options.seeds, 1);
+  result.sweepStep = options.sweepStep;
+  // curves.csv in a stable order: configuration (table order), coarse to fine, seed
+  std::stable_sort(result.curves.begin(), result.curves.end(), [&](const CurveRun& a, const CurveRun& b) {
+    const auto rank = [&](const Configuration& x) { return std::find(configs.begin(), configs.end(), x) - configs.begin(); };
+    if (rank(a.config) != rank(b.config)) return rank(a.config) < rank(b.config);
+    if (a.factor != b.factor) return a.factor > b.factor;
+    return a.seed < b.seed;
+  });
   result.regions = regionRatios(scene, caster, result);
   result.seconds = total.seconds();
   return result;

@@ -41,6 +41,14 @@ struct StudyOptions {
   /// unless told otherwise.
   SolverOptions::SourceRefinement sourceRefinement = SolverOptions::SourceRefinement::kPower;
   uint64_t seed = 1;
+  /// Error–cost curves (`--points K`, `--sweep-step F`, `--seeds S`): per configuration, K thresholds,
+  /// the tuned (matched-N) pair (ε_BF, ε_src) times sweepStep^j, j = c − k for k = 0 … K−1 with
+  /// c = ⌊K/2⌋ (so K = 1 is the matched run alone, K = 2 adds one coarser run, K = 3 one coarser and one
+  /// finer, …); both thresholds scale together. The ray-cast configurations run every threshold with
+  /// `seeds` solver seeds (seed, seed + 1, …; the images' pixel samples keep `seed`).
+  int points = 1;
+  double sweepStep = 2;
+  int seeds = 1;
   bool progress = true;
   /// The scene the discontinuity-mesh configurations (DM/RT, DM/BP) mesh, when it is not runStudy's
   /// scene: the input before the contact split, whose footprints the DM bounds with its own contact
@@ -103,6 +111,38 @@ struct RegionRatio {
 
 inline constexpr long kMinRegionPixels = 200;
 
+/// One measured run of an error–cost curve (a row of curves.csv): the table's run or a sweep's.
+struct CurveRun {
+  Configuration config;
+  uint64_t seed = 0;
+  double srcEps = 0, bfEps = 0;
+  double factor = 1;       ///< the thresholds over the matched run's (sweepStep^j)
+  long leaves = 0, links = 0;
+  double seconds = 0;      ///< T: t_DM + t_C + the solver
+  TruthError truth;
+};
+
+/// A curve's value at one cost (matched N or matched T), interpolated over the runs of one configuration.
+struct CurvePoint {
+  bool inRange = false;    ///< the cost lies within the curve's measured range (or 10 % beyond its ends)
+  double x = 0;            ///< the cost it is evaluated at
+  double eTrue = 0, eTrueSigma = 0, eDirect = 0;
+  double seedSpread = 0;   ///< the sample standard deviation over seeds, interpolated (0 with one seed)
+  double xMin = 0, xMax = 0;  ///< the curve's measured range of the cost
+};
+
+/// The cost a curve is evaluated on.
+enum class CurveCost : uint8_t { kLeaves, kLinks, kSeconds };
+
+/// Log–log linear interpolation of E_true (E_direct, σ and the seed spread likewise) of `config`'s runs at
+/// `x`: the runs of a threshold averaged over seeds, sorted by the cost, interpolated linearly in
+/// (log cost, log E) between the two neighbouring thresholds; 10 % beyond an end it extrapolates from the
+/// two nearest, further it is out of range (inRange false).
+CurvePoint interpolateCurve(const std::vector<CurveRun>& runs, const Configuration& config, CurveCost cost, double x);
+
+/// The runs no other run beats on both `cost` and E_true (the Pareto front), in increasing cost.
+std::vector<CurveRun> paretoFront(const std::vector<CurveRun>& runs, CurveCost cost);
+
 struct StudyResult {
   std::string scene;
   int targetLeaves = 0;
@@ -110,6 +150,9 @@ struct StudyResult {
   ReferenceResult reference;     ///< the fine radiosity solution ("radiosity reference" row)
   TruthResult truth;             ///< the path-traced truth every E is measured against
   std::vector<ConfigResult> configs;
+  std::vector<CurveRun> curves;      ///< every measured run (the table's and the sweeps'), curves.csv
+  int points = 1, seeds = 1;
+  double sweepStep = 2;
   std::vector<RegionRatio> regions;  ///< regions of at least kMinRegionPixels pixels, largest first
   std::vector<int> pixelRegion;      ///< per pixel, its region's index (all regions, also small ones), or -1
   double seconds = 0;
@@ -119,7 +162,7 @@ struct StudyResult {
 /// up to maxTuningRuns solver runs per configuration.
 StudyResult runStudy(const Scene& scene, const StudyOptions& options);
 
-/// Writes table.md, table.csv, study.json, regions.csv, per configuration image_<c>.png, mesh_<c>.png,
+/// Writes table.md, table.csv, curves.csv, curves.svg, curves.png, study.json, regions.csv, per configuration image_<c>.png, mesh_<c>.png,
 /// diff_<c>.png, ratio_<c>.png, reference.png (radiosity reference), truth.png, truth.exr, truth_sigma.exr,
 /// direct.png, convergence.svg and convergence.png, report.html into `dir` (which must exist), each
 /// atomically; throws OutputError when one cannot be written.

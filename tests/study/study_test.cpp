@@ -70,3 +70,76 @@ TEST(Study, TuningReachesTheTargetOnARealScene) {
 }
 
 }  // namespace
+
+namespace {
+
+CurveRun curveRun(const char* config, double factor, uint64_t seed, long leaves, double seconds, double eTrue) {
+  CurveRun r;
+  r.config = *parseConfiguration(config);
+  r.factor = factor;
+  r.seed = seed;
+  r.leaves = leaves;
+  r.links = 10 * leaves;
+  r.seconds = seconds;
+  r.truth.eTrue = eTrue;
+  r.truth.eTrueSigma = 0.01;
+  r.truth.eDirect = eTrue / 2;
+  return r;
+}
+
+}  // namespace
+
+TEST(Study, CurveInterpolationIsLinearInLogLog) {
+  // E = 100 N^-0.5 at N = 1000 and 4000 (E 3.162 and 1.581): a power law is exact in log-log
+  const std::vector<CurveRun> runs = {curveRun("QT/RT", 2, 1, 1000, 1, 100 / std::sqrt(1000.0)),
+                                      curveRun("QT/RT", 0.5, 1, 4000, 4, 100 / std::sqrt(4000.0)),
+                                      curveRun("DM/BP", 1, 1, 2000, 9, 1.0)};
+  const Configuration qtrt = *parseConfiguration("QT/RT");
+  const CurvePoint p = interpolateCurve(runs, qtrt, CurveCost::kLeaves, 2000);
+  ASSERT_TRUE(p.inRange);
+  EXPECT_NEAR(p.eTrue, 100 / std::sqrt(2000.0), 1e-9);
+  EXPECT_NEAR(p.eDirect, 50 / std::sqrt(2000.0), 1e-9);
+  EXPECT_NEAR(p.eTrueSigma, 0.01, 1e-12);
+  EXPECT_EQ(p.seedSpread, 0);
+  // 10 % beyond an end is extrapolated on the end segment, further is out of range
+  const CurvePoint e = interpolateCurve(runs, qtrt, CurveCost::kLeaves, 4300);
+  ASSERT_TRUE(e.inRange);
+  EXPECT_NEAR(e.eTrue, 100 / std::sqrt(4300.0), 1e-9);
+  EXPECT_FALSE(interpolateCurve(runs, qtrt, CurveCost::kLeaves, 5000).inRange);
+  EXPECT_FALSE(interpolateCurve(runs, qtrt, CurveCost::kLeaves, 800).inRange);
+  EXPECT_EQ(interpolateCurve(runs, qtrt, CurveCost::kLeaves, 800).xMin, 1000);
+  // On T and on links the same curve (T ∝ N here)
+  EXPECT_NEAR(interpolateCurve(runs, qtrt, CurveCost::kSeconds, 2).eTrue, 100 / std::sqrt(2000.0), 1e-9);
+  EXPECT_NEAR(interpolateCurve(runs, qtrt, CurveCost::kLinks, 20000).eTrue, 100 / std::sqrt(2000.0), 1e-9);
+  // Another configuration's runs never enter: DM/BP has one point only
+  const CurvePoint d = interpolateCurve(runs, *parseConfiguration("DM/BP"), CurveCost::kLeaves, 2100);
+  ASSERT_TRUE(d.inRange);
+  EXPECT_EQ(d.eTrue, 1.0);
+  EXPECT_FALSE(interpolateCurve(runs, *parseConfiguration("QT/BP"), CurveCost::kLeaves, 2000).inRange);
+}
+
+TEST(Study, CurveAveragesSeedsAndReportsTheirSpread) {
+  // Two seeds per threshold: the curve runs through their means, the spread is their standard deviation
+  const std::vector<CurveRun> runs = {curveRun("QT/RT", 2, 1, 1000, 1, 4.0), curveRun("QT/RT", 2, 2, 1020, 1, 5.0),
+                                      curveRun("QT/RT", 1, 1, 2000, 2, 3.0), curveRun("QT/RT", 1, 2, 1980, 2, 3.0)};
+  const CurvePoint p = interpolateCurve(runs, *parseConfiguration("QT/RT"), CurveCost::kLeaves, 1010);
+  ASSERT_TRUE(p.inRange);
+  EXPECT_NEAR(p.eTrue, 4.5, 1e-9);
+  EXPECT_NEAR(p.seedSpread, std::sqrt(0.5), 1e-9);
+  const CurvePoint q = interpolateCurve(runs, *parseConfiguration("QT/RT"), CurveCost::kLeaves, 1990);
+  EXPECT_NEAR(q.eTrue, 3.0, 1e-9);
+  EXPECT_NEAR(q.seedSpread, 0, 1e-9);
+}
+
+TEST(Study, ParetoFrontKeepsTheRunsNoneBeats) {
+  const std::vector<CurveRun> runs = {curveRun("QT/RT", 1, 1, 1000, 1, 5.0), curveRun("QT/BP", 1, 1, 1500, 9, 3.0),
+                                      curveRun("DM/RT", 1, 1, 2000, 2, 4.0), curveRun("DM/BP", 1, 1, 900, 3, 6.0),
+                                      curveRun("QT/RT", 0.5, 1, 3000, 3, 4.5)};
+  std::vector<std::string> n, t;
+  for (const CurveRun& r : paretoFront(runs, CurveCost::kLeaves)) n.push_back(r.config.name());
+  for (const CurveRun& r : paretoFront(runs, CurveCost::kSeconds)) t.push_back(r.config.name());
+  // In N: DM/BP 900 (6.0), QT/RT 1000 (5.0), QT/BP 1500 (3.0); DM/RT 2000 (4.0) and QT/RT 3000 are beaten
+  EXPECT_EQ(n, (std::vector<std::string>{"DM/BP", "QT/RT", "QT/BP"}));
+  // In T: QT/RT 1 s (5.0), DM/RT 2 s (4.0), QT/BP 9 s (3.0)
+  EXPECT_EQ(t, (std::vector<std::string>{"QT/RT", "DM/RT", "QT/BP"}));
+}
