@@ -505,6 +505,9 @@ def check_regeneration(problems):
 # conventions (an outward-facing room, lights and materials from the scene file only); their own tests
 # check them (tests/cli/reading_room_scene.sh).
 REAL_WORLD_STYLE = {"reading_room"}
+# The sensitivity variants written by variants.py (issue 14): the base scene's OBJ (or that OBJ with a
+# smaller light) and scene-file overrides, which the loader's own tests cover (ShippedScenes.LoadCleanly)
+VARIANT_SUFFIXES = ("_dark", "_small_light")
 
 
 def main():
@@ -512,7 +515,7 @@ def main():
     results = {}
     for d in sorted(os.listdir(HERE)):
         jp = os.path.join(HERE, d, d + ".json")
-        if not os.path.exists(jp) or d in REAL_WORLD_STYLE:
+        if not os.path.exists(jp) or d in REAL_WORLD_STYLE or d.endswith(VARIANT_SUFFIXES):
             continue
         r = check_scene(jp, problems)
         results[d] = r
