@@ -29,7 +29,12 @@ ClusterTree::ClusterTree(const Scene& scene) {
   m_nodes.reserve(2 * n);
   build(scene, centroids, 0, n);
   m_areaPrefix.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) m_areaPrefix[i + 1] = m_areaPrefix[i] + scene.polygons[m_order[i]].area;
+  m_emitPrefix.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    const Polygon& p = scene.polygons[m_order[i]];
+    m_areaPrefix[i + 1] = m_areaPrefix[i] + p.area;
+    m_emitPrefix[i + 1] = m_emitPrefix[i] + scene.materials[p.material].emission.maxComponent() * p.area;
+  }
   m_leafOf.assign(n, -1);
   for (int k = 0; k < nodeCount(); ++k)
     if (m_nodes[k].isLeaf()) m_leafOf[polygonOf(k)] = k;
@@ -94,19 +99,31 @@ int ClusterTree::pickPolygon(int n, double u) const {
   return m_order[nd.first + std::min(k, nd.count - 1)];
 }
 
+int ClusterTree::pickEmitter(int n, double u) const {
+  const ClusterNode& nd = m_nodes[n];
+  const double target = m_emitPrefix[nd.first] + u * emittedWeight(n);
+  const auto begin = m_emitPrefix.begin() + nd.first + 1, end = m_emitPrefix.begin() + nd.first + nd.count;
+  int k = std::min(static_cast<int>(std::upper_bound(begin, end, target) - begin), nd.count - 1);
+  // Rounding can land on a polygon of zero weight just before an emitter: step onto the emitter
+  while (k < nd.count - 1 && !(m_emitPrefix[nd.first + k + 1] > m_emitPrefix[nd.first + k])) ++k;
+  return m_order[nd.first + k];
+}
+
 double ClusterTree::transfer(const Mesh& mesh, const RayCaster& caster, int a, int b, int samples, uint64_t seed,
-                             long* rays) const {
+                             long* rays, bool emitted) const {
+  if (emitted && !(emittedWeight(b) > 0)) return 0;
   // Point pairs (x, y): polygon by area (the u coordinate stratified), point uniform in it; the kernel
   // cos⁺θ_x cos⁺θ_y / (π r²) at each, times the visibility of the segment x → y.
   const Scene& scene = mesh.scene();
-  Rng rng(mixSeed(seed, static_cast<uint64_t>(a), static_cast<uint64_t>(b) + 0x636c7573ULL));
+  Rng rng(mixSeed(seed, static_cast<uint64_t>(a), static_cast<uint64_t>(b) + (emitted ? 0x656d6974ULL : 0x636c7573ULL)));
   std::vector<Segment> segments;
   std::vector<double> kernels;
   segments.reserve(samples);
   kernels.reserve(samples);
   for (int k = 0; k < samples; ++k) {
     const int pa = pickPolygon(a, (k + rng.uniform()) / samples);
-    const int pb = pickPolygon(b, (k + rng.uniform()) / samples);
+    const double ub = (k + rng.uniform()) / samples;
+    const int pb = emitted ? pickEmitter(b, ub) : pickPolygon(b, ub);
     const Vec3 x = mesh.samplePoint(mesh.root(pa), rng.uniform(), rng.uniform());
     const Vec3 y = mesh.samplePoint(mesh.root(pb), rng.uniform(), rng.uniform());
     const Vec3 d = y - x;

@@ -30,6 +30,10 @@ struct ClusterNode {
 struct ClusterLink {
   int receiver = -1, source = -1;  ///< node ids
   double transfer = 0;             ///< mean kernel E[cos⁺θ_x cos⁺θ_y V / (π r²)] over the two nodes' areas (m⁻²)
+  /// The same with the source's points drawn ∝ emitted power (0 when the source node has no emitter):
+  /// what its emission is gathered with, Φ_emitted · transferEmitted. A node holding a light and the
+  /// ceiling around it would otherwise spread the light's emission over the ceiling's area.
+  double transferEmitted = 0;
   Vec3 direction;                  ///< unit vector from the receiver's centre to the source's
 };
 
@@ -58,17 +62,23 @@ class ClusterTree {
   /// a gathers ∫_a∫_b B cos cos V/(π r²) / A_a ≈ transfer · Φ_b when b's radiosity is uniform.
   /// Clamped to transferBound(a, b) / A_a (the kernel is singular where the nodes come close).
   /// Deterministic in (a, b, seed). Thread-safe.
+  /// emitted: y drawn ∝ emitted power (max_c Ke × area) over b's emitters instead (0 when b has none).
   double transfer(const Mesh& mesh, const RayCaster& caster, int a, int b, int samples, uint64_t seed,
-                  long* rays) const;
+                  long* rays, bool emitted = false) const;
+  /// Σ max_c(Ke) × area over node n's polygons (W/m² × m²).
+  double emittedWeight(int n) const { return m_emitPrefix[m_nodes[n].first + m_nodes[n].count] - m_emitPrefix[m_nodes[n].first]; }
 
  private:
   int build(const Scene& scene, std::vector<Vec3>& centroids, int first, int count);
   /// A polygon of node n chosen with probability ∝ area by u ∈ [0, 1).
   int pickPolygon(int n, double u) const;
+  /// A polygon of node n chosen with probability ∝ emitted power by u ∈ [0, 1) (n must have an emitter).
+  int pickEmitter(int n, double u) const;
 
   std::vector<ClusterNode> m_nodes;
   std::vector<int> m_order;
   std::vector<double> m_areaPrefix;  ///< Σ areas of m_order[0, i)
+  std::vector<double> m_emitPrefix;  ///< Σ max_c(Ke) × area of m_order[0, i)
   std::vector<int> m_leafOf;         ///< per polygon
 };
 

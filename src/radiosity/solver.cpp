@@ -389,63 +389,128 @@ void Solver::updateNodePower() {
   }
 }
 
-long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vector<std::pair<int, int>>& elementPairs) {
+long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vector<std::pair<int, int>>& elementPairs,
+                              bool openGiven) {
   const Scene& scene = m_mesh.scene();
-  std::vector<std::pair<int, int>> kept;
-  while (!pending.empty()) {
-    const auto [a, b] = pending.back();
-    pending.pop_back();
-    const ClusterNode& na = m_tree->node(a);
-    const ClusterNode& nb = m_tree->node(b);
-    // A node's self pair: every ordered pair of its children's (a polygon does not see itself).
-    if (a == b) {
-      if (na.isLeaf()) continue;
-      for (int x : {na.left, na.right})
-        for (int y : {na.left, na.right}) pending.emplace_back(x, y);
-      continue;
-    }
-    // Two polygons: an ordinary element link between their roots, when they face each other and the
-    // receiver reflects (as without clustering).
-    if (na.isLeaf() && nb.isLeaf()) {
-      const int i = m_tree->polygonOf(a), j = m_tree->polygonOf(b);
-      if (m_reflectance[i].maxComponent() > 0 && facesTowards(scene.polygons[i], scene.polygons[j]) &&
-          facesTowards(scene.polygons[j], scene.polygons[i]))
-        elementPairs.emplace_back(m_mesh.root(i), m_mesh.root(j));
-      continue;
-    }
-    // The most power the pair can carry: Φ_b Ω/π (ClusterTree::transferBound).
-    const double power = (m_nodeReflected[b] + m_nodeEmitted[b]).maxComponent() * m_tree->transferBound(a, b);
-    // At the memory limit the pair stays one cluster link (it carries its transfer, only less finely).
-    if (power < m_options.bfEps || m_budget.exceeded()) {
-      kept.emplace_back(a, b);
-      continue;
-    }
-    // Open the larger node (a polygon is opened by the element links only).
-    const bool openA = !na.isLeaf() && (nb.isLeaf() || na.radius >= nb.radius);
-    if (openA) {
-      pending.emplace_back(na.left, b);
-      pending.emplace_back(na.right, b);
-    } else {
-      pending.emplace_back(a, nb.left);
-      pending.emplace_back(a, nb.right);
-    }
-  }
-  // Transfers of the new cluster links, in parallel (deterministic per pair).
   const RayCaster* caster = m_estimator->rayCaster();
   PENUMBRA_CHECK(caster != nullptr, "clustering needs a link estimator with a ray caster");
+  const bool byEstimate = m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate;
+  std::vector<std::pair<int, int>> kept;  // pairs that become cluster links
+  std::vector<long> rays;
+  // Round by round: the pairs whose bound reaches ε_BF are estimated together (in parallel, deterministic
+  // per pair) and decided in order.
+  for (bool first = true; !pending.empty(); first = false) {
+    std::vector<std::pair<int, int>> estimateThese, next;
+    auto open = [&](int a, int b) {
+      // Open the larger node (a polygon is opened by the element links only).
+      const ClusterNode& na = m_tree->node(a);
+      const ClusterNode& nb = m_tree->node(b);
+      const bool openA = !na.isLeaf() && (nb.isLeaf() || na.radius >= nb.radius);
+      if (openA) {
+        next.emplace_back(na.left, b);
+        next.emplace_back(na.right, b);
+      } else {
+        next.emplace_back(a, nb.left);
+        next.emplace_back(a, nb.right);
+      }
+    };
+    // Pairs already decided (refine's reopened links): opened, not tested again
+    if (first && openGiven) {
+      for (const auto& [a, b] : pending) open(a, b);
+      pending.swap(next);
+      continue;
+    }
+    for (size_t k = 0; k < pending.size(); ++k) {
+      const auto [a, b] = pending[k];
+      const ClusterNode& na = m_tree->node(a);
+      const ClusterNode& nb = m_tree->node(b);
+      // A node's self pair: every ordered pair of its children's (a polygon does not see itself).
+      if (a == b) {
+        if (na.isLeaf()) continue;
+        for (int x : {na.left, na.right})
+          for (int y : {na.left, na.right}) next.emplace_back(x, y);
+        continue;
+      }
+      // Two polygons: an ordinary element link between their roots, when they face each other and the
+      // receiver reflects (as without clustering).
+      if (na.isLeaf() && nb.isLeaf()) {
+        const int i = m_tree->polygonOf(a), j = m_tree->polygonOf(b);
+        if (m_reflectance[i].maxComponent() > 0 && facesTowards(scene.polygons[i], scene.polygons[j]) &&
+            facesTowards(scene.polygons[j], scene.polygons[i]))
+          elementPairs.emplace_back(m_mesh.root(i), m_mesh.root(j));
+        continue;
+      }
+      // The most power the pair can carry: Φ_b Ω/π (ClusterTree::transferBound).
+      const double bound = m_tree->transferBound(a, b);
+      const double power = (m_nodeReflected[b] + m_nodeEmitted[b]).maxComponent() * bound;
+      // At the memory limit the pair stays one cluster link (it carries its transfer, only less finely).
+      if (power < m_options.bfEps || m_budget.exceeded()) {
+        kept.emplace_back(a, b);
+      } else if (byEstimate && bound < 1) {
+        estimateThese.emplace_back(a, b);
+      } else {
+        open(a, b);
+      }
+    }
+    // The estimate test: the power the pair carries by an estimate of its transfer with a seed of its
+    // own. The pairs it keeps are those whose estimate came out low, so that estimate is biased low
+    // (measured: a light-per-desk office lost 3 % of the direct light); their link's transfer is
+    // estimated afresh with the pair's usual seed, independent of the decision.
+    if (!estimateThese.empty()) {
+      std::vector<double> t(estimateThese.size());
+      std::vector<long> r(estimateThese.size(), 0);
+      const uint64_t testSeed = mixSeed(m_options.seed, 0x636c746573744dULL, 0);
+      std::vector<double> te(estimateThese.size());
+      tbb::parallel_for(size_t(0), estimateThese.size(), [&](size_t k) {
+        const auto [a, b] = estimateThese[k];
+        t[k] = m_tree->transfer(m_mesh, *caster, a, b, m_options.rays, testSeed, &r[k]);
+        te[k] = m_tree->transfer(m_mesh, *caster, a, b, m_options.rays, testSeed, &r[k], true);
+      });
+      m_stats.rays += std::accumulate(r.begin(), r.end(), 0L);
+      for (size_t k = 0; k < estimateThese.size(); ++k) {
+        const auto [a, b] = estimateThese[k];
+        if (clusterLinkPower(a, b, t[k], te[k]) < m_options.bfEps) {
+          kept.emplace_back(a, b);
+        } else {
+          open(a, b);
+        }
+      }
+    }
+    pending.swap(next);
+  }
+  // Transfers of the new cluster links, in parallel (deterministic per pair).
   const size_t first = m_clusterLinks.size();
   m_clusterLinks.resize(first + kept.size());
-  std::vector<long> rays(kept.size(), 0);
+  rays.assign(kept.size(), 0);
   tbb::parallel_for(size_t(0), kept.size(), [&](size_t k) {
     ClusterLink& l = m_clusterLinks[first + k];
     l.receiver = kept[k].first;
     l.source = kept[k].second;
     l.transfer = m_tree->transfer(m_mesh, *caster, l.receiver, l.source, m_options.rays, m_options.seed, &rays[k]);
+    l.transferEmitted =
+        m_tree->transfer(m_mesh, *caster, l.receiver, l.source, m_options.rays, m_options.seed, &rays[k], true);
     const Vec3 d = m_tree->node(l.source).centre - m_tree->node(l.receiver).centre;
     l.direction = lengthSquared(d) > 0 ? normalize(d) : Vec3{};
   });
   m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
   return static_cast<long>(kept.size());
+}
+
+double Solver::clusterLinkPower(int receiver, int source, double transfer, double transferEmitted) const {
+  return (m_nodeReflected[source] * transfer + m_nodeEmitted[source] * transferEmitted).maxComponent() *
+         m_tree->node(receiver).area;
+}
+
+bool Solver::clusterLinkStays(const ClusterLink& l) const {
+  const double phi = (m_nodeReflected[l.source] + m_nodeEmitted[l.source]).maxComponent();
+  if (phi * m_tree->transferBound(l.receiver, l.source) < m_options.bfEps) return true;
+  // By the estimate, with hysteresis: a link reopens once it carries kClusterReopen × ε_BF. At ε_BF itself
+  // the noise of the estimates and the slow growth of the reflected light reopened a few links in every
+  // iteration (the 1 074-polygon office with a light per desk refined until iteration 10 instead of 5).
+  constexpr double kClusterReopen = 2;
+  return m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate &&
+         m_tree->transferBound(l.receiver, l.source) < 1 &&
+         clusterLinkPower(l.receiver, l.source, l.transfer, l.transferEmitted) < kClusterReopen * m_options.bfEps;
 }
 
 Rgb Solver::clusterIrradiance(int polygon, bool reflectedOnly) const {
@@ -546,14 +611,11 @@ long Solver::refine() {
     std::vector<std::pair<int, int>> reopen;
     stay.reserve(m_clusterLinks.size());
     for (const ClusterLink& l : m_clusterLinks) {
-      const double power =
-          (m_nodeReflected[l.source] + m_nodeEmitted[l.source]).maxComponent() * m_tree->transferBound(l.receiver, l.source);
-      if (power < m_options.bfEps || m_budget.hasExceeded()) stay.push_back(l);
+      if (m_budget.hasExceeded() || clusterLinkStays(l)) stay.push_back(l);
       else reopen.emplace_back(l.receiver, l.source);
     }
     m_clusterLinks.swap(stay);
-    std::reverse(reopen.begin(), reopen.end());  // openClusterPairs takes from the back: keep the order
-    if (!reopen.empty()) newLinks += openClusterPairs(std::move(reopen), work);
+    if (!reopen.empty()) newLinks += openClusterPairs(std::move(reopen), work, true);
     std::sort(m_clusterLinks.begin(), m_clusterLinks.end(), [](const ClusterLink& a, const ClusterLink& b) {
       return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
     });
@@ -781,9 +843,9 @@ IterationRecord Solver::solve() {
       std::vector<double> weight(nodes, 0);
       for (const ClusterLink& l : m_clusterLinks) {
         h[l.receiver] += m_nodeReflected[l.source] * l.transfer;
-        hd[l.receiver] += m_nodeEmitted[l.source] * l.transfer;
-        const Rgb phi = m_nodeReflected[l.source] + m_nodeEmitted[l.source];
-        const double w = l.transfer * (phi.r + phi.g + phi.b);
+        hd[l.receiver] += m_nodeEmitted[l.source] * l.transferEmitted;
+        const Rgb phi = m_nodeReflected[l.source] * l.transfer + m_nodeEmitted[l.source] * l.transferEmitted;
+        const double w = phi.r + phi.g + phi.b;
         dir[l.receiver] += l.direction * w;
         weight[l.receiver] += w;
       }

@@ -91,6 +91,14 @@ struct SolverOptions {
   /// incoming cluster links and a ∈ [0, 1] the length of that mean (1: light from one direction, 0: from
   /// all sides alike); false: isotropic, every polygon the cluster's mean irradiance.
   bool clusterOrientation = false;
+  /// What decides whether a cluster pair (a, b) opens (with clustering). kEstimate (default): a pair whose
+  /// bound Φ_b Ω/π reaches bfEps is estimated (its transfer, `rays` shadow-ray pairs) and stays one
+  /// cluster link while the power it carries by that estimate, Φ_b · transfer · A_a, is below bfEps, as
+  /// an element link stays unrefined below it; pairs whose bounding spheres overlap always open (the
+  /// kernel is singular there and a few samples say little). kBound: open whenever the bound reaches
+  /// bfEps (cosines and visibility ignored; opens far more pairs).
+  enum class ClusterRefinement : uint8_t { kBound, kEstimate };
+  ClusterRefinement clusterRefinement = ClusterRefinement::kEstimate;
   uint64_t seed = 1;
   bool progress = true;  ///< progress on stderr (per-iteration lines, bars of long phases; core/log.h)
   /// Stop refining when the process's resident memory passes this many bytes (core/memory.h
@@ -252,11 +260,19 @@ class Solver {
  private:
   Solver(Mesh& mesh, std::unique_ptr<LinkEstimator> own, SolverOptions options);  ///< owns `own` (may be null)
   void initialLinks();
-  /// Cluster linking: decides each node pair of `pending` (and those they open into): self pairs open
-  /// into their children's four pairs, pairs whose bound reaches bfEps open the larger node, pairs of
+  /// Cluster linking: decides each node pair of `pending` (and those they open into), round by round:
+  /// self pairs open into their children's four pairs, pairs that carry bfEps or more
+  /// (SolverOptions::clusterRefinement) open the larger node, pairs of
   /// two polygons go to `elementPairs` (root ids, when they face each other), the rest become cluster
   /// links, appended to m_clusterLinks with their transfer estimated. Returns the cluster links made.
-  long openClusterPairs(std::vector<std::pair<int, int>> pending, std::vector<std::pair<int, int>>& elementPairs);
+  /// With openGiven the pairs of `pending` are opened without a test (refine's reopened links).
+  long openClusterPairs(std::vector<std::pair<int, int>> pending, std::vector<std::pair<int, int>>& elementPairs,
+                        bool openGiven = false);
+  /// The power cluster link receiver ← source carries (W): max_c of (Φ_reflected · transfer +
+  /// Φ_emitted · transferEmitted) · A_receiver (ClusterLink).
+  double clusterLinkPower(int receiver, int source, double transfer, double transferEmitted) const;
+  /// True when cluster link l stays one link with the current node powers (SolverOptions::clusterRefinement).
+  bool clusterLinkStays(const ClusterLink& l) const;
   /// Per cluster node: Σ A (B − E) and Σ A E over its polygons, from the roots' current radiosity.
   void updateNodePower();
   long refine();   ///< one refinement pass over all links with the current B; returns new links
