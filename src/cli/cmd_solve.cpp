@@ -91,6 +91,10 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                   "Volume clusters above the input polygons: the initial link is the root cluster's self-link, "
                   "opened where the power a pair can carry reaches eps_BF (docs/algorithms.md, Clustering)")
       ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+  sub->add_option("--cluster-refine", opt->solver.clusterRefine,
+                  "What opens a cluster pair: bound (its bound Phi Omega/pi reaches eps_BF) or estimate (its estimated "
+                  "power does; docs/algorithms.md, Clustering)")
+      ->check(CLI::IsMember({"bound", "estimate"}))->capture_default_str();
   sub->add_option("--contact-split", opt->contactSplit,
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();

@@ -12,6 +12,7 @@ struct SolverOverrides {
   std::optional<double> bfEps, srcEps, minArea, tolerance;
   std::optional<int> rays, maxIterations;
   std::string clustering = "off";  ///< --clustering on|off (SolverOptions::clustering)
+  std::string clusterRefine = "bound";  ///< --cluster-refine bound|estimate (SolverOptions::clusterRefinement)
   std::string srcRefine = "power";  ///< SolverOptions::SourceRefinement by name (CLI11 checks it)
 };
 
@@ -26,6 +27,8 @@ inline SolverOptions solverOptionsFor(const Scene& scene, const SolverOverrides&
   s.maxIterations = o.maxIterations.value_or(s.maxIterations);
   s.tolerance = o.tolerance.value_or(s.tolerance);
   s.clustering = o.clustering == "on";
+  s.clusterRefinement = o.clusterRefine == "estimate" ? SolverOptions::ClusterRefinement::kEstimate
+                                                      : SolverOptions::ClusterRefinement::kBound;
   return s;
 }
 

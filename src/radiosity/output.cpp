@@ -61,6 +61,7 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                   {"min_area", o.minArea},         {"rays", o.rays},
                   {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed},
                   {"clustering", o.clustering},
+                  {"cluster_refine", o.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate ? "estimate" : "bound"},
                   {"source_quadrature", exact ? o.sourceQuadrature : 0},
                   {"direct_at_vertices", exact && o.directAtVertices},
                   {"vertex_mean_leaves", exact && o.directAtVertices && o.vertexMeanLeaves}};

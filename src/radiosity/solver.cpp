@@ -929,6 +929,7 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   Timer total;
   double callbackSeconds = 0;  // time spent in onIteration, excluded from the solver's figures
   m_stats = {};
+  m_vertexRadiosityValid = false;
   m_frontiers.clear();
   m_stats.memoryLimitBytes = m_options.memoryLimitBytes > 0 ? m_options.memoryLimitBytes : memoryLimitBytes();
   m_budget = MemoryBudget(m_stats.memoryLimitBytes);
@@ -1073,6 +1074,9 @@ std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
 }
 
 std::vector<Rgb> Solver::vertexRadiosity() const {
+  // The solution does not change after run(): its vertex values, computed once for the invariants, serve
+  // every later call (the outputs ask two or three times; each is a vertex gather over all links)
+  if (m_vertexRadiosityValid) return m_vertexRadiosity;
   // Emission, plus the reflected light gathered at the vertex itself (vertexGather: the links of the
   // leaves around it evaluated at the vertex, not the leaves' constants, which at a polygon's boundary
   // would extrapolate half a leaf: bright strips along concave corners), plus with exact direct at
@@ -1165,7 +1169,9 @@ SolutionInvariants Solver::checkInvariants() const {
   };
   for (int e = 0; e < m_mesh.elementCount(); ++e)
     if (m_mesh.element(e).isLeaf()) visit(m_radiosity[e]);
-  const std::vector<Rgb> vertices = vertexRadiosity();
+  m_vertexRadiosity = vertexRadiosity();
+  m_vertexRadiosityValid = true;
+  const std::vector<Rgb>& vertices = m_vertexRadiosity;
   for (const Rgb& b : vertices) visit(b);
   inv.minRadiosity = lo;
   for (const Rgb& r : m_reflectance) inv.rhoMax = std::max(inv.rhoMax, r.maxComponent());

@@ -91,14 +91,15 @@ struct SolverOptions {
   /// incoming cluster links and a ∈ [0, 1] the length of that mean (1: light from one direction, 0: from
   /// all sides alike); false: isotropic, every polygon the cluster's mean irradiance.
   bool clusterOrientation = false;
-  /// What decides whether a cluster pair (a, b) opens (with clustering). kEstimate (default): a pair whose
+  /// What decides whether a cluster pair (a, b) opens (with clustering). kEstimate: a pair whose
   /// bound Φ_b Ω/π reaches bfEps is estimated (its transfer, `rays` shadow-ray pairs) and stays one
   /// cluster link while the power it carries by that estimate, Φ_b · transfer · A_a, is below bfEps, as
   /// an element link stays unrefined below it; pairs whose bounding spheres overlap always open (the
-  /// kernel is singular there and a few samples say little). kBound: open whenever the bound reaches
-  /// bfEps (cosines and visibility ignored; opens far more pairs).
+  /// kernel is singular there and a few samples say little); a kept link reopens at 2 bfEps. kBound
+  /// (default): open whenever the bound reaches bfEps (cosines and visibility ignored; opens far more
+  /// pairs). kEstimate made books' image 2.2 (8-bit RMS) different from kBound's (docs/results.md, Scale).
   enum class ClusterRefinement : uint8_t { kBound, kEstimate };
-  ClusterRefinement clusterRefinement = ClusterRefinement::kEstimate;
+  ClusterRefinement clusterRefinement = ClusterRefinement::kBound;
   uint64_t seed = 1;
   bool progress = true;  ///< progress on stderr (per-iteration lines, bars of long phases; core/log.h)
   /// Stop refining when the process's resident memory passes this many bytes (core/memory.h
@@ -312,6 +313,8 @@ class Solver {
   std::vector<Rgb> m_clusterH, m_clusterHd;   ///< per polygon: irradiance over cluster links (reflected, emitted)
   SolverStats m_stats;
   SolutionInvariants m_invariants;
+  mutable std::vector<Rgb> m_vertexRadiosity;  ///< vertexRadiosity() of the finished run (checkInvariants)
+  mutable bool m_vertexRadiosityValid = false;
   MemoryBudget m_budget{0};
   std::string m_progressLabel;  ///< "iteration k: ", the prefix of the progress bars of the phases  ///< the run's memory limit (SolverOptions::memoryLimitBytes)
 };

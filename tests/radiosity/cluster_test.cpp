@@ -137,6 +137,55 @@ TEST(Clustering, ClosedTiledBoxBalancesItsEnergy) {
   EXPECT_TRUE(solver.invariants().ok());
 }
 
+TEST(Clustering, EstimateRefinementBalancesItsEnergyWithFewerLinks) {
+  // The same box with SolverOptions::ClusterRefinement::kEstimate: pairs stay cluster links by their
+  // estimated power rather than the bound, so at most as many links, and the balance within the same 1 %
+  // (each kept link carries less than ε_BF; the stored transfer is independent of the test's estimate).
+  const double rho = 0.5, ke = 36.0;
+  Scene s = tiledBox(rho, ke, 6);
+  RayCaster caster(s);
+  long links[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    Mesh mesh = Mesh::fromScene(s, 1e-3);
+    SolverOptions o = clusterOptions();
+    o.bfEps = 3e-4;
+    o.clusterRefinement = k == 0 ? SolverOptions::ClusterRefinement::kBound : SolverOptions::ClusterRefinement::kEstimate;
+    Solver solver(mesh, caster, o);
+    solver.run();
+    links[k] = static_cast<long>(solver.links().size() + solver.clusterLinks().size());
+    const double emitted = ke / 36.0;
+    EXPECT_NEAR(solver.totalPower().g, emitted / (1 - rho), 0.01 * emitted / (1 - rho)) << k;
+    EXPECT_TRUE(solver.invariants().ok()) << k;
+  }
+  EXPECT_LE(links[1], links[0]);
+}
+
+TEST(ClusterTree, EmittedTransferDrawsTheSourcePointsOnTheEmitterOnly) {
+  // A 4 × 4 tiled unit square at height 10 whose one corner tile emits, over a 4 × 4 receiver square:
+  // the emitted transfer from the upper square is the mean kernel from that tile alone, which is the
+  // transfer from the tile's own leaf node (both over the same receiver; 64 samples, 2 % for the noise of
+  // two independent estimates of a kernel that varies by 3 % over the pair).
+  Scene s;
+  const int wall = addMaterial(s, Rgb(0.5));
+  const int emit = addMaterial(s, Rgb(0.0), Rgb(1.0));
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      addRectZ(s, i / 4.0, (i + 1) / 4.0, j / 4.0, (j + 1) / 4.0, 10, false, i == 0 && j == 0 ? emit : wall);
+  addTiledSquare(s, 0, true, 4, wall);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  const ClusterTree tree(s);
+  const ClusterNode& root = tree.node(tree.root());
+  int a = root.left, b = root.right;  // a: the receiver square (z = 0)
+  if (s.polygons[tree.polygons()[tree.node(a).first]].normal.z < 0) std::swap(a, b);
+  ASSERT_EQ(tree.node(b).count, 16);
+  EXPECT_NEAR(tree.emittedWeight(b), 1.0 / 16, 1e-12);
+  EXPECT_EQ(tree.transfer(mesh, caster, a, a, 16, 1, nullptr, true), 0.0);  // no emitter in a
+  const double fromTile = tree.transfer(mesh, caster, a, tree.leafOf(0), 64, 1, nullptr);
+  const double emitted = tree.transfer(mesh, caster, a, b, 64, 1, nullptr, true);
+  EXPECT_NEAR(emitted, fromTile, 0.02 * fromTile);
+}
+
 TEST(Clustering, ParallelSquaresMatchHowellC11AsWithoutClustering) {
   // Two polygons: the root's self-link opens into the element links at once, so clustering changes
   // nothing (the same links, the same result to rounding).
