@@ -36,6 +36,10 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
                   "Reference: A_ε and ε_BF divided by 4^level, τ by 10")->check(CLI::Range(0, 6))->capture_default_str();
   sub->add_option("--reference-rays", opt->study.referenceRays, "Rays per link of the ray-cast reference")
       ->check(CLI::Range(1, 4096))->capture_default_str();
+  sub->add_option("--reference-gather", opt->study.referenceGather,
+                  "Radiosity reference: its interreflected light by a final gather, N×N cosine rays per pixel "
+                  "sample (0: the fine solution's own, vertex-interpolated)")
+      ->check(CLI::Range(0, 64))->capture_default_str();
   sub->add_option("--samples", opt->study.pixelSamples, "Pixel samples per axis of every image")
       ->check(CLI::Range(1, 16))->capture_default_str();
   sub->add_option("--max-tuning-runs", opt->study.maxTuningRuns, "Solver runs of the ε_BF bisection at most")

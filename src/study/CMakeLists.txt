@@ -10,7 +10,7 @@ file(GLOB_RECURSE solution_sources CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/visibility/*.cpp ${PROJECT_SOURCE_DIR}/src/dm/*.cpp
      ${PROJECT_SOURCE_DIR}/src/hierarchy/*.cpp ${PROJECT_SOURCE_DIR}/src/radiosity/*.cpp
      ${PROJECT_SOURCE_DIR}/src/radiosity/*.h ${PROJECT_SOURCE_DIR}/src/render/*.cpp
-     ${PROJECT_SOURCE_DIR}/src/study/study.cpp)
+     ${PROJECT_SOURCE_DIR}/src/study/study.cpp ${PROJECT_SOURCE_DIR}/src/study/truth.cpp)
 list(SORT solution_sources)
 set(solution_text "")
 foreach(f ${solution_sources})

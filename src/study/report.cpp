@@ -81,10 +81,12 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
     std::ostringstream rc;
     rc << "region,pixels,truth_mean,truth_sigma,radiosity reference";
     for (const ConfigResult& c : r.configs) rc << ',' << c.config.name();
+    if (ref.gatherRaysPerAxis > 0) rc << ",radiosity reference without final gather";
     rc << '\n';
     for (const RegionRatio& g : r.regions) {
       rc << g.region << ',' << g.pixels << ',' << fmt(g.truthMean, 6) << ',' << fmt(g.truthSigma, 3);
       for (double v : g.ratios) rc << ',' << fixed(v, 4);
+      if (ref.gatherRaysPerAxis > 0) rc << ',' << fixed(g.linksRatio, 4);
       rc << '\n';
     }
     writeFileAtomically(dir + "/regions.csv", rc.str());
@@ -104,6 +106,12 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   };
   csv << "radiosity reference," << fmt(ref.secondsExact, 6) << ",,,," << ref.leavesExact << ",,,"
       << truthCsv(ref.truth) << '\n';
+  // The row says what it is: with a final gather its interreflected light is not the mesh's
+  const std::string refName =
+      ref.gatherRaysPerAxis > 0
+          ? "radiosity reference (final gather, " + std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) +
+                " rays/sample)"
+          : std::string("radiosity reference");
   std::ostringstream md;
   md << "# Study: " << r.scene << "\n\n"
      << "Leaves matched to " << r.targetLeaves << " (±5%) by tuning ε_BF; E is the L2 image error (RMS of 8-bit sRGB "
@@ -114,7 +122,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
      << "| Solution | T (s) | t_DM (s) | t_C (s) | N_init | N | E | E_true | E_direct | E_indirect | ratio | links | "
         "rays | iterations | ε_BF |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
-     << "| radiosity reference | " << fixed(ref.secondsExact, 2) << " | | | | " << ref.leavesExact << " | "
+     << "| " << refName << " | " << fixed(ref.secondsExact, 2) << " | | | | " << ref.leavesExact << " | "
      << truthMd(ref.truth) << " | | | | " << fmt(ref.bfEps, 3) << " |\n";
   for (const ConfigResult& c : r.configs) {
     const bool dm = c.config.mesh == MeshChoice::kDm, bp = c.config.visibility == VisibilityChoice::kBp;
@@ -134,7 +142,15 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
      << "light at every pixel sample plus the fine solution's interreflected light; the fine solution's own display "
      << "(direct light at the vertices, interpolated): E " << fixed(ref.displayTruth.e, 2) << ", E_true "
      << fixed(ref.displayTruth.eTrue, 2) << ", E_direct " << fixed(ref.displayTruth.eDirect, 2) << ", mean ratio "
-     << fixed(ref.displayTruth.meanRatio, 4) << ".\n\nTruth: " << truth.spp << " spp in "
+     << fixed(ref.displayTruth.meanRatio, 4) << ".";
+  if (ref.gatherRaysPerAxis > 0)
+    md << " Its interreflected light is a final gather at every pixel sample ("
+       << ref.gatherRaysPerAxis * ref.gatherRaysPerAxis << " cosine rays into the fine solution's displayed "
+       << "radiosity, " << fixed(ref.secondsGather, 1) << " s), not the fine solution's own (its links, "
+       << "interpolated), which gives E_true " << fixed(ref.linksTruth.eTrue, 2) << ", E_indirect "
+       << fixed(ref.linksTruth.eIndirect, 2) << ", mean ratio " << fixed(ref.linksTruth.meanRatio, 4)
+       << " (regions.csv, last column).";
+  md << "\n\nTruth: " << truth.spp << " spp in "
      << truth.batches << " batches (" << fixed(truth.seconds, 1) << " s when computed" << (truth.fromCache ? ", cached" : "")
      << "), σ_E " << fixed(truth.sigmaE, 3) << " (from split halves " << fixed(truth.sigmaESplit, 3)
      << "), σ of the relative L2 error " << fmt(truth.sigmaRelative, 3) << ".\n";
@@ -170,7 +186,9 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
                     {"min_area", ref.minArea},  {"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
                     {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
                     {"uncertainty", ref.uncertainty}, {"against_truth", truthJson(ref.truth)},
-                    {"display_against_truth", truthJson(ref.displayTruth)}};
+                    {"display_against_truth", truthJson(ref.displayTruth)},
+                    {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"seconds_gather", ref.secondsGather},
+                    {"without_final_gather_against_truth", truthJson(ref.linksTruth)}};
   j["truth"] = {{"key", truth.key}, {"from_cache", truth.fromCache}, {"spp", truth.spp}, {"batches", truth.batches},
                 {"seconds", truth.seconds}, {"sigma_E", truth.sigmaE}, {"sigma_E_split", truth.sigmaESplit},
                 {"sigma_relative_l2", truth.sigmaRelative}};
@@ -231,7 +249,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
            "</td><td>" + fixed(t.eDirect, 2) + "</td><td>" + fixed(t.eIndirect, 2) + "</td><td>" +
            fixed(t.meanRatio, 4) + "</td>";
   };
-  h << "<tr><td>radiosity reference</td><td>" << fixed(ref.secondsExact, 2) << "</td><td></td><td></td><td></td><td>"
+  h << "<tr><td>" << htmlEscape(refName) << "</td><td>" << fixed(ref.secondsExact, 2) << "</td><td></td><td></td><td></td><td>"
     << ref.leavesExact << "</td>" << truthHtml(ref.truth) << "<td></td><td></td><td></td><td>" << fmt(ref.bfEps, 3)
     << "</td></tr>\n";
   for (const ConfigResult& c : r.configs) {

@@ -226,6 +226,9 @@ std::vector<RegionRatio> regionRatios(const Scene& scene, const RayCaster& caste
       for (size_t i : idx) a += img->pixels[i].sum();
       rr.ratios.push_back(t > 0 ? a / t : 0);
     }
+    double l = 0;
+    for (size_t i : idx) l += r.reference.links.pixels[i].sum();
+    rr.linksRatio = t > 0 ? l / t : 0;
     out.push_back(rr);
   }
   std::sort(out.begin(), out.end(), [](const RegionRatio& a, const RegionRatio& b) { return a.pixels > b.pixels; });
@@ -319,6 +322,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     params << kReferenceVersion << ' ' << options.referenceLevel << ' ' << options.referenceRays << ' '
            << options.pixelSamples << ' ' << options.seed << ' ' << refOptions.bfEps << ' ' << refOptions.minArea
            << ' ' << refOptions.tolerance << ' ' << refOptions.maxIterations << ' ' << refOptions.rays;
+    if (options.referenceGather > 0) params << " gather " << options.referenceGather;  // older keys unchanged
     // The polygons the solver meshes (the scene files alone do not say whether contact footprints were
     // split off, cli --contact-split)
     params << ' ' << scene.polygons.size();
@@ -329,7 +333,9 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     ref.key = std::string(scene.name) + "-" + buf;
   }
   const fs::path cache = fs::path(options.cacheDir) / ref.key;
-  const std::vector<std::string> referenceFiles = {"exact.exr", "rays.exr", "exact_indirect.exr", "direct.exr"};
+  ref.gatherRaysPerAxis = options.referenceGather;
+  std::vector<std::string> referenceFiles = {"exact.exr", "rays.exr", "exact_indirect.exr", "direct.exr"};
+  if (ref.gatherRaysPerAxis > 0) referenceFiles.push_back("gather_indirect.exr");
   std::string why;
   const std::optional<nlohmann::json> index = readCacheIndex(cache, "reference.json", ref.key, referenceFiles, why);
   if (!why.empty()) say("reference cache " + cache.string() + " not used: " + why);
@@ -340,9 +346,11 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     ref.secondsExact = j.at("seconds_exact");
     ref.secondsRays = j.at("seconds_rays");
     ref.uncertainty = j.at("uncertainty");
+    ref.secondsGather = j.value("seconds_gather", 0.0);
     ref.exact = readImage((cache / "exact.exr").string()).image;
     ref.rays = readImage((cache / "rays.exr").string()).image;
     ref.exactIndirect = readImage((cache / "exact_indirect.exr").string()).image;
+    if (ref.gatherRaysPerAxis > 0) ref.gatherIndirect = readImage((cache / "gather_indirect.exr").string()).image;
     result.truth.direct = readImage((cache / "direct.exr").string()).image;
     ref.fromCache = true;
     say("reference from cache " + cache.string());
@@ -356,6 +364,14 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       ref.secondsExact = run.totalSeconds();
       ref.exact = renderSolution(scene, caster, run.solver(), options);
       ref.exactIndirect = renderIndirect(scene, caster, run.solver(), options);
+      if (ref.gatherRaysPerAxis > 0) {
+        say("final gather of the reference's interreflected light (" +
+            std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) + " rays per pixel sample)");
+        Timer gather;
+        ref.gatherIndirect = finalGatherIndirectImage(scene, caster, run.solver(), scene.cameras.front(),
+                                                      imageOptions(options), ref.gatherRaysPerAxis);
+        ref.secondsGather = gather.seconds();
+      }
     }
     say("exact direct image (backprojections at every pixel sample)");
     result.truth.direct = exactDirectImage(scene, caster, shared.discontinuityMesh(), scene.cameras.front(),
@@ -378,9 +394,11 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       writeExr((cache / "rays.exr").string(), ref.rays);
       writeExr((cache / "exact_indirect.exr").string(), ref.exactIndirect);
       writeExr((cache / "direct.exr").string(), result.truth.direct);
+      if (ref.gatherRaysPerAxis > 0) writeExr((cache / "gather_indirect.exr").string(), ref.gatherIndirect);
       nlohmann::json j = {{"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
                           {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
-                          {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea}};
+                          {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea},
+                          {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"seconds_gather", ref.secondsGather}};
       writeCacheIndex(cache, "reference.json", ref.key, j, referenceFiles);  // last: it validates the images
     }
   }
@@ -398,7 +416,18 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   for (size_t i = 0; i < ref.exact.pixels.size(); ++i) ref.exact.pixels[i] = truth.direct.pixels[i] + ref.exactIndirect.pixels[i];
   say("radiosity reference's own display against the truth: E_true " + std::to_string(ref.displayTruth.eTrue) +
       ", E_direct " + std::to_string(ref.displayTruth.eDirect) + ", mean ratio " + std::to_string(ref.displayTruth.meanRatio));
-  ref.truth = measureAgainstTruth(ref.exact, ref.exactIndirect, truth, scene.exposure);
+  ref.linksTruth = measureAgainstTruth(ref.exact, ref.exactIndirect, truth, scene.exposure);
+  ref.links = ref.exact;
+  ref.truth = ref.linksTruth;
+  if (ref.gatherRaysPerAxis > 0) {
+    // The row: exact direct + the final gather's interreflected light (docs/decisions.md)
+    say("radiosity reference without the final gather (exact direct + its links' indirect, interpolated): E_true " +
+        std::to_string(ref.linksTruth.eTrue) + ", mean ratio " + std::to_string(ref.linksTruth.meanRatio));
+    PENUMBRA_CHECK(ref.gatherIndirect.pixels.size() == truth.direct.pixels.size(), "final gather image of another size");
+    for (size_t i = 0; i < ref.exact.pixels.size(); ++i)
+      ref.exact.pixels[i] = truth.direct.pixels[i] + ref.gatherIndirect.pixels[i];
+    ref.truth = measureAgainstTruth(ref.exact, ref.gatherIndirect, truth, scene.exposure);
+  }
   say("radiosity reference against the truth: E " + std::to_string(ref.truth.e) + ", E_true " +
       std::to_string(ref.truth.eTrue) + " ± " + std::to_string(ref.truth.eTrueSigma) + ", mean ratio " +
       std::to_string(ref.truth.meanRatio));

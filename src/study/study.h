@@ -24,6 +24,10 @@ struct StudyOptions {
   int referenceLevel = 1;
   int referenceRays = 64;
   int pixelSamples = 2;  ///< per axis, for every image of the study (the same for all, and the reference)
+  /// The radiosity reference's interreflected light by a final gather at every pixel sample
+  /// (finalGatherIndirectImage), referenceGather² cosine rays per sample into the fine solution; 0: the
+  /// fine solution's own indirect light (its links, vertex-interpolated). docs/decisions.md.
+  int referenceGather = 8;
   /// The truth (`penumbra reference`'s path tracer, cached): batches of truthBatchSpp samples per pixel,
   /// at least truthMinBatches, added until the standard error of E is at most truthTargetError or
   /// truthMaxSpp is reached.
@@ -79,17 +83,22 @@ struct ReferenceResult {
   double bfEps = 0, minArea = 0;
   long leavesExact = 0, leavesRays = 0;
   double secondsExact = 0, secondsRays = 0;
+  double secondsGather = 0;      ///< the final gather (when computed; 0 from older cache entries)
   double uncertainty = 0;        ///< L2 image error between the ray-cast and the exact reference
   /// The radiosity reference image: the exact direct light at every pixel sample (TruthResult::direct)
   /// plus the fine solution's interreflected light (exactIndirect). docs/decisions.md: a reference
   /// answers what radiosity converges to, and the direct light's mesh resolution is what the
   /// configurations measure (E_direct), not what the reference should carry.
   Image exact;
-  Image exactIndirect;           ///< its indirect part (the fine solution's, vertex-interpolated)
+  Image exactIndirect;           ///< the fine solution's indirect part (its links, vertex-interpolated)
+  int gatherRaysPerAxis = 0;     ///< StudyOptions::referenceGather
+  Image gatherIndirect;          ///< with gatherRaysPerAxis > 0: the final gather's indirect part (the row's)
   Image display;                 ///< the fine solution's own display (vertex-interpolated direct light too)
   Image rays;
   TruthError truth;              ///< the radiosity reference (exact direct + indirect) against the truth
   TruthError displayTruth;       ///< the fine solution's own display against the truth
+  TruthError linksTruth;         ///< exact direct + exactIndirect (the row without the final gather)
+  Image links;                   ///< exact direct + exactIndirect: the row without the final gather
 };
 
 /// Mean radiance of one region (an object's side seen at pixel centres) against the truth.
@@ -99,6 +108,7 @@ struct RegionRatio {
   double truthMean = 0;         ///< mean truth radiance over the region (sum of channels)
   double truthSigma = 0;        ///< standard error of truthMean
   std::vector<double> ratios;   ///< Σ image / Σ truth: the radiosity reference, then every configuration
+  double linksRatio = 0;        ///< the radiosity reference without its final gather (ReferenceResult::links)
 };
 
 inline constexpr long kMinRegionPixels = 200;

@@ -1,10 +1,13 @@
 #include "study/truth.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
 #include "core/error.h"
+#include "core/rng.h"
+#include "reference/path_tracer.h"
 #include "reference/reference.h"
 #include "render/camera.h"
 #include "render/compare.h"
@@ -90,6 +93,33 @@ Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const S
   const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
     if (!sp.frontFacing) return Rgb();
     return solver.radiosityAt(sp.polygon, sp.point, values) / std::numbers::pi;
+  };
+  return renderImage(scene, caster, camera, options, radiance);
+}
+
+Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
+                               const CameraDesc& camera, const RenderOptions& options, int raysPerAxis) {
+  PENUMBRA_CHECK(raysPerAxis >= 1, "final gather needs at least one ray");
+  const std::vector<Rgb> display = solver.vertexRadiosity();
+  const int n = raysPerAxis;
+  const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
+    if (!sp.frontFacing) return Rgb();
+    const Rgb rho = scene.materialOf(sp.polygon).reflectance;
+    if (rho.isZero()) return Rgb();
+    // A stream per sample point: deterministic on any thread count
+    Rng rng(mixSeed(mixSeed(options.seed, 0x6761746865ULL, static_cast<uint64_t>(sp.polygon)),
+                    mixSeed(std::bit_cast<uint64_t>(sp.point.x), std::bit_cast<uint64_t>(sp.point.y)),
+                    std::bit_cast<uint64_t>(sp.point.z)));
+    // Stratified cosine-weighted directions: with density cos θ / π, E_r ≈ (1/N) Σ (B − Ke) at the hits
+    Rgb e;
+    for (int s = 0; s < n * n; ++s) {
+      const double u1 = (s % n + rng.uniform()) / n, u2 = (s / n + rng.uniform()) / n;
+      const Vec3 dir = sampleCosineHemisphere(sp.normal, u1, u2);
+      const Hit h = caster.closestHit(sp.point, dir, 0, INFINITY, sp.polygon);
+      if (h.polygon < 0 || !(dot(dir, scene.polygons[h.polygon].normal) < 0)) continue;  // miss or back side
+      e += solver.radiosityAt(h.polygon, h.point, display) - scene.materialOf(h.polygon).emission;
+    }
+    return rho * e / (static_cast<double>(n * n) * std::numbers::pi);
   };
   return renderImage(scene, caster, camera, options, radiance);
 }

@@ -64,6 +64,18 @@ Image exactDirectImage(const Scene& scene, const RayCaster& caster, const Source
 Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                             const CameraDesc& camera, const RenderOptions& options);
 
+/// The indirect part of a solution by a final gather at every pixel sample (Lischinski, Tampieri &
+/// Greenberg 1993; Smits, Arvo & Greenberg 1994): ρ/π × E_r(x) with E_r(x) = ∫ (B(y) − Ke(y)) cos θ dω / π
+/// estimated by raysPerAxis² stratified cosine-weighted rays from the sample point x into the solution's
+/// displayed radiosity B (Solver::vertexRadiosity, interpolated; the emitters' own Ke left out, since the
+/// direct light is computed apart). It does not use the receiver's links: the light a receiver element's
+/// constant misses (a dim receiver that sees the room through a slit) is found at the pixel itself, and
+/// the mesh's interpolation of the indirect light (quadtree banding) is not seen. Monte Carlo noise: the
+/// rays of each sample point come from a stream seeded by `options.seed` and the point, so the image is
+/// deterministic. Cost: pixels × samplesPerAxis² × raysPerAxis² closest-hit rays plus a leaf lookup each.
+Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
+                               const CameraDesc& camera, const RenderOptions& options, int raysPerAxis);
+
 /// All the figures of one solution image (and its indirect part) against the truth.
 TruthError measureAgainstTruth(const Image& image, const Image& indirect, const TruthResult& truth, double exposure);
 

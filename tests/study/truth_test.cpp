@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "core/rng.h"
 #include "render/compare.h"
+#include "support/build_scene.h"
 
 using namespace penumbra;
 
@@ -75,4 +77,84 @@ TEST(Truth, RatioImageColours) {
   EXPECT_EQ((std::vector<uint8_t>{255, 255, 255, 255, 0, 0, 0, 0, 255}), q);
   const std::vector<uint8_t> none = ratioImage(a, t, {-1, -1, -1}, 0);
   EXPECT_EQ(std::vector<uint8_t>(9, 0), none);
+}
+
+namespace {
+
+/// A camera inside the unit box looking at the corner (1, 1, 0): floor, two walls and their corners.
+CameraDesc boxCamera() {
+  CameraDesc c;
+  c.position = {0.2, 0.25, 0.8};
+  c.lookAt = {0.9, 0.85, 0.15};
+  c.up = {0, 0, 1};
+  c.fovYDeg = 70;
+  c.width = 48;
+  c.height = 36;
+  return c;
+}
+
+SolverOptions boxOptions() {
+  SolverOptions o;
+  o.bfEps = 1e-3;
+  o.minArea = 1e-3;
+  o.tolerance = 1e-6;
+  o.maxIterations = 30;
+  o.progress = false;
+  return o;
+}
+
+}  // namespace
+
+// The furnace: every face of a closed box emits Ke = 1 with ρ = 0.5, so B = Ke / (1 − ρ) = 2 everywhere
+// and the light reflected at any point is ρ (B − Ke) / π = 0.5 / π, whatever the directions sampled: the
+// final gather's normalisation (cosine density, emission left out, no ray escapes a closed box). The
+// solver's leaf B is uniform to its energy balance (0.1 %, Solver.ClosedBoxEnergyBalanceAtEveryBfEps),
+// so the image mean is within 0.2 %; single pixels within 5 %: the displayed B the rays hit (the vertex
+// gather's values, interpolated) is 0.5 % off 2 over most of the box and up to 4 % near its edges
+// (measured: 3.9 % at worst, 16 rays per pixel).
+TEST(FinalGather, FurnaceReflectsRhoTimesTheOthersRadiosity) {
+  Scene s = penumbra::testing::closedBox(0.5, 1.0);
+  for (Material& m : s.materials) m.emission = Rgb(1.0);
+  s.lights.clear();
+  for (size_t i = 0; i < s.polygons.size(); ++i) s.lights.push_back(static_cast<int>(i));
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  Solver solver(mesh, caster, boxOptions());
+  solver.run();
+  RenderOptions ro;
+  ro.samplesPerAxis = 1;
+  const Image img = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 4);
+  const double expected = 0.5 / M_PI;
+  double sum = 0, worst = 0;
+  for (const Rgb& p : img.pixels) {
+    sum += p.g;
+    worst = std::max(worst, std::abs(p.g / expected - 1));
+  }
+  EXPECT_NEAR(sum / static_cast<double>(img.pixels.size()), expected, 2e-3 * expected);
+  EXPECT_LT(worst, 0.05);
+}
+
+// A closed box lit by its ceiling tile: the final gather and the solution's own links are two estimates
+// of the same interreflected light, and in a closed box of large unoccluded elements the links are
+// accurate (its energy balance), so the two image means agree. Tolerance 2 %: the gather's own noise
+// averages out over 48×36×4 sample points × 64 rays (≪ 0.5 %); what differs is the links' quadrature and
+// the mesh's interpolation at the corners against the gather at each point (measured below 1 %). The
+// image is deterministic: a second render gives the same pixels.
+TEST(FinalGather, AgreesWithTheLinksInAClosedBox) {
+  const Scene s = penumbra::testing::closedBox(0.5, 9.0);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  Solver solver(mesh, caster, boxOptions());
+  solver.run();
+  RenderOptions ro;
+  ro.samplesPerAxis = 2;
+  const Image gather = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 8);
+  const Image links = solutionIndirectImage(s, caster, solver, boxCamera(), ro);
+  double g = 0, l = 0;
+  for (size_t i = 0; i < gather.pixels.size(); ++i) g += gather.pixels[i].g, l += links.pixels[i].g;
+  std::printf("  final gather / links: %.5f\n", g / l);
+  EXPECT_GT(l, 0);
+  EXPECT_NEAR(g / l, 1.0, 0.02);
+  const Image again = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 8);
+  EXPECT_EQ(0, std::memcmp(gather.pixels.data(), again.pixels.data(), gather.pixels.size() * sizeof(Rgb)));
 }
