@@ -40,6 +40,9 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
                   "Radiosity reference: its interreflected light by a final gather, N×N cosine rays per pixel "
                   "sample (0: the fine solution's own, vertex-interpolated)")
       ->check(CLI::Range(0, 64))->capture_default_str();
+  sub->add_option("--reference-gather-bounces", opt->study.referenceGatherBounces,
+                  "Bounces of that final gather (2: the display's interreflected light re-gathered at its vertices first)")
+      ->check(CLI::Range(1, 4))->capture_default_str();
   sub->add_option("--samples", opt->study.pixelSamples, "Pixel samples per axis of every image")
       ->check(CLI::Range(1, 16))->capture_default_str();
   sub->add_option("--max-tuning-runs", opt->study.maxTuningRuns, "Solver runs of the ε_BF bisection at most")

@@ -110,7 +110,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   const std::string refName =
       ref.gatherRaysPerAxis > 0
           ? "radiosity reference (final gather, " + std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) +
-                " rays/sample)"
+                " rays/sample" + (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherBounces) + " bounces" : "") + ")"
           : std::string("radiosity reference");
   std::ostringstream md;
   md << "# Study: " << r.scene << "\n\n"
@@ -187,7 +187,8 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
                     {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
                     {"uncertainty", ref.uncertainty}, {"against_truth", truthJson(ref.truth)},
                     {"display_against_truth", truthJson(ref.displayTruth)},
-                    {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"seconds_gather", ref.secondsGather},
+                    {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
+                    {"seconds_gather", ref.secondsGather},
                     {"without_final_gather_against_truth", truthJson(ref.linksTruth)}};
   j["truth"] = {{"key", truth.key}, {"from_cache", truth.fromCache}, {"spp", truth.spp}, {"batches", truth.batches},
                 {"seconds", truth.seconds}, {"sigma_E", truth.sigmaE}, {"sigma_E_split", truth.sigmaESplit},

@@ -323,6 +323,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
            << options.pixelSamples << ' ' << options.seed << ' ' << refOptions.bfEps << ' ' << refOptions.minArea
            << ' ' << refOptions.tolerance << ' ' << refOptions.maxIterations << ' ' << refOptions.rays;
     if (options.referenceGather > 0) params << " gather " << options.referenceGather;  // older keys unchanged
+    if (options.referenceGather > 0 && options.referenceGatherBounces > 1) params << " bounces " << options.referenceGatherBounces;
     // The polygons the solver meshes (the scene files alone do not say whether contact footprints were
     // split off, cli --contact-split)
     params << ' ' << scene.polygons.size();
@@ -334,6 +335,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   }
   const fs::path cache = fs::path(options.cacheDir) / ref.key;
   ref.gatherRaysPerAxis = options.referenceGather;
+  ref.gatherBounces = options.referenceGatherBounces;
   std::vector<std::string> referenceFiles = {"exact.exr", "rays.exr", "exact_indirect.exr", "direct.exr"};
   if (ref.gatherRaysPerAxis > 0) referenceFiles.push_back("gather_indirect.exr");
   std::string why;
@@ -366,10 +368,11 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       ref.exactIndirect = renderIndirect(scene, caster, run.solver(), options);
       if (ref.gatherRaysPerAxis > 0) {
         say("final gather of the reference's interreflected light (" +
-            std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) + " rays per pixel sample)");
+            std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) + " rays per pixel sample, " +
+            std::to_string(ref.gatherBounces) + " bounce(s))");
         Timer gather;
         ref.gatherIndirect = finalGatherIndirectImage(scene, caster, run.solver(), scene.cameras.front(),
-                                                      imageOptions(options), ref.gatherRaysPerAxis);
+                                                      imageOptions(options), ref.gatherRaysPerAxis, ref.gatherBounces);
         ref.secondsGather = gather.seconds();
       }
     }
@@ -398,7 +401,8 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       nlohmann::json j = {{"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
                           {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
                           {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea},
-                          {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"seconds_gather", ref.secondsGather}};
+                          {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
+                          {"seconds_gather", ref.secondsGather}};
       writeCacheIndex(cache, "reference.json", ref.key, j, referenceFiles);  // last: it validates the images
     }
   }

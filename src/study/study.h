@@ -28,6 +28,9 @@ struct StudyOptions {
   /// (finalGatherIndirectImage), referenceGather² cosine rays per sample into the fine solution; 0: the
   /// fine solution's own indirect light (its links, vertex-interpolated). docs/decisions.md.
   int referenceGather = 8;
+  /// Bounces of that final gather (finalGatherIndirectImage): 1 gathers from the fine solution's display,
+  /// 2 first re-gathers the display's interreflected light at its vertices.
+  int referenceGatherBounces = 1;
   /// The truth (`penumbra reference`'s path tracer, cached): batches of truthBatchSpp samples per pixel,
   /// at least truthMinBatches, added until the standard error of E is at most truthTargetError or
   /// truthMaxSpp is reached.
@@ -92,6 +95,7 @@ struct ReferenceResult {
   Image exact;
   Image exactIndirect;           ///< the fine solution's indirect part (its links, vertex-interpolated)
   int gatherRaysPerAxis = 0;     ///< StudyOptions::referenceGather
+  int gatherBounces = 1;         ///< StudyOptions::referenceGatherBounces
   Image gatherIndirect;          ///< with gatherRaysPerAxis > 0: the final gather's indirect part (the row's)
   Image display;                 ///< the fine solution's own display (vertex-interpolated direct light too)
   Image rays;

@@ -4,6 +4,9 @@
 #include <bit>
 #include <cmath>
 #include <numbers>
+#include <span>
+
+#include <tbb/parallel_for.h>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -97,29 +100,76 @@ Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const S
   return renderImage(scene, caster, camera, options, radiance);
 }
 
+namespace {
+
+/// ρ/π × (1/N) Σ (B − Ke) over N = n² stratified cosine-weighted rays from x (on `polygon`, normal n) into
+/// the vertex values `values` (Solver::radiosityAt): the reflected radiance at x, emission left out.
+Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, const std::vector<Rgb>& values,
+             int polygon, const Vec3& x, const Vec3& n, int raysPerAxis, uint64_t seed) {
+  const Rgb rho = scene.materialOf(polygon).reflectance;
+  if (rho.isZero()) return Rgb();
+  // A stream per point: deterministic on any thread count
+  Rng rng(mixSeed(mixSeed(seed, 0x6761746865ULL, static_cast<uint64_t>(polygon)),
+                  mixSeed(std::bit_cast<uint64_t>(x.x), std::bit_cast<uint64_t>(x.y)), std::bit_cast<uint64_t>(x.z)));
+  // With density cos θ / π, E_r ≈ (1/N) Σ (B − Ke) at the hits
+  Rgb e;
+  const int nn = raysPerAxis * raysPerAxis;
+  for (int s = 0; s < nn; ++s) {
+    const double u1 = (s % raysPerAxis + rng.uniform()) / raysPerAxis;
+    const double u2 = (s / raysPerAxis + rng.uniform()) / raysPerAxis;
+    const Vec3 dir = sampleCosineHemisphere(n, u1, u2);
+    const Hit h = caster.closestHit(x, dir, 0, INFINITY, polygon);
+    if (h.polygon < 0 || !(dot(dir, scene.polygons[h.polygon].normal) < 0)) continue;  // miss or back side
+    e += solver.radiosityAt(h.polygon, h.point, values) - scene.materialOf(h.polygon).emission;
+  }
+  return rho * e / (static_cast<double>(nn) * std::numbers::pi);
+}
+
+}  // namespace
+
 Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
-                               const CameraDesc& camera, const RenderOptions& options, int raysPerAxis) {
-  PENUMBRA_CHECK(raysPerAxis >= 1, "final gather needs at least one ray");
-  const std::vector<Rgb> display = solver.vertexRadiosity();
-  const int n = raysPerAxis;
+                               const CameraDesc& camera, const RenderOptions& options, int raysPerAxis,
+                               int bounces) {
+  PENUMBRA_CHECK(raysPerAxis >= 1 && bounces >= 1, "final gather needs a ray and a bounce");
+  std::vector<Rgb> values = solver.vertexRadiosity();
+  if (bounces > 1) {
+    // The display's own part that is not interreflected (emission and the direct light at the vertices)
+    const Mesh& mesh = solver.mesh();
+    const std::vector<Rgb> reflected = solver.options().vertexGather ? solver.vertexGather(true) : std::vector<Rgb>();
+    PENUMBRA_CHECK(!reflected.empty(), "a multi-bounce final gather needs the vertex gather's split");
+    std::vector<Rgb> own(values.size());
+    for (size_t v = 0; v < values.size(); ++v) own[v] = values[v] - reflected[v];
+    const LeafBoundaries& lb = mesh.leafBoundaries();
+    const std::vector<int> leaves = mesh.leaves();
+    for (int pass = 1; pass < bounces; ++pass) {
+      // Each leaf gathers at its ring's vertices, a quarter of the way to its centroid (as
+      // Solver::vertexGather, for concave corners), area-weighted per vertex
+      std::vector<std::vector<Rgb>> perLeaf(leaves.size());
+      tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
+        const Element& el = mesh.element(leaves[i]);
+        const std::span<const int> ring = lb.of(leaves[i]);
+        const Vec3& n = scene.polygons[el.polygon].normal;
+        perLeaf[i].resize(ring.size());
+        for (size_t j = 0; j < ring.size(); ++j) {
+          const Vec3& v = mesh.vertex(ring[j]);
+          perLeaf[i][j] = gatherAt(scene, caster, solver, values, el.polygon, v + (el.centroid - v) * 0.25, n,
+                                   raysPerAxis, mixSeed(options.seed, static_cast<uint64_t>(pass))) * std::numbers::pi;
+        }
+      });
+      std::vector<Rgb> sum(values.size());
+      std::vector<double> weight(values.size(), 0);
+      for (size_t i = 0; i < leaves.size(); ++i) {
+        const Element& el = mesh.element(leaves[i]);
+        const std::span<const int> ring = lb.of(leaves[i]);
+        for (size_t j = 0; j < ring.size(); ++j) sum[ring[j]] += perLeaf[i][j] * el.area, weight[ring[j]] += el.area;
+      }
+      for (size_t v = 0; v < values.size(); ++v)
+        if (weight[v] > 0) values[v] = own[v] + sum[v] / weight[v];
+    }
+  }
   const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
     if (!sp.frontFacing) return Rgb();
-    const Rgb rho = scene.materialOf(sp.polygon).reflectance;
-    if (rho.isZero()) return Rgb();
-    // A stream per sample point: deterministic on any thread count
-    Rng rng(mixSeed(mixSeed(options.seed, 0x6761746865ULL, static_cast<uint64_t>(sp.polygon)),
-                    mixSeed(std::bit_cast<uint64_t>(sp.point.x), std::bit_cast<uint64_t>(sp.point.y)),
-                    std::bit_cast<uint64_t>(sp.point.z)));
-    // Stratified cosine-weighted directions: with density cos θ / π, E_r ≈ (1/N) Σ (B − Ke) at the hits
-    Rgb e;
-    for (int s = 0; s < n * n; ++s) {
-      const double u1 = (s % n + rng.uniform()) / n, u2 = (s / n + rng.uniform()) / n;
-      const Vec3 dir = sampleCosineHemisphere(sp.normal, u1, u2);
-      const Hit h = caster.closestHit(sp.point, dir, 0, INFINITY, sp.polygon);
-      if (h.polygon < 0 || !(dot(dir, scene.polygons[h.polygon].normal) < 0)) continue;  // miss or back side
-      e += solver.radiosityAt(h.polygon, h.point, display) - scene.materialOf(h.polygon).emission;
-    }
-    return rho * e / (static_cast<double>(n * n) * std::numbers::pi);
+    return gatherAt(scene, caster, solver, values, sp.polygon, sp.point, sp.normal, raysPerAxis, options.seed);
   };
   return renderImage(scene, caster, camera, options, radiance);
 }

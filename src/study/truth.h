@@ -72,9 +72,15 @@ Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const S
 /// constant misses (a dim receiver that sees the room through a slit) is found at the pixel itself, and
 /// the mesh's interpolation of the indirect light (quadtree banding) is not seen. Monte Carlo noise: the
 /// rays of each sample point come from a stream seeded by `options.seed` and the point, so the image is
-/// deterministic. Cost: pixels × samplesPerAxis² × raysPerAxis² closest-hit rays plus a leaf lookup each.
+/// deterministic. With bounces > 1 the values the rays hit are themselves re-gathered first, bounces − 1
+/// times: every leaf vertex (a quarter of the way to its leaf's centroid, as Solver::vertexGather) gathers
+/// its reflected light the same way, and keeps the display's direct light and emission (needs
+/// SolverOptions::vertexGather); so the error of the links' indirect light enters one bounce later.
+/// Cost: pixels × samplesPerAxis² × raysPerAxis² closest-hit rays plus a leaf lookup each, and per extra
+/// bounce Σ_leaves |ring| × raysPerAxis² more.
 Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
-                               const CameraDesc& camera, const RenderOptions& options, int raysPerAxis);
+                               const CameraDesc& camera, const RenderOptions& options, int raysPerAxis,
+                               int bounces = 1);
 
 /// All the figures of one solution image (and its indirect part) against the truth.
 TruthError measureAgainstTruth(const Image& image, const Image& indirect, const TruthResult& truth, double exposure);

@@ -132,6 +132,12 @@ TEST(FinalGather, FurnaceReflectsRhoTimesTheOthersRadiosity) {
   }
   EXPECT_NEAR(sum / static_cast<double>(img.pixels.size()), expected, 2e-3 * expected);
   EXPECT_LT(worst, 0.05);
+  // Two bounces: the vertices re-gather what the rays hit, and keep their own emission and the light
+  // gathered from emitters: still B = 2 everywhere, the same mean
+  const Image two = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 4, 2);
+  double sum2 = 0;
+  for (const Rgb& p : two.pixels) sum2 += p.g;
+  EXPECT_NEAR(sum2 / static_cast<double>(two.pixels.size()), expected, 2e-3 * expected);
 }
 
 // A closed box lit by its ceiling tile: the final gather and the solution's own links are two estimates
