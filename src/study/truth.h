@@ -64,8 +64,8 @@ Image exactDirectImage(const Scene& scene, const RayCaster& caster, const Source
 Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                             const CameraDesc& camera, const RenderOptions& options);
 
-/// The indirect part of a solution by a final gather at every pixel sample (Lischinski, Tampieri &
-/// Greenberg 1993; Smits, Arvo & Greenberg 1994): ρ/π × E_r(x) with E_r(x) = ∫ (B(y) − Ke(y)) cos θ dω / π
+/// The indirect part of a solution by a final gather at every pixel sample (the final gather of
+/// Lischinski, Tampieri & Greenberg 1993): ρ/π × E_r(x) with E_r(x) = ∫ (B(y) − Ke(y)) cos θ dω / π
 /// estimated by raysPerAxis² stratified cosine-weighted rays from the sample point x into the solution's
 /// displayed radiosity B (Solver::vertexRadiosity, interpolated; the emitters' own Ke left out, since the
 /// direct light is computed apart). It does not use the receiver's links: the light a receiver element's

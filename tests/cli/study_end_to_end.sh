@@ -6,7 +6,7 @@ set -u
 fail=0
 scene="$src/scenes/degenerate_contact/degenerate_contact.json"
 args=(study "$scene" --reference-level 0 --samples 1 --max-tuning-runs 6 --target-leaves 300 --cache "$work/cache"
-      --truth-batch-spp 1 --truth-max-spp 8 --truth-target-error 0.5)
+      --truth-batch-spp 1 --truth-max-spp 8 --truth-target-error 0.5 --reference-gather 2)
 "$penumbra" "${args[@]}" --out "$work/s" 2>"$work/log" || { echo "FAIL: study exited $?"; cat "$work/log"; exit 1; }
 for f in table.md table.csv study.json regions.csv convergence.svg convergence.png report.html reference.png \
          truth.png truth.exr truth_sigma.exr direct.png ratio_reference.png; do
@@ -54,5 +54,9 @@ if not ref or float(ref[0]["E_direct"]) > 0.05:
 sys.exit(1 if bad else 0)
 PY
 grep -q '"display_against_truth"' "$work/s/study.json" || { echo "FAIL: study.json lacks the reference's own display figures"; fail=1; }
+# The final-gathered row says so, and the row without the gather is reported beside it
+grep -q '^| radiosity reference (final gather, 4 rays/sample) |' "$work/s/table.md" || { echo "FAIL: the reference row does not name its final gather"; fail=1; }
+grep -q '"without_final_gather_against_truth"' "$work/s/study.json" || { echo "FAIL: study.json lacks the row without the final gather"; fail=1; }
+head -1 "$work/s/regions.csv" | grep -q ',radiosity reference without final gather$' || { echo "FAIL: regions.csv lacks the row without the final gather"; fail=1; }
 [ $fail -eq 0 ] && echo "study: $n configurations ($(echo $configs)), all outputs present, cache reused, a damaged cache recomputed"
 exit $fail
