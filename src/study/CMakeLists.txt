@@ -1,6 +1,6 @@
 penumbra_add_library(study SOURCES configuration.cpp study.cpp plot.cpp report.cpp truth.cpp
                      DEPS penumbra_reference penumbra_render penumbra_visibility penumbra_dm
-                     PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+                     PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json TBB::tbb)
 
 # The reference cache key includes a hash of every source file that can change a solution, so that a
 # changed solver never reuses a stale reference. CMake re-configures when one of them changes.
@@ -10,7 +10,7 @@ file(GLOB_RECURSE solution_sources CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/visibility/*.cpp ${PROJECT_SOURCE_DIR}/src/dm/*.cpp
      ${PROJECT_SOURCE_DIR}/src/hierarchy/*.cpp ${PROJECT_SOURCE_DIR}/src/radiosity/*.cpp
      ${PROJECT_SOURCE_DIR}/src/radiosity/*.h ${PROJECT_SOURCE_DIR}/src/render/*.cpp
-     ${PROJECT_SOURCE_DIR}/src/study/study.cpp)
+     ${PROJECT_SOURCE_DIR}/src/study/study.cpp ${PROJECT_SOURCE_DIR}/src/study/truth.cpp)
 list(SORT solution_sources)
 set(solution_text "")
 foreach(f ${solution_sources})
