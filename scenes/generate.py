@@ -1331,9 +1331,13 @@ INDEX = """# Shipped scenes
 
 Each scene lives in `scenes/<name>/`: `<name>.obj` (geometry), `<name>.mtl` (materials), `<name>.json`
 (cameras, exposure, solver parameters) and a `README.md` (what it tests, units, counts, where its numbers
-come from). Everything except `bad/` is produced by `generate.py` (standard library only, deterministic):
+come from). Everything except `bad/` and `reading_room/` (its own `make_model.py`) is produced by `generate.py`
+(standard library only, deterministic), except the sensitivity variants `*_dark` and `*_small_light`, written
+by `variants.py` from the generated `desk_chair` and `books` (each in its own folder, as the study's cache
+keys hash a scene folder's OBJ and MTL files):
 
     python3 scenes/generate.py     # regenerate every scene (byte-identical output)
+    python3 scenes/variants.py     # then the sensitivity variants (byte-identical output)
     python3 scenes/check.py        # independent checks: planarity, convexity, orientation, overlaps,
                                    # counts, the analytic test values, the bad inputs, regeneration
 
@@ -1342,6 +1346,9 @@ Do not edit the generated files by hand; change `generate.py` and regenerate.
 | scene | up | polygons | distinct edges | lights (area m², Ke W/m²) | exposure | what it is |
 |---|---|---:|---:|---|---:|---|
 %(rows)s
+| [`reading_room`](reading_room/README.md) | +y | 112 (121 loaded) | 224 | 0.36, from the scene file: 3400 lm | 1 | A model as a modelling tool exports it: outward-facing room (two-sided in the scene file), furniture against floor and walls, a luminaire flush with the ceiling, no Ke (written by its own `make_model.py`, not generate.py) |
+| [`desk_chair_dark`](desk_chair_dark/README.md), [`books_dark`](books_dark/README.md) | +y | as the base | | as the base | 4.12, 3.82 | sensitivity variants (`variants.py`, issue 14): the base OBJ and MTL, every reflectance × 0.4 by the scene file (walls 0.30) |
+| [`desk_chair_small_light`](desk_chair_small_light/README.md), [`books_small_light`](books_small_light/README.md) | +y | as the base | | 0.15, (40, 40, 40) | 2.8, 2.5 | sensitivity variants (`variants.py`): the base OBJ with the light's sides halved, the same power, the base MTL |
 | `bad/` | | | | | | hand-written bad inputs for the loader tests, see `bad/README.md` |
 
 ## Conventions (shared by all scenes)
