@@ -359,7 +359,17 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
     }
     if (!insideBoundary(best)) continue;
     face.area = CGAL::to_double(area);
+    // Moved off the candidate by an eighth of its clearance in a fixed generic direction (still inside:
+    // no boundary edge within the clearance): on a grid scene the farthest candidate is often a face's
+    // centre, which can lie exactly on a line where the structure degenerates without changing on either
+    // side (a leg's top corner seen on a wall's edge in the light's plane: stress seed 453), so the
+    // oracle's label there is the degenerate one and not the face's.
     face.interior = {CGAL::to_double(best.x()), CGAL::to_double(best.y())};
+    if (bestClearance > 0 && std::isfinite(bestClearance)) {
+      const P2 moved{face.interior[0] + 0.125 * bestClearance * 0.5403023058681398,
+                     face.interior[1] + 0.125 * bestClearance * 0.8414709848078965};  // (cos 1, sin 1)
+      if (insideBoundary(EP2(moved[0], moved[1]))) face.interior = moved;
+    }
     out.faces.push_back(std::move(face));
   }
   return out;

@@ -420,5 +420,23 @@ TEST(DmDegenerate, EeeLineHittingTwoCoplanarPolygonsReachesTheOneFacingTheLight)
   expectComplete(b, 16);
 }
 
+// Stress seed 453 (snapped), reduced to 4 polygons: a wall whose top edge lies in the light's plane and
+// crosses the light, and two faces of a table leg. The farthest interior candidate of the leg's face was
+// its centre, where the leg's top corner, seen from there, falls exactly on the wall's top edge: a line
+// where the visible part of the light degenerates without changing on either side. The oracle labelled
+// the face there, with the corner in its structure (form factor 23 % low elsewhere in the face). The
+// label point is now moved off the candidate in a generic direction.
+TEST(DmDegenerate, FaceLabelledAtAGenericPointNotOnADegenerateLine) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-0.625, 0.5, 3}, {-0.625, 0.875, 3}, {-0.125, 0.875, 3}, {-0.125, 0.5, 3}}, lamp);  // light
+  addPolygon(s, {{-0.5, -2.625, 3}, {-0.5, 2.625, 3}, {-0.5, 2.625, 0}, {-0.5, -2.625, 0}}, grey);     // wall
+  addPolygon(s, {{0, 0.75, 0}, {-0.125, 0.75, 0}, {-0.125, 0.75, 0.75}, {0, 0.75, 0.75}}, grey);      // leg faces
+  addPolygon(s, {{-0.125, 0.75, 0}, {-0.125, 0.625, 0}, {-0.125, 0.625, 0.75}, {-0.125, 0.75, 0.75}}, grey);
+  expectComplete(b, 16);
+}
+
 }  // namespace
 }  // namespace penumbra
