@@ -273,9 +273,11 @@ class EeeSurface {
     // Polygons hit at the same point (to eeeTouch) lie in one plane there: a table leg's top flush with
     // the table's underside. The one facing the light receives the line (the other, facing away, is in
     // the receiver's plane and no occluder of it, as for the oracle: stress seed 50 snapped).
+    bool hitIsReceiver = false;  // the nearest hit (always among the hits) is a receiver's polygon
     for (const auto& [t, o] : hits) {
       if (t > hitT + m_ctx.eeeTouch) continue;
       const int r = receiverOf(m_ctx.occluders[o].polygon);
+      if (o == hitOcc) hitIsReceiver = r >= 0;
       if (r < 0 || m_ctx.receivers[r].plane.value(l) < -m_ctx.eeeTouch) continue;  // light point behind it
       st.reason = 0;
       st.valid = true;
@@ -284,7 +286,7 @@ class EeeSurface {
       st.p = l + w * hitT;
       return st;
     }
-    st.reason = receiverOf(m_ctx.occluders[hitOcc].polygon) >= 0 ? 10 : 9;
+    st.reason = hitIsReceiver ? 10 : 9;
     return st;
   }
 

@@ -14,6 +14,14 @@ using namespace penumbra::testing;
 
 namespace {
 
+/// The root's two children, the one whose first polygon faces +z (the receiver square at z = 0) first.
+std::pair<int, int> upFacingChildFirst(const Scene& s, const ClusterTree& tree) {
+  const ClusterNode& root = tree.node(tree.root());
+  int a = root.left, b = root.right;
+  if (s.polygons[tree.polygons()[tree.node(a).first]].normal.z < 0) std::swap(a, b);
+  return {a, b};
+}
+
 /// Howell C-11: parallel, directly opposed rectangles a × b at distance c.
 double parallelRectangles(double a, double b, double c) {
   const double x = a / c, y = b / c;
@@ -101,9 +109,7 @@ TEST(ClusterTree, FarParallelSquaresTransferTheirFormFactorWithinTheBound) {
   Mesh mesh = Mesh::fromScene(s, 1e-3);
   RayCaster caster(s);
   const ClusterTree tree(s);
-  const ClusterNode& root = tree.node(tree.root());
-  int a = root.left, b = root.right;  // a: the receiver square (z = 0)
-  if (s.polygons[tree.polygons()[tree.node(a).first]].normal.z < 0) std::swap(a, b);
+  const auto [a, b] = upFacingChildFirst(s, tree);  // a: the receiver square (z = 0)
   ASSERT_EQ(tree.node(a).count, 16);
   ASSERT_GT(s.polygons[tree.polygons()[tree.node(a).first]].normal.z, 0);
   const double exact = parallelRectangles(1, 1, 10);
@@ -175,9 +181,7 @@ TEST(ClusterTree, EmittedTransferDrawsTheSourcePointsOnTheEmitterOnly) {
   Mesh mesh = Mesh::fromScene(s, 1e-3);
   RayCaster caster(s);
   const ClusterTree tree(s);
-  const ClusterNode& root = tree.node(tree.root());
-  int a = root.left, b = root.right;  // a: the receiver square (z = 0)
-  if (s.polygons[tree.polygons()[tree.node(a).first]].normal.z < 0) std::swap(a, b);
+  const auto [a, b] = upFacingChildFirst(s, tree);  // a: the receiver square (z = 0)
   ASSERT_EQ(tree.node(b).count, 16);
   EXPECT_NEAR(tree.emittedWeight(b), 1.0 / 16, 1e-12);
   EXPECT_EQ(tree.transfer(mesh, caster, a, a, 16, 1, nullptr, true), 0.0);  // no emitter in a

@@ -93,6 +93,13 @@ CameraDesc boxCamera() {
   return c;
 }
 
+/// The mean of an image's green channel (the closed boxes are grey).
+double meanGreen(const Image& img) {
+  double sum = 0;
+  for (const Rgb& p : img.pixels) sum += p.g;
+  return sum / static_cast<double>(img.pixels.size());
+}
+
 SolverOptions boxOptions() {
   SolverOptions o;
   o.bfEps = 1e-3;
@@ -125,19 +132,14 @@ TEST(FinalGather, FurnaceReflectsRhoTimesTheOthersRadiosity) {
   ro.samplesPerAxis = 1;
   const Image img = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 4);
   const double expected = 0.5 / M_PI;
-  double sum = 0, worst = 0;
-  for (const Rgb& p : img.pixels) {
-    sum += p.g;
-    worst = std::max(worst, std::abs(p.g / expected - 1));
-  }
-  EXPECT_NEAR(sum / static_cast<double>(img.pixels.size()), expected, 2e-3 * expected);
+  double worst = 0;
+  for (const Rgb& p : img.pixels) worst = std::max(worst, std::abs(p.g / expected - 1));
+  EXPECT_NEAR(meanGreen(img), expected, 2e-3 * expected);
   EXPECT_LT(worst, 0.05);
   // Two bounces: the vertices re-gather what the rays hit, and keep their own emission and the light
   // gathered from emitters: still B = 2 everywhere, the same mean
   const Image two = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 4, 2);
-  double sum2 = 0;
-  for (const Rgb& p : two.pixels) sum2 += p.g;
-  EXPECT_NEAR(sum2 / static_cast<double>(two.pixels.size()), expected, 2e-3 * expected);
+  EXPECT_NEAR(meanGreen(two), expected, 2e-3 * expected);
 }
 
 // A closed box lit by its ceiling tile: the final gather and the solution's own links are two estimates
