@@ -31,12 +31,12 @@
 
 #include "core/rng.h"
 #include "hierarchy/contact.h"
+#include "pipeline/configuration.h"
 #include "radiosity/solver.h"
 #include "render/camera.h"
 #include "render/image.h"
 #include "render/renderer.h"
 #include "render/solution_view.h"
-#include "study/configuration.h"
 #include "study/truth.h"
 #include "visibility/exact_visibility.h"
 

@@ -1,5 +1,6 @@
 # Dependencies only point downwards:
-# cli → study → reference → render → radiosity → hierarchy → dm → visibility → raycast → scene → geometry → core
+# cli → study → pipeline → render → radiosity → hierarchy → dm → visibility → raycast → scene → geometry → core
+# (study also uses reference, which uses only render, raycast and scene)
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(scene)
@@ -10,6 +11,7 @@ add_subdirectory(hierarchy)
 add_subdirectory(radiosity)
 add_subdirectory(render)
 add_subdirectory(reference)
+add_subdirectory(pipeline)
 add_subdirectory(study)
 add_subdirectory(cli)
 

@@ -27,7 +27,7 @@ function(penumbra_add_module_tests module)
                        TEST_PREFIX "${module}.")
 endfunction()
 
-foreach(module core geometry scene raycast visibility dm hierarchy radiosity render reference study cli)
+foreach(module core geometry scene raycast visibility dm hierarchy radiosity render reference pipeline study cli)
   penumbra_add_module_tests(${module})
 endforeach()
 # The exact predicates' oracle: GMP rationals (a dependency of CGAL, so present)
@@ -39,7 +39,7 @@ set(slow @PENUMBRA_SLOW_TESTS@)
 set(found "")
 foreach(list test_core_TESTS test_geometry_TESTS test_scene_TESTS test_raycast_TESTS test_visibility_TESTS
         test_dm_TESTS test_hierarchy_TESTS test_radiosity_TESTS test_render_TESTS test_reference_TESTS
-        test_study_TESTS test_cli_TESTS)
+        test_pipeline_TESTS test_study_TESTS test_cli_TESTS)
   foreach(t IN LISTS ${list})
     list(FIND slow "${t}" i)
     if(i GREATER -1)

@@ -6,12 +6,12 @@
 
 #include "cli/commands.h"
 #include "cli/scene_input.h"
-#include "cli/output_dir.h"
 #include "core/atomic_file.h"
 #include "core/memory.h"
 #include "core/timer.h"
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
+#include "pipeline/outputs.h"
 #include "radiosity/output.h"
 #include "raycast/ray_caster.h"
 #include "render/direct.h"

@@ -4,6 +4,7 @@
 
 #include "cli/commands.h"
 #include "cli/scene_input.h"
+#include "pipeline/solve.h"
 #include "scene/scene.h"
 
 namespace penumbra::cli {

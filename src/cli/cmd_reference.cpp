@@ -6,10 +6,10 @@
 
 #include "cli/commands.h"
 #include "cli/scene_input.h"
-#include "cli/output_dir.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "pipeline/outputs.h"
 #include "radiosity/output.h"
 #include "raycast/ray_caster.h"
 #include "reference/reference.h"

@@ -4,8 +4,8 @@
 
 #include "cli/commands.h"
 #include "cli/scene_input.h"
-#include "cli/output_dir.h"
 #include "core/timer.h"
+#include "pipeline/outputs.h"
 #include "raycast/ray_caster.h"
 #include "render/direct.h"
 #include "render/image.h"

@@ -1,27 +1,14 @@
 // penumbra solve SCENE --mesh quadtree --visibility rays --out DIR: a hierarchical radiosity solution
 // with its images, mesh pictures, PLY mesh, statistics and convergence record.
-#include <algorithm>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
-#include "cli/output_dir.h"
 #include "cli/scene_input.h"
 #include "cli/solver_setup.h"
-#include "core/atomic_file.h"
-#include "core/timer.h"
-#include "dm/discontinuity_mesh.h"
-#include "radiosity/output.h"
-#include "radiosity/solver.h"
-#include "raycast/ray_caster.h"
-#include "render/image.h"
-#include "render/photometric.h"
-#include "render/glb.h"
-#include "render/ply.h"
-#include "render/renderer.h"
-#include "render/solution_view.h"
+#include "pipeline/configuration.h"
+#include "pipeline/outputs.h"
+#include "pipeline/solve.h"
 #include "scene/scene.h"
-#include "study/configuration.h"
 
 namespace penumbra::cli {
 namespace {
@@ -104,105 +91,33 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_flag("--luminance", opt->luminance,
                 "Also write luminance.png: the image as luminance (cd/m², 179 lm/W) in false colour with a legend");
   return {sub, [opt, &load]() {
-            // The DM bounds contact footprints with its own contact events (dm::traceContactEdges); the
-            // The two choices, from here on as types (CLI11 has checked the names)
-            const Configuration config{*parseMeshChoice(opt->mesh), *parseVisibilityChoice(opt->visibility)};
-            const bool dmMesh = config.mesh == MeshChoice::kDm;
-            // split would cost it 15x on desk_chair for nothing it lacks (docs/decisions.md)
-            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit && !dmMesh);
-            SolverOptions so = solverOptionsFor(scene, opt->solver);
-            so.seed = opt->seed;
-            so.sourceQuadrature = opt->quadrature;
-            so.directVertices = opt->directVertices == "dm" ? SolverOptions::DirectVertices::kMarkedAndLinked
-                                                            : SolverOptions::DirectVertices::kAll;
+            // Parse: the two choices, from here on as types (CLI11 has checked the names)
+            SolveRequest request;
+            request.config = {*parseMeshChoice(opt->mesh), *parseVisibilityChoice(opt->visibility)};
+            request.hierarchy = opt->hierarchy;
+            request.samplesPerAxis = opt->samples;
+            request.luminance = opt->luminance;
+            // Validate: the scene. The DM bounds contact footprints with its own contact events
+            // (dm::traceContactEdges); the split would cost it 15x on desk_chair for nothing it lacks
+            // (docs/decisions.md)
+            const Scene scene = solverScene(loadInput(opt->scene, load),
+                                            opt->contactSplit && request.config.mesh != MeshChoice::kDm);
+            request.solver = solverOptionsFor(scene, opt->solver);
+            request.solver.seed = opt->seed;
+            request.solver.sourceQuadrature = opt->quadrature;
+            request.solver.directVertices = *parseDirectVertices(opt->directVertices);
             const std::string dir = prepareOutputDir(opt->out);
-            Timer total;
 
-            // Solve
-            RayCaster caster(scene);
-            ConfiguredRun run(scene, caster, config, so, nullptr, opt->hierarchy);
-            // The initial mixed hierarchy, per receiver with shadows, before the solver refines it.
-            const int initialElements = run.mesh().elementCount();
-            if (dmMesh) {
-              std::vector<char> mixed(scene.polygons.size(), 0);
-              for (const Element& el : run.mesh().elements()) mixed[el.polygon] |= el.origin != ElementOrigin::Regular;
-              prepareOutputDir(dir + "/hierarchy");
-              for (size_t p = 0; p < mixed.size(); ++p)
-                if (mixed[p])
-                  writeHierarchySvg(dir + "/hierarchy/receiver_" + std::to_string(p) + ".svg", run.mesh(), static_cast<int>(p));
-            }
-            run.run();
-            const Mesh& mesh = run.mesh();
-            const Solver& solver = run.solver();
+            // Call
+            const SolveSummary s = solveToFolder(scene, request, dir);
 
-            // Pictures
-            Timer phase;
-            const std::vector<Rgb> vertexValues = solver.vertexRadiosity();
-            RenderOptions ro;
-            ro.samplesPerAxis = opt->samples;
-            ro.seed = opt->seed;
-            for (int k = 0; k < static_cast<int>(scene.cameras.size()); ++k) {
-              const CameraDesc& cam = scene.cameras[k];
-              Image img = renderImage(scene, caster, cam, ro, solutionRadiance(solver, vertexValues));
-              writeExr(dir + "/" + cameraFile("image", k, cam.name, ".exr"), img);
-              writePng(dir + "/" + cameraFile("image", k, cam.name, ".png"), img, scene.exposure);
-              if (opt->luminance) writeLuminancePng(dir + "/" + cameraFile("luminance", k, cam.name, ".png"), img);
-              writePng(dir + "/" + cameraFile("mesh", k, cam.name, ".png"),
-                       meshImage(scene, caster, mesh, cam, img, scene.exposure), scene.exposure);
-              if (dmMesh)
-                writePng(dir + "/" + cameraFile("mesh_initial", k, cam.name, ".png"),
-                         meshImage(scene, caster, mesh, cam, img, scene.exposure, initialElements), scene.exposure);
-            }
-            const double imageSeconds = phase.seconds();
-            writeSolutionPly(dir + "/solution.ply", solver, scene.exposure);
-            writeSolutionGlb(dir + "/solution.glb", solver, scene.exposure);
-            writeConvergenceCsv(dir + "/convergence.csv", solver);
-
-            nlohmann::json stats = solverStatsJson(solver);
-            stats["scene"] = scene.name;
-            // The views, for `penumbra view` (the browser viewer starts from the first camera)
-            stats["exposure"] = scene.exposure;
-            stats["cameras"] = nlohmann::json::array();
-            for (const CameraDesc& c : scene.cameras)
-              stats["cameras"].push_back({{"name", c.name},
-                                          {"position", {c.position.x, c.position.y, c.position.z}},
-                                          {"look_at", {c.lookAt.x, c.lookAt.y, c.lookAt.z}},
-                                          {"up", {c.up.x, c.up.y, c.up.z}},
-                                          {"fov_y_deg", c.fovYDeg},
-                                          {"width", c.width},
-                                          {"height", c.height}});
-            stats["load_warnings"] = warningsJson(scene);
-            stats["config"] = config.name();
-            stats["mesh"] = meshName(config.mesh);
-            stats["visibility"] = visibilityName(config.visibility);
-            stats["direct_vertices"] = opt->directVertices;
-            stats["n_init"] = run.initialLeaves();
-            stats["t_dm_s"] = run.dmSeconds();
-            stats["t_c_s"] = run.hierarchySeconds();
-            if (const DiscontinuityMesh* dm = run.discontinuityMesh())
-              stats["dm_queries"] = {{"fallbacks", dm->fallbacks()},
-                                     {"boundary", dm->boundaryQueries()},
-                                     {"inconsistent", dm->inconsistentQueries()}};
-            if (dmMesh) {
-              const DmHierarchyStats& h = run.hierarchyStats();
-              stats["dm_hierarchy"] = {{"receivers", h.receivers},         {"max_depth", h.maxDepth},
-                                       {"region_cells", h.regionCells},    {"lit_leaves", h.litLeaves},
-                                       {"dm_triangles", h.dmTriangles},    {"fill_triangles", h.fillTriangles},
-                                       {"clusters", h.clusters},           {"slivers_dropped", h.slivers},
-                                       {"sliver_area", h.sliverArea}};
-            }
-            stats["time_s"]["total_T"] = run.totalSeconds();
-            stats["time_s"]["dm"] = run.dmSeconds();
-            stats["time_s"]["hierarchy"] = run.hierarchySeconds();
-            stats["time_s"]["images"] = imageSeconds;
-            stats["time_s"]["command"] = total.seconds();
-            writeFileAtomically(dir + "/stats.json", stats.dump(2) + "\n");
-            const SolverStats& st = solver.stats();
+            // Report
             std::fprintf(stderr,
                          "penumbra: %s %s: %d leaves, %zu links, %ld rays, %zu iterations (%s), T %.2f s; "
                          "outputs in %s/\n",
-                         scene.name.c_str(), config.name().c_str(), mesh.leafCount(), solver.links().size(), st.rays, st.iterations.size(),
-                         st.converged ? "converged" : st.memoryLimited ? "stopped at the memory limit" : "not converged", run.totalSeconds(), dir.c_str());
+                         scene.name.c_str(), request.config.name().c_str(), s.leaves, s.links, s.rays, s.iterations,
+                         s.converged ? "converged" : s.memoryLimited ? "stopped at the memory limit" : "not converged",
+                         s.totalSeconds, dir.c_str());
             return 0;
           }};
 }

@@ -5,8 +5,9 @@
 
 #include "cli/commands.h"
 #include "cli/scene_input.h"
-#include "cli/output_dir.h"
 #include "core/error.h"
+#include "pipeline/outputs.h"
+#include "pipeline/solve.h"
 #include "scene/scene.h"
 #include "study/study.h"
 

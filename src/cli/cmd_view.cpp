@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "cli/output_dir.h"
 #include "cli/viewer_page.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "pipeline/outputs.h"
 #include "radiosity/output.h"
 #include "scene/scene.h"
 

@@ -1,5 +1,5 @@
-penumbra_add_library(study SOURCES configuration.cpp study.cpp plot.cpp report.cpp truth.cpp
-                     DEPS penumbra_reference penumbra_render penumbra_visibility penumbra_dm
+penumbra_add_library(study SOURCES study.cpp plot.cpp report.cpp truth.cpp
+                     DEPS penumbra_pipeline penumbra_reference penumbra_render penumbra_visibility penumbra_dm
                      PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json TBB::tbb)
 
 # The reference cache key includes a hash of every source file that can change a solution, so that a

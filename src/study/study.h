@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/configuration.h"
 #include "render/image.h"
 #include "scene/scene.h"
-#include "study/configuration.h"
 #include "study/truth.h"
 
 namespace penumbra {

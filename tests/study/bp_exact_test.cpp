@@ -12,8 +12,8 @@
 
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
+#include "pipeline/configuration.h"
 #include "scene/scene.h"
-#include "study/configuration.h"
 #include "support/built_dm.h"
 #include "support/qt_bp_run.h"
 #include "visibility/exact_visibility.h"

@@ -3,9 +3,9 @@
 // what the backprojection-against-oracle test and tools/bp_diag both start from.
 #include <string>
 
+#include "pipeline/configuration.h"
 #include "raycast/ray_caster.h"
 #include "scene/scene.h"
-#include "study/configuration.h"
 #include "support/built_dm.h"
 
 namespace penumbra {

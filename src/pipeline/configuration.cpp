@@ -1,4 +1,4 @@
-#include "study/configuration.h"
+#include "pipeline/configuration.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,12 +1,12 @@
 #pragma once
-/// The output folder of a command: created only once all input has been validated, so bad input leaves
-/// nothing behind.
+/// The output folder of a command and the names of the files in it. The commands create the folder only
+/// once all input has been validated, so bad input leaves nothing behind.
 #include <filesystem>
 #include <string>
 
 #include "core/error.h"
 
-namespace penumbra::cli {
+namespace penumbra {
 
 /// Creates `dir` (and parents) if needed; throws OutputError naming it if that fails or it is a file.
 inline std::string prepareOutputDir(const std::string& dir) {
@@ -24,4 +24,4 @@ inline std::string cameraFile(const std::string& stem, int k, const std::string&
   return k == 0 ? stem + ext : stem + "_" + cameraName + ext;
 }
 
-}  // namespace penumbra::cli
+}  // namespace penumbra

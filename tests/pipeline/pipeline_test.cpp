@@ -1,0 +1,102 @@
+// The pipeline: the standard outputs of solve, the probes, the names the command line reads.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/error.h"
+#include "pipeline/outputs.h"
+#include "pipeline/probe.h"
+#include "pipeline/solve.h"
+#include "scene/scene.h"
+
+using namespace penumbra;
+
+namespace {
+
+std::string sceneFile(const std::string& name) {
+  return std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name + "/" + name + ".json";
+}
+
+std::string scratchDir(const std::string& name) {
+  const std::string dir = std::string(PENUMBRA_BINARY_DIR) + "/tests/pipeline_" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(Pipeline, DirectVerticesNamesRoundTrip) {
+  for (const char* name : {"all", "dm"}) EXPECT_EQ(directVerticesName(*parseDirectVertices(name)), name);
+  EXPECT_FALSE(parseDirectVertices("DM").has_value());
+}
+
+TEST(Pipeline, CameraFileNames) {
+  EXPECT_EQ(cameraFile("image", 0, "front", ".png"), "image.png");
+  EXPECT_EQ(cameraFile("mesh", 1, "top", ".png"), "mesh_top.png");
+}
+
+// Every standard output of solve, and stats.json's fields from the run (not the command line).
+TEST(Pipeline, SolveToFolderWritesTheStandardOutputs) {
+  const Scene scene = solverScene(loadScene(sceneFile("occluder")), true);
+  SolveRequest request;
+  request.config = {MeshChoice::kDm, VisibilityChoice::kBp};
+  request.solver = sceneSolverOptions(scene);
+  request.solver.directVertices = SolverOptions::DirectVertices::kMarkedAndLinked;
+  request.samplesPerAxis = 1;
+  const std::string dir = scratchDir("solve");
+  const SolveSummary s = solveToFolder(scene, request, dir);
+  EXPECT_GT(s.leaves, 0);
+  EXPECT_GT(s.links, 0u);
+  for (const char* f : {"image.png", "image.exr", "mesh.png", "mesh_initial.png", "solution.ply", "solution.glb",
+                        "convergence.csv", "stats.json"})
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/" + f)) << f;
+  EXPECT_TRUE(std::filesystem::is_directory(dir + "/hierarchy"));
+  std::ifstream in(dir + "/stats.json");
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  EXPECT_EQ(stats["config"], "DM/BP");
+  EXPECT_EQ(stats["mesh"], "dm");
+  EXPECT_EQ(stats["visibility"], "bp");
+  EXPECT_EQ(stats["direct_vertices"], "dm");
+  EXPECT_EQ(stats["leaves"], s.leaves);
+  EXPECT_TRUE(stats.contains("dm_hierarchy"));
+}
+
+// The occluder scene's analytic values (scenes/occluder/README.md, the design's oracle table: source [-1,1]² at z=2,
+// occluder [-0.25,0.25]² at z=1): F = 0.165979 at the origin, 0.175585 at (0.6, 0.3, 0), to the 6 digits
+// they are known to; the probe finds the floor under each point.
+TEST(Pipeline, ProbeGivesTheOccludedFormFactors) {
+  const Scene scene = loadScene(sceneFile("occluder"));
+  ProbeOptions po;
+  po.visibility = VisibilityChoice::kExact;
+  const ProbeResult r = runProbe(scene, {{{0, 0, 0}, {0, 0, 1}}, {{0.6, 0.3, 0}, {0, 0, 1}}}, po);
+  ASSERT_EQ(r.irradiance.size(), 2u);
+  std::istringstream csv(r.csv);
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "x,y,z,nx,ny,nz,light,form_factor,visible_fraction,E_r,E_g,E_b,E_W_m2,E_lux");
+  std::vector<double> ff;
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    std::string field;
+    for (int k = 0; k < 8; ++k) std::getline(row, field, ',');
+    ff.push_back(std::stod(field));
+  }
+  ASSERT_EQ(ff.size(), 2u);
+  EXPECT_NEAR(ff[0], 0.165979, 5e-7);
+  EXPECT_NEAR(ff[1], 0.175585, 5e-7);
+}
+
+TEST(Pipeline, ProbePointsFileNamesTheBadLine) {
+  const std::string dir = scratchDir("points");
+  std::ofstream(dir + "/p.csv") << "x,y,z,nx,ny,nz\n0,0,0,0,0,1\n0,0,0,0,0,2\n";
+  try {
+    readProbePoints(dir + "/p.csv");
+    FAIL() << "a non-unit normal was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3) << e.what();
+  }
+}
+
+}  // namespace
