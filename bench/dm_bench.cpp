@@ -81,7 +81,9 @@ void BM_BuildDm(benchmark::State& state) {
     t = dm.timings();
     c = dm.lights()[0].events.counts;
     faces = dm.faceCount();
-    segments = dm.statsJson()["segments"].get<double>();
+    segments = 0;
+    for (const DmLight& l : dm.lights())
+      for (const DmReceiver& r : l.receivers) segments += r.segments;
   }
   state.SetLabel(kScenes[state.range(0)]);
   state.counters["t_events_s"] = t.events;

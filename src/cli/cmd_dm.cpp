@@ -11,10 +11,12 @@
 #include "core/timer.h"
 #include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
+#include "pipeline/dm_outputs.h"
 #include "pipeline/outputs.h"
 #include "radiosity/output.h"
 #include "raycast/ray_caster.h"
 #include "render/direct.h"
+#include "render/dm_svg.h"
 #include "render/dm_view.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
@@ -49,7 +51,7 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
             std::fprintf(stderr, "penumbra: %s: discontinuity mesh of %zu lights, %zu faces in %.2f s\n", scene.name.c_str(),
                          dm.lights().size(), dm.faceCount(), buildSeconds);
             if (!dir.empty()) {
-              nlohmann::json stats = dm.statsJson();
+              nlohmann::json stats = dmStatsJson(dm);
               stats["scene"] = scene.name;
               stats["peak_memory_mb"] = peakMemoryMiB();
               writeFileAtomically(dir + "/dm_stats.json", stats.dump(2) + "\n");
@@ -59,11 +61,7 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
                   const int poly = dm.lights()[l].receivers[r].polygon;
                   std::string name = "receiver_" + std::to_string(poly);
                   if (dm.lights().size() > 1) name += "_light_" + std::to_string(dm.lights()[l].light);
-                  const std::string path = dir + "/" + name + ".svg";
-                  writeFileAtomically(path, [&](const std::string& tmp) {
-                    if (!dm.writeSvg(tmp, static_cast<int>(l), static_cast<int>(r)))
-                      throw OutputError(path, "cannot write the drawing");
-                  });
+                  writeDmSvg(dir + "/" + name + ".svg", dm, static_cast<int>(l), static_cast<int>(r));
                 }
               // dm.png: the mesh over the directly lit camera image (the paper's Fig. 1(a)).
               RenderOptions ro;
@@ -107,7 +105,7 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
                           m.formFactorWrong ? "form factor" : "label only", m.receiver, m.face, m.point.x, m.point.y,
                           m.point.z, m.edgeDistance, m.formFactorFace, m.formFactorOracle, m.unoccluded, m.expected.c_str(),
                           m.found.c_str());
-            if (!dir.empty()) writeFileAtomically(dir + "/dm_check.json", r.toJson().dump(2) + "\n");
+            if (!dir.empty()) writeFileAtomically(dir + "/dm_check.json", dmCheckJson(r).dump(2) + "\n");
             std::printf("%s\n", r.passed() ? "PASSED: every sampled point has its face's structure" : "FAILED");
             return r.passed() ? 0 : 1;
           }};

@@ -160,42 +160,6 @@ LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const 
 
 }  // namespace
 
-nlohmann::json DmCheckResult::toJson() const {
-  nlohmann::json j;
-  j["faces"] = faces;
-  j["points"] = points;
-  j["mismatched_points"] = mismatchedPoints;
-  j["mismatched_faces"] = mismatchedFaces;
-  j["mismatched_area_fraction"] = mismatchedAreaFraction();
-  j["form_factor_wrong_points"] = formFactorWrongPoints;
-  j["label_only_points"] = labelOnlyPoints;
-  j["within_resolution_points"] = withinResolutionPoints;
-  j["max_mismatch_form_factor_difference_of_unoccluded"] = maxMismatchFormFactorDiff;
-  j["excused_points_near_eee"] = excusedPoints;
-  j["max_relative_form_factor_difference"] = maxRelativeFormFactorDiff;
-  j["max_form_factor_difference_of_unoccluded"] = maxFormFactorDiffOfUnoccluded;
-  j["horizon_equivalent_points"] = horizonEquivalentPoints;
-  j["edge_on_points"] = edgeOnPoints;
-  j["sliver_faces"] = sliverFaces;
-  j["sliver_area"] = sliverArea;
-  j["structural_regions"] = structuralRegions;
-  j["over_splitting"] = overSplitting();
-  nlohmann::json sup;
-  for (int t = 0; t < kDmEventTypes; ++t) sup[toString(static_cast<DmEventType>(t))] = superfluousEdges[t];
-  j["superfluous_edges"] = sup;
-  j["seconds"] = seconds;
-  j["passed"] = passed();
-  nlohmann::json list = nlohmann::json::array();
-  for (const DmCheckMismatch& m : mismatches)
-    list.push_back({{"light", m.light}, {"receiver", m.receiver}, {"face", m.face}, {"area", m.area},
-                    {"point", {m.point.x, m.point.y, m.point.z}}, {"expected", m.expected}, {"found", m.found},
-                    {"form_factor_face", m.formFactorFace}, {"form_factor_oracle", m.formFactorOracle},
-                    {"form_factor_unoccluded", m.unoccluded}, {"form_factor_wrong", m.formFactorWrong},
-                    {"edge_distance_over_diagonal", m.edgeDistance}});
-  j["mismatches"] = list;
-  return j;
-}
-
 /// Connected unions of faces of equal structure on one receiver (DmCheckResult::structuralRegions):
 /// faces are adjacent when they share a triangle edge (the triangulations of two faces meet along their
 /// common arrangement edges, with the same double end points).

@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "dm/discontinuity_mesh.h"
 
 namespace penumbra {
@@ -91,7 +89,6 @@ struct DmCheckResult {
   double seconds = 0;
   bool passed() const { return mismatchedPoints == 0; }
   double mismatchedAreaFraction() const { return totalArea > 0 ? mismatchedArea / totalArea : 0; }
-  nlohmann::json toJson() const;
 };
 
 /// Runs the check over every face of every receiver and light (in parallel; deterministic for a seed:

@@ -1,7 +1,5 @@
 #include "dm/discontinuity_mesh.h"
 
-#include <cairo-svg.h>
-#include <cairo.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -15,18 +13,6 @@
 #include "geometry/polygon.h"
 
 namespace penumbra {
-
-std::array<double, 3> dmEventColour(DmEventType t) {
-  switch (t) {
-    case DmEventType::kBoundary: return {0, 0, 0};
-    case DmEventType::kVE: return {0.85, 0.1, 0.1};
-    case DmEventType::kEV: return {0.1, 0.35, 0.9};
-    case DmEventType::kEVNonSource: return {0.1, 0.65, 0.2};
-    case DmEventType::kEEE: return {0.8, 0.1, 0.8};
-    case DmEventType::kDegenerate: return {0.95, 0.55, 0.0};
-  }
-  return {0, 0, 0};
-}
 
 Vec3 DmReceiver::to3D(const std::array<double, 2>& q) const {
   const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
@@ -318,70 +304,6 @@ SourceSample DiscontinuityMesh::evaluate(const Vec3& x, const Vec3& n, int recei
   return s;
 }
 
-nlohmann::json DiscontinuityMesh::statsJson() const {
-  using nlohmann::json;
-  json out;
-  json lights = json::array();
-  uint64_t surfaces[kDmEventTypes] = {}, traces[kDmEventTypes] = {};
-  uint64_t totalSegments = 0, totalFaces = 0, totalEdges = 0, totalNonFinite = 0;
-  for (const DmLight& l : m_lights) {
-    json jl;
-    jl["light"] = l.light;
-    json ev;
-    for (int t = 1; t < kDmEventTypes; ++t) {
-      ev[toString(static_cast<DmEventType>(t))] = {{"surfaces", l.events.counts.surfaces[t]}, {"traces", l.events.counts.traces[t]}};
-      surfaces[t] += l.events.counts.surfaces[t];
-      traces[t] += l.events.counts.traces[t];
-    }
-    jl["events"] = ev;
-    jl["candidates"] = l.events.counts.candidates;
-    jl["eee_triples"] = l.events.counts.eeeTriples;
-    jl["eee_chord_tolerance"] = l.events.eeeChord;
-    jl["time_s"] = {{"pencils", l.events.counts.secondsPencils},
-                    {"coplanar_planes", l.events.counts.secondsCoplanar},
-                    {"in_plane", l.events.counts.secondsInPlane},
-                    {"eee", l.events.counts.secondsEee}};
-    json recs = json::array();
-    for (const DmReceiver& r : l.receivers) {
-      int shades[3] = {};
-      for (const DmFace& f : r.faces) shades[static_cast<int>(f.shade)]++;
-      recs.push_back({{"polygon", r.polygon},
-                      {"object", m_scene.polygons[r.polygon].object},
-                      {"segments", r.segments},
-                      {"dropped_non_finite_segments", r.droppedNonFinite},
-                      {"edges", r.edges.size()},
-                      {"vertices", r.vertices},
-                      {"faces", r.faces.size()},
-                      {"lit_faces", shades[0]},
-                      {"penumbra_faces", shades[1]},
-                      {"umbra_faces", shades[2]}});
-      totalSegments += r.segments;
-      totalNonFinite += r.droppedNonFinite;
-      totalFaces += r.faces.size();
-      totalEdges += r.edges.size();
-    }
-    jl["receivers"] = recs;
-    lights.push_back(jl);
-  }
-  out["lights"] = lights;
-  json ev;
-  for (int t = 1; t < kDmEventTypes; ++t)
-    ev[toString(static_cast<DmEventType>(t))] = {{"surfaces", surfaces[t]}, {"traces", traces[t]}};
-  out["events"] = ev;
-  out["segments"] = totalSegments;
-  out["dropped_non_finite_segments"] = totalNonFinite;
-  out["edges"] = totalEdges;
-  out["faces"] = totalFaces;
-  out["time_s"] = {{"events", m_timings.events},
-                   {"arrangements", m_timings.arrangements},
-                   {"backprojections", m_timings.backprojections},
-                   {"total", m_timings.total}};
-  out["fallbacks"] = fallbacks();
-  out["boundary_queries"] = boundaryQueries();
-  out["inconsistent_queries"] = inconsistentQueries();
-  return out;
-}
-
 std::vector<DmEdge3> DiscontinuityMesh::edges3D(bool withBoundary) const {
   std::vector<DmEdge3> out;
   for (const DmLight& l : m_lights)
@@ -397,74 +319,6 @@ std::vector<DmEdge3> DiscontinuityMesh::edges3D(bool withBoundary) const {
         out.push_back({r.to3D(e.a), r.to3D(e.b), type, l.light, r.polygon});
       }
   return out;
-}
-
-bool DiscontinuityMesh::writeSvg(const std::string& path, int lightIndex, int receiverIndex, double widthPx) const {
-  if (lightIndex < 0 || lightIndex >= static_cast<int>(m_lights.size())) return false;
-  const DmLight& l = m_lights[lightIndex];
-  if (receiverIndex < 0 || receiverIndex >= static_cast<int>(l.receivers.size())) return false;
-  const DmReceiver& r = l.receivers[receiverIndex];
-  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-  for (const Vec3& v : m_scene.polygons[r.polygon].vertices) {
-    const auto q = r.to2D(v);
-    for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
-  }
-  const double w = std::max(hi[0] - lo[0], 1e-12), h = std::max(hi[1] - lo[1], 1e-12);
-  const double margin = 10, s = (widthPx - 2 * margin) / w;
-  const double heightPx = h * s + 2 * margin;
-  cairo_surface_t* surface = cairo_svg_surface_create(path.c_str(), widthPx, heightPx);
-  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(surface);
-    return false;
-  }
-  cairo_t* cr = cairo_create(surface);
-  auto move = [&](const std::array<double, 2>& q, bool line) {
-    const double x = margin + (q[0] - lo[0]) * s, y = heightPx - margin - (q[1] - lo[1]) * s;
-    line ? cairo_line_to(cr, x, y) : cairo_move_to(cr, x, y);
-  };
-  // Faces: lit pale yellow, umbra dark grey, penumbra grey by visible fraction, tinted per structure
-  for (const DmFace& f : r.faces) {
-    double c[3];
-    if (f.shade == DmShade::kLit) c[0] = 1, c[1] = 0.97, c[2] = 0.8;
-    else if (f.shade == DmShade::kUmbra) c[0] = c[1] = c[2] = 0.25;
-    else {
-      size_t hsh = 0;
-      for (const VisiblePolygon& p : f.backprojection.structure().polygons)
-        for (const VertexLabel& lb : p.outer.labels) hsh = hsh * 1000003u + std::hash<std::string>()(toString(lb));
-      const double g = 0.35 + 0.55 * f.visibleFraction;
-      for (int k = 0; k < 3; ++k) c[k] = std::clamp(g + 0.08 * ((static_cast<double>((hsh >> (8 * k)) & 255) / 255) - 0.5), 0.0, 1.0);
-    }
-    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    for (const auto& t : f.triangles) {
-      move(t[0], false);
-      move(t[1], true);
-      move(t[2], true);
-      cairo_close_path(cr);
-    }
-    cairo_fill_preserve(cr);
-    cairo_set_line_width(cr, 0.3);
-    cairo_stroke(cr);
-  }
-  // Edges coloured by event type
-  cairo_set_line_width(cr, 0.8);
-  for (const DmEdge2& e : r.edges) {
-    DmEventType type = DmEventType::kBoundary;
-    for (int g : e.generators)
-      if (g >= 0) {
-        type = l.events.generators[g].type;
-        break;
-      }
-    const auto c = dmEventColour(type);
-    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    move(e.a, false);
-    move(e.b, true);
-    cairo_stroke(cr);
-  }
-  cairo_destroy(cr);
-  cairo_surface_finish(surface);
-  const bool ok = cairo_surface_status(surface) == CAIRO_STATUS_SUCCESS;
-  cairo_surface_destroy(surface);
-  return ok;
 }
 
 }  // namespace penumbra

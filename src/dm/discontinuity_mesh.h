@@ -13,8 +13,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "dm/arrangement.h"
 #include "dm/backprojection.h"
 #include "dm/events.h"
@@ -130,14 +128,8 @@ class DiscontinuityMesh : public SourceVisibility {
   static constexpr double kFormFactorSlack = 1e-9;
   size_t faceCount() const;
 
-  /// dm_stats.json: events by type (surfaces and trace pieces), segments, faces and vertices per
-  /// receiver, time per phase.
-  nlohmann::json statsJson() const;
   /// Every DM edge (boundary edges included when `withBoundary`) in 3D.
   std::vector<DmEdge3> edges3D(bool withBoundary = false) const;
-  /// SVG drawing of one receiver's DM (Cairo): faces shaded lit / penumbra / umbra, tinted per distinct
-  /// structure, discontinuity edges coloured by event type. Returns false when the file cannot be written.
-  bool writeSvg(const std::string& path, int lightIndex, int receiverIndex, double widthPx = 800) const;
 
  private:
   const Scene& m_scene;
@@ -150,8 +142,5 @@ class DiscontinuityMesh : public SourceVisibility {
   mutable std::atomic<uint64_t> m_boundaryQueries{0};
   mutable std::atomic<uint64_t> m_inconsistent{0};
 };
-
-/// Colour of an event type in drawings (RGB in [0, 1]).
-std::array<double, 3> dmEventColour(DmEventType t);
 
 }  // namespace penumbra

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "render/cairo_png.h"
 #include "render/camera.h"
+#include "render/dm_svg.h"
 #include "render/tonemap.h"
 
 namespace penumbra {

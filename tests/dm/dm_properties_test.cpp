@@ -217,27 +217,18 @@ TEST(DmRandomScenes, CompleteOnSeededScenes) {
 namespace penumbra {
 namespace {
 
-TEST(DmOutputs, StatsSvgAndEdges) {
+TEST(DmOutputs, StatsAndEdges) {
   const auto built = shipped("occluder");
     Built& b = *built;
-  const nlohmann::json stats = b.dm->statsJson();
-  EXPECT_EQ(stats["faces"].get<size_t>(), b.dm->faceCount());
-  EXPECT_GT(stats["events"]["VE"]["surfaces"].get<int>(), 0);
-  EXPECT_GT(stats["events"]["EV"]["surfaces"].get<int>(), 0);
-  EXPECT_TRUE(stats["time_s"].contains("arrangements"));
-  const std::string svg = std::string(PENUMBRA_BINARY_DIR) + "/dm_test_occluder_floor.svg";
-  const DmLight& l = b.dm->lights()[0];
-  int floorIndex = l.receiverOf[2];
-  ASSERT_GE(floorIndex, 0);
-  ASSERT_TRUE(b.dm->writeSvg(svg, 0, floorIndex));
-  FILE* f = std::fopen(svg.c_str(), "rb");
-  ASSERT_NE(f, nullptr);
-  char head[64] = {};
-  const size_t n = std::fread(head, 1, sizeof head - 1, f);
-  std::fclose(f);
-  EXPECT_GT(n, 0u);
-  EXPECT_NE(std::string(head).find("<?xml"), std::string::npos);
-  EXPECT_FALSE(b.dm->writeSvg("/nonexistent-dir/x.svg", 0, floorIndex));
+  // The occluder's shadow has VE and EV events; the faces counted per receiver sum to faceCount()
+  const DmEventCounts& counts = b.dm->lights()[0].events.counts;
+  EXPECT_GT(counts.surfaces[static_cast<int>(DmEventType::kVE)], 0u);
+  EXPECT_GT(counts.surfaces[static_cast<int>(DmEventType::kEV)], 0u);
+  size_t faces = 0;
+  for (const DmLight& l : b.dm->lights())
+    for (const DmReceiver& r : l.receivers) faces += r.faces.size();
+  EXPECT_EQ(faces, b.dm->faceCount());
+  EXPECT_GT(b.dm->timings().arrangements, 0.0);
   // 3D edges lie on their receivers' planes
   const auto edges = b.dm->edges3D();
   EXPECT_FALSE(edges.empty());

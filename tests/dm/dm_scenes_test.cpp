@@ -18,7 +18,6 @@ namespace {
 DmCheckResult runCheck(const std::string& name, int k) {
   auto b = shipped(name);
   const DmCheckResult r = checkDiscontinuityMesh(*b->dm, {k, 7, 10});
-  std::printf("%s: %s\n", name.c_str(), b->dm->statsJson()["events"].dump().c_str());
   std::printf("%s: faces %llu points %llu mismatched points %llu faces %llu (area fraction %.3g) excused %llu max dF %.3g; "
               "DM %.3f s (events %.3f, arrangements %.3f, backprojections %.3f), check %.2f s\n",
               name.c_str(), (unsigned long long)r.faces, (unsigned long long)r.points,
@@ -63,9 +62,9 @@ namespace {
 TEST(DmScenes, EeeTest) {
   expectComplete("eee_test", 8);
   auto b = shipped("eee_test");
-  const auto stats = b->dm->statsJson();
-  EXPECT_GT(stats["events"]["EEE"]["surfaces"].get<int>(), 0);
-  EXPECT_GT(stats["events"]["EEE"]["traces"].get<int>(), 0);
+  const DmEventCounts& counts = b->dm->lights()[0].events.counts;
+  EXPECT_GT(counts.surfaces[static_cast<int>(DmEventType::kEEE)], 0u);
+  EXPECT_GT(counts.traces[static_cast<int>(DmEventType::kEEE)], 0u);
 }
 }  // namespace
 }  // namespace penumbra

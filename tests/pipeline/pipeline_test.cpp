@@ -7,10 +7,12 @@
 #include <string>
 
 #include "core/error.h"
+#include "pipeline/dm_outputs.h"
 #include "pipeline/outputs.h"
 #include "pipeline/probe.h"
 #include "pipeline/solve.h"
 #include "scene/scene.h"
+#include "support/built_dm.h"
 
 using namespace penumbra;
 
@@ -97,6 +99,21 @@ TEST(Pipeline, ProbePointsFileNamesTheBadLine) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 3) << e.what();
   }
+}
+
+// dm_stats.json and dm_check.json from the discontinuity mesh's data.
+TEST(Pipeline, DmStatsAndCheckJson) {
+  const auto b = shipped("occluder");
+  const nlohmann::json stats = dmStatsJson(*b->dm);
+  EXPECT_EQ(stats["faces"].get<size_t>(), b->dm->faceCount());
+  EXPECT_GT(stats["events"]["VE"]["surfaces"].get<int>(), 0);
+  EXPECT_GT(stats["events"]["EV"]["surfaces"].get<int>(), 0);
+  EXPECT_TRUE(stats["time_s"].contains("arrangements"));
+  const DmCheckResult r = checkDiscontinuityMesh(*b->dm, {2, 7, 10});
+  const nlohmann::json check = dmCheckJson(r);
+  EXPECT_EQ(check["faces"].get<uint64_t>(), r.faces);
+  EXPECT_EQ(check["passed"].get<bool>(), r.passed());
+  EXPECT_EQ(check["mismatches"].size(), r.mismatches.size());
 }
 
 }  // namespace
