@@ -1,5 +1,7 @@
 #pragma once
-/// Internals shared by events.cpp and eee.cpp: per-light geometry and the pencil of critical lines.
+/// Internals shared by events.cpp and eee.cpp: per-light geometry and the pencil of critical lines. The
+/// free functions and Pencil are defined in light_geometry.cpp, LightContext in events.cpp (which calls
+/// eee.cpp's traceEeeEvents; eee.cpp uses only light_geometry.cpp and LightContext's data: no cycle).
 #include <array>
 #include <map>
 #include <set>
