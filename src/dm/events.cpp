@@ -544,19 +544,41 @@ static std::vector<std::pair<double, double>> visibleAlongChord(const LightConte
   return pieces;
 }
 
-void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Vec3, 2>>& clipped,
-                        const std::vector<bool>& usable, EventSet& result) {
+/// Narrows [lo, hi] (parameters along the receiver chord rho0 + t·rd, rl2 = |rd|²) to the in-plane
+/// shadow of both edges e[0], e[1] from the light chord [s0, s1]: the hull of where the lines from the
+/// chord's ends through each edge's ends meet the receiver's plane. An edge with an end not strictly
+/// nearer to the plane than the light (so a line misses it) does not narrow it.
+static void inPlaneShadow(const Plane& plane, const Vec3& s0, const Vec3& s1, const Vec3 (&e)[2][2],
+                          const Vec3& rho0, const Vec3& rd, double rl2, double touch, double& lo, double& hi) {
+  for (int k = 0; k < 2 && lo < hi; ++k) {
+    double elo = INFINITY, ehi = -INFINITY;
+    bool unbounded = false;
+    for (const Vec3& l : {s0, s1})
+      for (const Vec3& w : {e[k][0], e[k][1]}) {
+        const double fl = plane.value(l), fw = plane.value(w);
+        if (!(fl - fw > touch)) {
+          unbounded = true;
+          continue;
+        }
+        const Vec3 q = l + (w - l) * (fl / (fl - fw));
+        const double t = dot(q - rho0, rd) / rl2;
+        elo = std::min(elo, t);
+        ehi = std::max(ehi, t);
+      }
+    if (unbounded) continue;
+    lo = std::max(lo, elo - 1e-9);
+    hi = std::min(hi, ehi + 1e-9);
+  }
+}
+
+/// traceCoplanarPairs for the first edges begin..end−1 (one parallel chunk), into `out`.
+static void traceCoplanarChunk(const LightContext& ctx, const std::vector<std::array<Vec3, 2>>& clipped,
+                               const std::vector<bool>& usable, int begin, int end, EventSet& out) {
   const double touch = ctx.touch;
   const int ne = static_cast<int>(ctx.edges.size());
-  // In parallel over chunks of first edges, merged in order (deterministic)
-  constexpr int kChunk = 8;
-  const int chunks = (ne + kChunk - 1) / kChunk;
-  std::vector<EventSet> parts(chunks);
-  tbb::parallel_for(0, chunks, [&](int chunk) {
-  EventSet& out = parts[chunk];
   out.traces.resize(ctx.receivers.size());
   std::vector<Blocker> blockers;
-  for (int i = chunk * kChunk; i < std::min(ne, (chunk + 1) * kChunk); ++i) {
+  for (int i = begin; i < end; ++i) {
     if (!usable[i]) continue;
     const Vec3 a0 = clipped[i][0], a1 = clipped[i][1];
     const Vec3 d1 = a1 - a0;
@@ -589,27 +611,9 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
         Vec3 s0 = sigma[0], s1 = sigma[1], e[2][2] = {{a0, a1}, {b0, b1}};
         if (!clipSegment(s0, s1, rc.plane, touch)) continue;
         if (!clipSegment(e[0][0], e[0][1], rc.plane, touch) || !clipSegment(e[1][0], e[1][1], rc.plane, touch)) continue;
-        // In-plane shadow of each edge from the light chord, as parameters along rho
+        // In-plane shadow of both edges from the light chord, as parameters along rho
         double lo = 0, hi = 1;
-        for (int k = 0; k < 2 && lo < hi; ++k) {
-          double elo = INFINITY, ehi = -INFINITY;
-          bool unbounded = false;
-          for (const Vec3& l : {s0, s1})
-            for (const Vec3& w : {e[k][0], e[k][1]}) {
-              const double fl = rc.plane.value(l), fw = rc.plane.value(w);
-              if (!(fl - fw > touch)) {
-                unbounded = true;
-                continue;
-              }
-              const Vec3 q = l + (w - l) * (fl / (fl - fw));
-              const double t = dot(q - rho0, rd) / rl2;
-              elo = std::min(elo, t);
-              ehi = std::max(ehi, t);
-            }
-          if (unbounded) continue;
-          lo = std::max(lo, elo - 1e-9);
-          hi = std::min(hi, ehi + 1e-9);
-        }
+        inPlaneShadow(rc.plane, s0, s1, e, rho0, rd, rl2, touch, lo, hi);
         if (!(hi > lo)) continue;
         if (!haveBlockers) {
           ctx.blockersInPlane(pi, blockers);
@@ -637,6 +641,17 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
       }
     }
   }
+}
+
+void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Vec3, 2>>& clipped,
+                        const std::vector<bool>& usable, EventSet& result) {
+  const int ne = static_cast<int>(ctx.edges.size());
+  // In parallel over chunks of first edges, merged in order (deterministic)
+  constexpr int kChunk = 8;
+  const int chunks = (ne + kChunk - 1) / kChunk;
+  std::vector<EventSet> parts(chunks);
+  tbb::parallel_for(0, chunks, [&](int chunk) {
+    traceCoplanarChunk(ctx, clipped, usable, chunk * kChunk, std::min(ne, (chunk + 1) * kChunk), parts[chunk]);
   });
   for (const EventSet& part : parts) mergeInto(result, part);
 }
