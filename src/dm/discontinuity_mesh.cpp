@@ -199,7 +199,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       }
       // Where the light's plane cuts the receiver: beyond it the light is behind the point
       Vec3 a, b;
-      const dm::Plane lp{L.normal, dot(L.normal, L.vertices[0])};
+      const Plane lp{L.normal, dot(L.normal, L.vertices[0])};
       if (dm::cutPolygon(R.vertices, lp, dm::tol::kTouch * scale, a, b) && lengthSquared(a - b) > 0)
         segs.push_back({rec.to2D(a), rec.to2D(b), -1});
       ReceiverArrangement ra = buildReceiverArrangement(boundary, std::move(segs), dm::tol::kWeld * scale);

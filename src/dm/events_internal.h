@@ -9,14 +9,9 @@
 #include <vector>
 
 #include "dm/events.h"
+#include "geometry/plane.h"
 
 namespace penumbra::dm {
-
-struct Plane {
-  Vec3 n;
-  double d = 0;
-  double value(const Vec3& p) const { return dot(n, p) - d; }
-};
 
 /// Sorted disjoint closed intervals of angles.
 using Intervals = std::vector<std::pair<double, double>>;

@@ -2,18 +2,14 @@
 
 #include <cmath>
 
+#include "geometry/plane.h"
 #include "geometry/tolerances.h"
 
 namespace penumbra {
 namespace {
 
-struct Plane {
-  Vec3 n;    ///< outward (the hull is on the negative side)
-  double d;  ///< n·x = d on the plane
-  double distance(const Vec3& x) const { return dot(n, x) - d; }
-};
-
-/// Facet planes of the convex hull of a few points (brute force over triples: at most 4 + 8 points).
+/// Facet planes of the convex hull of a few points, outward (the hull on their negative side; brute force
+/// over triples: at most 4 + 8 points).
 std::vector<Plane> hullPlanes(const std::vector<Vec3>& pts, double eps) {
   std::vector<Plane> out;
   const size_t m = pts.size();
@@ -85,7 +81,7 @@ ShaftClass classifyShaft(const Scene& scene, std::span<const Vec3> element, int 
     for (const Plane& h : hull) {
       bool beyond = true;
       for (const Vec3& v : X.vertices)
-        if (h.distance(v) <= eps) {
+        if (h.value(v) <= eps) {
           beyond = false;
           break;
         }
