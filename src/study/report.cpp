@@ -205,9 +205,12 @@ void writeCurvesFigure(const std::string& path, const StudyResult& r) {
 
 }  // namespace
 
-void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir) {
+namespace {
+
+/// The images: the references', the truth's, and each configuration's solution, mesh, difference and
+/// ratio to the truth.
+void writeStudyImages(const StudyResult& r, const Scene& scene, const std::string& dir) {
   const ReferenceResult& ref = r.reference;
-  // Images
   writePng(dir + "/reference.png", ref.exact, scene.exposure);
   writePng(dir + "/reference_rays.png", ref.rays, scene.exposure);
   const TruthResult& truth = r.truth;
@@ -225,23 +228,35 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
     writePng(dir + "/diff_" + s + ".png", w, ht, differenceImage(c.image, truth.mean, scene.exposure));
     writePng(dir + "/ratio_" + s + ".png", w, ht, ratioImage(c.image, truth.mean, r.pixelRegion));
   }
-  // regions.csv: mean radiance of each region against the truth, per row
-  {
-    std::ostringstream rc;
-    rc << "region,pixels,truth_mean,truth_sigma,radiosity reference";
-    for (const ConfigResult& c : r.configs) rc << ',' << c.config.name();
-    if (ref.gatherRaysPerAxis > 0) rc << ",radiosity reference without final gather";
-    rc << '\n';
-    for (const RegionRatio& g : r.regions) {
-      rc << g.region << ',' << g.pixels << ',' << fmt(g.truthMean, 6) << ',' << fmt(g.truthSigma, 3);
-      for (double v : g.ratios) rc << ',' << fixed(v, 4);
-      if (ref.gatherRaysPerAxis > 0) rc << ',' << fixed(g.linksRatio, 4);
-      rc << '\n';
-    }
-    writeFileAtomically(dir + "/regions.csv", rc.str());
-  }
+}
 
-  // table.csv (the columns of the issue) and table.md (laid out like the paper's Table 1)
+/// regions.csv: mean radiance of each region against the truth, per row.
+std::string regionsCsv(const StudyResult& r) {
+  const ReferenceResult& ref = r.reference;
+  std::ostringstream rc;
+  rc << "region,pixels,truth_mean,truth_sigma,radiosity reference";
+  for (const ConfigResult& c : r.configs) rc << ',' << c.config.name();
+  if (ref.gatherRaysPerAxis > 0) rc << ",radiosity reference without final gather";
+  rc << '\n';
+  for (const RegionRatio& g : r.regions) {
+    rc << g.region << ',' << g.pixels << ',' << fmt(g.truthMean, 6) << ',' << fmt(g.truthSigma, 3);
+    for (double v : g.ratios) rc << ',' << fixed(v, 4);
+    if (ref.gatherRaysPerAxis > 0) rc << ',' << fixed(g.linksRatio, 4);
+    rc << '\n';
+  }
+  return rc.str();
+}
+
+/// The reference row's name: with a final gather its interreflected light is not the mesh's.
+std::string referenceRowName(const ReferenceResult& ref) {
+  if (ref.gatherRaysPerAxis <= 0) return "radiosity reference";
+  return "radiosity reference (final gather, " + std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) +
+         " rays/sample" + (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherBounces) + " bounces" : "") + ")";
+}
+
+/// table.csv: the columns of the issue, one row per solution.
+std::string tableCsv(const StudyResult& r) {
+  const ReferenceResult& ref = r.reference;
   std::ostringstream csv;
   csv << "config,T_s,t_dm_s,t_c_s,N_init,N,links,rays,iterations,E,E_true,E_true_sigma,E_direct,E_indirect,"
          "mean_ratio\n";
@@ -249,18 +264,25 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
     return ',' + fmt(t.e, 6) + ',' + fmt(t.eTrue, 6) + ',' + fmt(t.eTrueSigma, 3) + ',' + fmt(t.eDirect, 6) + ',' +
            fmt(t.eIndirect, 6) + ',' + fmt(t.meanRatio, 6);
   };
+  csv << "radiosity reference," << fmt(ref.secondsExact, 6) << ",,,," << ref.leavesExact << ",,,"
+      << truthCsv(ref.truth) << '\n';
+  for (const ConfigResult& c : r.configs)
+    csv << c.config.name() << ',' << fmt(c.totalSeconds, 6) << ',' << fmt(c.dmSeconds, 6) << ','
+        << fmt(c.hierarchySeconds, 6) << ',' << c.initialLeaves << ',' << c.leaves << ',' << c.links << ',' << c.rays
+        << ',' << c.iterations << truthCsv(c.truth) << '\n';
+  return csv.str();
+}
+
+/// table.md: laid out like the paper's Table 1, with the reference's and the truth's notes, the regions
+/// and the curves.
+std::string tableMarkdown(const StudyResult& r) {
+  const ReferenceResult& ref = r.reference;
+  const TruthResult& truth = r.truth;
+  const std::string refName = referenceRowName(ref);
   const auto truthMd = [&](const TruthError& t) {
     return fixed(t.e, 2) + " | **" + fixed(t.eTrue, 2) + "** ± " + fixed(t.eTrueSigma, 2) + " | " +
            fixed(t.eDirect, 2) + " | " + fixed(t.eIndirect, 2) + " | " + fixed(t.meanRatio, 4);
   };
-  csv << "radiosity reference," << fmt(ref.secondsExact, 6) << ",,,," << ref.leavesExact << ",,,"
-      << truthCsv(ref.truth) << '\n';
-  // The row says what it is: with a final gather its interreflected light is not the mesh's
-  const std::string refName =
-      ref.gatherRaysPerAxis > 0
-          ? "radiosity reference (final gather, " + std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) +
-                " rays/sample" + (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherBounces) + " bounces" : "") + ")"
-          : std::string("radiosity reference");
   std::ostringstream md;
   md << "# Study: " << r.scene << "\n\n"
      << "Leaves matched to " << r.targetLeaves << " (±5%) by tuning ε_BF; E is the L2 image error (RMS of 8-bit sRGB "
@@ -275,9 +297,6 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
      << truthMd(ref.truth) << " | | | | " << fmt(ref.bfEps, 3) << " |\n";
   for (const ConfigResult& c : r.configs) {
     const bool dm = c.config.mesh == MeshChoice::kDm, bp = c.config.visibility == VisibilityChoice::kBp;
-    csv << c.config.name() << ',' << fmt(c.totalSeconds, 6) << ',' << fmt(c.dmSeconds, 6) << ','
-        << fmt(c.hierarchySeconds, 6) << ',' << c.initialLeaves << ',' << c.leaves << ',' << c.links << ',' << c.rays
-        << ',' << c.iterations << truthCsv(c.truth) << '\n';
     md << "| " << c.config.name() << (c.matched ? "" : " (unmatched)") << " | " << fixed(c.totalSeconds, 2) << " | "
        << (bp || dm ? fixed(c.dmSeconds, 2) : "") << " | " << (dm ? fixed(c.hierarchySeconds, 3) : "") << " | "
        << (dm ? std::to_string(c.initialLeaves) : "") << " | " << c.leaves << " | " << truthMd(c.truth) << " | "
@@ -316,22 +335,24 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
     }
   }
   md << curvesMarkdown(r);
-  writeFileAtomically(dir + "/table.csv", csv.str());
-  writeFileAtomically(dir + "/table.md", md.str());
-  // curves.csv: one row per measured run (the table's and the sweeps'; the tuning runs are not measured)
-  {
-    std::ostringstream cc;
-    cc << "config,seed,eps_src,eps_bf,N,links,T_s,E_true,E_true_sigma,E_direct\n";
-    for (const CurveRun& c : r.curves)
-      cc << c.config.name() << ',' << c.seed << ',' << fmt(c.srcEps, 6) << ',' << fmt(c.bfEps, 6) << ',' << c.leaves << ','
-         << c.links << ',' << fmt(c.seconds, 6) << ',' << fmt(c.truth.eTrue, 6) << ',' << fmt(c.truth.eTrueSigma, 3) << ','
-         << fmt(c.truth.eDirect, 6) << '\n';
-    writeFileAtomically(dir + "/curves.csv", cc.str());
-  }
-  writeCurvesFigure(dir + "/curves.svg", r);
-  writeCurvesFigure(dir + "/curves.png", r);
+  return md.str();
+}
 
-  // study.json
+/// curves.csv: one row per measured run (the table's and the sweeps'; the tuning runs are not measured).
+std::string curvesCsv(const StudyResult& r) {
+  std::ostringstream cc;
+  cc << "config,seed,eps_src,eps_bf,N,links,T_s,E_true,E_true_sigma,E_direct\n";
+  for (const CurveRun& c : r.curves)
+    cc << c.config.name() << ',' << c.seed << ',' << fmt(c.srcEps, 6) << ',' << fmt(c.bfEps, 6) << ',' << c.leaves << ','
+       << c.links << ',' << fmt(c.seconds, 6) << ',' << fmt(c.truth.eTrue, 6) << ',' << fmt(c.truth.eTrueSigma, 3) << ','
+       << fmt(c.truth.eDirect, 6) << '\n';
+  return cc.str();
+}
+
+/// study.json: everything the tables hold, with the options, the caches' keys and the per-iteration errors.
+nlohmann::json studyJson(const StudyResult& r) {
+  const ReferenceResult& ref = r.reference;
+  const TruthResult& truth = r.truth;
   nlohmann::json j;
   j["scene"] = r.scene;
   j["target_leaves"] = r.targetLeaves;
@@ -375,9 +396,11 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
     j["curves"]["runs"].push_back({{"config", c.config.name()}, {"seed", c.seed}, {"eps_src", c.srcEps},
                                    {"eps_bf", c.bfEps}, {"factor", c.factor}, {"N", c.leaves}, {"links", c.links},
                                    {"T_s", c.seconds}, {"against_truth", truthJson(c.truth)}});
-  writeFileAtomically(dir + "/study.json", j.dump(2) + "\n");
+  return j;
+}
 
-  // Convergence plot: error per iteration, one line per configuration (the paper's Fig. 3).
+/// Convergence plot: error per iteration, one line per configuration (the paper's Fig. 3), SVG and PNG.
+void writeConvergenceFigure(const StudyResult& r, const std::string& dir) {
   std::vector<PlotSeries> series;
   for (const ConfigResult& c : r.configs) {
     PlotSeries s;
@@ -394,8 +417,13 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   spec.yLabel = "L2 image error (8-bit sRGB)";
   writeLinePlot(dir + "/convergence.svg", spec, series);
   writeLinePlot(dir + "/convergence.png", spec, series);
+}
 
-  // report.html: everything side by side, offline (relative links only).
+/// report.html: everything side by side, offline (relative links only).
+std::string reportHtml(const StudyResult& r) {
+  const ReferenceResult& ref = r.reference;
+  const TruthResult& truth = r.truth;
+  const std::string refName = referenceRowName(ref);
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Penumbra study: "
     << htmlEscape(r.scene) << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1400px}"
@@ -464,7 +492,22 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   h << "<p>Files: <a href=\"table.md\">table.md</a>, <a href=\"table.csv\">table.csv</a>, "
     << "<a href=\"curves.csv\">curves.csv</a>, "
     << "<a href=\"study.json\">study.json</a>, <a href=\"regions.csv\">regions.csv</a>.</p>\n</body></html>\n";
-  writeFileAtomically(dir + "/report.html", h.str());
+  return h.str();
+}
+
+}  // namespace
+
+void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir) {
+  writeStudyImages(r, scene, dir);
+  writeFileAtomically(dir + "/regions.csv", regionsCsv(r));
+  writeFileAtomically(dir + "/table.csv", tableCsv(r));
+  writeFileAtomically(dir + "/table.md", tableMarkdown(r));
+  writeFileAtomically(dir + "/curves.csv", curvesCsv(r));
+  writeCurvesFigure(dir + "/curves.svg", r);
+  writeCurvesFigure(dir + "/curves.png", r);
+  writeFileAtomically(dir + "/study.json", studyJson(r).dump(2) + "\n");
+  writeConvergenceFigure(r, dir);
+  writeFileAtomically(dir + "/report.html", reportHtml(r));
 }
 
 }  // namespace penumbra

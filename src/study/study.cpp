@@ -405,23 +405,15 @@ std::vector<CurveRun> paretoFront(const std::vector<CurveRun>& runs, CurveCost c
   return front;
 }
 
-StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
-  PENUMBRA_CHECK(!scene.cameras.empty(), "a scene always has a camera");
-  Timer total;
-  StudyResult result;
-  result.scene = scene.name;
-  result.base = quiet(sceneSolverOptions(scene));
-  result.base.seed = options.seed;
-  if (options.srcEps) result.base.srcEps = *options.srcEps;
-  result.base.sourceRefinement = options.sourceRefinement;
-  std::vector<Configuration> configs = options.configs.empty() ? tableConfigurations() : options.configs;
-  RayCaster caster(scene);
-  VisibilityCache shared(scene, caster);  // the oracle and the DM, built once for every run
-  auto say = [&](const std::string& s) {
-    if (options.progress) logInfo("study: " + s);
-  };
+namespace {
 
-  // Reference: a finer quadtree to convergence, with exact and with many-ray visibility; cached.
+using Say = std::function<void(const std::string&)>;
+
+/// The radiosity reference (StudyResult::reference): a finer quadtree to convergence, with exact and with
+/// many-ray visibility, and the exact direct image (the truth's `direct`, the backprojections at every
+/// pixel sample); from the cache (its index validated) or computed and cached.
+void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache& shared, const StudyOptions& options,
+                    StudyResult& result, const Say& say) {
   ReferenceResult& ref = result.reference;
   SolverOptions refOptions = result.base;
   refOptions.srcEps = 0;  // every link by ε_BF, as the reference was defined (and cached) before ε_src
@@ -524,19 +516,20 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   }
   say("reference: " + std::to_string(ref.leavesExact) + " leaves (exact), " + std::to_string(ref.leavesRays) +
       " (rays); their L2 difference " + std::to_string(ref.uncertainty));
-  computeTruth(scene, caster, options, result.truth, say);
-  const TruthResult& truth = result.truth;
-  say("truth: " + std::to_string(truth.spp) + " spp, σ_E " + std::to_string(truth.sigmaE) + " (split " +
-      std::to_string(truth.sigmaESplit) + ")");
+}
+
+/// The reference row against the truth: the exact direct light at every pixel sample plus the fine
+/// solution's interreflected light (the final gather's when there is one), and its own display.
+void referenceRow(const TruthResult& truth, double exposure, ReferenceResult& ref, const Say& say) {
   // The radiosity reference row: the exact direct light at every pixel sample plus the fine solution's
   // interreflected light; its own display (vertex-interpolated direct light) is kept beside it.
   ref.display = ref.exact;
-  ref.displayTruth = measureAgainstTruth(ref.display, ref.exactIndirect, truth, scene.exposure);
+  ref.displayTruth = measureAgainstTruth(ref.display, ref.exactIndirect, truth, exposure);
   PENUMBRA_CHECK(truth.direct.pixels.size() == ref.exactIndirect.pixels.size(), "reference and direct images differ in size");
   for (size_t i = 0; i < ref.exact.pixels.size(); ++i) ref.exact.pixels[i] = truth.direct.pixels[i] + ref.exactIndirect.pixels[i];
   say("radiosity reference's own display against the truth: E_true " + std::to_string(ref.displayTruth.eTrue) +
       ", E_direct " + std::to_string(ref.displayTruth.eDirect) + ", mean ratio " + std::to_string(ref.displayTruth.meanRatio));
-  ref.linksTruth = measureAgainstTruth(ref.exact, ref.exactIndirect, truth, scene.exposure);
+  ref.linksTruth = measureAgainstTruth(ref.exact, ref.exactIndirect, truth, exposure);
   ref.links = ref.exact;
   ref.truth = ref.linksTruth;
   if (ref.gatherRaysPerAxis > 0) {
@@ -546,11 +539,144 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     PENUMBRA_CHECK(ref.gatherIndirect.pixels.size() == truth.direct.pixels.size(), "final gather image of another size");
     for (size_t i = 0; i < ref.exact.pixels.size(); ++i)
       ref.exact.pixels[i] = truth.direct.pixels[i] + ref.gatherIndirect.pixels[i];
-    ref.truth = measureAgainstTruth(ref.exact, ref.gatherIndirect, truth, scene.exposure);
+    ref.truth = measureAgainstTruth(ref.exact, ref.gatherIndirect, truth, exposure);
   }
   say("radiosity reference against the truth: E " + std::to_string(ref.truth.e) + ", E_true " +
       std::to_string(ref.truth.eTrue) + " ± " + std::to_string(ref.truth.eTrueSigma) + ", mean ratio " +
       std::to_string(ref.truth.meanRatio));
+}
+
+/// One configuration's error–cost curve: the matched run `r` (at `o`), then the other thresholds and
+/// seeds (StudyOptions::points, seeds), appended to `curves`.
+void appendCurve(const Scene& runScene, const RayCaster& runCaster, VisibilityCache& runShared, const Configuration& c,
+                 const SolverOptions& o, const ConfigResult& r, const TruthResult& truth, const StudyOptions& options,
+                 std::vector<CurveRun>& curves, const Say& say) {
+  // The error–cost curve: the matched run, then the other thresholds and seeds (StudyOptions::points)
+  CurveRun matched;
+  matched.config = c;
+  matched.seed = o.seed;
+  matched.srcEps = o.srcEps;
+  matched.bfEps = o.bfEps;
+  matched.leaves = r.leaves;
+  matched.links = r.links;
+  matched.seconds = r.totalSeconds;
+  matched.truth = r.truth;
+  curves.push_back(matched);
+  const int seeds = c.visibility == VisibilityChoice::kRays ? std::max(options.seeds, 1) : 1;
+  const int centre = std::max(options.points, 1) / 2;
+  for (int k = 0; k < std::max(options.points, 1); ++k) {
+    const double factor = std::pow(options.sweepStep, centre - k);
+    for (int s = 0; s < seeds; ++s) {
+      if (k == centre && s == 0) continue;  // the table's run
+      CurveRun cr = matched;
+      cr.factor = factor;
+      cr.seed = options.seed + static_cast<uint64_t>(s);
+      SolverOptions so = o;
+      so.bfEps = o.bfEps * factor;
+      so.srcEps = o.srcEps * factor;
+      so.seed = cr.seed;
+      cr.bfEps = so.bfEps;
+      cr.srcEps = so.srcEps;
+      ConfiguredRun sweep(runScene, runCaster, c, so, &runShared);
+      sweep.run();
+      cr.leaves = sweep.mesh().leafCount();
+      cr.links = static_cast<long>(sweep.solver().links().size());
+      cr.seconds = sweep.totalSeconds();
+      cr.truth = measureAgainstTruth(renderSolution(runScene, runCaster, sweep.solver(), options),
+                                     renderIndirect(runScene, runCaster, sweep.solver(), options), truth,
+                                     runScene.exposure);
+      say(c.name() + " curve: ε_BF " + std::to_string(cr.bfEps) + ", seed " + std::to_string(cr.seed) + ", " +
+          std::to_string(cr.leaves) + " leaves, " + std::to_string(cr.links) + " links, E_true " +
+          std::to_string(cr.truth.eTrue) + ", E_direct " + std::to_string(cr.truth.eDirect) + ", T " +
+          std::to_string(cr.seconds) + " s");
+      curves.push_back(cr);
+    }
+  }
+}
+
+/// One configuration of the table: ε_BF tuned to the target leaf count, the measured run with the error
+/// after every iteration, then its error–cost curve (appendCurve).
+ConfigResult measureConfiguration(const Scene& runScene, const RayCaster& runCaster, VisibilityCache& runShared,
+                                  const Configuration& c, const SolverOptions& base, int targetLeaves,
+                                  const TruthResult& truth, const StudyOptions& options, std::vector<CurveRun>& curves,
+                                  const Say& say) {
+  ConfigResult r;
+  r.config = c;
+  const TuneResult tune = tuneBfEps(
+      [&](double eps) {
+        SolverOptions o = base;
+        o.bfEps = eps;
+        ConfiguredRun run(runScene, runCaster, c, o, &runShared);
+        run.run();
+        return static_cast<long>(run.mesh().leafCount());
+      },
+      targetLeaves, base.bfEps, options.leafTolerance, options.maxTuningRuns);
+  r.bfEps = tune.bfEps;
+  r.matched = tune.matched;
+  r.tuningRuns = tune.runs;
+
+  SolverOptions o = base;
+  o.bfEps = tune.bfEps;
+  ConfiguredRun run(runScene, runCaster, c, o, &runShared);
+  run.run([&](const IterationRecord& rec) {
+    IterationError ie;
+    ie.iteration = rec.iteration;
+    ie.seconds = rec.seconds;
+    ie.leaves = rec.leaves;
+    ie.error = compareImages(renderSolution(runScene, runCaster, run.solver(), options), truth.mean, runScene.exposure).l2Srgb8;
+    r.perIteration.push_back(ie);
+  });
+  const SolverStats& st = run.solver().stats();
+  r.totalSeconds = run.totalSeconds();
+  r.dmSeconds = run.dmSeconds();
+  r.hierarchySeconds = run.hierarchySeconds();
+  r.initialLeaves = run.initialLeaves();
+  r.leaves = run.mesh().leafCount();
+  r.links = static_cast<long>(run.solver().links().size());
+  r.rays = st.rays;
+  r.sourceEvaluations = st.sourceEvaluations;
+  r.iterations = static_cast<int>(st.iterations.size());
+  r.converged = st.converged;
+  r.image = renderSolution(runScene, runCaster, run.solver(), options);
+  r.meshImage = meshImage(runScene, runCaster, run.mesh(), runScene.cameras.front(), r.image, runScene.exposure);
+  r.indirect = renderIndirect(runScene, runCaster, run.solver(), options);
+  r.truth = measureAgainstTruth(r.image, r.indirect, truth, runScene.exposure);
+  r.error = r.truth.e;
+  r.relativeError = r.truth.relative;
+  say(c.name() + ": ε_BF " + std::to_string(r.bfEps) + ", ε_src " + std::to_string(o.srcEps) + " (" +
+      sourceRefinementName(o.sourceRefinement) + "), " + std::to_string(r.leaves) + " leaves, E " +
+      std::to_string(r.error) + ", E_true " + std::to_string(r.truth.eTrue) + ", E_direct " +
+      std::to_string(r.truth.eDirect) + ", E_indirect " + std::to_string(r.truth.eIndirect) + ", T " + std::to_string(r.totalSeconds) + " s (" + std::to_string(r.tuningRuns) +
+      " tuning runs)");
+  appendCurve(runScene, runCaster, runShared, c, o, r, truth, options, curves, say);
+  return r;
+}
+
+}  // namespace
+
+StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
+  PENUMBRA_CHECK(!scene.cameras.empty(), "a scene always has a camera");
+  Timer total;
+  StudyResult result;
+  result.scene = scene.name;
+  result.base = quiet(sceneSolverOptions(scene));
+  result.base.seed = options.seed;
+  if (options.srcEps) result.base.srcEps = *options.srcEps;
+  result.base.sourceRefinement = options.sourceRefinement;
+  std::vector<Configuration> configs = options.configs.empty() ? tableConfigurations() : options.configs;
+  RayCaster caster(scene);
+  VisibilityCache shared(scene, caster);  // the oracle and the DM, built once for every run
+  auto say = [&](const std::string& s) {
+    if (options.progress) logInfo("study: " + s);
+  };
+
+  // Reference: a finer quadtree to convergence, with exact and with many-ray visibility; cached.
+  solveReference(scene, caster, shared, options, result, say);
+  computeTruth(scene, caster, options, result.truth, say);
+  const TruthResult& truth = result.truth;
+  say("truth: " + std::to_string(truth.spp) + " spp, σ_E " + std::to_string(truth.sigmaE) + " (split " +
+      std::to_string(truth.sigmaESplit) + ")");
+  referenceRow(truth, scene.exposure, result.reference, say);
 
   // Target leaf count: QT/RT at the scene's ε_BF, unless given.
   if (options.targetLeaves) {
@@ -576,96 +702,8 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
     const Scene& runScene = own ? *options.dmScene : scene;
     const RayCaster& runCaster = own ? *dmCaster : caster;
     VisibilityCache& runShared = own ? *dmShared : shared;
-    ConfigResult r;
-    r.config = c;
-    const TuneResult tune = tuneBfEps(
-        [&](double eps) {
-          SolverOptions o = result.base;
-          o.bfEps = eps;
-          ConfiguredRun run(runScene, runCaster, c, o, &runShared);
-          run.run();
-          return static_cast<long>(run.mesh().leafCount());
-        },
-        result.targetLeaves, result.base.bfEps, options.leafTolerance, options.maxTuningRuns);
-    r.bfEps = tune.bfEps;
-    r.matched = tune.matched;
-    r.tuningRuns = tune.runs;
-
-    SolverOptions o = result.base;
-    o.bfEps = tune.bfEps;
-    ConfiguredRun run(runScene, runCaster, c, o, &runShared);
-    run.run([&](const IterationRecord& rec) {
-      IterationError ie;
-      ie.iteration = rec.iteration;
-      ie.seconds = rec.seconds;
-      ie.leaves = rec.leaves;
-      ie.error = compareImages(renderSolution(runScene, runCaster, run.solver(), options), truth.mean, runScene.exposure).l2Srgb8;
-      r.perIteration.push_back(ie);
-    });
-    const SolverStats& st = run.solver().stats();
-    r.totalSeconds = run.totalSeconds();
-    r.dmSeconds = run.dmSeconds();
-    r.hierarchySeconds = run.hierarchySeconds();
-    r.initialLeaves = run.initialLeaves();
-    r.leaves = run.mesh().leafCount();
-    r.links = static_cast<long>(run.solver().links().size());
-    r.rays = st.rays;
-    r.sourceEvaluations = st.sourceEvaluations;
-    r.iterations = static_cast<int>(st.iterations.size());
-    r.converged = st.converged;
-    r.image = renderSolution(runScene, runCaster, run.solver(), options);
-    r.meshImage = meshImage(runScene, runCaster, run.mesh(), runScene.cameras.front(), r.image, runScene.exposure);
-    r.indirect = renderIndirect(runScene, runCaster, run.solver(), options);
-    r.truth = measureAgainstTruth(r.image, r.indirect, truth, runScene.exposure);
-    r.error = r.truth.e;
-    r.relativeError = r.truth.relative;
-    say(c.name() + ": ε_BF " + std::to_string(r.bfEps) + ", ε_src " + std::to_string(o.srcEps) + " (" +
-        sourceRefinementName(o.sourceRefinement) + "), " + std::to_string(r.leaves) + " leaves, E " +
-        std::to_string(r.error) + ", E_true " + std::to_string(r.truth.eTrue) + ", E_direct " +
-        std::to_string(r.truth.eDirect) + ", E_indirect " + std::to_string(r.truth.eIndirect) + ", T " + std::to_string(r.totalSeconds) + " s (" + std::to_string(r.tuningRuns) +
-        " tuning runs)");
-    // The error–cost curve: the matched run, then the other thresholds and seeds (StudyOptions::points)
-    CurveRun matched;
-    matched.config = c;
-    matched.seed = o.seed;
-    matched.srcEps = o.srcEps;
-    matched.bfEps = o.bfEps;
-    matched.leaves = r.leaves;
-    matched.links = r.links;
-    matched.seconds = r.totalSeconds;
-    matched.truth = r.truth;
-    result.curves.push_back(matched);
-    const int seeds = c.visibility == VisibilityChoice::kRays ? std::max(options.seeds, 1) : 1;
-    const int centre = std::max(options.points, 1) / 2;
-    for (int k = 0; k < std::max(options.points, 1); ++k) {
-      const double factor = std::pow(options.sweepStep, centre - k);
-      for (int s = 0; s < seeds; ++s) {
-        if (k == centre && s == 0) continue;  // the table's run
-        CurveRun cr = matched;
-        cr.factor = factor;
-        cr.seed = options.seed + static_cast<uint64_t>(s);
-        SolverOptions so = o;
-        so.bfEps = o.bfEps * factor;
-        so.srcEps = o.srcEps * factor;
-        so.seed = cr.seed;
-        cr.bfEps = so.bfEps;
-        cr.srcEps = so.srcEps;
-        ConfiguredRun sweep(runScene, runCaster, c, so, &runShared);
-        sweep.run();
-        cr.leaves = sweep.mesh().leafCount();
-        cr.links = static_cast<long>(sweep.solver().links().size());
-        cr.seconds = sweep.totalSeconds();
-        cr.truth = measureAgainstTruth(renderSolution(runScene, runCaster, sweep.solver(), options),
-                                       renderIndirect(runScene, runCaster, sweep.solver(), options), truth,
-                                       runScene.exposure);
-        say(c.name() + " curve: ε_BF " + std::to_string(cr.bfEps) + ", seed " + std::to_string(cr.seed) + ", " +
-            std::to_string(cr.leaves) + " leaves, " + std::to_string(cr.links) + " links, E_true " +
-            std::to_string(cr.truth.eTrue) + ", E_direct " + std::to_string(cr.truth.eDirect) + ", T " +
-            std::to_string(cr.seconds) + " s");
-        result.curves.push_back(cr);
-      }
-    }
-    result.configs.push_back(std::move(r));
+    result.configs.push_back(measureConfiguration(runScene, runCaster, runShared, c, result.base, result.targetLeaves,
+                                                  truth, options, result.curves, say));
   }
   result.points = std::max(options.points, 1);
   result.seeds = std::max(options.seeds, 1);
