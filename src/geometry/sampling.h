@@ -1,6 +1,7 @@
 #pragma once
 /// Sampling points on convex polygons for Monte Carlo estimates over an area (shadow rays to lights).
-/// The same maps as render/direct.cpp: bilinear patches for quads, area-CDF fans otherwise.
+/// Bilinear patches for quads, area-CDF fans otherwise: the one sampler of the shadow rays to the lights
+/// (render/direct.cpp's direct light, visibility/ray_visibility.cpp).
 #include <span>
 #include <vector>
 
