@@ -118,7 +118,9 @@ Scene boxWithOccluder(double rho, double ke) {
 
 TEST(DmSolver, ClosedBoxWithOccluderBalancesEnergy) {
   // Σ A B = Φ_e / (1 − ρ) in a closed environment of uniform reflectance, on the mixed hierarchy, with
-  // both visibilities (3%: the solver's tolerance and the form-factor quadrature).
+  // both visibilities, to 0.1 % (the quadtree boxes' bound, issue 12; it was 3 %): measured 0.039 % over
+  // with DM/RT, 0.014 % short with DM/BP (fixed seeds: deterministic), the solver's tolerance and the
+  // form-factor quadrature.
   const double rho = 0.5, ke = 9.0;
   for (bool bp : {false, true}) {
     SCOPED_TRACE(bp ? "DM/BP" : "DM/RT");
@@ -135,7 +137,7 @@ TEST(DmSolver, ClosedBoxWithOccluderBalancesEnergy) {
     EXPECT_GT(triangles, 50);  // the hierarchy did follow shadows
     const double emitted = ke / 9.0;
     EXPECT_NEAR(r.solver->emittedPower().g, emitted, 1e-12);
-    EXPECT_NEAR(r.solver->totalPower().g, emitted / (1 - rho), 0.03 * emitted / (1 - rho));
+    EXPECT_NEAR(r.solver->totalPower().g, emitted / (1 - rho), 1e-3 * emitted / (1 - rho));
   }
 }
 

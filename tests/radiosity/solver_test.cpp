@@ -291,7 +291,9 @@ TEST(SolverWithSources, ClosedBoxEnergyBalance) {
   Solver solver(mesh, links, o);
   solver.run();
   const double emitted = ke / 9.0;
-  EXPECT_NEAR(solver.totalPower().g, emitted / (1 - rho), 0.03 * emitted / (1 - rho));
+  // 0.1 %, the bound of the ray-cast box above (issue 12); measured 0.044 % short (fixed seeds:
+  // deterministic), the quadrature of the source links' form factors (it was 3 %)
+  EXPECT_NEAR(solver.totalPower().g, emitted / (1 - rho), 1e-3 * emitted / (1 - rho));
 }
 
 }  // namespace
