@@ -84,3 +84,8 @@ foreach(script ${cli_scripts})
     set_tests_properties(cli.${name} PROPERTIES LABELS slow)
   endif()
 endforeach()
+
+# No raw epsilon in geometry/, visibility/, dm/, hierarchy/: each is named in src/geometry/tolerances.h.
+add_test(NAME tolerance_lint COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/check_tolerances.py ${PROJECT_SOURCE_DIR})
+add_test(NAME tolerance_lint_self_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/check_tolerances.py --self-test)
+set_tests_properties(tolerance_lint tolerance_lint_self_test PROPERTIES LABELS fast)

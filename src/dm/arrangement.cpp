@@ -15,6 +15,8 @@
 #include <map>
 #include <unordered_map>
 
+#include "geometry/tolerances.h"
+
 namespace penumbra {
 
 namespace {
@@ -38,7 +40,7 @@ double dist2(const P2& a, const P2& b) { return (a[0] - b[0]) * (a[0] - b[0]) + 
 /// Welds end points: representatives within `weld` of each other are one point.
 class PointWelder {
  public:
-  explicit PointWelder(double weld) : m_weld(weld), m_cell(std::max(weld, 1e-300)) {}
+  explicit PointWelder(double weld) : m_weld(weld), m_cell(std::max(weld, tol::kDivisionFloor)) {}
   int add(const P2& p) {
     const int64_t cx = static_cast<int64_t>(std::floor(p[0] / m_cell));
     const int64_t cy = static_cast<int64_t>(std::floor(p[1] / m_cell));
@@ -123,7 +125,7 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
   for (const P2& p : pts)
     for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
   const int grid = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(segments.size()))), 1, 256);
-  const double cw = std::max((hi[0] - lo[0]) / grid, 1e-300), ch = std::max((hi[1] - lo[1]) / grid, 1e-300);
+  const double cw = std::max((hi[0] - lo[0]) / grid, tol::kDivisionFloor), ch = std::max((hi[1] - lo[1]) / grid, tol::kDivisionFloor);
   auto cellX = [&](double x) { return std::clamp(static_cast<int>((x - lo[0]) / cw), 0, grid - 1); };
   auto cellY = [&](double y) { return std::clamp(static_cast<int>((y - lo[1]) / ch), 0, grid - 1); };
   std::vector<std::vector<int>> cells(static_cast<size_t>(grid) * grid);
@@ -182,7 +184,7 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
     // Candidate groups: segments whose supporting lines agree in double to 1e-9 (then checked exactly)
     std::map<std::pair<int64_t, int64_t>, std::vector<int>> buckets;
     std::vector<std::pair<int64_t, int64_t>> keyOf(segs.size());
-    const double scale = std::max({hi[0] - lo[0], hi[1] - lo[1], 1e-300});
+    const double scale = std::max({hi[0] - lo[0], hi[1] - lo[1], tol::kDivisionFloor});
     for (size_t i = 0; i < segs.size(); ++i) {
       const P2& a = pts[segs[i].first.first];
       const P2& b = pts[segs[i].first.second];

@@ -5,6 +5,7 @@
 
 #include "geometry/form_factor.h"
 #include "geometry/polygon.h"
+#include "geometry/tolerances.h"
 
 namespace penumbra {
 
@@ -162,7 +163,7 @@ Vec3 Backprojection::evaluate(const Instruction& ins, const Vec3& x, const Vec3&
       const double det = dot(c12, m3);
       // Two names of one line (an occluder edge lying in the tangent plane and the horizon): a vertex
       // on that line between its neighbours, which Lambert's formula does not need
-      if (!(std::fabs(det) > 1e-12 * length(m1) * length(m2) * length(m3))) return {NAN, NAN, NAN};
+      if (!(std::fabs(det) > tol::kParallelSine * length(m1) * length(m2) * length(m3))) return {NAN, NAN, NAN};
       Vec3 y = c12 * ds;
       if (o1 != 0) y += cross(m2, m3) * o1;
       if (o2 != 0) y += cross(m3, m1) * o2;

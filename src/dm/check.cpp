@@ -10,7 +10,7 @@
 
 #include "core/rng.h"
 #include "core/timer.h"
-#include "dm/tolerances.h"
+#include "geometry/tolerances.h"
 
 namespace penumbra {
 
@@ -218,12 +218,16 @@ static uint64_t structuralRegions(const DmReceiver& r, const EventSet& events,
         if (b < a) std::swap(a, b);
         sides[{a, b}].push_back(f);
       }
+  // Faces the oracle could not label (no backprojection) have no known structure: never merged, as in
+  // the mesh's own merge (DmOptions::mergeEqualStructures)
   auto same = [&](size_t f, size_t g) {
-    return sameStructure(r.faces[f].backprojection.structure(), r.faces[g].backprojection.structure());
+    return r.faces[f].backprojection.valid() && r.faces[g].backprojection.valid() &&
+           sameStructure(r.faces[f].backprojection.structure(), r.faces[g].backprojection.structure());
   };
-  for (const auto& [edge, faces] : sides)
-    for (size_t i = 1; i < faces.size(); ++i)
-      if (faces[i] != faces[0] && same(faces[i], faces[0])) parent[find(faces[i])] = find(faces[0]);
+  for (const auto& [edge, faces] : sides)  // every pair: a tiny edge may be shared by more than two faces
+    for (size_t i = 0; i < faces.size(); ++i)
+      for (size_t j = i + 1; j < faces.size(); ++j)
+        if (faces[i] != faces[j] && same(faces[i], faces[j])) parent[find(faces[j])] = find(faces[i]);
   for (const DmEdge2& e : r.edges) {
     P a = e.a, b = e.b;
     if (b < a) std::swap(a, b);
@@ -247,8 +251,8 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
   std::mutex mutex;
   const Scene& scene = dm.scene();
   const double diagonal = length(scene.bounds().diagonal());
-  const double sliverWidth = dm::tol::kWeld * diagonal;
-  const double touch = dm::tol::kTouch * length(scene.bounds().diagonal());
+  const double sliverWidth = tol::kWeld * diagonal;
+  const double touch = tol::kTouch * length(scene.bounds().diagonal());
   for (const DmLight& l : dm.lights()) {
     for (const DmReceiver& r : l.receivers) {
       result.structuralRegions += structuralRegions(r, l.events, result.superfluousEdges);
@@ -268,89 +272,109 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
         touchesLight = touchesLight || std::fabs(dot(r.normal, v) - r.offset) <= touch;
       tbb::parallel_for(size_t(0), r.faces.size(), [&](size_t fi) {
         const DmFace& face = r.faces[fi];
-        Rng rng(mixSeed(options.seed, static_cast<uint64_t>(l.light), static_cast<uint64_t>(r.polygon) * 1000003u + fi));
-        double total = 0;
-        std::vector<double> cum;
-        for (const auto& t : face.triangles) {
-          const double a = std::fabs((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]));
-          total += a;
-          cum.push_back(total);
-        }
+        auto twiceArea = [](const auto& t) {
+          return std::fabs((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]));
+        };
+        double face2D = 0;
+        for (const auto& t : face.triangles) face2D += twiceArea(t);
+        // A face merged from arrangement faces of equal structure (DmFace::parts) is checked part by part,
+        // each as the face it was: the same points per part, and slivers told apart as before
+        std::vector<size_t> ends(face.parts.begin(), face.parts.end());
+        if (ends.empty()) ends.push_back(face.triangles.size());
         uint64_t points = 0, bad = 0, excused = 0, horizon = 0, edgeOn = 0, ffWrong = 0, labelOnly = 0, withinResolution = 0;
+        uint64_t sliverParts = 0;
+        double sliverArea = 0, checkedArea = 0, badArea = 0;
         double maxMismatchDiff = 0;
         double maxDiff = 0, maxDiffUnoccluded = 0;
         Vec3 maxAt;
-        double width = 0;
-        for (const auto& t : face.triangles) {
-          double longest = 0;
-          for (int k = 0; k < 3; ++k)
-            longest = std::max(longest, std::hypot(t[(k + 1) % 3][0] - t[k][0], t[(k + 1) % 3][1] - t[k][1]));
-          const double a = std::fabs((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]));
-          if (longest > 0) width = std::max(width, a / longest);
-        }
-        if (width < sliverWidth) {
-          std::lock_guard lock(mutex);
-          result.sliverFaces++;
-          result.sliverArea += face.area;
-          result.totalArea += face.area;
-          return;
-        }
         DmCheckMismatch first;
-        for (int k = 0; k < options.samplesPerFace && total > 0; ++k) {
-          const double pick = rng.uniform() * total;
-          const size_t ti = std::min<size_t>(std::lower_bound(cum.begin(), cum.end(), pick) - cum.begin(), cum.size() - 1);
-          const auto& t = face.triangles[ti];
-          double u = rng.uniform(), v = rng.uniform();
-          if (u + v > 1) u = 1 - u, v = 1 - v;
-          const std::array<double, 2> q{t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]),
-                                        t[0][1] + u * (t[1][1] - t[0][1]) + v * (t[2][1] - t[0][1])};
-          const Vec3 x = r.to3D(q);
-          ++points;
-          const VisibleSource vs = dm.oracle().visibleSource(x, r.normal, r.polygon, l.light, VisibleSourceDetail::kLabels);
-          const bool same = sameStructure(vs, face.backprojection.structure());
-          // Horizon-equivalent: the same region up to measure zero, and never a different form factor
-          const bool equivalent =
-              !same && (r.straddles || touchesLight) &&
-              horizonNormalised(vs, scene, r, touch) == horizonNormalised(face.backprojection.structure(), scene, r, touch) &&
-              std::fabs(face.backprojection.formFactor(x, r.normal) - vs.formFactor) <=
-                  kLabelOnlyTolerance * vs.unoccludedFormFactor;
-          if (equivalent) {
-            ++horizon;
-          } else if (!same && std::fabs(vs.unoccludedFormFactor) <= kEdgeOnFormFactor &&
-                     std::fabs(vs.formFactor) <= kEdgeOnFormFactor &&
-                     std::fabs(face.backprojection.formFactor(x, r.normal)) <= kEdgeOnFormFactor) {
-            ++edgeOn;
-          } else if (!same) {
-            bool nearEee = false;
-            for (const DmEdge2* e : eee) nearEee = nearEee || segmentDistance(q, e->a, e->b) <= l.events.eeeChord;
-            if (nearEee) {
-              ++excused;
-              continue;
-            }
-            // Is it only the labels, or the form factor too?
-            const double fFace = face.backprojection.formFactor(x, r.normal);
-            const double diff = std::fabs(fFace - vs.formFactor) / std::max(vs.unoccludedFormFactor, 1e-300);
-            const bool wrong = !(diff <= kLabelOnlyTolerance);
-            (wrong ? ffWrong : labelOnly)++;
-            double edgeDistance = INFINITY;
-            for (const DmEdge2& e : r.edges) edgeDistance = std::min(edgeDistance, segmentDistance(q, e.a, e.b));
-            if (edgeDistance <= sliverWidth) ++withinResolution;
-            maxMismatchDiff = std::max(maxMismatchDiff, std::isfinite(diff) ? diff : 1e300);
-            if (bad++ == 0 || (wrong && !first.formFactorWrong)) {
-              first = {l.light, r.polygon, static_cast<int>(fi), face.area, x,
-                       structureString(face.backprojection.structure()), structureString(vs),
-                       fFace, vs.formFactor, vs.unoccludedFormFactor, wrong, edgeDistance / diagonal};
-            }
+        for (size_t pi = 0, begin = 0; pi < ends.size(); begin = ends[pi++]) {
+          const size_t end = ends[pi];
+          Rng rng(pi == 0 ? mixSeed(options.seed, static_cast<uint64_t>(l.light), static_cast<uint64_t>(r.polygon) * 1000003u + fi)
+                          : mixSeed(options.seed, static_cast<uint64_t>(l.light), mixSeed(static_cast<uint64_t>(r.polygon) * 1000003u + fi, pi, 0x5ca1ab1e)));
+          double total = 0;
+          std::vector<double> cum;
+          for (size_t ti = begin; ti < end; ++ti) {
+            total += twiceArea(face.triangles[ti]);
+            cum.push_back(total);
+          }
+          const double partArea = face2D > 0 ? face.area * (total / face2D) : face.area;
+          double width = 0;
+          for (size_t ti = begin; ti < end; ++ti) {
+            const auto& t = face.triangles[ti];
+            double longest = 0;
+            for (int k = 0; k < 3; ++k)
+              longest = std::max(longest, std::hypot(t[(k + 1) % 3][0] - t[k][0], t[(k + 1) % 3][1] - t[k][1]));
+            if (longest > 0) width = std::max(width, twiceArea(t) / longest);
+          }
+          if (width < sliverWidth) {
+            ++sliverParts;
+            sliverArea += partArea;
             continue;
           }
-          const double f = face.backprojection.formFactor(x, r.normal);
-          const double diff = std::fabs(f - vs.formFactor);
-          if (vs.unoccludedFormFactor > 0) maxDiffUnoccluded = std::max(maxDiffUnoccluded, diff / vs.unoccludedFormFactor);
-          if (std::fabs(vs.formFactor) >= 1e-6 * vs.unoccludedFormFactor && vs.formFactor != 0 &&
-              diff / std::fabs(vs.formFactor) > maxDiff)
-            maxDiff = diff / std::fabs(vs.formFactor), maxAt = x;
+          checkedArea += partArea;
+          const uint64_t badBefore = bad;
+          for (int k = 0; k < options.samplesPerFace && total > 0; ++k) {
+            const double pick = rng.uniform() * total;
+            const size_t ti = begin + std::min<size_t>(std::lower_bound(cum.begin(), cum.end(), pick) - cum.begin(), cum.size() - 1);
+            const auto& t = face.triangles[ti];
+            double u = rng.uniform(), v = rng.uniform();
+            if (u + v > 1) u = 1 - u, v = 1 - v;
+            const std::array<double, 2> q{t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]),
+                                          t[0][1] + u * (t[1][1] - t[0][1]) + v * (t[2][1] - t[0][1])};
+            const Vec3 x = r.to3D(q);
+            ++points;
+            const VisibleSource vs = dm.oracle().visibleSource(x, r.normal, r.polygon, l.light, VisibleSourceDetail::kLabels);
+            const bool same = sameStructure(vs, face.backprojection.structure());
+            // Horizon-equivalent: the same region up to measure zero, and never a different form factor
+            const bool equivalent =
+                !same && (r.straddles || touchesLight) &&
+                horizonNormalised(vs, scene, r, touch) == horizonNormalised(face.backprojection.structure(), scene, r, touch) &&
+                std::fabs(face.backprojection.formFactor(x, r.normal) - vs.formFactor) <=
+                    tol::kLabelOnlyTolerance * vs.unoccludedFormFactor;
+            if (equivalent) {
+              ++horizon;
+            } else if (!same && std::fabs(vs.unoccludedFormFactor) <= tol::kEdgeOnFormFactor &&
+                       std::fabs(vs.formFactor) <= tol::kEdgeOnFormFactor &&
+                       std::fabs(face.backprojection.formFactor(x, r.normal)) <= tol::kEdgeOnFormFactor) {
+              ++edgeOn;
+            } else if (!same) {
+              bool nearEee = false;
+              for (const DmEdge2* e : eee) nearEee = nearEee || segmentDistance(q, e->a, e->b) <= l.events.eeeChord;
+              if (nearEee) {
+                ++excused;
+                continue;
+              }
+              // Is it only the labels, or the form factor too?
+              const double fFace = face.backprojection.formFactor(x, r.normal);
+              const double diff = std::fabs(fFace - vs.formFactor) / std::max(vs.unoccludedFormFactor, tol::kDivisionFloor);
+              const bool wrong = !(diff <= tol::kLabelOnlyTolerance);
+              (wrong ? ffWrong : labelOnly)++;
+              double edgeDistance = INFINITY;
+              for (const DmEdge2& e : r.edges) edgeDistance = std::min(edgeDistance, segmentDistance(q, e.a, e.b));
+              if (edgeDistance <= sliverWidth) ++withinResolution;
+              maxMismatchDiff = std::max(maxMismatchDiff, std::isfinite(diff) ? diff : 1 / tol::kDivisionFloor);
+              if (bad++ == 0 || (wrong && !first.formFactorWrong)) {
+                first = {l.light, r.polygon, static_cast<int>(fi), partArea, x,
+                         structureString(face.backprojection.structure()), structureString(vs),
+                         fFace, vs.formFactor, vs.unoccludedFormFactor, wrong, edgeDistance / diagonal};
+              }
+              continue;
+            }
+            const double f = face.backprojection.formFactor(x, r.normal);
+            const double diff = std::fabs(f - vs.formFactor);
+            if (vs.unoccludedFormFactor > 0) maxDiffUnoccluded = std::max(maxDiffUnoccluded, diff / vs.unoccludedFormFactor);
+            if (std::fabs(vs.formFactor) >= tol::kRelativeFormFactorFloor * vs.unoccludedFormFactor && vs.formFactor != 0 &&
+                diff / std::fabs(vs.formFactor) > maxDiff)
+              maxDiff = diff / std::fabs(vs.formFactor), maxAt = x;
+          }
+          if (bad > badBefore) badArea += partArea;
         }
         std::lock_guard lock(mutex);
+        result.sliverFaces += sliverParts;
+        result.sliverArea += sliverArea;
+        result.totalArea += sliverArea;
+        if (sliverParts == ends.size()) return;
         result.points += points;
         result.excusedPoints += excused;
         result.horizonEquivalentPoints += horizon;
@@ -362,7 +386,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
           result.maxDiffReceiver = r.polygon;
           result.maxDiffFace = static_cast<int>(fi);
         }
-        result.totalArea += face.area;
+        result.totalArea += checkedArea;
         if (bad > 0) {
           result.mismatchedPoints += bad;
           result.formFactorWrongPoints += ffWrong;
@@ -370,7 +394,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
           result.withinResolutionPoints += withinResolution;
           result.maxMismatchFormFactorDiff = std::max(result.maxMismatchFormFactorDiff, maxMismatchDiff);
           result.mismatchedFaces++;
-          result.mismatchedArea += face.area;
+          result.mismatchedArea += badArea;
           if (static_cast<int>(result.mismatches.size()) < options.maxReported) result.mismatches.push_back(first);
         }
       });

@@ -10,17 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "dm/discontinuity_mesh.h"
+#include "geometry/tolerances.h"
 
 namespace penumbra {
 
-/// Relative to the unoccluded form factor: below this a mismatching structure gives the same form factor
-/// (Lambert's terms, of size F_unoccluded, agree to their rounding, ~1e-12 in the shipped scenes).
-inline constexpr double kLabelOnlyTolerance = 1e-9;
-
-/// An absolute form factor below which the light is seen edge-on: Lambert's sum has terms up to 1/4,
-/// each rounded to ~1e-17, so a form factor under 1e-15 is zero to rounding (a point 1e-11 off the plane
-/// of a light parallel to its receiver: F ~ 1e-22).
-inline constexpr double kEdgeOnFormFactor = 1e-15;
+// Its tolerances (kLabelOnlyTolerance, kEdgeOnFormFactor) are in geometry/tolerances.h.
 
 struct DmCheckOptions {
   int samplesPerFace = 16;  ///< K

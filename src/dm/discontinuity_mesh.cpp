@@ -7,12 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 
 #include "core/timer.h"
 #include "dm/events_internal.h"
-#include "dm/tolerances.h"
 #include "geometry/form_factor.h"
 #include "geometry/polygon.h"
+#include "geometry/tolerances.h"
 
 namespace penumbra {
 
@@ -47,7 +48,7 @@ int DmReceiver::locate(const std::array<double, 2>& q) const {
   // that sliver faces (thinner than the weld tolerance, DmFace::sliver) only get the points no other
   // face has: their structure is that of a gap below the arrangement's resolution, wrong beside it
   int best = -1, bestSliver = -1;
-  double bestMin = -1e-9, bestSliverMin = -1e-9;  // relative barycentric slack for points on an edge (rounding)
+  double bestMin = -tol::kBarycentricSlack, bestSliverMin = -tol::kBarycentricSlack;  // relative barycentric slack for points on an edge (rounding)
   for (const auto& [f, t] : cell) {
     const auto& tri = faces[f].triangles[t];
     const double ax = tri[0][0], ay = tri[0][1];
@@ -143,7 +144,7 @@ void buildGrid(DmReceiver& r) {
   const int n = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(count))), 1, 512);
   r.gridW = r.gridH = n;
   r.gridLo = {lo[0], lo[1]};
-  r.gridCell = {std::max((hi[0] - lo[0]) / n, 1e-300), std::max((hi[1] - lo[1]) / n, 1e-300)};
+  r.gridCell = {std::max((hi[0] - lo[0]) / n, tol::kDivisionFloor), std::max((hi[1] - lo[1]) / n, tol::kDivisionFloor)};
   r.grid.assign(static_cast<size_t>(n) * n, {});
   auto cell = [&](double v, int k) { return std::clamp(static_cast<int>(std::floor((v - r.gridLo[k]) / r.gridCell[k])), 0, n - 1); };
   for (int f = 0; f < static_cast<int>(r.faces.size()); ++f)
@@ -155,6 +156,99 @@ void buildGrid(DmReceiver& r) {
       for (int x = cell(tl[0], 0); x <= cell(th[0], 0); ++x)
         for (int y = cell(tl[1], 1); y <= cell(th[1], 1); ++y) r.grid[static_cast<size_t>(x) * n + y].push_back({f, t});
     }
+}
+
+/// Merges the faces of `rec` that share an arrangement edge and carry the same labelled structure
+/// (sameStructure: the same visible polygons with the same vertex labels, so the same backprojection and
+/// the same analytic form factor on both sides: the edge is no discontinuity). Such edges come from
+/// critical surfaces the event tests could not prove hidden (an EEE surface occluded beyond its traced
+/// run, a VE plane whose wedge is covered), and from pieces of several surfaces meeting; dropping them
+/// leaves one face per structural region (a receiver's outline bounds one face only, so it stays; an
+/// inner edge of generator −1, where the light's plane cuts the receiver, goes when both sides are the
+/// same, e.g. umbra). Faces that could not be labelled are never merged. Deterministic: groups are ordered by their smallest face, each takes the
+/// interior point, backprojection and shade of its largest face.
+void mergeEqualStructures(DmReceiver& rec) {
+  const int n = static_cast<int>(rec.faces.size());
+  if (n < 2) return;
+  using P = std::array<double, 2>;
+  auto key = [](P a, P b) {
+    if (b < a) std::swap(a, b);
+    return std::pair<P, P>{a, b};
+  };
+  // The faces on each side of every triangle edge (an arrangement edge's triangle edge has its end points)
+  std::map<std::pair<P, P>, std::vector<int>> sides;
+  for (int f = 0; f < n; ++f)
+    for (const auto& t : rec.faces[f].triangles)
+      for (int k = 0; k < 3; ++k) sides[key(t[k], t[(k + 1) % 3])].push_back(f);
+  std::vector<int> parent(n);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto labelled = [&](int f) { return rec.faces[f].backprojection.valid(); };
+  for (const auto& [edge, fs] : sides)  // every pair: a tiny edge may be shared by more than two faces
+    for (size_t i = 0; i < fs.size(); ++i)
+      for (size_t j = i + 1; j < fs.size(); ++j) {
+        const int f = fs[i], g = fs[j];
+        if (f == g || !labelled(f) || !labelled(g)) continue;
+        if (!sameStructure(rec.faces[f].backprojection.structure(), rec.faces[g].backprojection.structure())) continue;
+        const int a = find(f), b = find(g);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+  std::vector<std::vector<int>> groups(n);
+  for (int f = 0; f < n; ++f) groups[find(f)].push_back(f);
+  std::vector<DmFace> merged;
+  std::vector<int> groupOf(n, -1);
+  for (int root = 0; root < n; ++root) {
+    const std::vector<int>& g = groups[root];
+    if (g.empty()) continue;
+    for (int f : g) groupOf[f] = static_cast<int>(merged.size());
+    if (g.size() == 1) {
+      merged.push_back(std::move(rec.faces[root]));
+      continue;
+    }
+    int largest = g[0];
+    for (int f : g)
+      if (rec.faces[f].area > rec.faces[largest].area) largest = f;
+    std::vector<std::array<std::array<double, 2>, 3>> tris;
+    double area = 0;
+    bool sliver = true;
+    std::vector<int> parts;
+    for (int f : g) {
+      const DmFace& part = rec.faces[f];
+      tris.insert(tris.end(), part.triangles.begin(), part.triangles.end());
+      area += part.area;
+      sliver = sliver && part.sliver;
+      parts.push_back(static_cast<int>(tris.size()));
+    }
+    DmFace m = std::move(rec.faces[largest]);
+    m.triangles = std::move(tris);
+    m.area = area;
+    m.sliver = sliver;
+    m.parts = std::move(parts);
+    merged.push_back(std::move(m));
+    rec.mergedFaces += static_cast<int>(g.size()) - 1;
+  }
+  // Edges inside a merged face go
+  std::vector<DmEdge2> kept;
+  kept.reserve(rec.edges.size());
+  for (DmEdge2& e : rec.edges) {
+    // Inside a merged face: every face along it in one group (and more than one face: not the outline)
+    auto it = sides.find(key(e.a, e.b));
+    bool inside = it != sides.end();
+    bool twoFaces = false;
+    if (inside)
+      for (int f : it->second) {
+        inside = inside && groupOf[f] == groupOf[it->second[0]];
+        twoFaces = twoFaces || f != it->second[0];
+      }
+    inside = inside && twoFaces;
+    if (inside) ++rec.droppedEdges;
+    else kept.push_back(std::move(e));
+  }
+  rec.edges = std::move(kept);
+  rec.faces = std::move(merged);
 }
 
 }  // namespace
@@ -196,11 +290,11 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       rec.normal = R.normal;
       rec.offset = dot(R.normal, R.vertices[0]);
       rec.axis = dominantAxis(R.normal);
-      for (const Vec3& v : L.vertices) rec.straddles = rec.straddles || dot(R.normal, v) - rec.offset < -dm::tol::kTouch * scale;
+      for (const Vec3& v : L.vertices) rec.straddles = rec.straddles || dot(R.normal, v) - rec.offset < -tol::kTouch * scale;
       std::vector<std::array<double, 2>> boundary;
       for (const Vec3& v : R.vertices) boundary.push_back(rec.to2D(v));
       rec.boundary = boundary;
-      rec.boundaryTolerance = dm::tol::kWeld * scale;
+      rec.boundaryTolerance = tol::kWeld * scale;
       std::vector<DmSegment2> segs;
       segs.reserve(dl.events.traces[i].size() + 1);
       // Every trace is clipped to the receiver (convex): a critical line nearly parallel to the
@@ -214,9 +308,9 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       // Where the light's plane cuts the receiver: beyond it the light is behind the point
       Vec3 a, b;
       const dm::Plane lp{L.normal, dot(L.normal, L.vertices[0])};
-      if (dm::cutPolygon(R.vertices, lp, dm::tol::kTouch * scale, a, b) && lengthSquared(a - b) > 0)
+      if (dm::cutPolygon(R.vertices, lp, tol::kTouch * scale, a, b) && lengthSquared(a - b) > 0)
         segs.push_back({rec.to2D(a), rec.to2D(b), -1});
-      ReceiverArrangement ra = buildReceiverArrangement(boundary, std::move(segs), dm::tol::kWeld * scale);
+      ReceiverArrangement ra = buildReceiverArrangement(boundary, std::move(segs), tol::kWeld * scale);
       rec.edges = std::move(ra.edges);
       rec.segments = ra.inputSegments;
       rec.droppedNonFinite = ra.droppedNonFinite;
@@ -235,7 +329,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
                                              (tri[1][1] - tri[0][1]) * (tri[2][0] - tri[0][0]));
           if (longest > 0) width = std::max(width, twiceArea / longest);
         }
-        f.sliver = width < dm::tol::kWeld * scale;
+        f.sliver = width < tol::kWeld * scale;
         f.area = f2.area * areaScale;
         f.interior = rec.to3D(f2.interior);
         rec.faces.push_back(std::move(f));
@@ -253,11 +347,20 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       DmReceiver& rec = dl.receivers[jobs[j].first];
       DmFace& f = rec.faces[jobs[j].second];
       const VisibleSource vs = oracle.visibleSource(f.interior, rec.normal, rec.polygon, light, VisibleSourceDetail::kLabels);
-      f.backprojection = Backprojection(scene, light, vs, BackprojectionReceiver{rec.normal, rec.offset, dm::tol::kTouch * scale});
+      f.backprojection = Backprojection(scene, light, vs, BackprojectionReceiver{rec.normal, rec.offset, tol::kTouch * scale});
       f.visibleFraction = vs.visibleFraction;
-      f.shade = vs.polygons.empty() ? DmShade::kUmbra : (vs.visibleFraction >= 1 - 1e-12 ? DmShade::kLit : DmShade::kPenumbra);
+      f.shade = vs.polygons.empty() ? DmShade::kUmbra : (vs.visibleFraction >= 1 - tol::kLitFraction ? DmShade::kLit : DmShade::kPenumbra);
     });
     m_timings.backprojections += t.seconds();
+    if (options.mergeEqualStructures) {
+      t.reset();
+      forEach(nr, [&](size_t i) {
+        DmReceiver& rec = dl.receivers[i];
+        mergeEqualStructures(rec);
+        if (rec.mergedFaces > 0) buildGrid(rec);
+      });
+      m_timings.merge += t.seconds();
+    }
   }
   m_timings.total = total.seconds();
 }
@@ -307,7 +410,7 @@ SourceSample DiscontinuityMesh::evaluate(const Vec3& x, const Vec3& n, int recei
   // The invariant 0 ≤ F ≤ F_unoccluded, checked on every answer: a face whose structure does not hold at
   // x (a missing event the check would report) cannot hand out a negative or excessive form factor; the
   // oracle answers instead, and the query is counted (inconsistentQueries(), dm_stats.json)
-  const double slack = kFormFactorSlack * s.unoccludedFormFactor;
+  const double slack = tol::kFormFactorSlack * s.unoccludedFormFactor;
   if (!(s.formFactor >= -slack && s.formFactor <= s.unoccludedFormFactor + slack)) {
     m_inconsistent.fetch_add(1, std::memory_order_relaxed);
     return m_oracle.evaluate(x, n, receiver, light, seed);
@@ -352,6 +455,8 @@ nlohmann::json DiscontinuityMesh::statsJson() const {
                       {"edges", r.edges.size()},
                       {"vertices", r.vertices},
                       {"faces", r.faces.size()},
+                      {"merged_faces", r.mergedFaces},
+                      {"dropped_edges", r.droppedEdges},
                       {"lit_faces", shades[0]},
                       {"penumbra_faces", shades[1]},
                       {"umbra_faces", shades[2]}});
@@ -375,6 +480,7 @@ nlohmann::json DiscontinuityMesh::statsJson() const {
   out["time_s"] = {{"events", m_timings.events},
                    {"arrangements", m_timings.arrangements},
                    {"backprojections", m_timings.backprojections},
+                   {"merge", m_timings.merge},
                    {"total", m_timings.total}};
   out["fallbacks"] = fallbacks();
   out["boundary_queries"] = boundaryQueries();
@@ -409,7 +515,7 @@ bool DiscontinuityMesh::writeSvg(const std::string& path, int lightIndex, int re
     const auto q = r.to2D(v);
     for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
   }
-  const double w = std::max(hi[0] - lo[0], 1e-12), h = std::max(hi[1] - lo[1], 1e-12);
+  const double w = std::max(hi[0] - lo[0], tol::kMinLocatorExtent), h = std::max(hi[1] - lo[1], tol::kMinLocatorExtent);
   const double margin = 10, s = (widthPx - 2 * margin) / w;
   const double heightPx = h * s + 2 * margin;
   cairo_surface_t* surface = cairo_svg_surface_create(path.c_str(), widthPx, heightPx);

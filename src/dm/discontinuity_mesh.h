@@ -27,6 +27,10 @@ namespace penumbra {
 struct DmOptions {
   bool eee = true;  ///< trace EEE surfaces
   bool parallel = true;  ///< receivers in parallel (TBB); results do not depend on it
+  /// Faces of one receiver sharing an edge and labelled with the same structure are one face, and the
+  /// edges between them are dropped (docs/dm.md, "Faces of equal structure merged"): the mesh holds the
+  /// regions the visibility structure requires, no more. false keeps the arrangement's faces (tests).
+  bool mergeEqualStructures = true;
 };
 
 /// Shade class of a face (for drawings): the light wholly visible, partly, or not at all.
@@ -43,6 +47,10 @@ struct DmFace {
   /// gap between trace end points that should coincide; point location gives it only the points that no
   /// other face has
   bool sliver = false;
+  /// Faces merged into this one (mergeEqualStructures), as the end of each one's run of triangles, in
+  /// order; empty when the face is one arrangement face. The completeness check samples each part as the
+  /// face it was.
+  std::vector<int> parts;
 };
 
 struct DmReceiver {
@@ -55,6 +63,8 @@ struct DmReceiver {
   int segments = 0;            ///< trace segments fed to the arrangement (after welding)
   int droppedNonFinite = 0;    ///< trace segments with a non-finite end point (dropped; a bug upstream)
   int droppedOutside = 0;      ///< trace segments wholly outside the receiver (clipping drops them)
+  int mergedFaces = 0;         ///< arrangement faces merged into a neighbour of the same structure
+  int droppedEdges = 0;        ///< arrangement edges between faces of the same structure (dropped)
   int vertices = 0;
   bool straddles = false;  ///< the receiver's plane cuts the light
   // Point location: a uniform grid over the faces' triangles
@@ -80,7 +90,7 @@ struct DmLight {
 };
 
 struct DmTimings {
-  double events = 0, arrangements = 0, backprojections = 0, total = 0;  ///< seconds (wall clock)
+  double events = 0, arrangements = 0, backprojections = 0, merge = 0, total = 0;  ///< seconds (wall clock)
 };
 
 /// One DM edge in 3D, for drawings over camera images.
@@ -125,9 +135,6 @@ class DiscontinuityMesh : public SourceVisibility {
   /// Queries whose backprojected form factor broke 0 ≤ F ≤ F_unoccluded (beyond kFormFactorSlack) and
   /// went to the oracle: a face whose structure does not hold everywhere in it.
   uint64_t inconsistentQueries() const { return m_inconsistent.load(std::memory_order_relaxed); }
-  /// Relative to F_unoccluded: the rounding of Lambert's terms (each of size F_unoccluded) allowed outside
-  /// [0, F_unoccluded] before an answer counts as inconsistent; answers within it are clamped.
-  static constexpr double kFormFactorSlack = 1e-9;
   size_t faceCount() const;
 
   /// dm_stats.json: events by type (surfaces and trace pieces), segments, faces and vertices per

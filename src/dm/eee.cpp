@@ -10,7 +10,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "dm/tolerances.h"
+#include "geometry/tolerances.h"
 
 namespace penumbra::dm {
 
@@ -42,7 +42,7 @@ std::vector<double> cubicRootsInUnit(const double c[4]) {
   }
   cuts.push_back(1.0);
   std::sort(cuts.begin(), cuts.end());
-  const double zero = 1e-13 * scale;  // rounding of the coefficients' evaluation
+  const double zero = tol::kCubicZero * scale;  // rounding of the coefficients' evaluation
   for (size_t i = 0; i + 1 < cuts.size(); ++i) {
     double lo = cuts[i], hi = cuts[i + 1];
     double flo = f(lo), fhi = f(hi);
@@ -62,7 +62,7 @@ std::vector<double> cubicRootsInUnit(const double c[4]) {
       const double fu = f(u);
       if (fu == 0) break;
       ((fu < 0) == (flo < 0) ? lo : hi) = u;
-      if (!(hi - lo > 4e-16 * std::max(1.0, std::fabs(u)))) break;
+      if (!(hi - lo > tol::kParameterUlps * std::max(1.0, std::fabs(u)))) break;
       const double df = (3 * c[3] * u + 2 * c[2]) * u + c[1];
       double next = df != 0 ? u - fu / df : NAN;
       if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
@@ -161,7 +161,7 @@ class EeeSurface {
           const double cc = dot(cw, cw);
           if (!(cc > 0)) continue;
           const double s = dot(cross(X - a, w), cw) / cc;
-          if (s < -1e-6 || s > 1 + 1e-6) continue;  // a margin: a sample too many is harmless
+          if (s < -tol::kSampleMargin || s > 1 + tol::kSampleMargin) continue;  // a sample too many is harmless
         }
         out.push_back(u);
       }
@@ -214,7 +214,7 @@ class EeeSurface {
     if (dot(w, m_ctx.lightPlane.n) < 0) w = -w;
     const double wn = dot(w, m_ctx.lightPlane.n);
     st.reason = 2;
-    if (wn <= 1e-12) return st;  // parallel to the light
+    if (wn <= tol::kParallelSine) return st;  // parallel to the light
     // The points on the other two edges (within the segments)
     double lambda[3];
     lambda[0] = 0;
@@ -249,7 +249,7 @@ class EeeSurface {
     for (int o = 0; o < static_cast<int>(m_ctx.occluders.size()); ++o) {
       const Occluder& oc = m_ctx.occluders[o];
       const double den = dot(oc.plane.n, w);
-      if (std::fabs(den) < 1e-14) continue;
+      if (std::fabs(den) < tol::kLinePlaneParallel) continue;
       const double t = (oc.plane.d - dot(oc.plane.n, l)) / den;
       if (t <= m_ctx.eeeTouch) continue;
       if (t > far + m_ctx.eeeTouch && t > hitT + m_ctx.eeeTouch) continue;  // neither obstructing nor nearest
@@ -334,7 +334,7 @@ class EeeSurface {
 /// (l, w): the edges a critical line grazes where it becomes obstructed (or changes receiver).
 std::vector<int> grazedEdges(const LightContext& ctx, const std::array<int, 3>& own, const Vec3& l, const Vec3& w) {
   std::vector<int> out;
-  const double near = 1e-5 * ctx.scale;
+  const double near = tol::kGrazeDistance * ctx.scale;
   for (int e = 0; e < static_cast<int>(ctx.edges.size()); ++e) {
     if (!ctx.edges[e].potential || e == own[0] || e == own[1] || e == own[2]) continue;
     const Vec3 a = ctx.vertices[ctx.edges[e].a], b = ctx.vertices[ctx.edges[e].b];
@@ -343,7 +343,7 @@ std::vector<int> grazedEdges(const LightContext& ctx, const std::array<int, 3>& 
     const Vec3 n = cross(d, w);
     const double nn = dot(n, n);
     double t = 0;
-    if (nn > 1e-28 * dot(d, d)) t = std::clamp(dot(cross(l - a, w), n) / nn, 0.0, 1.0);
+    if (nn > tol::kLinePlaneParallel * tol::kLinePlaneParallel * dot(d, d)) t = std::clamp(dot(cross(l - a, w), n) / nn, 0.0, 1.0);
     const double dist = length(cross(a + d * t - l, w));
     if (dist < near) out.push_back(e);
   }
@@ -374,7 +374,7 @@ bool degenerateTriple(const LightContext& ctx, const std::array<int, 3>& triple)
       const Edge& b = ctx.edges[triple[j]];
       if (a.a == b.a || a.a == b.b || a.b == b.a || a.b == b.b) return true;
       const Vec3 da = ctx.vertices[a.b] - ctx.vertices[a.a], db = ctx.vertices[b.b] - ctx.vertices[b.a];
-      if (length(cross(da, db)) <= 1e-12 * length(da) * length(db)) return true;  // parallel
+      if (length(cross(da, db)) <= tol::kParallelSine * length(da) * length(db)) return true;  // parallel
     }
   return false;
 }
@@ -404,13 +404,13 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
   for (const Seed& sd : seeds) {
     const double u = surface.parameterOf(sd.first, sd.second);
     if (!std::isfinite(u)) continue;
-    for (double du : {0.0, 1e-15, 1e-13, 1e-11, 1e-9, 1e-7, 1e-5, 1e-3})
+    for (double du : tol::kSeedOffsets)
       for (double sign : {-1.0, 1.0}) us.push_back(std::clamp(u + sign * du, 0.0, 1.0));
   }
   // Both sides of every parameter where the state may change (a few ulps away: the state there is decided
   // with the validity test's tolerances, which move its change by about that much)
   for (double c : surface.criticalParameters())
-    for (double sign : {-1.0, 1.0}) us.push_back(std::clamp(c + sign * 4e-16, 0.0, 1.0));
+    for (double sign : {-1.0, 1.0}) us.push_back(std::clamp(c + sign * tol::kParameterUlps, 0.0, 1.0));
   std::sort(us.begin(), us.end());
   us.erase(std::unique(us.begin(), us.end()), us.end());
   std::vector<LineState> states;
@@ -426,7 +426,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     std::vector<double> extra;
     bool third = false;
     auto across = [&](double good, double bad, const LineState& from, const LineState& to) {
-      for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
+      for (int it = 0; it < 60 && std::fabs(bad - good) > tol::kParameterResolution; ++it) {
         const double m = 0.5 * (good + bad);
         (surface.at(m).sameOutcome(from) ? good : bad) = m;
       }
@@ -465,7 +465,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     size_t j = k;
     while (j + 1 < states.size() && states[j + 1] == states[k]) ++j;
     auto bisect = [&](double good, double bad) {
-      for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
+      for (int it = 0; it < 60 && std::fabs(bad - good) > tol::kParameterResolution; ++it) {
         const double m = 0.5 * (good + bad);
         (surface.at(m) == states[k] ? good : bad) = m;
       }
@@ -514,7 +514,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
           // Each end moved outward until the state changes (steps doubling from an ulp), then bisected
           // to adjacent doubles
           const auto outward = [&](double inner, double dir) {
-            double good = inner, step = 1e-16;
+            double good = inner, step = tol::kParameterFirstStep;
             for (;;) {
               const double probe = std::clamp(inner + dir * step, 0.0, 1.0);
               if (!same(probe)) {
@@ -674,7 +674,7 @@ std::string describeTriple(const LightContext& ctx, const std::array<int, 3>& tr
         std::snprintf(buf, sizeof buf, "    from p (%.9f %.9f %.9f) to p (%.9f %.9f %.9f)\n", sa.p.x, sa.p.y, sa.p.z, sb.p.x, sb.p.y, sb.p.z);
         out += buf;
         auto refineEnd = [&](double good, double bad) {
-          for (int it = 0; it < 60 && std::fabs(bad - good) > 1e-15; ++it) {
+          for (int it = 0; it < 60 && std::fabs(bad - good) > tol::kParameterResolution; ++it) {
             const double m = 0.5 * (good + bad);
             (surface.at(m) == prev ? good : bad) = m;
           }

@@ -12,10 +12,10 @@
 #include "core/timer.h"
 #include "dm/eee.h"
 #include "dm/events_internal.h"
-#include "dm/tolerances.h"
 #include "geometry/form_factor.h"
 #include "geometry/polygon.h"
 #include "geometry/predicates.h"
+#include "geometry/tolerances.h"
 
 namespace penumbra {
 
@@ -268,8 +268,8 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
     r.sPrime = clipToHalfSpace(L.vertices, P.vertices[0], P.normal);
     if (r.front.size() < 3 || r.sPrime.size() < 3) continue;
     const double diam = polygonDiameter(P.vertices);
-    if (polygonArea(r.front) <= 1e-10 * diam * diam) continue;
-    if (polygonArea(r.sPrime) <= 1e-12 * scale * scale) continue;
+    if (polygonArea(r.front) <= tol::kDegenerateArea * diam * diam) continue;
+    if (polygonArea(r.sPrime) <= tol::kNegligibleSourceArea * scale * scale) continue;
     for (const Vec3& v : L.vertices) r.straddles |= r.plane.value(v) < -touch;
     receivers.push_back(std::move(r));
   }
@@ -447,7 +447,7 @@ int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3&
           if (e2 < 0 || !edges[e2].potential) continue;
           const double phi = pencil.angle(k == 0 ? b.a : b.b);
           bool seen = false;
-          for (const auto& [lo, hi] : d) seen = seen || (phi >= lo - 1e-9 && phi <= hi + 1e-9);
+          for (const auto& [lo, hi] : d) seen = seen || (phi >= lo - tol::kAngleSlack && phi <= hi + tol::kAngleSlack);
           if (!seen) continue;
           tagCrossing(gen, e2, c, k == 0 ? b.a : b.b);
         }
@@ -458,7 +458,7 @@ int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3&
     if (g.type == DmEventType::kVE && std::fabs(r.plane.value(g0)) <= touch && std::fabs(r.plane.value(g1)) <= touch)
       g.type = DmEventType::kDegenerate;
     for (const auto& [lo, hi] : d) {
-      if (!(hi - lo > 1e-15)) continue;
+      if (!(hi - lo > tol::kEmptyInterval)) continue;
       auto at = [&](double phi) {
         const Vec3 dir = pencil.e0 * std::cos(phi) + pencil.e1 * std::sin(phi);
         const double t = (r.plane.d - dot(r.plane.n, c)) / dot(r.plane.n, dir);
@@ -658,7 +658,7 @@ static std::vector<std::pair<double, double>> visibleAlongChord(const LightConte
     for (size_t v = u + 1; v < ends.size(); ++v) {
       const Vec3 dq = ends[v] - ends[u];
       const double den = dot(cross(rd, dq), n);
-      if (std::fabs(den) <= 1e-300) continue;
+      if (std::fabs(den) <= tol::kDivisionFloor) continue;
       const double t = dot(cross(ends[u] - rho0, dq), n) / den;
       if (t > lo && t < hi) cuts.push_back(t);
     }
@@ -752,8 +752,8 @@ void traceCoplanarPairs(const LightContext& ctx, const std::vector<std::array<Ve
               ehi = std::max(ehi, t);
             }
           if (unbounded) continue;
-          lo = std::max(lo, elo - 1e-9);
-          hi = std::min(hi, ehi + 1e-9);
+          lo = std::max(lo, elo - tol::kAngleSlack);
+          hi = std::min(hi, ehi + tol::kAngleSlack);
         }
         if (!(hi > lo)) continue;
         if (!haveBlockers) {
@@ -909,10 +909,10 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
         if (distanceToLine(from, c[0], c[1]) <= touch) continue;
         const Vec3 e = c[1] - c[0];
         const double den = dot(cross(dir, e), rc.plane.n);
-        if (std::fabs(den) <= 1e-300) continue;
+        if (std::fabs(den) <= tol::kDivisionFloor) continue;
         const double t = dot(cross(c[0] - from, e), rc.plane.n) / den;
         const double u = dot(cross(c[0] - from, dir), rc.plane.n) / den;
-        if (t > 0 && u > 1e-12 && u < 1 - 1e-12) best = std::min(best, t);
+        if (t > 0 && u > tol::kEdgeInterior && u < 1 - tol::kEdgeInterior) best = std::min(best, t);
       }
       return best;
     };
@@ -1113,7 +1113,7 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
     auto crossing = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
       const Vec3 ab = b - a, cd = d - c;
       const double den = dot(cross(ab, cd), nL);
-      if (std::fabs(den) <= 1e-12 * length(ab) * length(cd)) return;  // parallel: no single point
+      if (std::fabs(den) <= tol::kParallelSine * length(ab) * length(cd)) return;  // parallel: no single point
       const double t = dot(cross(c - a, cd), nL) / den, u = dot(cross(c - a, ab), nL) / den;
       const double slackT = ctx.touch / length(ab), slackU = ctx.touch / length(cd);
       if (t < -slackT || t > 1 + slackT || u < -slackU || u > 1 + slackU) return;

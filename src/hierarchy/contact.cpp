@@ -90,7 +90,7 @@ Scene splitContactFootprints(const Scene& scene, const ContactSplitOptions& opti
       f = cleaned(std::move(f), eps);
       if (f.size() < 3) continue;
       const double area = polygonArea(f);
-      if (area <= minArea || area >= R.area * (1 - 1e-9)) continue;  // nothing hidden, or all of R
+      if (area <= minArea || area >= R.area * (1 - tol::kWholeReceiver)) continue;  // nothing hidden, or all of R
       cutters.push_back({std::move(f)});
     }
     if (cutters.empty()) continue;

@@ -18,7 +18,7 @@ struct ContactSplitOptions {
   /// then hidden but for a slit of that relative width. 0.02: a 1 m light hangs within 2 cm.
   double gap = 0.02;
   /// |n_A · n_R| ≥ 1 − parallel: planes parallel to ~0.8°.
-  double parallel = 1e-4;
+  double parallel = 1e-4;  // lint: literal (an option default, documented above)
 };
 
 struct ContactSplitStats {

@@ -15,6 +15,7 @@
 #include "core/timer.h"
 #include "dm/discontinuity_mesh.h"
 #include "geometry/polygon.h"
+#include "geometry/tolerances.h"
 
 namespace penumbra {
 namespace {
@@ -189,7 +190,7 @@ class Builder {
     for (const Vec3& v : m_mesh.cornerPositions(root)) rc.shape.v.push_back(frame->to2D(v));
     rc.shape.orient();
     const double extent = std::sqrt(std::fabs(rc.shape.area()));
-    m_tol = 1e-12 * extent;
+    m_tol = tol::kCellClip * extent;
     for (int i = 0; i < static_cast<int>(m_shadow.size()); ++i) rc.shadow.push_back(i);
     if (wholeUmbra(rc)) {  // nothing to follow: the receiver sees none of the light anywhere
       --m_stats.receivers;
@@ -255,7 +256,7 @@ class Builder {
 
     // Triangles inside the region become elements.
     const Vec3 normal = scene.polygons[poly].normal;
-    const double minTriangleArea = 1e-15 * rootArea;
+    const double minTriangleArea = tol::kMinTriangleArea * rootArea;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
       std::array<P2, 3> p;
       for (int k = 0; k < 3; ++k) {
@@ -301,9 +302,9 @@ class Builder {
         for (int k : m_cells[c].kids) {
           if (m_cells[k].shadow.empty()) continue;
           const Convex& s = m_cells[k].shape;
-          const double tol = 1e-9 * std::sqrt(std::fabs(s.area()));
+          const double slack = tol::kCellTouch * std::sqrt(std::fabs(s.area()));
           bool inside = true;
-          for (const P2& q : m_tris[t].shape.v) inside = inside && s.outside(q) <= tol;
+          for (const P2& q : m_tris[t].shape.v) inside = inside && s.outside(q) <= slack;
           if (inside) {
             next = k;
             break;
@@ -373,7 +374,7 @@ class Builder {
         const double dx = e.b[0] - e.a[0], dy = e.b[1] - e.a[1];
         const double len = std::hypot(dx, dy);
         if (len == 0) continue;
-        const double d = 1e-7 * len;
+        const double d = tol::kShadeProbe * len;
         const P2 m{0.5 * (e.a[0] + e.b[0]), 0.5 * (e.a[1] + e.b[1])};
         const int left = shadeAt({m[0] - dy / len * d, m[1] + dx / len * d});
         const int right = shadeAt({m[0] + dy / len * d, m[1] - dx / len * d});
@@ -456,7 +457,7 @@ class Builder {
       covered += clippedArea(m_shadow[s], c.shape);
     }
     const double area = c.shape.area();
-    return !c.shadow.empty() && std::fabs(covered - area) <= 1e-9 * area;
+    return !c.shadow.empty() && std::fabs(covered - area) <= tol::kAreaSum * area;
   }
 
   /// Area of convex `a` ∩ convex `b` (Sutherland–Hodgman).
@@ -537,7 +538,7 @@ class Builder {
     }
     if (contents.empty()) return {Element{}, -1};
     const double cellArea = m_cells[c].el.area;
-    if (std::fabs(covered - cellArea) <= 1e-9 * cellArea) return {m_cells[c].el, c};
+    if (std::fabs(covered - cellArea) <= tol::kAreaSum * cellArea) return {m_cells[c].el, c};
     if (contents.size() == 1) return contents[0];
     Element cl;
     cl.shape = ElementShape::Cluster;

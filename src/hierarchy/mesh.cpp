@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "geometry/form_factor.h"
 #include "geometry/polygon.h"
+#include "geometry/tolerances.h"
 
 namespace penumbra {
 namespace {
@@ -223,7 +224,7 @@ Vec3 Mesh::samplePoint(int e, double u, double v) const {
         for (size_t k = 1; k + 1 < p.size(); ++k) {
           double a = 0.5 * length(cross(p[k] - p[0], p[k + 1] - p[0]));
           if (acc + a >= target || k + 2 == p.size()) {
-            double uu = a > 0 ? std::clamp((target - acc) / a, 0.0, 1.0 - 1e-16) : 0.5;
+            double uu = a > 0 ? std::clamp((target - acc) / a, 0.0, 1.0 - tol::kBelowOne) : 0.5;
             double su = std::sqrt(uu);
             return p[0] * (1 - su) + p[k] * (su * (1 - v)) + p[k + 1] * (su * v);
           }
@@ -235,7 +236,7 @@ Vec3 Mesh::samplePoint(int e, double u, double v) const {
       for (int k = 0; k < el.childCount; ++k) {
         const Element& c = m_elements[el.firstChild + k];
         if (acc + c.area >= target || k + 1 == el.childCount) {
-          double uu = c.area > 0 ? std::clamp((target - acc) / c.area, 0.0, 1.0 - 1e-16) : 0.5;
+          double uu = c.area > 0 ? std::clamp((target - acc) / c.area, 0.0, 1.0 - tol::kBelowOne) : 0.5;
           return samplePoint(el.firstChild + k, uu, v);
         }
         acc += c.area;
@@ -339,7 +340,7 @@ int Mesh::cornerWeights(int e, const Vec3& p, std::array<double, 4>& w) const {
     double ds = (x * yt - xt * y) / det, dt = (xs * y - x * ys) / det;
     s -= ds;
     t -= dt;
-    if (std::fabs(ds) + std::fabs(dt) < 1e-14) break;
+    if (std::fabs(ds) + std::fabs(dt) < tol::kNewtonStep) break;
   }
   s = std::clamp(s, 0.0, 1.0);
   t = std::clamp(t, 0.0, 1.0);
@@ -376,16 +377,16 @@ std::vector<EdgeMatch> Mesh::matchLeafEdges() const {
       }
     }
     const double extent = std::max(hi[0] - lo[0], hi[1] - lo[1]);
-    const double tol = 1e-10 * extent;
+    const double slack = tol::kMeshCollinear * extent;
     // Grid of about one cell per leaf.
     const int side = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(ls.size()))), 1, 1024);
-    const double cw = std::max((hi[0] - lo[0]) / side, tol), ch = std::max((hi[1] - lo[1]) / side, tol);
+    const double cw = std::max((hi[0] - lo[0]) / side, slack), ch = std::max((hi[1] - lo[1]) / side, slack);
     std::vector<std::vector<int>> grid(static_cast<size_t>(side) * side);
     auto cellRange = [&](const Edge& ed, int& x0, int& x1, int& y0, int& y1) {
-      x0 = std::clamp(static_cast<int>((std::min(ed.a[0], ed.b[0]) - tol - lo[0]) / cw), 0, side - 1);
-      x1 = std::clamp(static_cast<int>((std::max(ed.a[0], ed.b[0]) + tol - lo[0]) / cw), 0, side - 1);
-      y0 = std::clamp(static_cast<int>((std::min(ed.a[1], ed.b[1]) - tol - lo[1]) / ch), 0, side - 1);
-      y1 = std::clamp(static_cast<int>((std::max(ed.a[1], ed.b[1]) + tol - lo[1]) / ch), 0, side - 1);
+      x0 = std::clamp(static_cast<int>((std::min(ed.a[0], ed.b[0]) - slack - lo[0]) / cw), 0, side - 1);
+      x1 = std::clamp(static_cast<int>((std::max(ed.a[0], ed.b[0]) + slack - lo[0]) / cw), 0, side - 1);
+      y0 = std::clamp(static_cast<int>((std::min(ed.a[1], ed.b[1]) - slack - lo[1]) / ch), 0, side - 1);
+      y1 = std::clamp(static_cast<int>((std::max(ed.a[1], ed.b[1]) + slack - lo[1]) / ch), 0, side - 1);
     };
     for (size_t i = 0; i < edges.size(); ++i) {
       int x0, x1, y0, y1;
@@ -404,7 +405,7 @@ std::vector<EdgeMatch> Mesh::matchLeafEdges() const {
     for (size_t i = 0; i < edges.size(); ++i) {
       const Edge& e = edges[i];
       const double len = std::hypot(e.b[0] - e.a[0], e.b[1] - e.a[1]);
-      if (len <= tol) continue;
+      if (len <= slack) continue;
       int x0, x1, y0, y1;
       cellRange(e, x0, x1, y0, y1);
       seen.clear();
@@ -418,13 +419,13 @@ std::vector<EdgeMatch> Mesh::matchLeafEdges() const {
         const Edge& f = edges[j];
         if (f.leaf == e.leaf) continue;
         const double flen = std::hypot(f.b[0] - f.a[0], f.b[1] - f.a[1]);
-        if (flen <= tol) continue;
+        if (flen <= slack) continue;
         if ((e.b[0] - e.a[0]) * (f.b[0] - f.a[0]) + (e.b[1] - e.a[1]) * (f.b[1] - f.a[1]) >= 0) continue;
-        if (std::fabs(offLine(e, f.a, len)) > tol || std::fabs(offLine(e, f.b, len)) > tol) continue;
-        if (std::fabs(offLine(f, e.a, flen)) > tol || std::fabs(offLine(f, e.b, flen)) > tol) continue;
+        if (std::fabs(offLine(e, f.a, len)) > slack || std::fabs(offLine(e, f.b, len)) > slack) continue;
+        if (std::fabs(offLine(f, e.a, flen)) > slack || std::fabs(offLine(f, e.b, flen)) > slack) continue;
         const double s0 = along(e, f.a, len), s1 = along(e, f.b, len);
         const double overlap = std::min(len, std::max(s0, s1)) - std::max(0.0, std::min(s0, s1));
-        if (overlap <= tol) continue;
+        if (overlap <= slack) continue;
         out.push_back({e.leaf, e.k, f.leaf, f.k});
       }
     }
@@ -464,7 +465,7 @@ const LeafBoundaries& Mesh::leafBoundaries() const {
     const double len2 = dot(d, d);
     const double t = dot(m_vertices[v] - m_vertices[a], d) / len2;
     // Strictly inside, by more than the matching tolerance's order (a shared end point is not a T-vertex).
-    if (t <= 1e-9 || t >= 1 - 1e-9) return;
+    if (t <= tol::kTVertexInterior || t >= 1 - tol::kTVertexInterior) return;
     inside[slot[leaf] + k].emplace_back(t, v);
   };
   for (const EdgeMatch& m : matchLeafEdges()) {
@@ -519,7 +520,7 @@ std::span<const int> Mesh::boundaryWeights(int e, const Vec3& p, std::vector<dou
     r[i] = std::hypot(s[i][0], s[i][1]);
     scale = std::max(scale, r[i]);
   }
-  const double eps = 1e-12 * scale;
+  const double eps = tol::kInterpolationCoincide * scale;
   for (size_t i = 0; i < m; ++i) {
     if (r[i] <= eps) {
       w[i] = 1;
@@ -577,7 +578,7 @@ void Mesh::validate() const {
       PENUMBRA_CHECK(c.polygon == el.polygon, "child belongs to another polygon");
       sum += c.area;
     }
-    PENUMBRA_CHECK(std::fabs(sum - el.area) <= 1e-9 * el.area, "children areas do not sum to the parent's");
+    PENUMBRA_CHECK(std::fabs(sum - el.area) <= tol::kAreaSum * el.area, "children areas do not sum to the parent's");
   }
 }
 

@@ -21,6 +21,7 @@
 #include "geometry/form_factor.h"
 #include "geometry/polygon.h"
 #include "geometry/predicates.h"
+#include "geometry/tolerances.h"
 
 namespace penumbra {
 
@@ -84,13 +85,9 @@ using PolygonWithHoles2 = GpsTraits::Polygon_with_holes_2;
 using PolygonSet2 = CGAL::General_polygon_set_2<GpsTraits>;
 using FType = Feature::Type;
 
-// Named tolerances of the double-precision filters (candidates for geometry/tolerances.h). They only
-// decide what the exact stage sees, never an exact answer: each is many orders of magnitude above the
-// rounding error of the test it guards, so a filter never drops a true occluder or fakes an umbra.
+// The double-precision filters' tolerances (kCullMargin, kUmbraMargin, kInPlane) are in
+// geometry/tolerances.h.
 
-/// Shaft cull: a polygon is culled when it lies outside a shaft plane pushed outward by
-/// kCullMargin × (scene bounding-box diagonal). Rounding of the plane tests is ~1e-16 of the scene size.
-constexpr double kCullMargin = 1e-9;
 /// The exact path clips occluders to the cone over the light enlarged this many times about its centroid.
 constexpr double kEnlarge = 20;
 /// The 2D frame of the light's plane is the dropped-axis frame (u, v) turned by the exact similarity
@@ -98,17 +95,6 @@ constexpr double kEnlarge = 20;
 /// give projected points exactly equal coordinates, and every lexicographic comparison between such
 /// points has to be decided exactly. k is an arbitrary dyadic with no special geometric meaning.
 constexpr double kFrameTurn = 871.0 / 4096.0;
-/// Umbra test: S' must lie inside every edge plane of the occluder's projection, and the projection must
-/// be convex, by kUmbraMargin relative to the product of the vectors' lengths in the determinant.
-constexpr double kUmbraMargin = 1e-10;
-/// An occluder with every vertex within kInPlane × diagonal of the receiver's plane through the query
-/// point lies in that plane, and blocks nothing: every segment from the point to the light's front part
-/// leaves the plane at the point. Without it, two coincident polygons (a panel modelled twice, a table
-/// side in the plane of a leg) would shadow each other wholly or not at all by the rounding of their
-/// planes, 1e-16 of the scene, switching along the line where the rounded planes cross. The value is the
-/// discontinuity mesh's tol::kTouch, for the DM never makes such a polygon an occluder of the receiver.
-constexpr double kInPlane = 1e-13;
-
 EP3 toExact(const Vec3& v) { return EP3(v.x, v.y, v.z); }
 XP3 toRational(const Vec3& v) { return XP3(v.x, v.y, v.z); }
 /// An Epeck point whose exact value is known: a leaf, cheap to compare in degenerate cases.
@@ -450,7 +436,7 @@ struct ExactVisibility::Impl {
 
   explicit Impl(const Scene& s) : scene(s) {
     const Bounds3 b = scene.bounds();
-    sceneScale = b.empty() ? 1.0 : std::max(length(b.diagonal()), 1e-300);
+    sceneScale = b.empty() ? 1.0 : std::max(length(b.diagonal()), tol::kDivisionFloor);
     buildCanonical();
     buildClosedGroups();
     lightSlot.assign(scene.polygons.size(), -1);
@@ -612,7 +598,7 @@ struct ExactVisibility::Impl {
     PENUMBRA_CHECK(frontSide != CGAL::COPLANAR, "degenerate light polygon");
     Bounds3 lightBounds;
     for (const Vec3& v : d.light) lightBounds.extend(v);
-    const double margin = kCullMargin * sceneScale;
+    const double margin = tol::kCullMargin * sceneScale;
     // Closed groups the light is outside of: separated from the group's bounding box by a coordinate
     // plane, or the group wholly in front of the light's plane
     std::vector<char> groupEligible(groups.size(), 0), groupInFront(groups.size(), 1);
@@ -746,7 +732,7 @@ struct ExactVisibility::Impl {
     result.unoccludedFormFactor = std::max(0.0, pointPolygonFormFactor(x, n, frontLoop));
 
     // Shaft planes in double, pushed outward by the margin
-    const double margin = kCullMargin * sceneScale;
+    const double margin = tol::kCullMargin * sceneScale;
     std::vector<DoublePlane> shaft;
     Vec3 centroid;
     for (const Vec3& p : frontLoop) centroid += p;
@@ -796,9 +782,9 @@ struct ExactVisibility::Impl {
 
   /// Polygon p lies in the plane through x with unit normal n (kInPlane).
   bool inPlane(int p, const Vec3& x, const Vec3& n) const {
-    const double tol = kInPlane * sceneScale;
+    const double inPlaneTol = tol::kInPlane * sceneScale;
     for (const Vec3& v : scene.polygons[p].vertices)
-      if (!(std::fabs(dot(n, v - x)) <= tol)) return false;
+      if (!(std::fabs(dot(n, v - x)) <= inPlaneTol)) return false;
     return true;
   }
 
@@ -867,7 +853,7 @@ struct ExactVisibility::Impl {
     for (int k = 0; k < c.count; ++k) {
       const int k1 = (k + 1) % c.count, k2 = (k + 2) % c.count;
       const double det = dot(cross(r[k], r[k1]), r[k2]);
-      if (!(std::fabs(det) > kUmbraMargin * len[k] * len[k1] * len[k2])) return false;
+      if (!(std::fabs(det) > tol::kUmbraMargin * len[k] * len[k1] * len[k2])) return false;
       if (sign == 0) sign = det > 0 ? 1 : -1;
       if (det * sign < 0) return false;
     }
@@ -878,7 +864,7 @@ struct ExactVisibility::Impl {
       for (int k = 0; k < c.count; ++k) {
         const int k1 = (k + 1) % c.count;
         const double det = dot(cross(r[k], r[k1]), rs) * sign;
-        if (!(det > kUmbraMargin * len[k] * len[k1] * ls)) return false;
+        if (!(det > tol::kUmbraMargin * len[k] * len[k1] * ls)) return false;
       }
     }
     return true;

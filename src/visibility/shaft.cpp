@@ -64,7 +64,7 @@ ShaftClass classifyShaft(const Scene& scene, std::span<const Vec3> element, int 
   pts.insert(pts.end(), L.vertices.begin(), L.vertices.end());
   Bounds3 box;
   for (const Vec3& p : pts) box.extend(p);
-  const double scale = std::max(length(box.diagonal()), 1e-300);
+  const double scale = std::max(length(box.diagonal()), tol::kDivisionFloor);
   // Margins: far above double rounding of the coordinates, far below any modelled feature.
   const double eps = 1e3 * tol::kDegenerateArea * scale;  // 1e-7 × size
   const std::vector<Plane> hull = hullPlanes(pts, eps);

@@ -191,6 +191,68 @@ TEST(DmProperties, StructuralRegionsBoundTheFaceCount) {
   EXPECT_GT(r.faces, 100u);
 }
 
+// Faces of equal structure merged (issue 11, item 5; DmOptions::mergeEqualStructures). Against the
+// arrangement's own faces on a shipped scene with EEE surfaces: every region of equal structure is one
+// face (the check finds no edge between faces of the same structure, and regions = faces), nothing of the
+// receivers is lost (areas sum to the same to rounding), fewer faces, and the backprojections give the
+// same form factor at every sample point as the unmerged mesh's (the merged face's structure is the one
+// its parts had), which is the oracle's (the check passes on both).
+TEST(DmProperties, FacesOfEqualStructureAreMerged) {
+  Built merged, split;
+  merged.scene = shippedScene("eee_test");
+  split.scene = merged.scene;
+  merged.build();
+  DmOptions keep;
+  keep.mergeEqualStructures = false;
+  split.build(keep);
+  const DmCheckResult rm = checkDiscontinuityMesh(*merged.dm, {4, 1, 0});
+  const DmCheckResult rs = checkDiscontinuityMesh(*split.dm, {4, 1, 0});
+  EXPECT_EQ(rm.mismatchedPoints, 0u);
+  EXPECT_EQ(rs.mismatchedPoints, 0u);
+  // The parts are checked as the faces they were: the same number of points and slivers
+  EXPECT_EQ(rm.points, rs.points);
+  EXPECT_EQ(rm.sliverFaces, rs.sliverFaces);
+  EXPECT_LT(rm.faces, rs.faces);
+  EXPECT_GT(rs.faces, rs.structuralRegions);  // the unmerged mesh over-splits: the test has something to do
+  EXPECT_EQ(rm.structuralRegions, rm.faces);
+  for (uint64_t n : rm.superfluousEdges) EXPECT_EQ(n, 0u);
+  // Areas: per receiver, the merged faces cover what the arrangement's did (relative rounding of sums)
+  ASSERT_EQ(merged.dm->lights().size(), split.dm->lights().size());
+  const DmLight& lm = merged.dm->lights()[0];
+  const DmLight& ls = split.dm->lights()[0];
+  ASSERT_EQ(lm.receivers.size(), ls.receivers.size());
+  size_t mergedTotal = 0;
+  for (size_t i = 0; i < lm.receivers.size(); ++i) {
+    double am = 0, as = 0;
+    for (const DmFace& f : lm.receivers[i].faces) am += f.area;
+    for (const DmFace& f : ls.receivers[i].faces) as += f.area;
+    EXPECT_NEAR(am, as, 1e-12 * as);
+    EXPECT_LE(lm.receivers[i].edges.size(), ls.receivers[i].edges.size());
+    mergedTotal += static_cast<size_t>(lm.receivers[i].mergedFaces);
+    EXPECT_EQ(lm.receivers[i].faces.size() + lm.receivers[i].mergedFaces, ls.receivers[i].faces.size());
+  }
+  EXPECT_GT(mergedTotal, 0u);
+  // Same form factor at seeded points of every receiver (both are exact: agreement to rounding)
+  Rng rng(7);
+  int compared = 0;
+  for (size_t i = 0; i < lm.receivers.size(); ++i) {
+    const DmReceiver& rc = ls.receivers[i];
+    for (const DmFace& f : rc.faces) {
+      if (f.sliver || !f.backprojection.valid()) continue;
+      const auto& t = f.triangles[rng.nextU32() % f.triangles.size()];
+      double u = rng.uniform(), v = rng.uniform();
+      if (u + v > 1) u = 1 - u, v = 1 - v;
+      const Vec3 x = rc.to3D({t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]),
+                              t[0][1] + u * (t[1][1] - t[0][1]) + v * (t[2][1] - t[0][1])});
+      const SourceSample a = merged.dm->evaluate(x, rc.normal, rc.polygon, lm.light, 1);
+      const SourceSample b = split.dm->evaluate(x, rc.normal, rc.polygon, ls.light, 1);
+      EXPECT_NEAR(a.formFactor, b.formFactor, 1e-9 * std::max(b.unoccludedFormFactor, 1e-12));
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+}
+
 TEST(DmRandomScenes, CompleteOnSeededScenes) {
   for (uint64_t seed = 1; seed <= 6; ++seed) {
     SCOPED_TRACE(seed);

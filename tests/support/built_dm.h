@@ -26,10 +26,10 @@ struct Built {
   std::unique_ptr<ExactVisibility> oracle;
   std::unique_ptr<DiscontinuityMesh> dm;
   /// Builds the caster, the oracle and the discontinuity mesh of `scene`.
-  void build() {
+  void build(const DmOptions& options = {}) {
     caster = std::make_unique<RayCaster>(scene);
     oracle = std::make_unique<ExactVisibility>(scene, *caster);
-    dm = std::make_unique<DiscontinuityMesh>(scene, *oracle);
+    dm = std::make_unique<DiscontinuityMesh>(scene, *oracle, options);
   }
 };
 
