@@ -38,6 +38,8 @@ nlohmann::json dmStatsJson(const DiscontinuityMesh& dm) {
                       {"edges", r.edges.size()},
                       {"vertices", r.vertices},
                       {"faces", r.faces.size()},
+                      {"merged_faces", r.mergedFaces},
+                      {"dropped_edges", r.droppedEdges},
                       {"lit_faces", shades[0]},
                       {"penumbra_faces", shades[1]},
                       {"umbra_faces", shades[2]}});
@@ -61,6 +63,7 @@ nlohmann::json dmStatsJson(const DiscontinuityMesh& dm) {
   out["time_s"] = {{"events", dm.timings().events},
                    {"arrangements", dm.timings().arrangements},
                    {"backprojections", dm.timings().backprojections},
+                   {"merge", dm.timings().merge},
                    {"total", dm.timings().total}};
   out["fallbacks"] = dm.fallbacks();
   out["boundary_queries"] = dm.boundaryQueries();
