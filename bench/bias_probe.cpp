@@ -16,7 +16,8 @@
 // the truth and links do not, the receiver's links lose the light; if fg is dark too, its surroundings are.
 //
 // Keys: regions=a:-z,b:+y (default: every region of at least 200 pixels), level=1, fg=256 (rays per pixel),
-// bins=0 with axis=x|y|z (a profile of the first region along that axis), split=1, and solver options
+// hitDirect=0 (1: fg's hits take their direct light from a shadow ray per light at the hit, the study's
+// default row, and the display's interreflected part only), bins=0 with axis=x|y|z (a profile of the first region along that axis), split=1, and solver options
 // nearPoints, rays, sourceFrontier, vertexGather, kernelVisibility, sourceQuadrature, bfEps, minArea
 // (absolute, after level), config=QT/exact; dump=OBJECT,x,y,z lists the links gathered at that point.
 #include <tbb/parallel_for.h>
@@ -112,6 +113,11 @@ int main(int argc, char** argv) {
                run.totalSeconds());
   const std::vector<Rgb> vv = solver.vertexRadiosity();
   const RadianceFunction display = solutionRadiance(solver, vv);
+  // hitDirect: what the final gather's rays see is the display's interreflected part plus the hit's own
+  // direct light (finalGatherIndirectImage's directAtHits)
+  const bool hitDirect = num("hitDirect", 0) != 0;
+  const std::vector<Rgb> vr = hitDirect ? solver.vertexGather(true) : std::vector<Rgb>();
+  const HitDirectLight hitLight(scene, caster);
   // The display's direct part: ρ × the exact direct irradiance at the vertices, interpolated alike
   std::vector<Rgb> vd(mesh.vertexCount());
   for (int e : mesh.leaves())
@@ -227,7 +233,10 @@ int main(int argc, char** argv) {
         if (h.polygon < 0) continue;
         const Polygon& hp = scene.polygons[h.polygon];
         if (!(dot(dir, hp.normal) < 0)) continue;
-        const Rgb lr = (solver.radiosityAt(h.polygon, h.point, vv) - scene.materials[hp.material].emission);
+        const Rgb lr = hitDirect ? solver.radiosityAt(h.polygon, h.point, vr) +
+                                       scene.materials[hp.material].reflectance *
+                                           hitLight.irradiance(h.polygon, h.point, hp.normal, rng)
+                                 : solver.radiosityAt(h.polygon, h.point, vv) - scene.materials[hp.material].emission;
         const Rgb contrib = lr / (side * side);  // E = π ∫ L cos/π dω ≈ π mean(L) = mean(B)
         e += contrib;
         a.fgBy[hp.object] += contrib.sum();

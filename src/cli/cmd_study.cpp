@@ -43,6 +43,10 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--reference-gather-bounces", opt->study.referenceGatherBounces,
                   "Bounces of that final gather (2: the display's interreflected light re-gathered at its vertices first)")
       ->check(CLI::Range(1, 4))->capture_default_str();
+  sub->add_option("--reference-gather-hit-direct", opt->study.referenceGatherHitDirect,
+                  "Final gather: the direct light at each ray's hit by a shadow ray to each light (false: the fine "
+                  "solution's vertex-interpolated display)")
+      ->capture_default_str();
   sub->add_option("--samples", opt->study.pixelSamples, "Pixel samples per axis of every image")
       ->check(CLI::Range(1, 16))->capture_default_str();
   sub->add_option("--max-tuning-runs", opt->study.maxTuningRuns, "Solver runs of the ε_BF bisection at most")

@@ -259,7 +259,8 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   const std::string refName =
       ref.gatherRaysPerAxis > 0
           ? "radiosity reference (final gather, " + std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) +
-                " rays/sample" + (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherBounces) + " bounces" : "") + ")"
+                " rays/sample" + (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherBounces) + " bounces" : "") +
+                (ref.gatherHitDirect ? ", direct light at the hits" : "") + ")"
           : std::string("radiosity reference");
   std::ostringstream md;
   md << "# Study: " << r.scene << "\n\n"
@@ -295,7 +296,9 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
   if (ref.gatherRaysPerAxis > 0)
     md << " Its interreflected light is a final gather at every pixel sample ("
        << ref.gatherRaysPerAxis * ref.gatherRaysPerAxis << " cosine rays into the fine solution's displayed "
-       << "radiosity, " << fixed(ref.secondsGather, 1) << " s), not the fine solution's own (its links, "
+       << (ref.gatherHitDirect ? "interreflected radiosity, with the direct light at each hit from a shadow ray to "
+                                 "each light, "
+                               : "radiosity, ") << fixed(ref.secondsGather, 1) << " s), not the fine solution's own (its links, "
        << "interpolated), which gives E_true " << fixed(ref.linksTruth.eTrue, 2) << ", E_indirect "
        << fixed(ref.linksTruth.eIndirect, 2) << ", mean ratio " << fixed(ref.linksTruth.meanRatio, 4)
        << " (regions.csv, last column).";
@@ -350,7 +353,7 @@ void writeStudy(const StudyResult& r, const Scene& scene, const std::string& dir
                     {"uncertainty", ref.uncertainty}, {"against_truth", truthJson(ref.truth)},
                     {"display_against_truth", truthJson(ref.displayTruth)},
                     {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
-                    {"seconds_gather", ref.secondsGather},
+                    {"gather_hit_direct", ref.gatherHitDirect}, {"seconds_gather", ref.secondsGather},
                     {"without_final_gather_against_truth", truthJson(ref.linksTruth)}};
   j["truth"] = {{"key", truth.key}, {"from_cache", truth.fromCache}, {"spp", truth.spp}, {"batches", truth.batches},
                 {"seconds", truth.seconds}, {"sigma_E", truth.sigmaE}, {"sigma_E_split", truth.sigmaESplit},

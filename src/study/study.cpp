@@ -440,6 +440,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
            << ' ' << refOptions.tolerance << ' ' << refOptions.maxIterations << ' ' << refOptions.rays;
     if (options.referenceGather > 0) params << " gather " << options.referenceGather;  // older keys unchanged
     if (options.referenceGather > 0 && options.referenceGatherBounces > 1) params << " bounces " << options.referenceGatherBounces;
+    if (options.referenceGather > 0 && options.referenceGatherHitDirect) params << " hit-direct";
     // The polygons the solver meshes (the scene files alone do not say whether contact footprints were
     // split off, cli --contact-split)
     params << ' ' << scene.polygons.size();
@@ -452,6 +453,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   const fs::path cache = fs::path(options.cacheDir) / ref.key;
   ref.gatherRaysPerAxis = options.referenceGather;
   ref.gatherBounces = options.referenceGatherBounces;
+  ref.gatherHitDirect = options.referenceGather > 0 && options.referenceGatherHitDirect;
   std::vector<std::string> referenceFiles = {"exact.exr", "rays.exr", "exact_indirect.exr", "direct.exr"};
   if (ref.gatherRaysPerAxis > 0) referenceFiles.push_back("gather_indirect.exr");
   std::string why;
@@ -485,10 +487,12 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       if (ref.gatherRaysPerAxis > 0) {
         say("final gather of the reference's interreflected light (" +
             std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) + " rays per pixel sample, " +
-            std::to_string(ref.gatherBounces) + " bounce(s))");
+            std::to_string(ref.gatherBounces) + " bounce(s)" +
+            (ref.gatherHitDirect ? ", the hits' direct light by shadow rays)" : ")"));
         Timer gather;
         ref.gatherIndirect = finalGatherIndirectImage(scene, caster, run.solver(), scene.cameras.front(),
-                                                      imageOptions(options), ref.gatherRaysPerAxis, ref.gatherBounces);
+                                                      imageOptions(options), ref.gatherRaysPerAxis, ref.gatherBounces,
+                                                      ref.gatherHitDirect);
         ref.secondsGather = gather.seconds();
       }
     }
@@ -518,6 +522,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
                           {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
                           {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea},
                           {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
+                          {"gather_hit_direct", ref.gatherHitDirect},
                           {"seconds_gather", ref.secondsGather}};
       writeCacheIndex(cache, "reference.json", ref.key, j, referenceFiles);  // last: it validates the images
     }

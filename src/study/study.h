@@ -31,6 +31,10 @@ struct StudyOptions {
   /// Bounces of that final gather (finalGatherIndirectImage): 1 gathers from the fine solution's display,
   /// 2 first re-gathers the display's interreflected light at its vertices.
   int referenceGatherBounces = 1;
+  /// The final gather's hits take their direct light from an area sample of each light with a shadow ray
+  /// at the hit (finalGatherIndirectImage's directAtHits), not the fine solution's vertex-interpolated
+  /// display; false: the display's (the row of session 8).
+  bool referenceGatherHitDirect = true;
   /// The truth (`penumbra reference`'s path tracer, cached): batches of truthBatchSpp samples per pixel,
   /// at least truthMinBatches, added until the standard error of E is at most truthTargetError or
   /// truthMaxSpp is reached.
@@ -104,6 +108,7 @@ struct ReferenceResult {
   Image exactIndirect;           ///< the fine solution's indirect part (its links, vertex-interpolated)
   int gatherRaysPerAxis = 0;     ///< StudyOptions::referenceGather
   int gatherBounces = 1;         ///< StudyOptions::referenceGatherBounces
+  bool gatherHitDirect = false;  ///< StudyOptions::referenceGatherHitDirect
   Image gatherIndirect;          ///< with gatherRaysPerAxis > 0: the final gather's indirect part (the row's)
   Image display;                 ///< the fine solution's own display (vertex-interpolated direct light too)
   Image rays;

@@ -4,12 +4,15 @@
 #include <bit>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <span>
 
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "geometry/form_factor.h"
+#include "geometry/sampling.h"
 #include "reference/path_tracer.h"
 #include "reference/reference.h"
 #include "render/camera.h"
@@ -100,12 +103,49 @@ Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const S
   return renderImage(scene, caster, camera, options, radiance);
 }
 
+HitDirectLight::HitDirectLight(const Scene& scene, const RayCaster& caster) : m_scene(scene), m_caster(caster) {
+  for (int l : scene.lights) {
+    m_lights.push_back(l);
+    m_samplers.emplace_back(scene.polygons[l].vertices);
+  }
+}
+
+Rgb HitDirectLight::irradiance(int polygon, const Vec3& x, const Vec3& n, Rng& rng) const {
+  Rgb e;
+  for (size_t k = 0; k < m_lights.size(); ++k) {
+    const int light = m_lights[k];
+    // Two numbers per light, used or not, so that the stream stays aligned
+    const double u1 = rng.uniform(), u2 = rng.uniform();
+    if (light == polygon) continue;
+    const Polygon& lp = m_scene.polygons[light];
+    if (!(dot(lp.normal, x - lp.vertices[0]) > 0)) continue;  // one-sided: behind the light's plane
+    const double fu = pointPolygonFormFactorClipped(x, n, lp.vertices);
+    if (!(fu > 0)) continue;
+    // The hidden part, by one area sample of the light
+    const PolygonSample s = m_samplers[k].sample(u1, u2);
+    const Vec3 d = s.point - x;
+    const double r2 = lengthSquared(d);
+    double hidden = 0;
+    if (r2 > 0) {
+      const double r = std::sqrt(r2);
+      const double cosX = dot(n, d) / r, cosL = -dot(lp.normal, d) / r;
+      if (cosX > 0 && cosL > 0 && m_caster.occluded(Segment{x, s.point, polygon, light}))
+        hidden = s.weight * cosX * cosL / (std::numbers::pi * r2);
+    }
+    e += m_scene.materialOf(light).emission * (fu - hidden);
+  }
+  return e;
+}
+
 namespace {
 
 /// ρ/π × (1/N) Σ (B − Ke) over N = n² stratified cosine-weighted rays from x (on `polygon`, normal n) into
-/// the vertex values `values` (Solver::radiosityAt): the reflected radiance at x, emission left out.
+/// the vertex values `values` (Solver::radiosityAt): the reflected radiance at x, emission left out. With
+/// `hitDirect`, `values` hold only the interreflected part of the display and the hit's direct light is
+/// estimated at the hit itself (HitDirectLight::irradiance), so B − Ke = values(hit) + ρ_h Ê_direct(hit).
 Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, const std::vector<Rgb>& values,
-             int polygon, const Vec3& x, const Vec3& n, int raysPerAxis, uint64_t seed) {
+             int polygon, const Vec3& x, const Vec3& n, int raysPerAxis, uint64_t seed,
+             const HitDirectLight* hitDirect = nullptr) {
   const Rgb rho = scene.materialOf(polygon).reflectance;
   if (rho.isZero()) return Rgb();
   // A stream per point: deterministic on any thread count
@@ -120,7 +160,14 @@ Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, 
     const Vec3 dir = sampleCosineHemisphere(n, u1, u2);
     const Hit h = caster.closestHit(x, dir, 0, INFINITY, polygon);
     if (h.polygon < 0 || !(dot(dir, scene.polygons[h.polygon].normal) < 0)) continue;  // miss or back side
-    e += solver.radiosityAt(h.polygon, h.point, values) - scene.materialOf(h.polygon).emission;
+    if (hitDirect) {
+      // The hit's own direct light, not the display's
+      e += solver.radiosityAt(h.polygon, h.point, values) +
+           scene.materialOf(h.polygon).reflectance *
+               hitDirect->irradiance(h.polygon, h.point, scene.polygons[h.polygon].normal, rng);
+    } else {
+      e += solver.radiosityAt(h.polygon, h.point, values) - scene.materialOf(h.polygon).emission;
+    }
   }
   return rho * e / (static_cast<double>(nn) * std::numbers::pi);
 }
@@ -129,21 +176,31 @@ Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, 
 
 Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                                const CameraDesc& camera, const RenderOptions& options, int raysPerAxis,
-                               int bounces) {
+                               int bounces, bool directAtHits) {
   PENUMBRA_CHECK(raysPerAxis >= 1 && bounces >= 1, "final gather needs a ray and a bounce");
   std::vector<Rgb> values = solver.vertexRadiosity();
-  if (bounces > 1) {
-    // The display's own part that is not interreflected (emission and the direct light at the vertices)
-    const Mesh& mesh = solver.mesh();
-    const std::vector<Rgb> reflected = solver.options().vertexGather ? solver.vertexGather(true) : std::vector<Rgb>();
-    PENUMBRA_CHECK(!reflected.empty(), "a multi-bounce final gather needs the vertex gather's split");
-    std::vector<Rgb> own(values.size());
+  // The display split into its own part (emission and the direct light at the vertices) and its
+  // interreflected part (the vertex gather of the reflectors' links): the rays see the second alone when
+  // the hits' direct light is estimated at the hits
+  std::vector<Rgb> own, reflected;
+  if (bounces > 1 || directAtHits) {
+    reflected = solver.options().vertexGather ? solver.vertexGather(true) : std::vector<Rgb>();
+    PENUMBRA_CHECK(!reflected.empty(), "a multi-bounce final gather or one with the direct light at its hits needs "
+                                       "the vertex gather's split");
+    own.resize(values.size());
     for (size_t v = 0; v < values.size(); ++v) own[v] = values[v] - reflected[v];
+  }
+  std::optional<HitDirectLight> lights;
+  if (directAtHits) lights.emplace(scene, caster);
+  const HitDirectLight* hitDirect = lights ? &*lights : nullptr;
+  if (bounces > 1) {
+    const Mesh& mesh = solver.mesh();
     const LeafBoundaries& lb = mesh.leafBoundaries();
     const std::vector<int> leaves = mesh.leaves();
     for (int pass = 1; pass < bounces; ++pass) {
       // Each leaf gathers at its ring's vertices, a quarter of the way to its centroid (as
       // Solver::vertexGather, for concave corners), area-weighted per vertex
+      const std::vector<Rgb>& seen = directAtHits ? reflected : values;
       std::vector<std::vector<Rgb>> perLeaf(leaves.size());
       tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
         const Element& el = mesh.element(leaves[i]);
@@ -152,8 +209,9 @@ Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, cons
         perLeaf[i].resize(ring.size());
         for (size_t j = 0; j < ring.size(); ++j) {
           const Vec3& v = mesh.vertex(ring[j]);
-          perLeaf[i][j] = gatherAt(scene, caster, solver, values, el.polygon, v + (el.centroid - v) * 0.25, n,
-                                   raysPerAxis, mixSeed(options.seed, static_cast<uint64_t>(pass))) * std::numbers::pi;
+          perLeaf[i][j] = gatherAt(scene, caster, solver, seen, el.polygon, v + (el.centroid - v) * 0.25, n,
+                                   raysPerAxis, mixSeed(options.seed, static_cast<uint64_t>(pass)), hitDirect) *
+                          std::numbers::pi;
         }
       });
       std::vector<Rgb> sum(values.size());
@@ -164,12 +222,13 @@ Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, cons
         for (size_t j = 0; j < ring.size(); ++j) sum[ring[j]] += perLeaf[i][j] * el.area, weight[ring[j]] += el.area;
       }
       for (size_t v = 0; v < values.size(); ++v)
-        if (weight[v] > 0) values[v] = own[v] + sum[v] / weight[v];
+        if (weight[v] > 0) reflected[v] = sum[v] / weight[v], values[v] = own[v] + reflected[v];
     }
   }
+  const std::vector<Rgb>& seen = directAtHits ? reflected : values;
   const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
     if (!sp.frontFacing) return Rgb();
-    return gatherAt(scene, caster, solver, values, sp.polygon, sp.point, sp.normal, raysPerAxis, options.seed);
+    return gatherAt(scene, caster, solver, seen, sp.polygon, sp.point, sp.normal, raysPerAxis, options.seed, hitDirect);
   };
   return renderImage(scene, caster, camera, options, radiance);
 }

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/rng.h"
+#include "geometry/sampling.h"
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
 #include "render/image.h"
@@ -64,6 +66,27 @@ Image exactDirectImage(const Scene& scene, const RayCaster& caster, const Source
 Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                             const CameraDesc& camera, const RenderOptions& options);
 
+/// The direct irradiance at a surface point by a Monte Carlo estimate cheap enough for every hit of a
+/// final gather: E_direct(x) = Σ_l Ke_l [F_u(x → l) − ∫_l (1 − V) cos θ_x cos θ_l / (π r²) dA], the exact
+/// unoccluded form factor (Lambert's formula, clipped to the tangent half-space) minus a one-sample area
+/// estimate of the part occluders hide, one shadow ray per light. Unbiased; exact where a light is
+/// unoccluded; without plain area sampling's unbounded 1/r² tail next to a light (a surface meeting a
+/// light, the walls of a closed box that all emit), which remains only for hidden light points close to
+/// x. One-sided lights as in the solver (nothing behind a light's plane). Thread-safe; `scene` and
+/// `caster` must outlive it.
+class HitDirectLight {
+ public:
+  HitDirectLight(const Scene& scene, const RayCaster& caster);
+  /// E_direct (W/m²) at x on `polygon` (unit normal n); draws two numbers per light from `rng`.
+  Rgb irradiance(int polygon, const Vec3& x, const Vec3& n, Rng& rng) const;
+
+ private:
+  const Scene& m_scene;
+  const RayCaster& m_caster;
+  std::vector<int> m_lights;
+  std::vector<PolygonSampler> m_samplers;
+};
+
 /// The indirect part of a solution by a final gather at every pixel sample (the final gather of
 /// Lischinski, Tampieri & Greenberg 1993): ρ/π × E_r(x) with E_r(x) = ∫ (B(y) − Ke(y)) cos θ dω / π
 /// estimated by raysPerAxis² stratified cosine-weighted rays from the sample point x into the solution's
@@ -76,11 +99,17 @@ Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const S
 /// times: every leaf vertex (a quarter of the way to its leaf's centroid, as Solver::vertexGather) gathers
 /// its reflected light the same way, and keeps the display's direct light and emission (needs
 /// SolverOptions::vertexGather); so the error of the links' indirect light enters one bounce later.
-/// Cost: pixels × samplesPerAxis² × raysPerAxis² closest-hit rays plus a leaf lookup each, and per extra
-/// bounce Σ_leaves |ring| × raysPerAxis² more.
+/// With `directAtHits` the rays see only the display's interreflected part (Solver::vertexGather of the
+/// reflectors, needs SolverOptions::vertexGather) and the direct light at each hit is estimated there
+/// (HitDirectLight, one shadow ray per light and hit): the display's
+/// direct light is the exact irradiance at the vertices interpolated over the leaf, which next to a
+/// contact line or in a shadow narrower than a leaf is off by tens of per cent, and a receiver facing
+/// such a strip (the front of a book lying on a desk, the sides of books in a row) gathers it at full
+/// weight. Cost: pixels × samplesPerAxis² × raysPerAxis² closest-hit rays plus a leaf lookup each (and with
+/// directAtHits one shadow ray per light each), and per extra bounce Σ_leaves |ring| × raysPerAxis² more.
 Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                                const CameraDesc& camera, const RenderOptions& options, int raysPerAxis,
-                               int bounces = 1);
+                               int bounces = 1, bool directAtHits = false);
 
 /// All the figures of one solution image (and its indirect part) against the truth.
 TruthError measureAgainstTruth(const Image& image, const Image& indirect, const TruthResult& truth, double exposure);

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/rng.h"
+#include "geometry/form_factor.h"
 #include "render/compare.h"
 #include "support/build_scene.h"
 
@@ -140,6 +141,11 @@ TEST(FinalGather, FurnaceReflectsRhoTimesTheOthersRadiosity) {
   // gathered from emitters: still B = 2 everywhere, the same mean
   const Image two = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 4, 2);
   EXPECT_NEAR(meanGreen(two), expected, 2e-3 * expected);
+  // The hits' direct light by a shadow ray to each of the six emitters instead of the display's: the same
+  // B − Ke = ρ (Σ F B_reflected) + ρ E_direct = 1 at every hit. Tolerance 1 %: one area sample per light
+  // and hit, 48×36 points × 16 rays.
+  const Image hits = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 4, 1, true);
+  EXPECT_NEAR(meanGreen(hits), expected, 1e-2 * expected);
 }
 
 // A closed box lit by its ceiling tile: the final gather and the solution's own links are two estimates
@@ -165,4 +171,46 @@ TEST(FinalGather, AgreesWithTheLinksInAClosedBox) {
   EXPECT_NEAR(g / l, 1.0, 0.02);
   const Image again = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 8);
   EXPECT_EQ(0, std::memcmp(gather.pixels.data(), again.pixels.data(), gather.pixels.size() * sizeof(Rgb)));
+  // With the hits' direct light from shadow rays (the study's default): the same light, estimated at
+  // the hits (one area sample of the tile per ray), and still deterministic
+  const Image hits = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 8, 1, true);
+  double h = 0;
+  for (const Rgb& p : hits.pixels) h += p.g;
+  std::printf("  final gather with the direct light at its hits / links: %.5f\n", h / l);
+  EXPECT_NEAR(h / l, 1.0, 0.02);
+  const Image hitsAgain = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 8, 1, true);
+  EXPECT_EQ(0, std::memcmp(hits.pixels.data(), hitsAgain.pixels.data(), hits.pixels.size() * sizeof(Rgb)));
+}
+
+// HitDirectLight against ARCHITECTURE §7's occluder configuration (source [−1,1]² at z = 2 facing down,
+// occluder [−¼,¼]² at z = 1): at the origin F = 0.165979, at (0.6, 0.3, 0) 0.175585. The estimate is
+// unbiased, so the mean of 200 000 is within 3 of its standard error (seed fixed); and where the light is
+// unoccluded (a point beside the occluder's shadow) every single estimate is the exact form factor.
+TEST(HitDirectLight, OccluderConfigurationWithinThreeSigma) {
+  Scene s;
+  const int grey = penumbra::testing::addMaterial(s, Rgb(0.5));
+  const int lamp = penumbra::testing::addMaterial(s, Rgb(0), Rgb(1));
+  penumbra::testing::addRectZ(s, -1, 1, -1, 1, 2, false, lamp);
+  penumbra::testing::addRectZ(s, -0.25, 0.25, -0.25, 0.25, 1, true, grey);
+  penumbra::testing::addRectZ(s, -3, 3, -3, 3, 0, true, grey);
+  s.lights = {0};
+  const RayCaster caster(s);
+  const HitDirectLight light(s, caster);
+  Rng rng(12);
+  for (const auto& [x, expected] : {std::pair{Vec3{0, 0, 0}, 0.165979}, std::pair{Vec3{0.6, 0.3, 0}, 0.175585}}) {
+    const int n = 200000;
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+      const double e = light.irradiance(2, x, {0, 0, 1}, rng).g;
+      sum += e, sum2 += e * e;
+    }
+    const double mean = sum / n, sigma = std::sqrt((sum2 / n - mean * mean) / n);
+    std::printf("  E_direct at (%g %g): %.6f ± %.6f (expected %.6f)\n", x.x, x.y, mean, sigma, expected);
+    EXPECT_GT(sigma, 0);
+    EXPECT_LT(sigma, 0.01 * expected);
+    EXPECT_NEAR(mean, expected, 3 * sigma);
+  }
+  // Beside the shadow (far from the axis, the occluder out of every line to the light): exact
+  const double fu = pointPolygonFormFactorClipped({2.5, 0, 0}, {0, 0, 1}, s.polygons[0].vertices);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(light.irradiance(2, {2.5, 0, 0}, {0, 0, 1}, rng).g, fu);
 }
