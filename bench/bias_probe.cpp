@@ -17,7 +17,7 @@
 //
 // Keys: regions=a:-z,b:+y (default: every region of at least 200 pixels), level=1, fg=256 (rays per pixel),
 // hitDirect=0 (1: fg's hits take their direct light from a shadow ray per light at the hit, the study's
-// default row, and the display's interreflected part only), bins=0 with axis=x|y|z (a profile of the first region along that axis), split=1, and solver options
+// default row, and the display's interreflected part only; 2: that, and the other on the same rays),bins=0 with axis=x|y|z (a profile of the first region along that axis), split=1, and solver options
 // nearPoints, rays, sourceFrontier, vertexGather, kernelVisibility, sourceQuadrature, bfEps, minArea
 // (absolute, after level), config=QT/exact; dump=OBJECT,x,y,z lists the links gathered at that point.
 #include <tbb/parallel_for.h>
@@ -48,11 +48,13 @@ namespace {
 struct Acc {
   long n = 0;
   double truth = 0, display = 0, direct = 0, fg = 0, displayDirect = 0;  // radiance, Σ channels
+  double fgDisplayHits = 0;  // with hitDirect=2: fg with the hits' direct light from the display
   double eTruth = 0, eFg = 0, eLinks = 0, eLinksPoint = 0;  // indirect irradiance, Σ channels
   std::map<std::string, double> fgBy, linksBy, partialBy;
   void add(const Acc& o) {
     n += o.n;
     truth += o.truth, display += o.display, direct += o.direct, fg += o.fg, displayDirect += o.displayDirect;
+    fgDisplayHits += o.fgDisplayHits;
     eTruth += o.eTruth, eFg += o.eFg, eLinks += o.eLinks, eLinksPoint += o.eLinksPoint;
     for (auto& [k, v] : o.fgBy) fgBy[k] += v;
     for (auto& [k, v] : o.linksBy) linksBy[k] += v;
@@ -115,7 +117,7 @@ int main(int argc, char** argv) {
   const RadianceFunction display = solutionRadiance(solver, vv);
   // hitDirect: what the final gather's rays see is the display's interreflected part plus the hit's own
   // direct light (finalGatherIndirectImage's directAtHits)
-  const bool hitDirect = num("hitDirect", 0) != 0;
+  const bool hitDirect = num("hitDirect", 0) != 0, bothFg = num("hitDirect", 0) == 2;
   const std::vector<Rgb> vr = hitDirect ? solver.vertexGather(true) : std::vector<Rgb>();
   const HitDirectLight hitLight(scene, caster);
   // The display's direct part: ρ × the exact direct irradiance at the vertices, interpolated alike
@@ -224,7 +226,7 @@ int main(int argc, char** argv) {
       Vec3 t, b;
       basis(n, t, b);
       Rng rng(mixSeed(77, i));
-      Rgb e;
+      Rgb e, e0;
       for (int s = 0; s < side * side; ++s) {
         const double u1 = ((s % side) + rng.uniform()) / side, u2 = ((s / side) + rng.uniform()) / side;
         const double r = std::sqrt(u1), phi = 2 * M_PI * u2;
@@ -237,12 +239,14 @@ int main(int argc, char** argv) {
                                        scene.materials[hp.material].reflectance *
                                            hitLight.irradiance(h.polygon, h.point, hp.normal, rng)
                                  : solver.radiosityAt(h.polygon, h.point, vv) - scene.materials[hp.material].emission;
+        if (bothFg) e0 += (solver.radiosityAt(h.polygon, h.point, vv) - scene.materials[hp.material].emission) / (side * side);
         const Rgb contrib = lr / (side * side);  // E = π ∫ L cos/π dω ≈ π mean(L) = mean(B)
         e += contrib;
         a.fgBy[hp.object] += contrib.sum();
       }
       a.eFg = e.sum();
       a.fg = (ld + mat.reflectance * e / M_PI).sum();
+      a.fgDisplayHits = (ld + mat.reflectance * e0 / M_PI).sum();
       // The receiver's links (the leaf and its ancestors), reflected light only
       for (int el = mesh.locateLeaf(hit.polygon, x); el >= 0; el = mesh.element(el).parent)
         for (size_t kk = begin[el]; kk < begin[el + 1]; ++kk) {
@@ -279,6 +283,7 @@ int main(int argc, char** argv) {
     Acc sum;
     for (const Acc& a : per) sum.add(a);
     print(region, sum);
+    if (bothFg) std::printf("    fg with the hits' direct light from the display: %.4f\n", sum.fgDisplayHits / sum.truth);
     breakdown(sum);
     const int map = static_cast<int>(num("map", 0));
     if (map > 0 && region == regions.front()) {
