@@ -1,5 +1,6 @@
 #include "geometry/form_factor.h"
 
+#include "geometry/angle.h"
 #include "geometry/predicates.h"
 
 #include <cmath>
@@ -17,7 +18,7 @@ double pointPolygonFormFactor(const Vec3& x, const Vec3& n, std::span<const Vec3
     // Edge (r0, r1): angle subtended at x times the cosine of the edge plane's normal with n
     const Vec3 c = cross(r1, r0);
     const double s = length(c);
-    if (s > 0) sum += std::atan2(s, dot(r0, r1)) * dot(n, c) / s;
+    if (s > 0) sum += subtendedAngle(s, dot(r0, r1)) * dot(n, c) / s;
     r0 = r1;
   }
   return sum / (2 * std::numbers::pi);

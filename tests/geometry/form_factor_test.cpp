@@ -6,7 +6,9 @@
 #include <numbers>
 #include <vector>
 
+#include "geometry/angle.h"
 #include "geometry/polygon.h"
+#include "core/rng.h"
 
 namespace penumbra {
 namespace {
@@ -279,6 +281,49 @@ TEST(FormFactor, PolygonStraddlingTheTangentPlane) {
   }
   EXPECT_NEAR(pointPolygonFormFactorClipped(x, n, light), quad, 1e-12);
   EXPECT_LT(pointPolygonFormFactorClipped(x, n, light), pointPolygonFormFactor(x, {0, 0, 1}, light));
+}
+
+// subtendedAngle replaces glibc's atan2 in Lambert's formula: it must agree with it to a few units in
+// the last place of π (1e-15 absolute; measured 4.4e-16) over every range reduction branch, eight decades
+// of s/c both signs of c, and the special values.
+TEST(SubtendedAngle, AgreesWithAtan2) {
+  Rng rng(15);
+  double worst = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const double s = rng.uniform() * std::pow(10.0, 8 * rng.uniform() - 4);
+    const double c = (2 * rng.uniform() - 1) * std::pow(10.0, 2 * rng.uniform() - 1);
+    worst = std::max(worst, std::fabs(subtendedAngle(s, c) - std::atan2(s, c)));
+  }
+  EXPECT_LT(worst, 1e-15);
+  for (double t : {0.0, 1e-300, 1e-8, 0.5, 0.66, 0.6600000001, 1.0, 2.41421356237309504880, 2.5, 1e8, 1e300}) {
+    EXPECT_NEAR(subtendedAngle(t, 1.0), std::atan2(t, 1.0), 1e-15) << t;
+    EXPECT_NEAR(subtendedAngle(t, -1.0), std::atan2(t, -1.0), 1e-15) << t;
+  }
+  EXPECT_EQ(subtendedAngle(0, 1), 0.0);
+  EXPECT_EQ(subtendedAngle(0, -1), std::numbers::pi);
+  EXPECT_EQ(subtendedAngle(1, 0), std::numbers::pi / 2);
+}
+
+// Lambert's formula with subtendedAngle against the same sum with std::atan2, on random quads near and
+// far (the form factors of the solver's links): 1e-11 relative, the rounding of a sum that cancels to (size/distance)² of its terms at 100 m.
+TEST(FormFactor, SubtendedAngleMatchesAtan2Lambert) {
+  Rng rng(16);
+  for (int i = 0; i < 2000; ++i) {
+    const double dist = std::pow(10.0, 3 * rng.uniform() - 1);
+    std::vector<Vec3> loop;
+    const double z = dist, w = 0.1 + rng.uniform(), h = 0.1 + rng.uniform(), ox = rng.uniform() - 0.5;
+    loop = rectZ(ox, ox + w, -h / 2, h / 2, z, false);
+    const Vec3 x{0, 0, 0}, n{0, 0, 1};
+    double reference = 0;
+    for (size_t k = 0; k < loop.size(); ++k) {
+      const Vec3 r0 = loop[(k + loop.size() - 1) % loop.size()] - x, r1 = loop[k] - x;
+      const Vec3 c = cross(r1, r0);
+      const double s = length(c);
+      reference += std::atan2(s, dot(r0, r1)) * dot(n, c) / s;
+    }
+    reference /= 2 * std::numbers::pi;
+    EXPECT_NEAR(pointPolygonFormFactor(x, n, loop), reference, 1e-11 * std::fabs(reference)) << i;
+  }
 }
 
 }  // namespace
