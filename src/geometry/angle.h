@@ -45,4 +45,26 @@ inline double subtendedAngle(double s, double c) {
   return c < 0 ? std::numbers::pi - a : a;
 }
 
+/// γ/s for γ = atan2(s, c), s = √s2 > 0: the factor of Lambert's formula per edge, γ n·(R_i × R_{i+1})/s.
+/// Where t = s/c ≤ 0.66 (c > 0: every edge of a polygon that subtends less than 33° at x, the common
+/// case) it needs no square root: atan(t)/s = (1 + z P(z)/Q(z))/c with z = t² = s2/c² (atanReduced's
+/// rational), two divisions instead of a square root and three. Elsewhere subtendedAngle(√s2, c)/√s2.
+/// Agrees with atan2(√s2, c)/√s2 to a few units in the last place (test: 1e-15 relative).
+inline double angleOverSine(double s2, double c) {
+  if (c > 0 && s2 <= 0.4356 * c * c) {  // 0.4356 = 0.66²
+    constexpr double P0 = -8.750608600031904122785e-01, P1 = -1.615753718733365076637e+01,
+                     P2 = -7.500855792314704667340e+01, P3 = -1.228866684490136173410e+02,
+                     P4 = -6.485021904942025371773e+01;
+    constexpr double Q0 = 2.485846490142306297962e+01, Q1 = 1.650270098316988542046e+02,
+                     Q2 = 4.328810604912902668951e+02, Q3 = 4.853903996359136964868e+02,
+                     Q4 = 1.945506571482613964425e+02;
+    const double z = s2 / (c * c);
+    const double p = z * ((((P0 * z + P1) * z + P2) * z + P3) * z + P4);
+    const double q = ((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4;
+    return (q + p) / (q * c);
+  }
+  const double s = std::sqrt(s2);
+  return subtendedAngle(s, c) / s;
+}
+
 }  // namespace penumbra

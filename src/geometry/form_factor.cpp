@@ -17,8 +17,8 @@ double pointPolygonFormFactor(const Vec3& x, const Vec3& n, std::span<const Vec3
     const Vec3 r1 = loop[i] - x;
     // Edge (r0, r1): angle subtended at x times the cosine of the edge plane's normal with n
     const Vec3 c = cross(r1, r0);
-    const double s = length(c);
-    if (s > 0) sum += subtendedAngle(s, dot(r0, r1)) * dot(n, c) / s;
+    const double s2 = lengthSquared(c);
+    if (s2 > 0) sum += angleOverSine(s2, dot(r0, r1)) * dot(n, c);
     r0 = r1;
   }
   return sum / (2 * std::numbers::pi);

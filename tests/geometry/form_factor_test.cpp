@@ -304,6 +304,23 @@ TEST(SubtendedAngle, AgreesWithAtan2) {
   EXPECT_EQ(subtendedAngle(1, 0), std::numbers::pi / 2);
 }
 
+// angleOverSine (γ/s without a square root for edges under 33°) against atan2(s, c)/s: 1e-15 relative,
+// on both sides of its branch (t = s/c = 0.66) and over eight decades of s/c.
+TEST(SubtendedAngle, AngleOverSineAgreesWithAtan2) {
+  Rng rng(17);
+  double worst = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const double s = rng.uniform() * std::pow(10.0, 8 * rng.uniform() - 4);
+    const double c = (2 * rng.uniform() - 1) * std::pow(10.0, 2 * rng.uniform() - 1);
+    if (!(s > 0)) continue;
+    const double reference = std::atan2(s, c) / s;
+    worst = std::max(worst, std::fabs(angleOverSine(s * s, c) - reference) / reference);
+  }
+  EXPECT_LT(worst, 1e-15);
+  for (double t : {1e-8, 0.5, 0.6599999999, 0.66, 0.6600000001, 1.0})
+    EXPECT_NEAR(angleOverSine(t * t, 1.0), std::atan2(t, 1.0) / t, 1e-15 * std::atan2(t, 1.0) / t) << t;
+}
+
 // Lambert's formula with subtendedAngle against the same sum with std::atan2, on random quads near and
 // far (the form factors of the solver's links): 1e-11 relative, the rounding of a sum that cancels to (size/distance)² of its terms at 100 m.
 TEST(FormFactor, SubtendedAngleMatchesAtan2Lambert) {
