@@ -13,6 +13,9 @@ struct Link {
   double formFactor = 0;   ///< F_receiver→source with visibility, the fraction of the receiver's view
   double unoccluded = 0;   ///< the same estimate without visibility
   LinkClass cls = LinkClass::Unoccluded;
+  /// The estimator stopped before its accurate part (LinkEstimator::estimateOrSplit): good for deciding
+  /// that the link is split, not for gathering.
+  bool provisional = false;
   /// Links from a light source with SourceRefinement::kIrradiance: mean |F(x) − F_interpolated(x)| over
   /// the receiver's interior points (form-factor units), or -1 when not estimated.
   double interpolationError = -1;

@@ -6,6 +6,7 @@
 /// (keep sources whole, exact visibility at points), never which one it holds. study::ConfiguredRun is
 /// the factory that picks one. Both are implemented in solver.cpp, beside the solver.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "hierarchy/mesh.h"
@@ -30,6 +31,15 @@ class LinkEstimator {
   /// mesh may have grown since), deterministic in the pair and the seed. Adds its cost to `cost`.
   /// Thread-safe.
   virtual Link estimate(int receiver, int source, LinkCost& cost) const = 0;
+  /// estimate(), except that the estimator may return a cheaper first estimate, marked
+  /// Link::provisional, when that one already satisfies `surelySplit` (the solver's refinement test with
+  /// a margin): refinement then splits the link and never gathers over it, so only the decision needs
+  /// it. The default computes the full estimate.
+  virtual Link estimateOrSplit(int receiver, int source, const std::function<bool(const Link&)>& surelySplit,
+                               LinkCost& cost) const {
+    (void)surelySplit;
+    return estimate(receiver, source, cost);
+  }
   /// True when refinement must not subdivide light sources (the paper keeps the source whole with exact
   /// visibility: links from it are refined on the receiver side only).
   virtual bool keepsSourcesWhole() const = 0;
@@ -44,13 +54,17 @@ class LinkEstimator {
 /// Every link by shadow rays between SolverOptions::rays jittered stratified pairs of points of its two
 /// elements: the symmetric estimate A_p F_pq ≈ G_pq of docs/algorithms.md (exact point-to-element form
 /// factors at both ends times the ray's visibility; SolverOptions::nearPoints more points for the
-/// unoccluded part of near pairs and of links with a light). Light sources may be split.
+/// unoccluded part of near pairs and of links with a light within SolverOptions::lightGridReach). Light
+/// sources may be split. estimateOrSplit returns the N-point estimate, before those more points, when it
+/// already satisfies the test.
 class RayLinks final : public LinkEstimator {
  public:
   /// `mesh` and `caster` must outlive the estimator. Reads rays, nearPoints, seed and kernelVisibility of
   /// `options`.
   RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOptions& options);
   Link estimate(int receiver, int source, LinkCost& cost) const override;
+  Link estimateOrSplit(int receiver, int source, const std::function<bool(const Link&)>& surelySplit,
+                       LinkCost& cost) const override;
   bool keepsSourcesWhole() const override { return false; }
   const SourceVisibility* pointVisibility() const override { return nullptr; }
   const RayCaster* rayCaster() const override { return &m_caster; }
@@ -62,6 +76,7 @@ class RayLinks final : public LinkEstimator {
   const RayCaster& m_caster;
   int m_rays;
   int m_nearPoints;
+  double m_lightGridReach;
   uint64_t m_seed;
   bool m_kernelVisibility;         ///< partial links: visibility weighted by each ray's kernel
   std::vector<uint8_t> m_isLight;  ///< per polygon
@@ -79,6 +94,9 @@ class SourceVisibilityLinks final : public LinkEstimator {
   SourceVisibilityLinks(const Mesh& mesh, const RayCaster& caster, const SourceVisibility& sources,
                         const SolverOptions& options);
   Link estimate(int receiver, int source, LinkCost& cost) const override;
+  /// Links between reflectors as RayLinks::estimateOrSplit; links from a source in full.
+  Link estimateOrSplit(int receiver, int source, const std::function<bool(const Link&)>& surelySplit,
+                       LinkCost& cost) const override;
   bool keepsSourcesWhole() const override { return true; }
   const SourceVisibility* pointVisibility() const override { return &m_sources; }
   const RayCaster* rayCaster() const override { return m_rays.rayCaster(); }

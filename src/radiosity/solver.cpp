@@ -112,7 +112,8 @@ Solver::Solver(Mesh& mesh, std::unique_ptr<LinkEstimator> own, SolverOptions opt
 }
 
 RayLinks::RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOptions& options)
-    : m_mesh(mesh), m_caster(caster), m_rays(options.rays), m_nearPoints(options.nearPoints), m_seed(options.seed),
+    : m_mesh(mesh), m_caster(caster), m_rays(options.rays), m_nearPoints(options.nearPoints),
+      m_lightGridReach(options.lightGridReach), m_seed(options.seed),
       m_kernelVisibility(options.kernelVisibility), m_isLight(lightPolygons(mesh.scene())) {
   PENUMBRA_CHECK(m_rays >= 1, "rays per link must be at least 1");
 }
@@ -163,6 +164,13 @@ double SourceVisibilityLinks::interpolationError(int receiver, int source, long*
 Link SourceVisibilityLinks::estimate(int receiver, int source, LinkCost& cost) const {
   if (m_isLight[m_mesh.element(source).polygon]) return estimateSourceLink(receiver, source, &cost.sourceEvaluations);
   return m_rays.estimate(receiver, source, cost);
+}
+
+Link SourceVisibilityLinks::estimateOrSplit(int receiver, int source,
+                                            const std::function<bool(const Link&)>& surelySplit,
+                                            LinkCost& cost) const {
+  if (m_isLight[m_mesh.element(source).polygon]) return estimate(receiver, source, cost);
+  return m_rays.estimateOrSplit(receiver, source, surelySplit, cost);
 }
 
 Link SourceVisibilityLinks::estimateSourceLink(int receiver, int source, long* evaluations) const {
@@ -234,6 +242,10 @@ bool Solver::canSplit(int e) const {
   return m_mesh.canSubdivide(e);
 }
 
+Link RayLinks::estimate(int receiver, int source, LinkCost& cost) const {
+  return estimateOrSplit(receiver, source, nullptr, cost);
+}
+
 Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) const {
   LinkCost cost;
   const Link link = m_estimator->estimate(receiver, source, cost);
@@ -242,7 +254,8 @@ Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) c
   return link;
 }
 
-Link RayLinks::estimate(int receiver, int source, LinkCost& cost) const {
+Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<bool(const Link&)>& surelySplit,
+                               LinkCost& cost) const {
   // A_p F_pq ≈ G_pq = ½ [A_p (1/N) Σ_k F(dA_{x_k} → q) V_k + A_q (1/N) Σ_k F(dA_{y_k} → p) V_k] over N
   // stratified pairs (x_k on p, y_k on q): the exact unoccluded point-to-polygon form factor (Lambert) at
   // the sample points of both elements, times the visibility V_k of the shadow ray x_k → y_k. The
@@ -295,27 +308,19 @@ Link RayLinks::estimate(int receiver, int source, LinkCost& cost) const {
   // peak of F(y → small) in a sliver of the large one), which keeps G symmetric in the pair.
   const double wLo = eHi.area * eHi.area / (eLo.area * eLo.area + eHi.area * eHi.area), wHi = 1 - wLo;
   double gUnocc = (wLo * eLo.area * unoccLo + wHi * eHi.area * unoccHi) / n;
-  // Near pairs (centroids closer than about their size, e.g. elements meeting at a concave corner):
-  // F(x → q) varies fast over p there (logarithmically at a shared edge), and the N points err by
-  // several per cent on one link; links to light sources carry the most power. The unoccluded part
-  // costs no ray, so these take nearPoints² more points of each element (a jittered grid), and the
-  // rays give only the visible fraction.
-  const int side = m_nearPoints;
-  double scale = 1;  // accurate / N-point unoccluded estimate
-  const bool near = lengthSquared(eLo.centroid - eHi.centroid) < 2 * (eLo.area + eHi.area);
-  if (side > 0 && gUnocc > 0 && (near || isLightElement(lo) || isLightElement(hi))) {
-    double fLo = 0, fHi = 0;
-    for (int a = 0; a < side; ++a)
-      for (int b = 0; b < side; ++b) {
-        fLo += m_mesh.pointFormFactor(m_mesh.samplePoint(lo, (a + rng.uniform()) / side, (b + rng.uniform()) / side), nLo, hi);
-        fHi += m_mesh.pointFormFactor(m_mesh.samplePoint(hi, (a + rng.uniform()) / side, (b + rng.uniform()) / side), nHi, lo);
-      }
-    const double accurate = (wLo * eLo.area * fLo + wHi * eHi.area * fHi) / (side * side);
-    scale = accurate / gUnocc;
-    gUnocc = accurate;
-  }
   link.unoccluded = gUnocc / p.area;
   if (gUnocc <= 0) return link;
+  // Near pairs (centroids closer than about their size, e.g. elements meeting at a concave corner):
+  // F(x → q) varies fast over p there (logarithmically at a shared edge), and the N points err by
+  // several per cent on one link; links to light sources carry the most power, and take the grid while
+  // they are within lightGridReach (farther their integrand is smooth). The unoccluded part costs no
+  // ray, so these take nearPoints² more points of each element (a jittered grid), and the rays give
+  // only the visible fraction.
+  const int side = m_nearPoints;
+  const double r2 = lengthSquared(eLo.centroid - eHi.centroid), areas = eLo.area + eHi.area;
+  const bool near = r2 < 2 * areas;
+  const bool grid =
+      side > 0 && (near || ((isLightElement(lo) || isLightElement(hi)) && r2 < m_lightGridReach * areas));
 
   // Visibility of each pair; pairs without a valid ray take the mean of the others.
   std::unique_ptr<bool[]> blocked(new bool[segments.size() + 1]);
@@ -331,21 +336,70 @@ Link RayLinks::estimate(int receiver, int source, LinkCost& cost) const {
     visLo += ffLo[i] * v;
     visHi += ffHi[i] * v;
   }
-  link.formFactor = scale * (wLo * eLo.area * visLo + wHi * eHi.area * visHi) / n / p.area;
+  // The visible fraction of the form factor by the kernel of each ray (SolverOptions::kernelVisibility)
+  double kernelFraction = -1;
   if (m_kernelVisibility && blockedCount > 0 && blockedCount < segments.size()) {
     double kSum = 0, kVis = 0;
     for (size_t i = 0; i < segments.size(); ++i) {
       const Vec3 d = segments[i].to - segments[i].from;
-      const double r2 = lengthSquared(d);
-      const double k = dot(nLo, d) * -dot(nHi, d) / (r2 * r2);
+      const double dr2 = lengthSquared(d);
+      const double k = dot(nLo, d) * -dot(nHi, d) / (dr2 * dr2);
       kSum += k;
       kVis += blocked[i] ? 0.0 : k;
     }
-    if (kSum > 0) link.formFactor = gUnocc * (kVis / kSum) / p.area;
+    if (kSum > 0) kernelFraction = kVis / kSum;
   }
   link.cls = blockedCount == 0 ? LinkClass::Unoccluded
                                : (blockedCount == segments.size() ? LinkClass::Occluded : LinkClass::Partial);
+  // F with the unoccluded part G (scale: G over the N-point unoccluded estimate)
+  auto setFormFactor = [&](double g, double scale) {
+    link.unoccluded = g / p.area;
+    link.formFactor = kernelFraction >= 0 ? g * kernelFraction / p.area
+                                          : scale * (wLo * eLo.area * visLo + wHi * eHi.area * visHi) / n / p.area;
+  };
+  setFormFactor(gUnocc, 1);
+  if (!grid) return link;
+  // A link the N points already put well above the refinement threshold is split whatever the grid
+  // says: the grid is only worth computing for links that may stay.
+  if (surelySplit && surelySplit(link)) {
+    link.provisional = true;
+    return link;
+  }
+  double fLo = 0, fHi = 0;
+  for (int a = 0; a < side; ++a)
+    for (int b = 0; b < side; ++b) {
+      fLo += m_mesh.pointFormFactor(m_mesh.samplePoint(lo, (a + rng.uniform()) / side, (b + rng.uniform()) / side), nLo, hi);
+      fHi += m_mesh.pointFormFactor(m_mesh.samplePoint(hi, (a + rng.uniform()) / side, (b + rng.uniform()) / side), nHi, lo);
+    }
+  const double accurate = (wLo * eLo.area * fLo + wHi * eHi.area * fHi) / (side * side);
+  if (!(accurate > 0)) {
+    // The grid found no point of either element in front of the other
+    link.unoccluded = accurate / p.area;
+    link.formFactor = 0;
+    link.cls = LinkClass::Unoccluded;
+    return link;
+  }
+  setFormFactor(accurate, accurate / gUnocc);
   return link;
+}
+
+bool Solver::surelySplits(const Link& l) const {
+  // The power test of wantsRefinement against kSplitMargin × its threshold. The N-point unoccluded
+  // estimate of a link that takes the grid came out at most 2.5× the grid's in the light-per-desk
+  // office's sampled links (lowest ratio grid / N points 0.40, docs/results.md): with a margin of 4 the
+  // full estimate decides every link it could decide otherwise. The visibility is the same rays' in both.
+  constexpr double kSplitMargin = 4;
+  if (l.interpolationError >= 0) return false;
+  if (!(canSplit(l.receiver) || canSplit(l.source))) return false;
+  const double b = m_radiosity[l.source].maxComponent();
+  const double area = m_mesh.element(l.receiver).area;
+  const bool fromSource = m_options.srcEps > 0 && isLightElement(l.source);
+  double threshold = m_options.bfEps;
+  if (fromSource) threshold = m_options.srcEps * m_sourcePower[m_mesh.element(l.source).polygon];
+  const double f = l.cls == LinkClass::Partial
+                       ? l.formFactor + m_options.visibilityFactor * (l.unoccluded - l.formFactor)
+                       : l.formFactor;
+  return b * f * area >= kSplitMargin * threshold;
 }
 
 bool Solver::wantsRefinement(const Link& l) const {
@@ -631,20 +685,28 @@ long Solver::refine() {
     {
       Progress progress(m_progressLabel + "refine, generation " + std::to_string(generation),
                         static_cast<long>(work.size()));
+      // Links that will surely be split may stop at a provisional estimate (estimateOrSplit)
+      const std::function<bool(const Link&)> surely = [this](const Link& l) { return surelySplits(l); };
       tbb::parallel_for(tbb::blocked_range<size_t>(0, work.size()), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t k = r.begin(); k != r.end(); ++k)
-          estimates[k] = estimate(work[k].first, work[k].second, &rays[k], &evaluations[k]);
+        for (size_t k = r.begin(); k != r.end(); ++k) {
+          LinkCost cost;
+          estimates[k] = m_estimator->estimateOrSplit(work[k].first, work[k].second, surely, cost);
+          rays[k] += cost.rays;
+          evaluations[k] += cost.sourceEvaluations;
+        }
         if (m_options.progress) progress.advance(static_cast<long>(r.size()));
       });
     }
     m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
     m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
     std::vector<std::pair<int, int>> next;
-    for (const Link& l : estimates) {
+    for (Link& l : estimates) {
       if (l.unoccluded <= 0) continue;  // the two elements do not see each other at all
       if (wantsRefinement(l) && !m_budget.exceeded()) {
         split(l, next);
       } else {
+        // A provisional estimate that stays after all (the memory limit): the full one
+        if (l.provisional) l = estimate(l.receiver, l.source, &m_stats.rays, &m_stats.sourceEvaluations);
         added.push_back(l);
         ++newLinks;
       }

@@ -65,10 +65,16 @@ struct SolverOptions {
   double sourceFrontierEps = 1e-3;
   /// A_ε: elements are split only while their children would be at least this large (scene units²).
   double minArea = 1e-3;
-  /// Near pairs of elements (centroid distance² < 2 (A_p + A_q)) estimate their unoccluded form factor
-  /// with nearPoints × nearPoints more Lambert points per element (no rays; the rays then give the
-  /// visible fraction only). 0: the rays' N points alone.
+  /// Near pairs of elements (centroid distance² < 2 (A_p + A_q)) and links with a light within
+  /// lightGridReach estimate their unoccluded form factor with nearPoints × nearPoints more Lambert points
+  /// per element (no rays; the rays then give the visible fraction only). 0: the rays' N points alone.
   int nearPoints = 8;
+  /// Links with a light take the nearPoints grid while their centroid distance² < lightGridReach ×
+  /// (A_p + A_q), i.e. within 8 √(A_p + A_q) at 64. Farther the integrand is smooth over both elements:
+  /// on the 1 074-polygon office with a light per desk the grid moved those links' unoccluded estimate by
+  /// 0.11 % (median), 0.7 % (99th percentile), 5 % at most, while those links were 77 % of the grids
+  /// computed (docs/results.md, "Scale"). ∞: every link with a light (before session 9).
+  double lightGridReach = 64;
   /// Display vertices gather their reflected light at the vertex (Solver::vertexGather) instead of
   /// averaging their leaves' constants (which extrapolates half a leaf at polygon boundaries).
   bool vertexGather = true;
@@ -279,6 +285,9 @@ class Solver {
   long refine();   ///< one refinement pass over all links with the current B; returns new links
   IterationRecord solve();
   bool wantsRefinement(const Link& l) const;
+  /// wantsRefinement with the threshold raised by kSplitMargin: a provisional estimate that passes this
+  /// would pass wantsRefinement with the full estimate too (LinkEstimator::estimateOrSplit).
+  bool surelySplits(const Link& l) const;
   bool canSplit(int e) const;
   bool isLightElement(int e) const { return m_isLight[m_mesh.element(e).polygon]; }
   void updateVertexDirect();

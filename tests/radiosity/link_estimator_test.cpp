@@ -83,4 +83,28 @@ TEST(LinkEstimator, AnEstimatorThatKeepsSourcesWholeKeepsTheLightUnsplit) {
   EXPECT_EQ(solver.stats().sourceEvaluations, 0);
 }
 
+TEST(LinkEstimator, EstimateOrSplitStopsEarlyOnlyWhenTheTestSaysSo) {
+  // The light's link to the floor takes the near grid; a test that never passes gives the full estimate
+  // bit for bit, one that always passes the N-point estimate, marked provisional, with the same rays.
+  const Scene s = parallelSquares();
+  RayCaster caster(s);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  const RayLinks links(mesh, caster, options());
+  const int receiver = mesh.root(1), light = mesh.root(0);
+  LinkCost fullCost, keptCost, earlyCost;
+  const Link full = links.estimate(receiver, light, fullCost);
+  const Link kept = links.estimateOrSplit(receiver, light, [](const Link&) { return false; }, keptCost);
+  const Link early = links.estimateOrSplit(receiver, light, [](const Link&) { return true; }, earlyCost);
+  EXPECT_FALSE(full.provisional);
+  EXPECT_FALSE(kept.provisional);
+  EXPECT_EQ(kept.formFactor, full.formFactor);
+  EXPECT_EQ(kept.unoccluded, full.unoccluded);
+  EXPECT_TRUE(early.provisional);
+  EXPECT_EQ(early.cls, full.cls);
+  EXPECT_EQ(earlyCost.rays, fullCost.rays);
+  // Howell C-11 at distance 1: 0.199825; the N points err by a few per cent here, the grid by less
+  EXPECT_NEAR(full.formFactor, 0.199825, 0.01);
+  EXPECT_NEAR(early.formFactor, 0.199825, 0.05);
+}
+
 }  // namespace
