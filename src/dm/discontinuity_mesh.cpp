@@ -5,9 +5,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 
+#include "core/log.h"
 #include "core/timer.h"
 #include "dm/events_internal.h"
 #include "dm/tolerances.h"
@@ -170,6 +172,18 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     else
       for (size_t i = 0; i < n; ++i) f(i);
   };
+  // Progress (issue 15, item 5): kUnitsPerLight per light, spread over its phases as their parts finish
+  // (events 10 %, the receivers' arrangements 60 %, the faces' backprojections 30 %)
+  constexpr long kUnitsPerLight = 1000;
+  Progress progress("discontinuity mesh: " + std::to_string(scene.lights.size()) + " light source" +
+                        (scene.lights.size() == 1 ? "" : "s"),
+                    kUnitsPerLight * static_cast<long>(scene.lights.size()));
+  // Advances `units` over `count` parts: the k-th part to finish (any thread) adds its share
+  auto spread = [&progress](std::atomic<size_t>& finished, size_t count, long units) {
+    const size_t k = finished.fetch_add(1, std::memory_order_relaxed);
+    const long c = static_cast<long>(count), i = static_cast<long>(k);
+    progress.advance(units * (i + 1) / c - units * i / c);
+  };
   for (int light : scene.lights) {
     m_lightIndex[light] = static_cast<int>(m_lights.size());
     DmLight& dl = m_lights.emplace_back();
@@ -182,6 +196,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     eo.eee = options.eee;
     dl.events = computeEvents(scene, light, eo);
     m_timings.events += t.seconds();
+    progress.advance(kUnitsPerLight / 10);
 
     // One arrangement per receiver
     t.reset();
@@ -189,6 +204,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     dl.receivers.resize(nr);
     dl.receiverOf.assign(np, -1);
     for (size_t i = 0; i < nr; ++i) dl.receiverOf[dl.events.receivers[i]] = static_cast<int>(i);
+    std::atomic<size_t> arranged{0};
     forEach(nr, [&](size_t i) {
       DmReceiver& rec = dl.receivers[i];
       const Polygon& R = scene.polygons[dl.events.receivers[i]];
@@ -241,7 +257,9 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
         rec.faces.push_back(std::move(f));
       }
       buildGrid(rec);
+      spread(arranged, nr, kUnitsPerLight * 6 / 10);
     });
+    if (nr == 0) progress.advance(kUnitsPerLight * 6 / 10);
     m_timings.arrangements += t.seconds();
 
     // A backprojection per face: the oracle's labelled structure at its interior point
@@ -249,6 +267,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     std::vector<std::pair<int, int>> jobs;
     for (size_t i = 0; i < nr; ++i)
       for (size_t f = 0; f < dl.receivers[i].faces.size(); ++f) jobs.push_back({static_cast<int>(i), static_cast<int>(f)});
+    std::atomic<size_t> projected{0};
     forEach(jobs.size(), [&](size_t j) {
       DmReceiver& rec = dl.receivers[jobs[j].first];
       DmFace& f = rec.faces[jobs[j].second];
@@ -256,7 +275,9 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       f.backprojection = Backprojection(scene, light, vs, BackprojectionReceiver{rec.normal, rec.offset, dm::tol::kTouch * scale});
       f.visibleFraction = vs.visibleFraction;
       f.shade = vs.polygons.empty() ? DmShade::kUmbra : (vs.visibleFraction >= 1 - 1e-12 ? DmShade::kLit : DmShade::kPenumbra);
+      spread(projected, jobs.size(), kUnitsPerLight * 3 / 10);
     });
+    if (jobs.empty()) progress.advance(kUnitsPerLight * 3 / 10);
     m_timings.backprojections += t.seconds();
   }
   m_timings.total = total.seconds();
