@@ -172,8 +172,9 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     else
       for (size_t i = 0; i < n; ++i) f(i);
   };
-  // Progress (issue 15, item 5): kUnitsPerLight per light, spread over its phases as their parts finish
-  // (events 10 %, the receivers' arrangements 60 %, the faces' backprojections 30 %)
+  // Progress (issue 15, item 5): kUnitsPerLight per light, spread over its phases as their parts finish,
+  // in proportion to their measured shares (a 280-polygon office with 2 lights: events 41 %, the
+  // receivers' arrangements 8 %, the faces' backprojections 51 % of the time)
   constexpr long kUnitsPerLight = 1000;
   Progress progress("discontinuity mesh: " + std::to_string(scene.lights.size()) + " light source" +
                         (scene.lights.size() == 1 ? "" : "s"),
@@ -196,7 +197,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     eo.eee = options.eee;
     dl.events = computeEvents(scene, light, eo);
     m_timings.events += t.seconds();
-    progress.advance(kUnitsPerLight / 10);
+    progress.advance(kUnitsPerLight * 4 / 10);
 
     // One arrangement per receiver
     t.reset();
@@ -257,9 +258,9 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
         rec.faces.push_back(std::move(f));
       }
       buildGrid(rec);
-      spread(arranged, nr, kUnitsPerLight * 6 / 10);
+      spread(arranged, nr, kUnitsPerLight / 10);
     });
-    if (nr == 0) progress.advance(kUnitsPerLight * 6 / 10);
+    if (nr == 0) progress.advance(kUnitsPerLight / 10);
     m_timings.arrangements += t.seconds();
 
     // A backprojection per face: the oracle's labelled structure at its interior point
@@ -275,9 +276,9 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       f.backprojection = Backprojection(scene, light, vs, BackprojectionReceiver{rec.normal, rec.offset, dm::tol::kTouch * scale});
       f.visibleFraction = vs.visibleFraction;
       f.shade = vs.polygons.empty() ? DmShade::kUmbra : (vs.visibleFraction >= 1 - 1e-12 ? DmShade::kLit : DmShade::kPenumbra);
-      spread(projected, jobs.size(), kUnitsPerLight * 3 / 10);
+      spread(projected, jobs.size(), kUnitsPerLight * 5 / 10);
     });
-    if (jobs.empty()) progress.advance(kUnitsPerLight * 3 / 10);
+    if (jobs.empty()) progress.advance(kUnitsPerLight * 5 / 10);
     m_timings.backprojections += t.seconds();
   }
   m_timings.total = total.seconds();
