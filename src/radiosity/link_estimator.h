@@ -59,8 +59,8 @@ class LinkEstimator {
 /// already satisfies the test.
 class RayLinks final : public LinkEstimator {
  public:
-  /// `mesh` and `caster` must outlive the estimator. Reads rays, nearPoints, seed and kernelVisibility of
-  /// `options`.
+  /// `mesh` and `caster` must outlive the estimator. Reads rays, nearPoints, lightGridReach, seed and
+  /// kernelVisibility of `options`.
   RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOptions& options);
   Link estimate(int receiver, int source, LinkCost& cost) const override;
   Link estimateOrSplit(int receiver, int source, const std::function<bool(const Link&)>& surelySplit,
