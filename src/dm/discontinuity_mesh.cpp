@@ -3,10 +3,12 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <map>
 
+#include "core/log.h"
 #include "core/timer.h"
 #include "dm/events_internal.h"
 #include "geometry/form_factor.h"
@@ -250,6 +252,19 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     else
       for (size_t i = 0; i < n; ++i) f(i);
   };
+  // Progress (issue 15, item 5): kUnitsPerLight per light, spread over its phases as their parts finish,
+  // in proportion to their measured shares (a 280-polygon office with 2 lights: events 41 %, the
+  // receivers' arrangements 8 %, the faces' backprojections 51 % of the time)
+  constexpr long kUnitsPerLight = 1000;
+  Progress progress("discontinuity mesh: " + std::to_string(scene.lights.size()) + " light source" +
+                        (scene.lights.size() == 1 ? "" : "s"),
+                    kUnitsPerLight * static_cast<long>(scene.lights.size()));
+  // Advances `units` over `count` parts: the k-th part to finish (any thread) adds its share
+  auto spread = [&progress](std::atomic<size_t>& finished, size_t count, long units) {
+    const size_t k = finished.fetch_add(1, std::memory_order_relaxed);
+    const long c = static_cast<long>(count), i = static_cast<long>(k);
+    progress.advance(units * (i + 1) / c - units * i / c);
+  };
   for (int light : scene.lights) {
     m_lightIndex[light] = static_cast<int>(m_lights.size());
     DmLight& dl = m_lights.emplace_back();
@@ -262,6 +277,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     eo.eee = options.eee;
     dl.events = computeEvents(scene, light, eo);
     m_timings.events += t.seconds();
+    progress.advance(kUnitsPerLight * 4 / 10);
 
     // One arrangement per receiver
     t.reset();
@@ -269,6 +285,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     dl.receivers.resize(nr);
     dl.receiverOf.assign(np, -1);
     for (size_t i = 0; i < nr; ++i) dl.receiverOf[dl.events.receivers[i]] = static_cast<int>(i);
+    std::atomic<size_t> arranged{0};
     forEach(nr, [&](size_t i) {
       DmReceiver& rec = dl.receivers[i];
       const Polygon& R = scene.polygons[dl.events.receivers[i]];
@@ -321,7 +338,9 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
         rec.faces.push_back(std::move(f));
       }
       buildGrid(rec);
+      spread(arranged, nr, kUnitsPerLight / 10);
     });
+    if (nr == 0) progress.advance(kUnitsPerLight / 10);
     m_timings.arrangements += t.seconds();
 
     // A backprojection per face: the oracle's labelled structure at its interior point
@@ -329,6 +348,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     std::vector<std::pair<int, int>> jobs;
     for (size_t i = 0; i < nr; ++i)
       for (size_t f = 0; f < dl.receivers[i].faces.size(); ++f) jobs.push_back({static_cast<int>(i), static_cast<int>(f)});
+    std::atomic<size_t> projected{0};
     forEach(jobs.size(), [&](size_t j) {
       DmReceiver& rec = dl.receivers[jobs[j].first];
       DmFace& f = rec.faces[jobs[j].second];
@@ -336,7 +356,9 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       f.backprojection = Backprojection(scene, light, vs, BackprojectionReceiver{rec.normal, rec.offset, tol::kTouch * scale});
       f.visibleFraction = vs.visibleFraction;
       f.shade = vs.polygons.empty() ? DmShade::kUmbra : (vs.visibleFraction >= 1 - tol::kLitFraction ? DmShade::kLit : DmShade::kPenumbra);
+      spread(projected, jobs.size(), kUnitsPerLight * 5 / 10);
     });
+    if (jobs.empty()) progress.advance(kUnitsPerLight * 5 / 10);
     m_timings.backprojections += t.seconds();
     if (options.mergeEqualStructures) {
       t.reset();

@@ -2,8 +2,8 @@
 """ctest `tolerance_lint` (issue 11): no raw epsilon in the geometric code.
 
 Every tolerance of geometry/, visibility/, dm/ and hierarchy/ is named once, with its reason and unit, in
-src/geometry/tolerances.h. This fails, naming file and line, on a floating literal with a negative
-exponent (1e-9, 2.5E-7) or a decimal below 1e-3 written out (0.0001) in the code of those modules,
+src/geometry/tolerances.h. This fails, naming file and line, on a floating literal below 1e-3 (1e-9,
+2.5E-7, 0.0001; coefficients such as 8.75e-01 are not tolerances) in the code of those modules,
 comments and string literals excepted. The header itself is exempt. A line that must carry a literal (a
 documented option default) says so with a trailing `// lint: literal (reason)`.
 
@@ -57,13 +57,14 @@ def findings(text):
         if ALLOW in line:
             continue
         for m in LITERAL.finditer(code):
-            found.append((no, m.group(0)))
+            if 0 < float(m.group(0)) < 1e-3:
+                found.append((no, m.group(0)))
     return found
 
 
 def self_test():
     bad = ["x <= 1e-9 * s;", "if (d < 2.5E-7) f();", "a = 0.0001;", "b = .5e-3;"]
-    good = ["x <= tol::kTouch * s;  // 1e-13", "/* 1e-9 */ y = 2;", 'printf("%g 1e-9");', "z = 1e3;",
+    good = ["x <= tol::kTouch * s;  // 1e-13", "p = -8.750608600031904122785e-01;", "/* 1e-9 */ y = 2;", 'printf("%g 1e-9");', "z = 1e3;",
             "w = 0.5;", "v = 1e-9;  // lint: literal (an option default)", "k = x1e-9;"]
     ok = True
     for s in bad:
