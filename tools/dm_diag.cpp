@@ -17,6 +17,12 @@
 #include "geometry/polygon.h"
 
 namespace penumbra {
+/// DM_DIAG_NOMERGE: the arrangement's faces as they are (DmOptions::mergeEqualStructures off).
+inline DmOptions diagOptions() {
+  DmOptions o;
+  o.mergeEqualStructures = std::getenv("DM_DIAG_NOMERGE") == nullptr;
+  return o;
+}
 
 int usage() {
   std::fprintf(stderr,
@@ -36,7 +42,7 @@ int mismatches() {
   const int k = std::getenv("DM_DIAG_K") ? std::atoi(std::getenv("DM_DIAG_K")) : 16;
   Built b;
   b.scene = std::strchr(name, '/') ? loadScene(name) : shippedScene(name);  // a path, or a shipped scene's name
-  b.build();
+  b.build(diagOptions());
   DmCheckOptions co;
   co.samplesPerFace = k;
   co.maxReported = 100000;
@@ -225,7 +231,7 @@ int areas() {
   const int which = std::getenv("DM_DIAG_RECEIVER") ? std::atoi(std::getenv("DM_DIAG_RECEIVER")) : -1;
   Built b;
   b.scene = shippedScene(name);
-  b.build();
+  b.build(diagOptions());
   for (const DmLight& l : b.dm->lights())
     for (const DmReceiver& r : l.receivers) {
       if (which >= 0 && r.polygon != which) continue;
@@ -303,7 +309,7 @@ int point() {
   if (!name || !at) return usage();
   Built b;
   b.scene = std::strchr(name, '/') ? loadScene(name) : shippedScene(name);
-  b.build();
+  b.build(diagOptions());
   int receiver = -1;
   Vec3 x;
   std::sscanf(at, "%d,%lf,%lf,%lf", &receiver, &x.x, &x.y, &x.z);
