@@ -8,19 +8,25 @@
 
 namespace penumbra {
 
-/// atan(x) for 0 ≤ x ≤ 0.66: Moshier's rational approximation from the Cephes library (atan.c),
-/// x + x³ P(x²)/Q(x²) with P of degree 4 and Q of degree 5, relative error below 1e-16 on that range
-/// (Cephes' figure; tests/geometry/form_factor_test.cpp measures it against std::atan2).
-inline double atanReduced(double x) {
+/// The two halves of that rational at z = x²: p = z P(z) and q = Q(z), so atan(x) = x + x p/q.
+inline void atanRational(double z, double& p, double& q) {
   constexpr double P0 = -8.750608600031904122785e-01, P1 = -1.615753718733365076637e+01,
                    P2 = -7.500855792314704667340e+01, P3 = -1.228866684490136173410e+02,
                    P4 = -6.485021904942025371773e+01;
   constexpr double Q0 = 2.485846490142306297962e+01, Q1 = 1.650270098316988542046e+02,
                    Q2 = 4.328810604912902668951e+02, Q3 = 4.853903996359136964868e+02,
                    Q4 = 1.945506571482613964425e+02;
-  const double z = x * x;
-  const double r = z * ((((P0 * z + P1) * z + P2) * z + P3) * z + P4) / (((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4);
-  return x * r + x;
+  p = z * ((((P0 * z + P1) * z + P2) * z + P3) * z + P4);
+  q = ((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4;
+}
+
+/// atan(x) for 0 ≤ x ≤ 0.66: Moshier's rational approximation from the Cephes library (atan.c),
+/// x + x³ P(x²)/Q(x²) with P of degree 4 and Q of degree 5, relative error below 1e-16 on that range
+/// (Cephes' figure; tests/geometry/form_factor_test.cpp measures it against std::atan2).
+inline double atanReduced(double x) {
+  double p, q;
+  atanRational(x * x, p, q);
+  return x * (p / q) + x;
 }
 
 /// atan2(s, c) for s ≥ 0 (an angle in [0, π]), as Cephes' atan reduces its argument: t = s/|c| in
@@ -52,15 +58,8 @@ inline double subtendedAngle(double s, double c) {
 /// Agrees with atan2(√s2, c)/√s2 to a few units in the last place (test: 1e-15 relative).
 inline double angleOverSine(double s2, double c) {
   if (c > 0 && s2 <= 0.4356 * c * c) {  // 0.4356 = 0.66²
-    constexpr double P0 = -8.750608600031904122785e-01, P1 = -1.615753718733365076637e+01,
-                     P2 = -7.500855792314704667340e+01, P3 = -1.228866684490136173410e+02,
-                     P4 = -6.485021904942025371773e+01;
-    constexpr double Q0 = 2.485846490142306297962e+01, Q1 = 1.650270098316988542046e+02,
-                     Q2 = 4.328810604912902668951e+02, Q3 = 4.853903996359136964868e+02,
-                     Q4 = 1.945506571482613964425e+02;
-    const double z = s2 / (c * c);
-    const double p = z * ((((P0 * z + P1) * z + P2) * z + P3) * z + P4);
-    const double q = ((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4;
+    double p, q;
+    atanRational(s2 / (c * c), p, q);
     return (q + p) / (q * c);
   }
   const double s = std::sqrt(s2);
