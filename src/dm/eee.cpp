@@ -292,11 +292,7 @@ class EeeSurface {
 
  private:
   /// The receiver of a polygon, -1 if it is none.
-  int receiverOf(int polygon) const {
-    for (int r = 0; r < static_cast<int>(m_ctx.receivers.size()); ++r)
-      if (m_ctx.receivers[r].polygon == polygon) return r;
-    return -1;
-  }
+  int receiverOf(int polygon) const { return m_ctx.receiverOfPolygon[polygon]; }
   bool insideLight(const Vec3& l) const {
     const auto& L = m_ctx.lightVertices;
     for (size_t i = 0; i < L.size(); ++i) {

@@ -128,6 +128,8 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
     for (const Vec3& v : L.vertices) r.straddles |= r.plane.value(v) < -touch;
     receivers.push_back(std::move(r));
   }
+  receiverOfPolygon.assign(scene.polygons.size(), -1);
+  for (int r = 0; r < static_cast<int>(receivers.size()); ++r) receiverOfPolygon[receivers[r].polygon] = r;
 
   // Canonical vertices and edges of the occluders
   std::map<std::array<double, 3>, int> vertexId;

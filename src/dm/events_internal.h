@@ -83,6 +83,7 @@ struct LightContext {
   double eeeTouch = 0;  ///< tol::kEeeTouch × scale (EEE surfaces)
   std::vector<Occluder> occluders;
   std::vector<Receiver> receivers;
+  std::vector<int> receiverOfPolygon;  ///< per scene polygon: its index in `receivers`, or −1
   std::vector<Vec3> vertices;  ///< canonical occluder vertices
   std::vector<Edge> edges;
   std::vector<std::vector<int>> vertexEdges;
