@@ -172,30 +172,16 @@ static uint64_t structuralRegions(const DmReceiver& r, const EventSet& events,
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  using P = std::array<double, 2>;
-  // The faces on each side of every triangle edge (a DM edge's two triangle edges have its end points)
-  std::map<std::pair<P, P>, std::vector<size_t>> sides;
-  for (size_t f = 0; f < n; ++f)
-    for (const auto& t : r.faces[f].triangles)
-      for (int k = 0; k < 3; ++k) {
-        P a = t[k], b = t[(k + 1) % 3];
-        if (b < a) std::swap(a, b);
-        sides[{a, b}].push_back(f);
-      }
+  const std::map<DmTriangleEdge, std::vector<int>> sides = facesAlongTriangleEdges(r.faces);
   // Faces the oracle could not label (no backprojection) have no known structure: never merged, as in
   // the mesh's own merge (DmOptions::mergeEqualStructures)
-  auto same = [&](size_t f, size_t g) {
-    return r.faces[f].backprojection.valid() && r.faces[g].backprojection.valid() &&
-           sameStructure(r.faces[f].backprojection.structure(), r.faces[g].backprojection.structure());
-  };
+  auto same = [&](size_t f, size_t g) { return sameLabelledStructure(r.faces[f], r.faces[g]); };
   for (const auto& [edge, faces] : sides)  // every pair: a tiny edge may be shared by more than two faces
     for (size_t i = 0; i < faces.size(); ++i)
       for (size_t j = i + 1; j < faces.size(); ++j)
         if (faces[i] != faces[j] && same(faces[i], faces[j])) parent[find(faces[j])] = find(faces[i]);
   for (const DmEdge2& e : r.edges) {
-    P a = e.a, b = e.b;
-    if (b < a) std::swap(a, b);
-    auto it = sides.find({a, b});
+    auto it = sides.find(dmTriangleEdge(e.a, e.b));
     if (it == sides.end() || it->second.size() != 2) continue;
     const size_t f = it->second[0], g = it->second[1];
     if (f == g || !same(f, g)) continue;

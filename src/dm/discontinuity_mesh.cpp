@@ -146,6 +146,28 @@ void buildGrid(DmReceiver& r) {
     }
 }
 
+}  // namespace
+
+DmTriangleEdge dmTriangleEdge(std::array<double, 2> a, std::array<double, 2> b) {
+  if (b < a) std::swap(a, b);
+  return {a, b};
+}
+
+std::map<DmTriangleEdge, std::vector<int>> facesAlongTriangleEdges(const std::vector<DmFace>& faces) {
+  std::map<DmTriangleEdge, std::vector<int>> sides;
+  for (int f = 0; f < static_cast<int>(faces.size()); ++f)
+    for (const auto& t : faces[f].triangles)
+      for (int k = 0; k < 3; ++k) sides[dmTriangleEdge(t[k], t[(k + 1) % 3])].push_back(f);
+  return sides;
+}
+
+bool sameLabelledStructure(const DmFace& a, const DmFace& b) {
+  return a.backprojection.valid() && b.backprojection.valid() &&
+         sameStructure(a.backprojection.structure(), b.backprojection.structure());
+}
+
+namespace {
+
 /// Merges the faces of `rec` that share an arrangement edge and carry the same labelled structure
 /// (sameStructure: the same visible polygons with the same vertex labels, so the same backprojection and
 /// the same analytic form factor on both sides: the edge is no discontinuity). Such edges come from
@@ -158,29 +180,18 @@ void buildGrid(DmReceiver& r) {
 void mergeEqualStructures(DmReceiver& rec) {
   const int n = static_cast<int>(rec.faces.size());
   if (n < 2) return;
-  using P = std::array<double, 2>;
-  auto key = [](P a, P b) {
-    if (b < a) std::swap(a, b);
-    return std::pair<P, P>{a, b};
-  };
-  // The faces on each side of every triangle edge (an arrangement edge's triangle edge has its end points)
-  std::map<std::pair<P, P>, std::vector<int>> sides;
-  for (int f = 0; f < n; ++f)
-    for (const auto& t : rec.faces[f].triangles)
-      for (int k = 0; k < 3; ++k) sides[key(t[k], t[(k + 1) % 3])].push_back(f);
+  const std::map<DmTriangleEdge, std::vector<int>> sides = facesAlongTriangleEdges(rec.faces);
   std::vector<int> parent(n);
   for (int i = 0; i < n; ++i) parent[i] = i;
   auto find = [&](int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  auto labelled = [&](int f) { return rec.faces[f].backprojection.valid(); };
   for (const auto& [edge, fs] : sides)  // every pair: a tiny edge may be shared by more than two faces
     for (size_t i = 0; i < fs.size(); ++i)
       for (size_t j = i + 1; j < fs.size(); ++j) {
         const int f = fs[i], g = fs[j];
-        if (f == g || !labelled(f) || !labelled(g)) continue;
-        if (!sameStructure(rec.faces[f].backprojection.structure(), rec.faces[g].backprojection.structure())) continue;
+        if (f == g || !sameLabelledStructure(rec.faces[f], rec.faces[g])) continue;
         const int a = find(f), b = find(g);
         if (a != b) parent[std::max(a, b)] = std::min(a, b);
       }
@@ -223,7 +234,7 @@ void mergeEqualStructures(DmReceiver& rec) {
   kept.reserve(rec.edges.size());
   for (DmEdge2& e : rec.edges) {
     // Inside a merged face: every face along it in one group (and more than one face: not the outline)
-    auto it = sides.find(key(e.a, e.b));
+    auto it = sides.find(dmTriangleEdge(e.a, e.b));
     bool inside = it != sides.end();
     bool twoFaces = false;
     if (inside)
@@ -434,12 +445,7 @@ std::vector<DmEdge3> DiscontinuityMesh::edges3D(bool withBoundary) const {
   for (const DmLight& l : m_lights)
     for (const DmReceiver& r : l.receivers)
       for (const DmEdge2& e : r.edges) {
-        DmEventType type = DmEventType::kBoundary;
-        for (int g : e.generators)
-          if (g >= 0) {
-            type = l.events.generators[g].type;
-            break;
-          }
+        const DmEventType type = l.edgeType(e);
         if (type == DmEventType::kBoundary && !withBoundary) continue;
         out.push_back({r.to3D(e.a), r.to3D(e.b), type, l.light, r.polygon});
       }

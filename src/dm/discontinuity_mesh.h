@@ -9,8 +9,10 @@
 /// face, the oracle's labelled structure at an interior point, compiled into a Backprojection.
 #include <array>
 #include <atomic>
+#include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dm/arrangement.h"
@@ -51,6 +53,15 @@ struct DmFace {
   std::vector<int> parts;
 };
 
+/// A triangle edge of a receiver's faces, its end points in lexicographic order (the key under which
+/// the triangulations of two faces meet along their common arrangement edge, with the same doubles).
+using DmTriangleEdge = std::pair<std::array<double, 2>, std::array<double, 2>>;
+DmTriangleEdge dmTriangleEdge(std::array<double, 2> a, std::array<double, 2> b);
+/// The faces on each side of every triangle edge of `faces` (a face's own inner diagonals list it twice).
+std::map<DmTriangleEdge, std::vector<int>> facesAlongTriangleEdges(const std::vector<DmFace>& faces);
+/// Both faces labelled (a backprojection) with the same structure (sameStructure).
+bool sameLabelledStructure(const DmFace& a, const DmFace& b);
+
 struct DmReceiver {
   int polygon = -1;
   int axis = 2;  ///< the dropped coordinate: the 2D frame is (axis+1, axis+2) mod 3
@@ -85,6 +96,12 @@ struct DmLight {
   EventSet events;
   std::vector<DmReceiver> receivers;
   std::vector<int> receiverOf;  ///< per scene polygon: index into receivers, or −1
+  /// The type of an edge's first non-boundary generator (kBoundary when it has none).
+  DmEventType edgeType(const DmEdge2& e) const {
+    for (int g : e.generators)
+      if (g >= 0) return events.generators[g].type;
+    return DmEventType::kBoundary;
+  }
 };
 
 struct DmTimings {

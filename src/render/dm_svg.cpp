@@ -78,13 +78,7 @@ void writeDmSvg(const std::string& path, const DiscontinuityMesh& dm, int lightI
     // Edges coloured by event type
     cairo_set_line_width(cr, 0.8);
     for (const DmEdge2& e : r.edges) {
-      DmEventType type = DmEventType::kBoundary;
-      for (int g : e.generators)
-        if (g >= 0) {
-          type = l.events.generators[g].type;
-          break;
-        }
-      const auto c = dmEventColour(type);
+      const auto c = dmEventColour(l.edgeType(e));
       cairo_set_source_rgb(cr, c[0], c[1], c[2]);
       move(e.a, false);
       move(e.b, true);
