@@ -121,6 +121,29 @@ class EeeSurface {
       }
       m_edges[k] = s;
     }
+    // Two generators whose lines meet (to eeeTouch) at an end of one of them, within the other: an edge
+    // ending on another (a box corner on a box's edge). Every line of the surface passes through that
+    // point, where it meets the edge ending there at s = 0 or 1 exactly, so the rounding of s would make
+    // the lines valid or not at random along a run (stress seed 376 snapped: the curve broken into 20
+    // pieces, the face beyond a gap unsplit). That edge's ends are judged within eeeTouch, as the
+    // blockers are.
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 3; ++j) {
+        const Vec3 di = m_edges[i].b - m_edges[i].a, dj = m_edges[j].b - m_edges[j].a;
+        const Vec3 n = cross(di, dj);
+        const double nn = dot(n, n);
+        if (!(nn > 0)) continue;
+        const Vec3 r = m_edges[j].a - m_edges[i].a;
+        const double ti = dot(cross(r, dj), n) / nn, tj = dot(cross(r, di), n) / nn;
+        const Vec3 qi = m_edges[i].a + di * ti, qj = m_edges[j].a + dj * tj;
+        if (length(qi - qj) > ctx.eeeTouch) continue;
+        const double li = length(di), lj = length(dj);
+        const double si = ctx.eeeTouch / li, sj = ctx.eeeTouch / lj;
+        if (ti < -si || ti > 1 + si || tj < -sj || tj > 1 + sj) continue;
+        const auto atEnd = [](double t, double slack) { return std::fabs(t) <= slack || std::fabs(t - 1) <= slack; };
+        if (atEnd(ti, si)) m_endSlack[i] = si;
+        if (atEnd(tj, sj)) m_endSlack[j] = sj;
+      }
   }
 
   bool lightEdge() const { return m_lightEdge; }
@@ -225,7 +248,7 @@ class EeeSurface {
       st.reason = 2 + k;
       if (cc == 0) return st;
       const double s = dot(cross(X - m_edges[k].a, w), c) / cc;
-      if (s < 0 || s > 1) return st;
+      if (s < -m_endSlack[k] || s > 1 + m_endSlack[k]) return st;
       lambda[k] = dot(m_edges[k].a + d * s - X, w);
     }
     // The light point: on the light polygon, before every generator
@@ -321,6 +344,7 @@ class EeeSurface {
 
   const LightContext& m_ctx;
   std::array<Segment3, 3> m_edges;
+  std::array<double, 3> m_endSlack{0, 0, 0};  ///< per generator: how far outside [0, 1] its s may be
   bool m_lightEdge = false;
 };
 
@@ -572,7 +596,6 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       // Every chord is clipped to the receiver's front part (convex): the lines' receiver points may be up
       // to kEeeTouch outside it (the hit test's tolerance), and a point a hair outside would be inserted into
       // the boundary (T-junction) and push it out.
-      const std::vector<Plane> sides = frontSides(ctx.receivers[states[k].receiver]);
       if (pts.size() >= 2) {
         auto extend = [&](const Vec3& end, const Vec3& inner) {
           const Vec3 d = end - inner;
@@ -582,11 +605,19 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
         if (u0 > 0) pts.front() = extend(pts[0], pts[1]);
         if (u1 < 1) pts.back() = extend(pts[pts.size() - 1], pts[pts.size() - 2]);
       }
-      for (size_t i = 0; i + 1 < pts.size(); ++i) {
-        Vec3 A = pts[i], B = pts[i + 1];
-        bool inside = true;
-        for (const Plane& side : sides) inside = inside && clipSegment(A, B, side, 0.0);
-        if (inside && A != B) result.chords.push_back({states[k].receiver, A, B});
+      // A line reaching the receiver where a coplanar receiver overlaps it reaches that one too (the hit
+      // test gives the line to one of them only): the chords go to each, clipped to its front part
+      // (stress seed 50: a wall and a box side snapped into one plane, the EEE curve on both).
+      const int receiver = states[k].receiver;
+      for (size_t r = 0; r <= ctx.coplanarReceivers[receiver].size(); ++r) {
+        const int to = r == 0 ? receiver : ctx.coplanarReceivers[receiver][r - 1];
+        const std::vector<Plane> sides = frontSides(ctx.receivers[to]);
+        for (size_t i = 0; i + 1 < pts.size(); ++i) {
+          Vec3 A = pts[i], B = pts[i + 1];
+          bool inside = true;
+          for (const Plane& side : sides) inside = inside && clipSegment(A, B, side, 0.0);
+          if (inside && A != B) result.chords.push_back({to, A, B});
+        }
       }
     }
     k = j + 1;

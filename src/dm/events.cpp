@@ -130,6 +130,15 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
   }
   receiverOfPolygon.assign(scene.polygons.size(), -1);
   for (int r = 0; r < static_cast<int>(receivers.size()); ++r) receiverOfPolygon[receivers[r].polygon] = r;
+  coplanarReceivers.assign(receivers.size(), {});
+  for (int r = 0; r < static_cast<int>(receivers.size()); ++r)
+    for (int q = 0; q < static_cast<int>(receivers.size()); ++q) {
+      if (q == r || dot(receivers[q].plane.n, receivers[r].plane.n) <= 0) continue;
+      bool inPlane = true;
+      for (const Vec3& v : scene.polygons[receivers[q].polygon].vertices)
+        inPlane = inPlane && std::fabs(receivers[r].plane.value(v)) <= touch;
+      if (inPlane) coplanarReceivers[r].push_back(q);
+    }
 
   // Canonical vertices and edges of the occluders
   std::map<std::array<double, 3>, int> vertexId;

@@ -84,6 +84,10 @@ struct LightContext {
   std::vector<Occluder> occluders;
   std::vector<Receiver> receivers;
   std::vector<int> receiverOfPolygon;  ///< per scene polygon: its index in `receivers`, or −1
+  /// Per receiver: the other receivers in its plane facing the same way (every vertex within `touch` of
+  /// it, as the oracle's in-plane test decides), which may overlap it (a panel modelled twice, a split
+  /// wall, coordinates snapped equal). A line reaching one of them in the overlap reaches all of them.
+  std::vector<std::vector<int>> coplanarReceivers;
   std::vector<Vec3> vertices;  ///< canonical occluder vertices
   std::vector<Edge> edges;
   std::vector<std::vector<int>> vertexEdges;

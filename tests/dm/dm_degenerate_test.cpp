@@ -438,5 +438,37 @@ TEST(DmDegenerate, FaceLabelledAtAGenericPointNotOnADegenerateLine) {
   expectComplete(b, 16);
 }
 
+// Stress seed 50 (issue 11, session 10): a wall and a box side snapped into one plane, overlapping. An
+// EEE line reaching the overlap hits both at the same point; the hit test gives it to one receiver only,
+// so the curve was traced on the wall and never on the box side (F 3 % of the unoccluded value wrong over
+// 0.018 % of the receiving area). Here the shipped three-bar EEE scene with a rug lying on its floor,
+// coplanar and facing the light: before, 817 of the check's points (16 per face) on 6 % of the area
+// mismatched, all on the rug. The chords now go to every coplanar receiver they cross.
+TEST(DmDegenerate, EeeCurveReachesEveryCoplanarReceiver) {
+  Built b;
+  b.scene = shippedScene("eee_test");
+  addPolygon(b.scene, {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, b.scene.polygons[1].material);  // rug on the floor
+  expectComplete(b, 4);  // (4 points per face: the check of 1 300 faces is the test's cost)
+}
+
+// Stress seed 376 (snapped), reduced to 5 polygons: a table leg's top corner lies on the table top's edge
+// (inside it, not at its vertex). Every line of the EEE surface of a light edge, the leg's vertical edge
+// and the table top's edge passes through that corner, where it meets the leg's edge at its end: the
+// rounding of the line's parameter on that edge (0 ± 1e-16) made lines valid or not at random along the
+// curve, which came out in 20 pieces with faces unsplit beyond the gaps (F wrong over 0.14 % of the
+// area). An edge ending on another generator is now judged within eeeTouch at that end.
+TEST(DmDegenerate, EeeCurveThroughAnEdgeEndingOnAnotherEdge) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-625, 1875, 1750}, {-625, 2250, 1750}, {125, 2250, 1750}, {125, 1875, 1750}}, lamp);  // light
+  addPolygon(s, {{-2625, 375, 0}, {1625, 375, 0}, {1625, 2625, 0}, {-2625, 2625, 0}}, grey);        // floor
+  addPolygon(s, {{500, 625, 500}, {1125, 625, 500}, {1125, 0, 500}, {500, 0, 500}}, grey);           // table top
+  addPolygon(s, {{1125, 125, 0}, {1000, 125, 0}, {1000, 125, 500}, {1125, 125, 500}}, grey);         // leg 1
+  addPolygon(s, {{625, 625, 0}, {500, 625, 0}, {500, 625, 500}, {625, 625, 500}}, grey);             // leg 2, its top on the top's edge
+  expectComplete(b, 16);
+}
+
 }  // namespace
 }  // namespace penumbra
