@@ -206,14 +206,13 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
   for (const DmLight& l : dm.lights()) {
     for (const DmReceiver& r : l.receivers) {
       result.structuralRegions += structuralRegions(r, l.events, result.superfluousEdges);
-      // EEE polyline edges of this receiver: the only places where a mismatch may be excused
-      std::vector<const DmEdge2*> eee;
-      for (const DmEdge2& e : r.edges)
-        for (int g : e.generators)
-          if (g >= 0 && l.events.generators[g].type == DmEventType::kEEE) {
-            eee.push_back(&e);
-            break;
-          }
+      // EEE polylines on this receiver: the only places where a mismatch may be excused. They are the
+      // traces as computed, not the arrangement's EEE edges: the merge of equal-structure faces drops a
+      // chord where the faces on both sides got one structure, which happens where the conic crosses
+      // from one side of its chord to the other (stress seed 205: a 5-unit chord, 2.5e-5 from the conic)
+      std::vector<std::array<std::array<double, 2>, 2>> eee;
+      for (const DmTrace& t : l.events.traces[l.receiverOf[r.polygon]])
+        if (l.events.generators[t.generator].type == DmEventType::kEEE) eee.push_back({r.to2D(t.a), r.to2D(t.b)});
       // A receiver whose plane passes through a light vertex (within kTouch) sees the light clipped by a
       // sliver or not, by the rounding of the query point: the horizon equivalence applies as for
       // receivers whose plane cuts the light
@@ -290,7 +289,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
               ++edgeOn;
             } else if (!same) {
               bool nearEee = false;
-              for (const DmEdge2* e : eee) nearEee = nearEee || segmentDistance(q, e->a, e->b) <= l.events.eeeChord;
+              for (const auto& e : eee) nearEee = nearEee || segmentDistance(q, e[0], e[1]) <= l.events.eeeChord;
               if (nearEee) {
                 ++excused;
                 continue;
