@@ -16,10 +16,11 @@ namespace {
 using testing::addMaterial;
 using testing::addPolygon;
 
-/// Runs the check with K points per face and expects no mismatch; prints the first ones otherwise.
-void expectComplete(Built& b, int k) {
+/// Runs the check with K points per face (drawn with `seed`) and expects no mismatch; prints the first
+/// ones otherwise.
+void expectComplete(Built& b, int k, uint64_t seed = 11) {
   b.build();
-  const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {k, 11, 5});
+  const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {k, seed, 5});
   for (const DmCheckMismatch& m : r.mismatches)
     std::printf("  mismatch (%s) receiver %d face %d at (%.17g %.17g %.17g): F face %.6g oracle %.6g\n    face:   %s\n"
                 "    oracle: %s\n",
@@ -468,6 +469,28 @@ TEST(DmDegenerate, EeeCurveThroughAnEdgeEndingOnAnotherEdge) {
   addPolygon(s, {{1125, 125, 0}, {1000, 125, 0}, {1000, 125, 500}, {1125, 125, 500}}, grey);         // leg 1
   addPolygon(s, {{625, 625, 0}, {500, 625, 0}, {500, 625, 500}, {625, 625, 500}}, grey);             // leg 2, its top on the top's edge
   expectComplete(b, 16);
+}
+
+// Stress seed 205 (noise 5e-5), reduced to 4 polygons: a box's top and side with noisy corners. An EEE
+// curve (a light edge, the top's edge, the side's vertical edge) crosses the floor as a conic that a
+// 5-unit chord approximates to 2.5e-5; where the conic crosses its chord the faces on both sides got one
+// structure, the merge of equal-structure faces dropped that part of the chord, and the check's points
+// between the conic and the chord (within the chord tolerance of the curve) were no longer excused (seed 1
+// of the check, as `penumbra dm --check 4`, drew two such points). Each of two changes passes it alone: the
+// check excuses by the traces as computed, and the polyline is split at the conic's farthest point.
+TEST(DmDegenerate, ChordToleranceExcusedWhereTheMergeDroppedTheChord) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{-8.75, 11.25, 18.75}, {-8.75, 15, 18.75}, {0, 15, 18.75}, {0, 11.25, 18.75}}, lamp);  // light
+  addPolygon(s, {{-18.749276070206488, -18.75074999291963, -0.00070057362421632849}, {11.250723929793512, -18.75074999291963, -0.00070057362421632849},
+                 {11.250723929793512, 6.2492500070803718, -0.00070057362421632849}, {-18.749276070206488, 6.2492500070803718, -0.00070057362421632849}}, grey);  // floor
+  addPolygon(s, {{-6.2499969178584394, -2.4997329673645678, 11.250070317056265}, {-1.2499969178584394, -2.4997329673645678, 11.250070317056265},
+                 {-1.2499969178584394, 7.500267032635433, 11.250070317056265}, {-6.2499969178584394, 7.500267032635433, 11.250070317056265}}, grey);  // box top
+  addPolygon(s, {{-6.249504411174839, -2.5006638405176931, -3.5644428918039459e-05}, {-1.2495044111748392, -2.5006638405176931, -3.5644428918039459e-05},
+                 {-1.2495044111748392, -2.5006638405176931, 11.249964355571082}, {-6.249504411174839, -2.5006638405176931, 11.249964355571082}}, grey);  // box side
+  expectComplete(b, 4, 1);
 }
 
 }  // namespace
