@@ -994,7 +994,22 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
     auto crossing = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
       const Vec3 ab = b - a, cd = d - c;
       const double den = dot(cross(ab, cd), nL);
-      if (std::fabs(den) <= tol::kParallelSine * length(ab) * length(cd)) return;  // parallel: no single point
+      if (std::fabs(den) <= tol::kParallelSine * length(ab) * length(cd)) {
+        // Parallel to rounding: whether they cross, and where, is decided exactly, as the oracle sees it
+        // (stress seeds 792, 984, 997 rotated: a box touching the light along a light edge, its top edge
+        // at a sine of 2.5e-16 to it, crossing it inside both at t = 0.18; the vertex of the visible part
+        // there had no pencil). Both lie in the light's plane: dropped along its dominant axis.
+        int axis = 0;
+        for (int k = 1; k < 3; ++k)
+          if (std::fabs(nL[k]) > std::fabs(nL[axis])) axis = k;
+        const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+        const double exactDen = crossOfDifferences(a[i], a[j], b[i], b[j], c[i], c[j], d[i], d[j]);
+        if (exactDen == 0) return;  // parallel: no single point
+        const double t = crossOfDifferences(a[i], a[j], c[i], c[j], c[i], c[j], d[i], d[j]) / exactDen;
+        const double u = crossOfDifferences(a[i], a[j], c[i], c[j], a[i], a[j], b[i], b[j]) / exactDen;
+        if (t >= 0 && t <= 1 && u >= 0 && u <= 1) centres.push_back(a + ab * t);
+        return;
+      }
       const double t = dot(cross(c - a, cd), nL) / den, u = dot(cross(c - a, ab), nL) / den;
       const double slackT = ctx.touch / length(ab), slackU = ctx.touch / length(cd);
       if (t < -slackT || t > 1 + slackT || u < -slackU || u > 1 + slackU) return;

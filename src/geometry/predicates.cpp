@@ -1,6 +1,7 @@
 #include "geometry/predicates.h"
 
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 
 namespace penumbra {
@@ -23,7 +24,7 @@ inline void twoProduct(double a, double b, double& p, double& e) {
 
 /// An expansion: a sum of non-overlapping doubles in increasing magnitude (Shewchuk's Grow-Expansion).
 struct Expansion {
-  double c[16];
+  double c[32];
   int size = 0;
   void add(double b) {
     int k = 0;
@@ -60,7 +61,31 @@ double exactPlaneValue(const Vec3& n, const Vec3& x, const Vec3& v) {
   return e.value();
 }
 
+/// x · y of two-term expansions (xh + xl)(yh + yl) added to e: four exact products, eight terms.
+void addProduct(Expansion& e, double xh, double xl, double yh, double yl, double sign) {
+  for (const double a : {xh, xl})
+    for (const double b : {yh, yl}) {
+      if (a == 0 || b == 0) continue;
+      double p, pe;
+      twoProduct(sign * a, b, p, pe);
+      e.add(pe);
+      e.add(p);
+    }
+}
+
 }  // namespace
+
+double crossOfDifferences(double p0x, double p0y, double p1x, double p1y, double q0x, double q0y, double q1x, double q1y) {
+  double ux, uxl, uy, uyl, vx, vxl, vy, vyl;
+  twoSum(p1x, -p0x, ux, uxl);
+  twoSum(p1y, -p0y, uy, uyl);
+  twoSum(q1x, -q0x, vx, vxl);
+  twoSum(q1y, -q0y, vy, vyl);
+  Expansion e;
+  addProduct(e, ux, uxl, vy, vyl, 1);
+  addProduct(e, uy, uyl, vx, vxl, -1);
+  return e.value();
+}
 
 double planeValue(const Vec3& n, const Vec3& x, const Vec3& v) {
   // Each difference and product is within u of its value, the sum of three within 2u more: the double

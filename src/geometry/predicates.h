@@ -18,4 +18,9 @@ double planeValue(const Vec3& n, const Vec3& x, const Vec3& v);
 /// The sign of planeValue: −1, 0 or +1.
 int planeSide(const Vec3& n, const Vec3& x, const Vec3& v);
 
+/// (p1 − p0) × (q1 − q0) of 2D points (x, y), evaluated exactly and rounded once (a few ulps; exactly 0
+/// only when the exact value is 0). Two nearly parallel segments' crossing parameters are ratios of such
+/// values: (c − a) × (d − c) / (b − a) × (d − c) on [a, b].
+double crossOfDifferences(double p0x, double p0y, double p1x, double p1y, double q0x, double q0y, double q1x, double q1y);
+
 }  // namespace penumbra

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "geometry/predicates.h"
@@ -78,6 +79,67 @@ TEST(Predicates, PlaneValueFarFromThePlaneIsTheDoubleValue) {
   EXPECT_EQ(planeSide(n, x, v), 1);
   EXPECT_EQ(planeSide(n, v, x), -1);
   EXPECT_EQ(planeSide(n, x, x), 0);
+}
+
+/// (p1 − p0) × (q1 − q0) in exact rationals.
+Exact exactCross(const double p[8]) {
+  mpq_t ux, uy, vx, vy, t;
+  mpq_inits(ux, uy, vx, vy, t, nullptr);
+  const auto diff = [&](mpq_t out, double hi, double lo) {
+    mpq_set_d(out, hi);
+    mpq_set_d(t, lo);
+    mpq_sub(out, out, t);
+  };
+  diff(ux, p[2], p[0]);
+  diff(uy, p[3], p[1]);
+  diff(vx, p[6], p[4]);
+  diff(vy, p[7], p[5]);
+  mpq_mul(ux, ux, vy);
+  mpq_mul(uy, uy, vx);
+  mpq_sub(ux, ux, uy);
+  const Exact e{mpq_get_d(ux), mpq_sgn(ux)};
+  mpq_clears(ux, uy, vx, vy, t, nullptr);
+  return e;
+}
+
+/// Two segments parallel up to the rounding of a rotation (a box's top edge along a light's edge in a
+/// rotated scene, stress seed 984: sine 2.5e-16), exactly parallel ones (a scaled copy) and generic ones:
+/// the sign is exact and the value within a few ulps of the exact one, where the double evaluation of
+/// the same expression has the wrong sign in a good share of the near-parallel cases.
+TEST(Predicates, CrossOfDifferencesIsExactOnNearlyParallelSegments) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int zeros = 0, wrongDoubleSign = 0, nearParallel = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double scale = std::pow(10.0, 3 * unit(rng));
+    const double angle = 3.2 * unit(rng), c = std::cos(angle), s = std::sin(angle);
+    const double x0 = unit(rng) * scale, y0 = unit(rng) * scale, len = (1 + unit(rng)) * scale;
+    double p[8] = {x0, y0, x0 + c * len, y0 + s * len, 0, 0, 0, 0};
+    const int kind = trial % 3;
+    const double t0 = unit(rng), t1 = t0 + 0.5 + unit(rng), off = kind == 1 ? 0 : unit(rng) * 1e-15 * scale;
+    // q on the line of p (kind 0: rotated and rounded, kind 1: a scaled copy along the same double
+    // direction, exactly parallel when the rounding allows), or a generic direction (kind 2)
+    const double qc = kind == 2 ? std::cos(angle + 1) : c, qs = kind == 2 ? std::sin(angle + 1) : s;
+    p[4] = x0 + c * len * t0 - s * off, p[5] = y0 + s * len * t0 + c * off;
+    p[6] = p[4] + qc * len * (t1 - t0), p[7] = p[5] + qs * len * (t1 - t0);
+    if (kind == 1) p[4] = x0, p[5] = y0, p[6] = x0 + 2 * (p[2] - x0), p[7] = y0 + 2 * (p[3] - y0);
+    const Exact e = exactCross(p);
+    const double got = crossOfDifferences(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]);
+    ASSERT_EQ((got > 0) - (got < 0), e.sign) << trial;
+    const double ulp = std::nextafter(std::fabs(e.value), INFINITY) - std::fabs(e.value);
+    if (e.sign != 0) {
+      ASSERT_LE(std::fabs(got - e.value), 4 * ulp) << trial;
+    }
+    zeros += e.sign == 0;
+    if (kind != 2) {
+      ++nearParallel;
+      const double naive = (p[2] - p[0]) * (p[7] - p[5]) - (p[3] - p[1]) * (p[6] - p[4]);
+      wrongDoubleSign += ((naive > 0) - (naive < 0)) != e.sign;
+    }
+  }
+  std::printf("exact zeros %d, near-parallel %d, wrong sign in doubles %d\n", zeros, nearParallel, wrongDoubleSign);
+  EXPECT_GT(zeros, 100);  // the exactly parallel copies (2 × a double difference is exact) are found
+  EXPECT_GT(wrongDoubleSign, nearParallel / 10);  // the configurations it exists for: doubles fail there
 }
 
 }  // namespace
