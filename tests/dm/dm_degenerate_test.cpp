@@ -493,5 +493,27 @@ TEST(DmDegenerate, ChordToleranceExcusedWhereTheMergeDroppedTheChord) {
   expectComplete(b, 4, 1);
 }
 
+// Stress seed 984 (rotated about the vertical), reduced to 4 polygons: a light box hanging from the light,
+// one of its faces' top edge in the light's plane along a light edge, at a sine of 2.5e-16 to it after the
+// rotation. In exact arithmetic the two cross inside both (t = 0.18 along the light edge): a vertex of the
+// part of the light a point sees, where the box's top edge takes over from the light edge as its boundary.
+// The crossing was skipped as parallel, so no pencil was centred there (label-only mismatches over 0.76 %
+// of the area). Near-parallel crossings in the light's plane are now decided exactly.
+TEST(DmDegenerate, NearlyParallelEdgeInTheLightsPlaneCrossesALightEdge) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{0.033521731162349244, -0.83785517456173708, 2.5}, {-0.30832468489481546, -0.68369283211432941, 2.5},
+                 {-0.20554978992987699, -0.45579522140955298, 2.5}, {0.13629662612728771, -0.60995756385696076, 2.5}}, lamp);  // light
+  addPolygon(s, {{1.9661693176981698, -0.20106768547509746, 0}, {2.4800437925228622, 0.93842036804878493, 0},
+                 {0.54291410153226227, 1.8120069752507622, 0}, {0.029039626707569766, 0.67251892172687977, 0}}, grey);  // floor
+  addPolygon(s, {{1.1685276802314521, 0.15864444690218726, 0}, {1.2824764855838404, 0.107256999419718, 0},
+                 {1.2824764855838404, 0.107256999419718, 0.75}, {1.1685276802314521, 0.15864444690218726, 0.75}}, grey);  // box side
+  addPolygon(s, {{0.08490917864481845, -0.72390636920934903, 2}, {0.18768407360975697, -0.49600875850457243, 2},
+                 {0.18768407360975697, -0.49600875850457243, 2.5}, {0.08490917864481845, -0.72390636920934903, 2.5}}, grey);  // light box face
+  expectComplete(b, 16);
+}
+
 }  // namespace
 }  // namespace penumbra
