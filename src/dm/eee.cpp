@@ -572,9 +572,6 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     const EeeSurface& run = *surf;
     // Adaptive polyline: split a chord while the conic strays from it by more than the tolerance
     std::vector<Vec3> pts;
-    // The parametrisation by u can be far from uniform along the conic (a half of the u range may cover
-    // a few per cent of the arc), so the deviation is tested at the quarter points too, not only at the
-    // u midpoint; the midpoints found are passed to the halves.
     // The conic's point farthest from a chord, by golden-section search in u on the receiver's plane: a
     // conic arc has no inflection, so its distance to the chord is unimodal along it. The midpoint and
     // quarter points of u miss a corner of a hyperbola whose turn is concentrated in a tiny part of the
@@ -600,6 +597,9 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       }
       return f1 > f2 ? std::pair{x1, f1} : std::pair{x2, f2};
     };
+    // The parametrisation by u can be far from uniform along the conic (a half of the u range may cover
+    // a few per cent of the arc), so the deviation is tested at the quarter points too, not only at the
+    // u midpoint; the midpoints found are passed to the halves.
     std::function<void(double, const Vec3&, double, const Vec3&, const LineState&, int)> refine =
         [&](double ua, const Vec3& pa, double ub, const Vec3& pb, const LineState& sm, int depth) {
           const double um = 0.5 * (ua + ub);

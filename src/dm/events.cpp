@@ -130,15 +130,34 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
   }
   receiverOfPolygon.assign(scene.polygons.size(), -1);
   for (int r = 0; r < static_cast<int>(receivers.size()); ++r) receiverOfPolygon[receivers[r].polygon] = r;
+  // Coplanar receivers overlap only where their boxes do: a sweep over the boxes sorted by their low x
+  // (pairs whose boxes meet, not all pairs), then the in-plane test both ways
   coplanarReceivers.assign(receivers.size(), {});
-  for (int r = 0; r < static_cast<int>(receivers.size()); ++r)
-    for (int q = 0; q < static_cast<int>(receivers.size()); ++q) {
-      if (q == r || dot(receivers[q].plane.n, receivers[r].plane.n) <= 0) continue;
-      bool inPlane = true;
-      for (const Vec3& v : scene.polygons[receivers[q].polygon].vertices)
-        inPlane = inPlane && std::fabs(receivers[r].plane.value(v)) <= touch;
-      if (inPlane) coplanarReceivers[r].push_back(q);
+  {
+    const int nr = static_cast<int>(receivers.size());
+    std::vector<Bounds3> rbox(nr);
+    std::vector<int> order(nr);
+    for (int r = 0; r < nr; ++r) {
+      for (const Vec3& v : scene.polygons[receivers[r].polygon].vertices) rbox[r].extend(v);
+      order[r] = r;
     }
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return rbox[a].lo.x < rbox[b].lo.x || (rbox[a].lo.x == rbox[b].lo.x && a < b); });
+    const auto inPlaneOf = [&](int q, int r) {
+      for (const Vec3& v : scene.polygons[receivers[q].polygon].vertices)
+        if (!(std::fabs(receivers[r].plane.value(v)) <= touch)) return false;
+      return true;
+    };
+    for (int i = 0; i < nr; ++i)
+      for (int j = i + 1; j < nr && rbox[order[j]].lo.x <= rbox[order[i]].hi.x + touch; ++j) {
+        const int r = order[i], q = order[j];
+        if (rbox[q].lo.y > rbox[r].hi.y + touch || rbox[r].lo.y > rbox[q].hi.y + touch || rbox[q].lo.z > rbox[r].hi.z + touch ||
+            rbox[r].lo.z > rbox[q].hi.z + touch || dot(receivers[q].plane.n, receivers[r].plane.n) <= 0)
+          continue;
+        if (inPlaneOf(q, r)) coplanarReceivers[r].push_back(q);
+        if (inPlaneOf(r, q)) coplanarReceivers[q].push_back(r);
+      }
+    for (auto& list : coplanarReceivers) std::sort(list.begin(), list.end());
+  }
 
   // Canonical vertices and edges of the occluders
   std::map<std::array<double, 3>, int> vertexId;

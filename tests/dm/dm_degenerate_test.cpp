@@ -442,14 +442,16 @@ TEST(DmDegenerate, FaceLabelledAtAGenericPointNotOnADegenerateLine) {
 // Stress seed 50 (issue 11, session 10): a wall and a box side snapped into one plane, overlapping. An
 // EEE line reaching the overlap hits both at the same point; the hit test gives it to one receiver only,
 // so the curve was traced on the wall and never on the box side (F 3 % of the unoccluded value wrong over
-// 0.018 % of the receiving area). Here the shipped three-bar EEE scene with a rug lying on its floor,
-// coplanar and facing the light: before, 817 of the check's points (16 per face) on 6 % of the area
-// mismatched, all on the rug. The chords now go to every coplanar receiver they cross.
+// 0.018 % of the receiving area). Here the shipped EEE scene with two of its three skew bars and a rug
+// lying on its floor, coplanar and facing the light: before, 19 of the check's points (4 per face) on
+// 3.9 % of the area mismatched, all on the rug. The chords now go to every coplanar receiver they cross.
 TEST(DmDegenerate, EeeCurveReachesEveryCoplanarReceiver) {
   Built b;
   b.scene = shippedScene("eee_test");
+  std::erase_if(b.scene.polygons, [](const Polygon& p) { return p.object == "bar_low"; });  // the last object
+  for (const Polygon& p : b.scene.polygons) ASSERT_LT(p.twin, static_cast<int>(b.scene.polygons.size()));
   addPolygon(b.scene, {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, b.scene.polygons[1].material);  // rug on the floor
-  expectComplete(b, 4);  // (4 points per face: the check of 1 300 faces is the test's cost)
+  expectComplete(b, 4, 1);  // (the points of `penumbra dm --check 4`)
 }
 
 // Stress seed 376 (snapped), reduced to 5 polygons: a table leg's top corner lies on the table top's edge
