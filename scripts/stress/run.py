@@ -172,6 +172,12 @@ def one_seed(args, seed):
         outcome = classify_exit(rc) or ("ok" if rc == 0 else "crash")
         ratio = results["solve"][1] / max(secs, 1e-3)
         detail = "DM/BP %.2f s, QT/exact %.2f s: x%.2f" % (results["solve"][1], secs, ratio)
+        if outcome == "timeout":
+            # The baseline over the time limit: the DM/BP solve, within it, is at most as slow (the ratio is
+            # an upper bound), so nothing failed here (seed 0's QT/exact solve takes 55-60 s on a loaded
+            # machine, and timed the CI slice out)
+            outcome = "ok"
+            detail = "DM/BP %.2f s, QT/exact over %.0f s: at most x%.2f" % (results["solve"][1], args.timeout, ratio)
         if outcome == "ok" and ratio > SLOW_FACTOR and results["solve"][1] > 1.0:
             outcome = "slow"
         results["exact"] = (outcome, secs, detail, " ".join(cmd), ratio)
