@@ -713,12 +713,20 @@ long Solver::refine() {
     }
     work.swap(next);
   }
-  // Group links by receiver (gather order), deterministically.
+  // Group links by receiver (gather order), deterministically. The links that stayed are still in
+  // the order of the last sort (compacted in place), so only the new ones are sorted and then merged:
+  // O(n) instead of O(n log n) over all links (the keys are unique, so the order is the full sort's).
+  const auto byReceiver = [](const Link& a, const Link& b) {
+    return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
+  };
+  std::sort(added.begin(), added.end(), byReceiver);
+  const auto middle = static_cast<std::ptrdiff_t>(m_links.size());
   m_links.insert(m_links.end(), added.begin(), added.end());
   std::vector<Link>().swap(added);
-  std::sort(m_links.begin(), m_links.end(), [](const Link& a, const Link& b) {
-    return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
-  });
+  if (std::is_sorted(m_links.begin(), m_links.begin() + middle, byReceiver))
+    std::inplace_merge(m_links.begin(), m_links.begin() + middle, m_links.end(), byReceiver);
+  else
+    std::sort(m_links.begin(), m_links.end(), byReceiver);
   return newLinks;
 }
 

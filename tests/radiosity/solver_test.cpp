@@ -127,6 +127,35 @@ TEST(Solver, FormFactorEstimatesAreReciprocal) {
   EXPECT_GT(checked, 50);
 }
 
+TEST(Solver, FormFactorOfUnequalElementsFromTheSmallSideAlone) {
+  // A 0.1 × 0.1 receiver under a 1 × 1 light at height 1: the side weights (∝ 1/A²) put 1e-4 on the
+  // light's side, so the estimate is in effect the receiver's side. It must be reciprocal, exactly, and
+  // match the exact mean of F(x → light) over the receiver (a 40 × 40 midpoint rule of Lambert's
+  // formula): 16 stratified points and the 8 × 8 grid of light links on a smooth integrand, within 2e-3.
+  Scene s;
+  const int emit = addMaterial(s, Rgb(0.0), Rgb(1.0));
+  const int recv = addMaterial(s, Rgb(0.5));
+  addRectZ(s, 0, 1, 0, 1, 1, false, emit);
+  addRectZ(s, 0.45, 0.55, 0.45, 0.55, 0, true, recv);
+  Mesh mesh = Mesh::fromScene(s, 1e-4);
+  RayCaster caster(s);
+  Solver solver(mesh, caster, fineOptions());
+  const int light = mesh.root(0), small = mesh.root(1);
+  const Link pq = solver.estimate(small, light), qp = solver.estimate(light, small);
+  EXPECT_NEAR(mesh.element(small).area * pq.formFactor, mesh.element(light).area * qp.formFactor,
+              1e-12 * mesh.element(small).area * pq.formFactor);
+  double exact = 0;
+  constexpr int kSide = 40;
+  for (int a = 0; a < kSide; ++a)
+    for (int b = 0; b < kSide; ++b)
+      exact += mesh.pointFormFactor(mesh.samplePoint(small, (a + 0.5) / kSide, (b + 0.5) / kSide),
+                                    s.polygons[1].normal, light);
+  exact /= kSide * kSide;
+  EXPECT_NEAR(exact, 0.2395, 1e-3);  // F of a point 1 below the centre of a unit square, 0.2395
+  EXPECT_NEAR(pq.formFactor, exact, 2e-3 * exact);
+  EXPECT_EQ(pq.cls, LinkClass::Unoccluded);
+}
+
 TEST(Solver, PushPullConservesAreaWeightedRadiosity) {
   Scene s = closedBox(0.6, 3.0);
   Mesh mesh = Mesh::fromScene(s, 1e-3);
