@@ -669,10 +669,18 @@ long Solver::refine() {
       else reopen.emplace_back(l.receiver, l.source);
     }
     m_clusterLinks.swap(stay);
+    const auto middle = static_cast<std::ptrdiff_t>(m_clusterLinks.size());
     if (!reopen.empty()) newLinks += openClusterPairs(std::move(reopen), work, true);
-    std::sort(m_clusterLinks.begin(), m_clusterLinks.end(), [](const ClusterLink& a, const ClusterLink& b) {
+    // The links that stayed keep the order of the last sort; the new ones (appended) are sorted and
+    // merged in, as the element links below (the pairs are unique: the full sort's order).
+    const auto byReceiver = [](const ClusterLink& a, const ClusterLink& b) {
       return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
-    });
+    };
+    std::sort(m_clusterLinks.begin() + middle, m_clusterLinks.end(), byReceiver);
+    if (std::is_sorted(m_clusterLinks.begin(), m_clusterLinks.begin() + middle, byReceiver))
+      std::inplace_merge(m_clusterLinks.begin(), m_clusterLinks.begin() + middle, m_clusterLinks.end(), byReceiver);
+    else
+      std::sort(m_clusterLinks.begin(), m_clusterLinks.end(), byReceiver);
   }
   // Breadth-first: estimate a whole generation in parallel, then decide serially in a fixed order, so the
   // result does not depend on the number of threads.
