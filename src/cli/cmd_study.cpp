@@ -44,6 +44,9 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--reference-gather-bounces", opt->study.referenceGatherBounces,
                   "Bounces of that final gather (2: the display's interreflected light re-gathered at its vertices first)")
       ->check(CLI::Range(1, 4))->capture_default_str();
+  sub->add_option("--reference-gather-vertex-rays", opt->study.referenceGatherVertexRays,
+                  "Rays per axis of the extra bounces' gathers at the fine solution's vertices (0: --reference-gather's)")
+      ->check(CLI::Range(0, 64))->capture_default_str();
   sub->add_option("--reference-gather-hit-direct", opt->study.referenceGatherHitDirect,
                   "Final gather: the direct light at each ray's hit by a shadow ray to each light (false: the fine "
                   "solution's vertex-interpolated display)")

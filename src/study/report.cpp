@@ -251,7 +251,10 @@ std::string regionsCsv(const StudyResult& r) {
 std::string referenceRowName(const ReferenceResult& ref) {
   if (ref.gatherRaysPerAxis <= 0) return "radiosity reference";
   return "radiosity reference (final gather, " + std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) +
-         " rays/sample" + (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherBounces) + " bounces" : "") +
+         " rays/sample" +
+         (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherBounces) + " bounces (" +
+                                      std::to_string(ref.gatherVertexRays * ref.gatherVertexRays) + " rays/vertex)"
+                                : "") +
          (ref.gatherHitDirect ? ", direct light at the hits" : "") + ")";
 }
 
@@ -375,6 +378,9 @@ nlohmann::json studyJson(const StudyResult& r) {
                     {"display_against_truth", truthJson(ref.displayTruth)},
                     {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
                     {"gather_hit_direct", ref.gatherHitDirect}, {"seconds_gather", ref.secondsGather},
+                    {"gather_vertex_rays_per_axis", ref.gatherVertexRays},
+                    {"gather_vertex_points", ref.gatherVertexPoints},
+                    {"seconds_gather_vertex", ref.secondsGatherVertex},
                     {"without_final_gather_against_truth", truthJson(ref.linksTruth)}};
   j["truth"] = {{"key", truth.key}, {"from_cache", truth.fromCache}, {"spp", truth.spp}, {"batches", truth.batches},
                 {"seconds", truth.seconds}, {"sigma_E", truth.sigmaE}, {"sigma_E_split", truth.sigmaESplit},

@@ -433,6 +433,9 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
     if (options.referenceGather > 0) params << " gather " << options.referenceGather;  // older keys unchanged
     if (options.referenceGather > 0 && options.referenceGatherBounces > 1) params << " bounces " << options.referenceGatherBounces;
     if (options.referenceGather > 0 && options.referenceGatherHitDirect) params << " hit-direct";
+    if (options.referenceGather > 0 && options.referenceGatherBounces > 1 && options.referenceGatherVertexRays > 0 &&
+        options.referenceGatherVertexRays != options.referenceGather)
+      params << " vertex-rays " << options.referenceGatherVertexRays;
     // The polygons the solver meshes (the scene files alone do not say whether contact footprints were
     // split off, cli --contact-split)
     params << ' ' << scene.polygons.size();
@@ -445,6 +448,10 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
   const fs::path cache = fs::path(options.cacheDir) / ref.key;
   ref.gatherRaysPerAxis = options.referenceGather;
   ref.gatherBounces = options.referenceGatherBounces;
+  ref.gatherVertexRays = options.referenceGatherBounces > 1
+                             ? (options.referenceGatherVertexRays > 0 ? options.referenceGatherVertexRays
+                                                                      : options.referenceGather)
+                             : 0;
   ref.gatherHitDirect = options.referenceGather > 0 && options.referenceGatherHitDirect;
   std::vector<std::string> referenceFiles = {"exact.exr", "rays.exr", "exact_indirect.exr", "direct.exr"};
   if (ref.gatherRaysPerAxis > 0) referenceFiles.push_back("gather_indirect.exr");
@@ -459,6 +466,8 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
     ref.secondsRays = j.at("seconds_rays");
     ref.uncertainty = j.at("uncertainty");
     ref.secondsGather = j.value("seconds_gather", 0.0);
+    ref.secondsGatherVertex = j.value("seconds_gather_vertex", 0.0);
+    ref.gatherVertexPoints = j.value("gather_vertex_points", 0L);
     ref.exact = readImage((cache / "exact.exr").string()).image;
     ref.rays = readImage((cache / "rays.exr").string()).image;
     ref.exactIndirect = readImage((cache / "exact_indirect.exr").string()).image;
@@ -480,12 +489,21 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
         say("final gather of the reference's interreflected light (" +
             std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) + " rays per pixel sample, " +
             std::to_string(ref.gatherBounces) + " bounce(s)" +
+            (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherVertexRays * ref.gatherVertexRays) +
+                                         " rays per vertex point"
+                                   : std::string()) +
             (ref.gatherHitDirect ? ", the hits' direct light by shadow rays)" : ")"));
         Timer gather;
+        GatherStats stats;
         ref.gatherIndirect = finalGatherIndirectImage(scene, caster, run.solver(), scene.cameras.front(),
                                                       imageOptions(options), ref.gatherRaysPerAxis, ref.gatherBounces,
-                                                      ref.gatherHitDirect);
+                                                      ref.gatherHitDirect, ref.gatherVertexRays, &stats);
         ref.secondsGather = gather.seconds();
+        ref.secondsGatherVertex = stats.vertexSeconds;
+        ref.gatherVertexPoints = stats.vertexPoints;
+        say("final gather: " + std::to_string(ref.secondsGather) + " s (vertex passes " +
+            std::to_string(stats.vertexSeconds) + " s over " + std::to_string(stats.vertexPoints) +
+            " points, pixel pass " + std::to_string(stats.pixelSeconds) + " s)");
       }
     }
     say("exact direct image (backprojections at every pixel sample)");
@@ -515,7 +533,10 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
                           {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea},
                           {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
                           {"gather_hit_direct", ref.gatherHitDirect},
-                          {"seconds_gather", ref.secondsGather}};
+                          {"seconds_gather", ref.secondsGather},
+                          {"gather_vertex_rays_per_axis", ref.gatherVertexRays},
+                          {"gather_vertex_points", ref.gatherVertexPoints},
+                          {"seconds_gather_vertex", ref.secondsGatherVertex}};
       writeCacheIndex(cache, "reference.json", ref.key, j, referenceFiles);  // last: it validates the images
     }
   }

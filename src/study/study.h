@@ -31,6 +31,9 @@ struct StudyOptions {
   /// Bounces of that final gather (finalGatherIndirectImage): 1 gathers from the fine solution's display,
   /// 2 first re-gathers the display's interreflected light at its vertices.
   int referenceGatherBounces = 1;
+  /// Rays per axis of the extra bounces' vertex passes (finalGatherIndirectImage's vertexRaysPerAxis;
+  /// 0: referenceGather's).
+  int referenceGatherVertexRays = 0;
   /// The final gather's hits take their direct light from an area sample of each light with a shadow ray
   /// at the hit (finalGatherIndirectImage's directAtHits), not the fine solution's vertex-interpolated
   /// display; false: the display's (the row of session 8).
@@ -108,6 +111,9 @@ struct ReferenceResult {
   Image exactIndirect;           ///< the fine solution's indirect part (its links, vertex-interpolated)
   int gatherRaysPerAxis = 0;     ///< StudyOptions::referenceGather
   int gatherBounces = 1;         ///< StudyOptions::referenceGatherBounces
+  int gatherVertexRays = 0;      ///< rays per axis of the vertex passes (bounces > 1; 0: gatherRaysPerAxis)
+  long gatherVertexPoints = 0;   ///< gather points of one vertex pass (0 from older cache entries)
+  double secondsGatherVertex = 0;  ///< the vertex passes' part of secondsGather
   bool gatherHitDirect = false;  ///< StudyOptions::referenceGatherHitDirect
   Image gatherIndirect;          ///< with gatherRaysPerAxis > 0: the final gather's indirect part (the row's)
   Image display;                 ///< the fine solution's own display (vertex-interpolated direct light too)

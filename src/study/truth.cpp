@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "core/timer.h"
 #include "geometry/form_factor.h"
 #include "geometry/sampling.h"
 #include "reference/path_tracer.h"
@@ -176,8 +177,10 @@ Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, 
 
 Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                                const CameraDesc& camera, const RenderOptions& options, int raysPerAxis,
-                               int bounces, bool directAtHits) {
-  PENUMBRA_CHECK(raysPerAxis >= 1 && bounces >= 1, "final gather needs a ray and a bounce");
+                               int bounces, bool directAtHits, int vertexRaysPerAxis, GatherStats* stats) {
+  PENUMBRA_CHECK(raysPerAxis >= 1 && bounces >= 1 && vertexRaysPerAxis >= 0, "final gather needs a ray and a bounce");
+  const int vertexRays = vertexRaysPerAxis > 0 ? vertexRaysPerAxis : raysPerAxis;
+  Timer vertexTimer;
   std::vector<Rgb> values = solver.vertexRadiosity();
   // The display split into its own part (emission and the direct light at the vertices) and its
   // interreflected part (the vertex gather of the reflectors' links): the rays see the second alone when
@@ -210,7 +213,7 @@ Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, cons
         for (size_t j = 0; j < ring.size(); ++j) {
           const Vec3& v = mesh.vertex(ring[j]);
           perLeaf[i][j] = gatherAt(scene, caster, solver, seen, el.polygon, v + (el.centroid - v) * 0.25, n,
-                                   raysPerAxis, mixSeed(options.seed, static_cast<uint64_t>(pass)), hitDirect) *
+                                   vertexRays, mixSeed(options.seed, static_cast<uint64_t>(pass)), hitDirect) *
                           std::numbers::pi;
         }
       });
@@ -224,13 +227,21 @@ Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, cons
       for (size_t v = 0; v < values.size(); ++v)
         if (weight[v] > 0) reflected[v] = sum[v] / weight[v], values[v] = own[v] + reflected[v];
     }
+    if (stats) {
+      stats->vertexPoints = 0;
+      for (int e : leaves) stats->vertexPoints += static_cast<long>(lb.of(e).size());
+    }
   }
+  if (stats) stats->vertexSeconds = vertexTimer.seconds();
+  Timer pixelTimer;
   const std::vector<Rgb>& seen = directAtHits ? reflected : values;
   const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
     if (!sp.frontFacing) return Rgb();
     return gatherAt(scene, caster, solver, seen, sp.polygon, sp.point, sp.normal, raysPerAxis, options.seed, hitDirect);
   };
-  return renderImage(scene, caster, camera, options, radiance);
+  Image image = renderImage(scene, caster, camera, options, radiance);
+  if (stats) stats->pixelSeconds = pixelTimer.seconds();
+  return image;
 }
 
 TruthError measureAgainstTruth(const Image& image, const Image& indirect, const TruthResult& truth, double exposure) {

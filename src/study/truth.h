@@ -106,10 +106,20 @@ class HitDirectLight {
 /// contact line or in a shadow narrower than a leaf is off by tens of per cent, and a receiver facing
 /// such a strip (the front of a book lying on a desk, the sides of books in a row) gathers it at full
 /// weight. Cost: pixels × samplesPerAxis² × raysPerAxis² closest-hit rays plus a leaf lookup each (and with
-/// directAtHits one shadow ray per light each), and per extra bounce Σ_leaves |ring| × raysPerAxis² more.
+/// directAtHits one shadow ray per light each), and per extra bounce Σ_leaves |ring| × vertexRaysPerAxis²
+/// more (`vertexRaysPerAxis` 0: raysPerAxis). The vertex passes' estimates are unbiased at any ray count,
+/// and each pixel sample's rays average them over the many vertices they hit, so the extra bounces can
+/// use far fewer rays than the pixel pass (docs/decisions.md). `stats`, when given, receives the points
+/// and seconds of each part.
+struct GatherStats {
+  long vertexPoints = 0;       ///< gather points of one vertex pass (Σ_leaves |ring|)
+  double vertexSeconds = 0;    ///< wall time of all vertex passes
+  double pixelSeconds = 0;     ///< wall time of the pixel pass
+};
 Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                                const CameraDesc& camera, const RenderOptions& options, int raysPerAxis,
-                               int bounces = 1, bool directAtHits = false);
+                               int bounces = 1, bool directAtHits = false, int vertexRaysPerAxis = 0,
+                               GatherStats* stats = nullptr);
 
 /// All the figures of one solution image (and its indirect part) against the truth.
 TruthError measureAgainstTruth(const Image& image, const Image& indirect, const TruthResult& truth, double exposure);

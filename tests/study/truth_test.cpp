@@ -141,6 +141,16 @@ TEST(FinalGather, FurnaceReflectsRhoTimesTheOthersRadiosity) {
   // gathered from emitters: still B = 2 everywhere, the same mean
   const Image two = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 4, 2);
   EXPECT_NEAR(meanGreen(two), expected, 2e-3 * expected);
+  // The vertex pass with fewer rays (2×2 per vertex point, the pixel pass 4×4): unbiased at any count, and
+  // in the furnace every hit returns the same B, so the mean is still exact to the solution's balance; the
+  // pass's own points and time are reported
+  GatherStats stats;
+  const Image fewer = finalGatherIndirectImage(s, caster, solver, boxCamera(), ro, 4, 2, false, 2, &stats);
+  EXPECT_NEAR(meanGreen(fewer), expected, 2e-3 * expected);
+  long ring = 0;
+  for (int e : mesh.leaves()) ring += static_cast<long>(mesh.leafBoundaries().of(e).size());
+  EXPECT_EQ(stats.vertexPoints, ring);
+  EXPECT_GT(stats.pixelSeconds, 0);
   // The hits' direct light by a shadow ray to each of the six emitters instead of the display's: the same
   // B − Ke = ρ (Σ F B_reflected) + ρ E_direct = 1 at every hit. Tolerance 1 %: one area sample per light
   // and hit, 48×36 points × 16 rays.
