@@ -29,11 +29,11 @@ struct StudyOptions {
   /// fine solution's own indirect light (its links, vertex-interpolated). docs/decisions.md.
   int referenceGather = 8;
   /// Bounces of that final gather (finalGatherIndirectImage): 1 gathers from the fine solution's display,
-  /// 2 first re-gathers the display's interreflected light at its vertices.
-  int referenceGatherBounces = 1;
+  /// 2 first re-gathers the display's interreflected light at its vertices (docs/decisions.md).
+  int referenceGatherBounces = 2;
   /// Rays per axis of the extra bounces' vertex passes (finalGatherIndirectImage's vertexRaysPerAxis;
-  /// 0: referenceGather's).
-  int referenceGatherVertexRays = 0;
+  /// 0: referenceGather's): 4, 16 rays per vertex point, a sixth of the gather's time on desk_chair.
+  int referenceGatherVertexRays = 4;
   /// The final gather's hits take their direct light from an area sample of each light with a shadow ray
   /// at the hit (finalGatherIndirectImage's directAtHits), not the fine solution's vertex-interpolated
   /// display; false: the display's (the row of session 8).
