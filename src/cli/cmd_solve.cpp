@@ -42,6 +42,9 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                   "Mixed hierarchy: maximum quadtree depth around shadows (default: the deepest whose cells are at "
                   "least 16 A_eps)")
       ->check(CLI::Range(0, 12));
+  sub->add_option("--dm-cell-factor", opt->hierarchy.cellAreaFactor,
+                  "Mixed hierarchy: its finest cells around shadows are at least this × A_eps")
+      ->check(CLI::Range(1.0, 1e6))->capture_default_str();
   sub->add_option("--dm-snap", opt->hierarchy.snapTolerance,
                   "Mixed hierarchy: discontinuity-mesh vertices closer than this × sqrt(A_eps) are merged for meshing")
       ->check(CLI::Range(0.0, 10.0))->capture_default_str();

@@ -71,6 +71,19 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
                   "What links from the light sources are refined on: power, or irradiance (the exact "
                   "configurations: the exact irradiance's departure from the element's interpolation)")
       ->check(CLI::IsMember({"power", "irradiance"}))->capture_default_str();
+  sub->add_option("--dm-depth", opt->study.hierarchy.maxDepth,
+                  "DM rows' mixed hierarchy: maximum quadtree depth around shadows (default: the deepest whose "
+                  "cells are at least --dm-cell-factor A_eps)")
+      ->check(CLI::Range(0, 12));
+  sub->add_option("--dm-cell-factor", opt->study.hierarchy.cellAreaFactor,
+                  "DM rows' mixed hierarchy: its finest cells around shadows are at least this × A_eps")
+      ->check(CLI::Range(1.0, 1e6))->capture_default_str();
+  sub->add_option("--dm-snap", opt->study.hierarchy.snapTolerance,
+                  "DM rows' mixed hierarchy: discontinuity-mesh vertices closer than this × sqrt(A_eps) are merged")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  sub->add_option("--dm-eee-tolerance", opt->study.hierarchy.eeeTolerance,
+                  "DM rows' mixed hierarchy: EEE polylines are meshed within this × sqrt(A_eps)")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   sub->add_option("--points", opt->study.points,
                   "Error-cost curves: thresholds per configuration, the matched (ε_BF, ε_src) times "

@@ -488,9 +488,11 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
         ref.secondsGather = gather.seconds();
       }
     }
-    say("exact direct image (backprojections at every pixel sample)");
-    result.truth.direct = exactDirectImage(scene, caster, shared.discontinuityMesh(), scene.cameras.front(),
-                                           imageOptions(options));
+    // The exact oracle, not the backprojections: the same exact irradiance at every point, and the
+    // contact-split scene's discontinuity mesh (88 s of desk_chair's study on a quiet machine) is then
+    // built only when a QT/BP row asks for it (docs/results.md, "make demo's study")
+    say("exact direct image (the exact oracle at every pixel sample)");
+    result.truth.direct = exactDirectImage(scene, caster, shared.oracle(), scene.cameras.front(), imageOptions(options));
     say("reference (" + std::to_string(options.referenceRays) + " rays per link)");
     {
       SolverOptions o = refOptions;
@@ -582,7 +584,7 @@ void appendCurve(const Scene& runScene, const RayCaster& runCaster, VisibilityCa
       so.seed = cr.seed;
       cr.bfEps = so.bfEps;
       cr.srcEps = so.srcEps;
-      ConfiguredRun sweep(runScene, runCaster, c, so, &runShared);
+      ConfiguredRun sweep(runScene, runCaster, c, so, &runShared, options.hierarchy);
       sweep.run();
       cr.leaves = sweep.mesh().leafCount();
       cr.links = static_cast<long>(sweep.solver().links().size());
@@ -611,7 +613,7 @@ ConfigResult measureConfiguration(const Scene& runScene, const RayCaster& runCas
       [&](double eps) {
         SolverOptions o = base;
         o.bfEps = eps;
-        ConfiguredRun run(runScene, runCaster, c, o, &runShared);
+        ConfiguredRun run(runScene, runCaster, c, o, &runShared, options.hierarchy);
         run.run();
         return static_cast<long>(run.mesh().leafCount());
       },
@@ -622,7 +624,7 @@ ConfigResult measureConfiguration(const Scene& runScene, const RayCaster& runCas
 
   SolverOptions o = base;
   o.bfEps = tune.bfEps;
-  ConfiguredRun run(runScene, runCaster, c, o, &runShared);
+  ConfiguredRun run(runScene, runCaster, c, o, &runShared, options.hierarchy);
   run.run([&](const IterationRecord& rec) {
     IterationError ie;
     ie.iteration = rec.iteration;

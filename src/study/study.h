@@ -65,6 +65,8 @@ struct StudyOptions {
   /// scene: the input before the contact split, whose footprints the DM bounds with its own contact
   /// events (dm::traceContactEdges) at a fraction of the cost (docs/decisions.md). Null: runStudy's.
   const Scene* dmScene = nullptr;
+  /// The mixed hierarchy of the DM rows (`--dm-cell-factor`, `--dm-snap`, …; the solver's defaults).
+  DmHierarchyOptions hierarchy;
 };
 
 struct IterationError {
