@@ -488,11 +488,9 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
         ref.secondsGather = gather.seconds();
       }
     }
-    // The exact oracle, not the backprojections: the same exact irradiance at every point, and the
-    // contact-split scene's discontinuity mesh (88 s of desk_chair's study on a quiet machine) is then
-    // built only when a QT/BP row asks for it (docs/results.md, "make demo's study")
-    say("exact direct image (the exact oracle at every pixel sample)");
-    result.truth.direct = exactDirectImage(scene, caster, shared.oracle(), scene.cameras.front(), imageOptions(options));
+    say("exact direct image (backprojections at every pixel sample)");
+    result.truth.direct = exactDirectImage(scene, caster, shared.discontinuityMesh(), scene.cameras.front(),
+                                           imageOptions(options));
     say("reference (" + std::to_string(options.referenceRays) + " rays per link)");
     {
       SolverOptions o = refOptions;
