@@ -17,6 +17,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   struct Options {
     std::string scene;
     bool contactSplit = true;
+    bool dmMeshSplit = false;
     std::string out = "out/study";
     std::string configs;
     std::optional<int> targetLeaves;
@@ -63,6 +64,10 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--contact-split", opt->contactSplit,
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();
+  sub->add_option("--dm-mesh-split", opt->dmMeshSplit,
+                  "The DM rows mesh the contact-split scene too (default: the input, whose discontinuity mesh is "
+                  "far cheaper; docs/decisions.md, docs/results.md)")
+      ->capture_default_str();
   sub->add_option("--src-eps", opt->study.srcEps,
                   "Refinement threshold of links from the light sources, a fraction of the emitted power, fixed "
                   "while ε_BF is tuned (default: the scene's src_eps, else its bf_eps / its emitted power, else 2e-4; 0: judged by ε_BF)")
@@ -98,7 +103,8 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
             const Scene input = loadInput(opt->scene, load);
             Scene scene = solverScene(input, opt->contactSplit);
             StudyOptions so = opt->study;
-            if (opt->contactSplit) so.dmScene = &input;  // the DM rows mesh the input (docs/decisions.md)
+            // the DM rows mesh the input (docs/decisions.md), unless told to mesh the split scene
+            if (opt->contactSplit && !opt->dmMeshSplit) so.dmScene = &input;
             so.targetLeaves = opt->targetLeaves;
             so.sourceRefinement = *parseSourceRefinement(opt->srcRefine);
             std::stringstream ss(opt->configs);
