@@ -17,6 +17,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   struct Options {
     std::string scene;
     bool contactSplit = true;
+    bool dmMeshSplit = false;
     std::string out = "out/study";
     std::string configs;
     std::optional<int> targetLeaves;
@@ -66,6 +67,10 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--contact-split", opt->contactSplit,
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();
+  sub->add_option("--dm-mesh-split", opt->dmMeshSplit,
+                  "The DM rows mesh the contact-split scene too (default: the input, whose discontinuity mesh is "
+                  "far cheaper; docs/decisions.md, docs/results.md)")
+      ->capture_default_str();
   sub->add_option("--src-eps", opt->study.srcEps,
                   "Refinement threshold of links from the light sources, a fraction of the emitted power, fixed "
                   "while ε_BF is tuned (default: the scene's src_eps, else its bf_eps / its emitted power, else 2e-4; 0: judged by ε_BF)")
@@ -74,6 +79,19 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
                   "What links from the light sources are refined on: power, or irradiance (the exact "
                   "configurations: the exact irradiance's departure from the element's interpolation)")
       ->check(CLI::IsMember({"power", "irradiance"}))->capture_default_str();
+  sub->add_option("--dm-depth", opt->study.hierarchy.maxDepth,
+                  "DM rows' mixed hierarchy: maximum quadtree depth around shadows (default: the deepest whose "
+                  "cells are at least --dm-cell-factor A_eps)")
+      ->check(CLI::Range(0, 12));
+  sub->add_option("--dm-cell-factor", opt->study.hierarchy.cellAreaFactor,
+                  "DM rows' mixed hierarchy: its finest cells around shadows are at least this × A_eps")
+      ->check(CLI::Range(1.0, 1e6))->capture_default_str();
+  sub->add_option("--dm-snap", opt->study.hierarchy.snapTolerance,
+                  "DM rows' mixed hierarchy: discontinuity-mesh vertices closer than this × sqrt(A_eps) are merged")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  sub->add_option("--dm-eee-tolerance", opt->study.hierarchy.eeeTolerance,
+                  "DM rows' mixed hierarchy: EEE polylines are meshed within this × sqrt(A_eps)")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   sub->add_option("--points", opt->study.points,
                   "Error-cost curves: thresholds per configuration, the matched (ε_BF, ε_src) times "
@@ -88,7 +106,8 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
             const Scene input = loadInput(opt->scene, load);
             Scene scene = solverScene(input, opt->contactSplit);
             StudyOptions so = opt->study;
-            if (opt->contactSplit) so.dmScene = &input;  // the DM rows mesh the input (docs/decisions.md)
+            // the DM rows mesh the input (docs/decisions.md), unless told to mesh the split scene
+            if (opt->contactSplit && !opt->dmMeshSplit) so.dmScene = &input;
             so.targetLeaves = opt->targetLeaves;
             so.sourceRefinement = *parseSourceRefinement(opt->srcRefine);
             std::stringstream ss(opt->configs);

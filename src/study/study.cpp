@@ -603,7 +603,7 @@ void appendCurve(const Scene& runScene, const RayCaster& runCaster, VisibilityCa
       so.seed = cr.seed;
       cr.bfEps = so.bfEps;
       cr.srcEps = so.srcEps;
-      ConfiguredRun sweep(runScene, runCaster, c, so, &runShared);
+      ConfiguredRun sweep(runScene, runCaster, c, so, &runShared, options.hierarchy);
       sweep.run();
       cr.leaves = sweep.mesh().leafCount();
       cr.links = static_cast<long>(sweep.solver().links().size());
@@ -632,7 +632,7 @@ ConfigResult measureConfiguration(const Scene& runScene, const RayCaster& runCas
       [&](double eps) {
         SolverOptions o = base;
         o.bfEps = eps;
-        ConfiguredRun run(runScene, runCaster, c, o, &runShared);
+        ConfiguredRun run(runScene, runCaster, c, o, &runShared, options.hierarchy);
         run.run();
         return static_cast<long>(run.mesh().leafCount());
       },
@@ -643,7 +643,7 @@ ConfigResult measureConfiguration(const Scene& runScene, const RayCaster& runCas
 
   SolverOptions o = base;
   o.bfEps = tune.bfEps;
-  ConfiguredRun run(runScene, runCaster, c, o, &runShared);
+  ConfiguredRun run(runScene, runCaster, c, o, &runShared, options.hierarchy);
   run.run([&](const IterationRecord& rec) {
     IterationError ie;
     ie.iteration = rec.iteration;
