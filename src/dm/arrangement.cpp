@@ -33,15 +33,14 @@ using Fb = CGAL::Triangulation_face_base_with_info_2<int, K, Fbb>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
 
-using P2 = std::array<double, 2>;
 
-double dist2(const P2& a, const P2& b) { return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]); }
+double dist2(const Vec2& a, const Vec2& b) { return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]); }
 
 /// Welds end points: representatives within `weld` of each other are one point.
 class PointWelder {
  public:
   explicit PointWelder(double weld) : m_weld(weld), m_cell(std::max(weld, tol::kDivisionFloor)) {}
-  int add(const P2& p) {
+  int add(const Vec2& p) {
     const int64_t cx = static_cast<int64_t>(std::floor(p[0] / m_cell));
     const int64_t cy = static_cast<int64_t>(std::floor(p[1] / m_cell));
     int best = -1;
@@ -61,7 +60,7 @@ class PointWelder {
     m_grid[key(cx, cy)].push_back(static_cast<int>(points.size()) - 1);
     return static_cast<int>(points.size()) - 1;
   }
-  std::vector<P2> points;
+  std::vector<Vec2> points;
   int moved = 0;
 
  private:
@@ -70,68 +69,58 @@ class PointWelder {
   std::unordered_map<uint64_t, std::vector<int>> m_grid;
 };
 
-struct WeldedSegment {
-  int a, b;
-  std::vector<int> generators;
+/// Pieces of the arrangement's input: (welded end points, smaller first) and the generators along them.
+using Pieces = std::vector<std::pair<std::pair<int, int>, std::vector<int>>>;
+
+/// The bounding box of welded points.
+struct Box2 {
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  explicit Box2(const std::vector<Vec2>& pts) {
+    for (const Vec2& p : pts)
+      for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  }
 };
 
-}  // namespace
-
-ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, std::vector<DmSegment2> segments,
-                                             double weld) {
-  ReceiverArrangement out;
-  // Nothing non-finite reaches the exact kernel (GMP traps on NaN/inf): such segments are dropped and
-  // counted (dm_stats.json), and the completeness check then shows what they would have split
-  std::erase_if(segments, [&](const DmSegment2& s) {
-    const bool bad = !(std::isfinite(s.a[0]) && std::isfinite(s.a[1]) && std::isfinite(s.b[0]) && std::isfinite(s.b[1]));
-    out.droppedNonFinite += bad;
-    return bad;
-  });
-  for (size_t i = 0; i < boundary.size(); ++i) segments.push_back({boundary[i], boundary[(i + 1) % boundary.size()], -1});
-
-  // Weld end points (boundary first, so that traces snap onto the boundary's corners)
-  // Traces along the boundary duplicate it (up to rounding, which would make slivers): drop them
-  {
-    std::vector<DmSegment2> kept;
-    kept.reserve(segments.size());
-    auto nearLine = [&](const P2& p, const P2& a, const P2& b) {
-      const double dx = b[0] - a[0], dy = b[1] - a[1];
-      const double l = std::hypot(dx, dy);
-      return l > 0 && std::fabs((p[0] - a[0]) * dy - (p[1] - a[1]) * dx) / l <= weld;
-    };
-    for (const DmSegment2& s : segments) {
-      bool along = false;
-      if (s.generator >= 0)
-        for (size_t i = 0; i < boundary.size() && !along; ++i) {
-          const P2& a = boundary[i];
-          const P2& b = boundary[(i + 1) % boundary.size()];
-          along = nearLine(s.a, a, b) && nearLine(s.b, a, b);
-        }
-      if (!along) kept.push_back(s);
-      else ++out.droppedAlongBoundary;
-    }
-    segments.swap(kept);
+/// Traces along the boundary duplicate it (up to rounding, which would make slivers): drops them.
+void dropTracesAlongBoundary(const std::vector<Vec2>& boundary, std::vector<DmSegment2>& segments, double weld,
+                             ReceiverArrangement& out) {
+  std::vector<DmSegment2> kept;
+  kept.reserve(segments.size());
+  auto nearLine = [&](const Vec2& p, const Vec2& a, const Vec2& b) {
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double l = std::hypot(dx, dy);
+    return l > 0 && std::fabs((p[0] - a[0]) * dy - (p[1] - a[1]) * dx) / l <= weld;
+  };
+  for (const DmSegment2& s : segments) {
+    bool along = false;
+    if (s.generator >= 0)
+      for (size_t i = 0; i < boundary.size() && !along; ++i) {
+        const Vec2& a = boundary[i];
+        const Vec2& b = boundary[(i + 1) % boundary.size()];
+        along = nearLine(s.a, a, b) && nearLine(s.b, a, b);
+      }
+    if (!along) kept.push_back(s);
+    else ++out.droppedAlongBoundary;
   }
-  PointWelder welder(weld);
-  std::vector<std::pair<int, int>> ends;
-  ends.reserve(segments.size());
-  for (size_t i = 0; i < boundary.size(); ++i) welder.add(boundary[i]);
-  for (const DmSegment2& s : segments) ends.push_back({welder.add(s.a), welder.add(s.b)});
-  out.weldedPoints = welder.moved;
-  const auto& pts = welder.points;
+  segments.swap(kept);
+}
 
-  // T-junctions: a welded point within `weld` of a segment's interior is inserted into it
-  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-  for (const P2& p : pts)
-    for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-  const int grid = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(segments.size()))), 1, 256);
+/// T-junctions: for each segment (welded ends `ends` into `pts`), the welded points within `weld` of its
+/// interior, as (parameter along it, point), to be inserted into it. A uniform grid over `box`.
+std::vector<std::vector<std::pair<double, int>>> tJunctions(const std::vector<Vec2>& pts,
+                                                            const std::vector<std::pair<int, int>>& ends,
+                                                            const Box2& box, double weld) {
+  const double* lo = box.lo;
+  const double* hi = box.hi;
+  const size_t segmentCount = ends.size();
+  const int grid = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(segmentCount))), 1, 256);
   const double cw = std::max((hi[0] - lo[0]) / grid, tol::kDivisionFloor), ch = std::max((hi[1] - lo[1]) / grid, tol::kDivisionFloor);
   auto cellX = [&](double x) { return std::clamp(static_cast<int>((x - lo[0]) / cw), 0, grid - 1); };
   auto cellY = [&](double y) { return std::clamp(static_cast<int>((y - lo[1]) / ch), 0, grid - 1); };
   std::vector<std::vector<int>> cells(static_cast<size_t>(grid) * grid);
   for (size_t s = 0; s < ends.size(); ++s) {
-    const P2& a = pts[ends[s].first];
-    const P2& b = pts[ends[s].second];
+    const Vec2& a = pts[ends[s].first];
+    const Vec2& b = pts[ends[s].second];
     const int x0 = cellX(std::min(a[0], b[0]) - weld), x1 = cellX(std::max(a[0], b[0]) + weld);
     const int y0 = cellY(std::min(a[1], b[1]) - weld), y1 = cellY(std::max(a[1], b[1]) + weld);
     for (int x = x0; x <= x1; ++x)
@@ -139,12 +128,12 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
   }
   std::vector<std::vector<std::pair<double, int>>> splits(ends.size());
   for (int p = 0; p < static_cast<int>(pts.size()); ++p) {
-    const P2& q = pts[p];
+    const Vec2& q = pts[p];
     for (int s : cells[static_cast<size_t>(cellX(q[0])) * grid + cellY(q[1])]) {
       const auto [ia, ib] = ends[s];
       if (ia == p || ib == p || ia == ib) continue;
-      const P2& a = pts[ia];
-      const P2& b = pts[ib];
+      const Vec2& a = pts[ia];
+      const Vec2& b = pts[ib];
       const double dx = b[0] - a[0], dy = b[1] - a[1];
       const double l2 = dx * dx + dy * dy;
       const double t = ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / l2;
@@ -155,8 +144,14 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
       splits[s].push_back({t, p});
     }
   }
+  return splits;
+}
 
-  // Split, drop zero-length pieces, merge duplicates (keeping every generator)
+/// Each segment split at its T-junctions; zero-length pieces dropped, duplicates merged (keeping every
+/// generator).
+Pieces splitAndMerge(const std::vector<std::pair<int, int>>& ends,
+                     std::vector<std::vector<std::pair<double, int>>>& splits,
+                     const std::vector<DmSegment2>& segments, ReceiverArrangement& out) {
   std::map<std::pair<int, int>, std::vector<int>> merged;
   for (size_t s = 0; s < ends.size(); ++s) {
     auto& sp = splits[s];
@@ -173,85 +168,88 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
       if (std::find(g.begin(), g.end(), segments[s].generator) == g.end()) g.push_back(segments[s].generator);
     }
   }
+  return Pieces(merged.begin(), merged.end());
+}
 
-  // Exact points; collinear overlapping segments are merged into elementary pieces carrying the union of
-  // their generators (CGAL 5.5's aggregated insertion can assert on many collinear overlaps)
-  std::vector<EP2> epts;
-  epts.reserve(pts.size());
-  for (const P2& p : pts) epts.emplace_back(p[0], p[1]);
-  std::vector<std::pair<std::pair<int, int>, std::vector<int>>> segs(merged.begin(), merged.end());
-  {
-    // Candidate groups: segments whose supporting lines agree in double to 1e-9 (then checked exactly)
-    std::map<std::pair<int64_t, int64_t>, std::vector<int>> buckets;
-    std::vector<std::pair<int64_t, int64_t>> keyOf(segs.size());
-    const double scale = std::max({hi[0] - lo[0], hi[1] - lo[1], tol::kDivisionFloor});
-    for (size_t i = 0; i < segs.size(); ++i) {
-      const P2& a = pts[segs[i].first.first];
-      const P2& b = pts[segs[i].first.second];
-      double dx = b[0] - a[0], dy = b[1] - a[1];
-      const double l = std::hypot(dx, dy);
-      dx /= l, dy /= l;
-      if (dx < 0 || (dx == 0 && dy < 0)) dx = -dx, dy = -dy;
-      const double theta = std::atan2(dy, dx), c = (dx * a[1] - dy * a[0]) / scale;
-      keyOf[i] = {static_cast<int64_t>(std::floor(theta * 1e8)), static_cast<int64_t>(std::floor(c * 1e8))};
-      buckets[keyOf[i]].push_back(static_cast<int>(i));
-    }
-    std::vector<int> parent(segs.size());
-    for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-    std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
-    auto overlapExact = [&](int i, int j) {
-      const EP2& a = epts[segs[i].first.first];
-      const EP2& b = epts[segs[i].first.second];
-      const EP2& c = epts[segs[j].first.first];
-      const EP2& d = epts[segs[j].first.second];
-      if (!CGAL::collinear(a, b, c) || !CGAL::collinear(a, b, d)) return false;
-      // Overlap of more than a point along the common line (lexicographic order is monotone on it)
-      const EP2& lo1 = CGAL::compare_xy(a, b) == CGAL::SMALLER ? a : b;
-      const EP2& hi1 = &lo1 == &a ? b : a;
-      const EP2& lo2 = CGAL::compare_xy(c, d) == CGAL::SMALLER ? c : d;
-      const EP2& hi2 = &lo2 == &c ? d : c;
-      return CGAL::compare_xy(lo1, hi2) == CGAL::SMALLER && CGAL::compare_xy(lo2, hi1) == CGAL::SMALLER;
-    };
-    for (size_t i = 0; i < segs.size(); ++i)
-      for (int64_t dt = -1; dt <= 1; ++dt)
-        for (int64_t dc = -1; dc <= 1; ++dc) {
-          auto it = buckets.find({keyOf[i].first + dt, keyOf[i].second + dc});
-          if (it == buckets.end()) continue;
-          for (int j : it->second)
-            if (j > static_cast<int>(i) && find(j) != find(static_cast<int>(i)) && overlapExact(static_cast<int>(i), j))
-              parent[find(j)] = find(static_cast<int>(i));
-        }
-    std::map<int, std::vector<int>> groups;
-    for (size_t i = 0; i < segs.size(); ++i) groups[find(static_cast<int>(i))].push_back(static_cast<int>(i));
-    std::vector<std::pair<std::pair<int, int>, std::vector<int>>> out2;
-    for (auto& [root, members] : groups) {
-      if (members.size() == 1) {
-        out2.push_back(segs[members[0]]);
-        continue;
-      }
-      // Elementary pieces between the sorted end points of the group
-      std::vector<int> ids;
-      for (int m : members) ids.push_back(segs[m].first.first), ids.push_back(segs[m].first.second);
-      auto less = [&](int x, int y) { return CGAL::compare_xy(epts[x], epts[y]) == CGAL::SMALLER; };
-      std::sort(ids.begin(), ids.end(), less);
-      ids.erase(std::unique(ids.begin(), ids.end(), [&](int x, int y) { return !less(x, y) && !less(y, x); }), ids.end());
-      for (size_t k = 0; k + 1 < ids.size(); ++k) {
-        std::vector<int> gens;
-        for (int m : members) {
-          int a = segs[m].first.first, b = segs[m].first.second;
-          if (less(b, a)) std::swap(a, b);
-          if (!less(ids[k], a) && !less(b, ids[k + 1]))
-            for (int g : segs[m].second)
-              if (std::find(gens.begin(), gens.end(), g) == gens.end()) gens.push_back(g);
-        }
-        if (!gens.empty()) out2.push_back({{ids[k], ids[k + 1]}, gens});
-      }
-    }
-    segs.swap(out2);
+/// Collinear overlapping pieces merged into elementary pieces carrying the union of their generators
+/// (CGAL 5.5's aggregated insertion can assert on many collinear overlaps).
+Pieces mergeCollinearOverlaps(Pieces segs, const std::vector<Vec2>& pts, const std::vector<EP2>& epts,
+                              const Box2& box) {
+  const double* lo = box.lo;
+  const double* hi = box.hi;
+  // Candidate groups: segments whose supporting lines agree in double to 1e-9 (then checked exactly)
+  std::map<std::pair<int64_t, int64_t>, std::vector<int>> buckets;
+  std::vector<std::pair<int64_t, int64_t>> keyOf(segs.size());
+  const double scale = std::max({hi[0] - lo[0], hi[1] - lo[1], tol::kDivisionFloor});
+  for (size_t i = 0; i < segs.size(); ++i) {
+    const Vec2& a = pts[segs[i].first.first];
+    const Vec2& b = pts[segs[i].first.second];
+    double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double l = std::hypot(dx, dy);
+    dx /= l, dy /= l;
+    if (dx < 0 || (dx == 0 && dy < 0)) dx = -dx, dy = -dy;
+    const double theta = std::atan2(dy, dx), c = (dx * a[1] - dy * a[0]) / scale;
+    keyOf[i] = {static_cast<int64_t>(std::floor(theta * 1e8)), static_cast<int64_t>(std::floor(c * 1e8))};
+    buckets[keyOf[i]].push_back(static_cast<int>(i));
   }
-  out.inputSegments = static_cast<int>(segs.size());
+  std::vector<int> parent(segs.size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  auto overlapExact = [&](int i, int j) {
+    const EP2& a = epts[segs[i].first.first];
+    const EP2& b = epts[segs[i].first.second];
+    const EP2& c = epts[segs[j].first.first];
+    const EP2& d = epts[segs[j].first.second];
+    if (!CGAL::collinear(a, b, c) || !CGAL::collinear(a, b, d)) return false;
+    // Overlap of more than a point along the common line (lexicographic order is monotone on it)
+    const EP2& lo1 = CGAL::compare_xy(a, b) == CGAL::SMALLER ? a : b;
+    const EP2& hi1 = &lo1 == &a ? b : a;
+    const EP2& lo2 = CGAL::compare_xy(c, d) == CGAL::SMALLER ? c : d;
+    const EP2& hi2 = &lo2 == &c ? d : c;
+    return CGAL::compare_xy(lo1, hi2) == CGAL::SMALLER && CGAL::compare_xy(lo2, hi1) == CGAL::SMALLER;
+  };
+  for (size_t i = 0; i < segs.size(); ++i)
+    for (int64_t dt = -1; dt <= 1; ++dt)
+      for (int64_t dc = -1; dc <= 1; ++dc) {
+        auto it = buckets.find({keyOf[i].first + dt, keyOf[i].second + dc});
+        if (it == buckets.end()) continue;
+        for (int j : it->second)
+          if (j > static_cast<int>(i) && find(j) != find(static_cast<int>(i)) && overlapExact(static_cast<int>(i), j))
+            parent[find(j)] = find(static_cast<int>(i));
+      }
+  std::map<int, std::vector<int>> groups;
+  for (size_t i = 0; i < segs.size(); ++i) groups[find(static_cast<int>(i))].push_back(static_cast<int>(i));
+  std::vector<std::pair<std::pair<int, int>, std::vector<int>>> out2;
+  for (auto& [root, members] : groups) {
+    if (members.size() == 1) {
+      out2.push_back(segs[members[0]]);
+      continue;
+    }
+    // Elementary pieces between the sorted end points of the group
+    std::vector<int> ids;
+    for (int m : members) ids.push_back(segs[m].first.first), ids.push_back(segs[m].first.second);
+    auto less = [&](int x, int y) { return CGAL::compare_xy(epts[x], epts[y]) == CGAL::SMALLER; };
+    std::sort(ids.begin(), ids.end(), less);
+    ids.erase(std::unique(ids.begin(), ids.end(), [&](int x, int y) { return !less(x, y) && !less(y, x); }), ids.end());
+    for (size_t k = 0; k + 1 < ids.size(); ++k) {
+      std::vector<int> gens;
+      for (int m : members) {
+        int a = segs[m].first.first, b = segs[m].first.second;
+        if (less(b, a)) std::swap(a, b);
+        if (!less(ids[k], a) && !less(b, ids[k + 1]))
+          for (int g : segs[m].second)
+            if (std::find(gens.begin(), gens.end(), g) == gens.end()) gens.push_back(g);
+      }
+      if (!gens.empty()) out2.push_back({{ids[k], ids[k + 1]}, gens});
+    }
+  }
+  segs.swap(out2);
+  return segs;
+}
 
-  // Arrangement: aggregated insertion (a sweep); the curve data is the segment's index
+/// The arrangement of `segs` (aggregated insertion, a sweep; the curve data is the piece's index): its
+/// edges with their generators into out.edges, and as the constraints of `cdt`.
+void arrange(const Pieces& segs, const std::vector<EP2>& epts, Cdt& cdt, ReceiverArrangement& out) {
   Arrangement arr;
   {
     std::vector<Traits::Curve_2> curves;
@@ -263,7 +261,6 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
   out.vertices = static_cast<int>(arr.number_of_vertices());
 
   // Edges with their generators
-  Cdt cdt;
   std::map<Arrangement::Vertex_const_handle, Cdt::Vertex_handle> cdtVertex;
   for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) cdtVertex[v] = cdt.insert(v->point());
   for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
@@ -278,33 +275,74 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
     out.edges.push_back(std::move(edge));
     cdt.insert_constraint(cdtVertex[e->source()], cdtVertex[e->target()]);
   }
+}
 
-  // Faces: connected components of the triangles across unconstrained edges
+/// Convex boundary, either orientation: p strictly on the same side of every edge.
+bool insideBoundary(const std::vector<Vec2>& boundary, const EP2& p) {
+  int sign = 0;
+  for (size_t i = 0; i < boundary.size(); ++i) {
+    const Vec2& a = boundary[i];
+    const Vec2& b = boundary[(i + 1) % boundary.size()];
+    const CGAL::Orientation o = CGAL::orientation(EP2(a[0], a[1]), EP2(b[0], b[1]), p);
+    if (o == CGAL::COLLINEAR) return false;
+    const int s = o == CGAL::LEFT_TURN ? 1 : -1;
+    if (sign == 0) sign = s;
+    else if (s != sign) return false;
+  }
+  return true;
+}
+
+Vec2 toP2(const EP2& p) { return Vec2{CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
+
+/// The interior point of a face from its candidates (the triangles' centroids, −1, and the midpoints of
+/// the edges inside it, i: the edge opposite vertex i) and its boundary edges `rim`: the candidate
+/// farthest from the boundary (the oracle labels the face there; a point close to an edge, e.g. within
+/// the chord tolerance of an EEE polyline in a thin face along it, may be on the wrong side of the exact
+/// curve), with its clearance.
+std::pair<EP2, double> farthestCandidate(const std::vector<std::pair<Cdt::Face_handle, int>>& inner,
+                                         const std::vector<std::array<Vec2, 2>>& rim) {
+  auto candidate = [&](const std::pair<Cdt::Face_handle, int>& c) {
+    const Cdt::Face_handle h = c.first;
+    if (c.second < 0) return CGAL::centroid(h->vertex(0)->point(), h->vertex(1)->point(), h->vertex(2)->point());
+    return CGAL::midpoint(h->vertex(Cdt::cw(c.second))->point(), h->vertex(Cdt::ccw(c.second))->point());
+  };
+  auto clearance = [&](const Vec2& q) {
+    double best = INFINITY;
+    for (const auto& e : rim) {
+      const double dx = e[1][0] - e[0][0], dy = e[1][1] - e[0][1];
+      const double l2 = dx * dx + dy * dy;
+      const double t = l2 > 0 ? std::clamp(((q[0] - e[0][0]) * dx + (q[1] - e[0][1]) * dy) / l2, 0.0, 1.0) : 0.0;
+      best = std::min(best, std::hypot(e[0][0] + t * dx - q[0], e[0][1] + t * dy - q[1]));
+    }
+    return best;
+  };
+  // Bounded work on huge faces: every stride-th candidate
+  constexpr size_t kMaxWork = 4000000;
+  size_t stride = 1;
+  while (inner.size() / stride * rim.size() > kMaxWork) stride *= 2;
+  EP2 best = candidate(inner[0]);
+  double bestClearance = -1;
+  for (size_t k = 0; k < inner.size(); k += stride) {
+    const EP2 q = candidate(inner[k]);
+    const double c = clearance(toP2(q));
+    if (c > bestClearance) bestClearance = c, best = q;
+  }
+  return {best, bestClearance};
+}
+
+/// The faces of the arrangement: connected components of `cdt`'s triangles across unconstrained edges,
+/// each with its triangles, exact area and interior point; components outside the boundary are dropped.
+void collectFaces(Cdt& cdt, const std::vector<Vec2>& boundary, ReceiverArrangement& out) {
   for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = -1;
   std::vector<Cdt::Face_handle> stack;
-  auto insideBoundary = [&](const EP2& p) {
-    // Convex boundary, either orientation: p strictly on the same side of every edge
-    int sign = 0;
-    for (size_t i = 0; i < boundary.size(); ++i) {
-      const P2& a = boundary[i];
-      const P2& b = boundary[(i + 1) % boundary.size()];
-      const CGAL::Orientation o = CGAL::orientation(EP2(a[0], a[1]), EP2(b[0], b[1]), p);
-      if (o == CGAL::COLLINEAR) return false;
-      const int s = o == CGAL::LEFT_TURN ? 1 : -1;
-      if (sign == 0) sign = s;
-      else if (s != sign) return false;
-    }
-    return true;
-  };
   int component = 0;
-  auto toP2 = [](const EP2& p) { return P2{CGAL::to_double(p.x()), CGAL::to_double(p.y())}; };
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (f->info() >= 0) continue;
     DmFace2 face;
     K::FT area = 0;
     // The face's boundary edges (constrained) and candidate interior points: the triangles' centroids
     // and the midpoints of the edges inside the face (exact points strictly inside)
-    std::vector<std::array<P2, 2>> rim;
+    std::vector<std::array<Vec2, 2>> rim;
     std::vector<std::pair<Cdt::Face_handle, int>> inner;  // (triangle, −1: centroid; i: edge opposite i)
     stack.assign(1, f);
     f->info() = component;
@@ -330,36 +368,9 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
       }
     }
     ++component;
-    // The interior point: the candidate farthest from the face's boundary (the oracle labels the face
-    // there; a point close to an edge, e.g. within the chord tolerance of an EEE polyline in a thin face
-    // along it, may be on the wrong side of the exact curve)
-    auto candidate = [&](const std::pair<Cdt::Face_handle, int>& c) {
-      const Cdt::Face_handle h = c.first;
-      if (c.second < 0) return CGAL::centroid(h->vertex(0)->point(), h->vertex(1)->point(), h->vertex(2)->point());
-      return CGAL::midpoint(h->vertex(Cdt::cw(c.second))->point(), h->vertex(Cdt::ccw(c.second))->point());
-    };
-    auto clearance = [&](const P2& q) {
-      double best = INFINITY;
-      for (const auto& e : rim) {
-        const double dx = e[1][0] - e[0][0], dy = e[1][1] - e[0][1];
-        const double l2 = dx * dx + dy * dy;
-        const double t = l2 > 0 ? std::clamp(((q[0] - e[0][0]) * dx + (q[1] - e[0][1]) * dy) / l2, 0.0, 1.0) : 0.0;
-        best = std::min(best, std::hypot(e[0][0] + t * dx - q[0], e[0][1] + t * dy - q[1]));
-      }
-      return best;
-    };
-    // Bounded work on huge faces: every stride-th candidate
-    constexpr size_t kMaxWork = 4000000;
-    size_t stride = 1;
-    while (inner.size() / stride * rim.size() > kMaxWork) stride *= 2;
-    EP2 best = candidate(inner[0]);
-    double bestClearance = -1;
-    for (size_t k = 0; k < inner.size(); k += stride) {
-      const EP2 q = candidate(inner[k]);
-      const double c = clearance(toP2(q));
-      if (c > bestClearance) bestClearance = c, best = q;
-    }
-    if (!insideBoundary(best)) continue;
+    // The interior point: the candidate farthest from the face's boundary
+    const auto [best, bestClearance] = farthestCandidate(inner, rim);
+    if (!insideBoundary(boundary, best)) continue;
     face.area = CGAL::to_double(area);
     // Moved off the candidate by an eighth of its clearance in a fixed generic direction (still inside:
     // no boundary edge within the clearance): on a grid scene the farthest candidate is often a face's
@@ -368,12 +379,51 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<P2>& boundary, st
     // oracle's label there is the degenerate one and not the face's.
     face.interior = {CGAL::to_double(best.x()), CGAL::to_double(best.y())};
     if (bestClearance > 0 && std::isfinite(bestClearance)) {
-      const P2 moved{face.interior[0] + 0.125 * bestClearance * 0.5403023058681398,
+      const Vec2 moved{face.interior[0] + 0.125 * bestClearance * 0.5403023058681398,
                      face.interior[1] + 0.125 * bestClearance * 0.8414709848078965};  // (cos 1, sin 1)
-      if (insideBoundary(EP2(moved[0], moved[1]))) face.interior = moved;
+      if (insideBoundary(boundary, EP2(moved[0], moved[1]))) face.interior = moved;
     }
     out.faces.push_back(std::move(face));
   }
+}
+
+}  // namespace
+
+ReceiverArrangement buildReceiverArrangement(const std::vector<Vec2>& boundary, std::vector<DmSegment2> segments,
+                                             double weld) {
+  ReceiverArrangement out;
+  // Nothing non-finite reaches the exact kernel (GMP traps on NaN/inf): such segments are dropped and
+  // counted (dm_stats.json), and the completeness check then shows what they would have split
+  std::erase_if(segments, [&](const DmSegment2& s) {
+    const bool bad = !(std::isfinite(s.a[0]) && std::isfinite(s.a[1]) && std::isfinite(s.b[0]) && std::isfinite(s.b[1]));
+    out.droppedNonFinite += bad;
+    return bad;
+  });
+  for (size_t i = 0; i < boundary.size(); ++i) segments.push_back({boundary[i], boundary[(i + 1) % boundary.size()], -1});
+  dropTracesAlongBoundary(boundary, segments, weld, out);
+
+  // Weld end points (boundary first, so that traces snap onto the boundary's corners)
+  PointWelder welder(weld);
+  std::vector<std::pair<int, int>> ends;
+  ends.reserve(segments.size());
+  for (size_t i = 0; i < boundary.size(); ++i) welder.add(boundary[i]);
+  for (const DmSegment2& s : segments) ends.push_back({welder.add(s.a), welder.add(s.b)});
+  out.weldedPoints = welder.moved;
+  const auto& pts = welder.points;
+  const Box2 box(pts);
+
+  auto splits = tJunctions(pts, ends, box, weld);
+  Pieces segs = splitAndMerge(ends, splits, segments, out);
+  // Exact points
+  std::vector<EP2> epts;
+  epts.reserve(pts.size());
+  for (const Vec2& p : pts) epts.emplace_back(p[0], p[1]);
+  segs = mergeCollinearOverlaps(std::move(segs), pts, epts, box);
+  out.inputSegments = static_cast<int>(segs.size());
+
+  Cdt cdt;
+  arrange(segs, epts, cdt, out);
+  collectFaces(cdt, boundary, out);
   return out;
 }
 

@@ -6,10 +6,12 @@
 #include <array>
 #include <vector>
 
+#include "geometry/vec2.h"
+
 namespace penumbra {
 
 struct DmSegment2 {
-  std::array<double, 2> a, b;
+  Vec2 a, b;
   int generator = -1;  ///< -1: the receiver's boundary
 };
 
@@ -17,13 +19,13 @@ struct DmSegment2 {
 /// a point strictly inside (of the triangles' centroids and the midpoints of the edges inside the face,
 /// the one farthest from the face's boundary).
 struct DmFace2 {
-  std::vector<std::array<std::array<double, 2>, 3>> triangles;
+  std::vector<std::array<Vec2, 3>> triangles;
   double area = 0;
-  std::array<double, 2> interior{};
+  Vec2 interior{};
 };
 
 struct DmEdge2 {
-  std::array<double, 2> a, b;
+  Vec2 a, b;
   std::vector<int> generators;  ///< every generator whose segment covers this edge (-1: boundary)
 };
 
@@ -44,7 +46,7 @@ struct ReceiverArrangement {
 /// are inserted into it; exactly collinear overlapping segments are merged into elementary pieces carrying
 /// all their generator ids, then everything is inserted at once (a sweep). Faces outside the boundary (slivers of segments overshooting it by
 /// rounding) are dropped. Not thread-safe with respect to itself; separate calls may run concurrently.
-ReceiverArrangement buildReceiverArrangement(const std::vector<std::array<double, 2>>& boundary,
+ReceiverArrangement buildReceiverArrangement(const std::vector<Vec2>& boundary,
                                              std::vector<DmSegment2> segments, double weld);
 
 }  // namespace penumbra

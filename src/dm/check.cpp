@@ -36,7 +36,7 @@ std::string structureString(const VisibleSource& s) {
 
 namespace {
 
-double segmentDistance(const std::array<double, 2>& q, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+double segmentDistance(const Vec2& q, const Vec2& a, const Vec2& b) {
   const double dx = b[0] - a[0], dy = b[1] - a[1];
   const double l2 = dx * dx + dy * dy;
   double t = l2 > 0 ? ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / l2 : 0;
@@ -270,7 +270,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
             const auto& t = face.triangles[ti];
             double u = rng.uniform(), v = rng.uniform();
             if (u + v > 1) u = 1 - u, v = 1 - v;
-            const std::array<double, 2> q{t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]),
+            const Vec2 q{t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]),
                                           t[0][1] + u * (t[1][1] - t[0][1]) + v * (t[2][1] - t[0][1])};
             const Vec3 x = r.to3D(q);
             ++points;

@@ -17,16 +17,7 @@
 
 namespace penumbra {
 
-Vec3 DmReceiver::to3D(const std::array<double, 2>& q) const {
-  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-  Vec3 p;
-  p[a1] = q[0];
-  p[a2] = q[1];
-  p[axis] = (offset - normal[a1] * q[0] - normal[a2] * q[1]) / normal[axis];
-  return p;
-}
-
-int DmReceiver::locate(const std::array<double, 2>& q) const {
+int DmReceiver::locate(const Vec2& q) const {
   if (gridW == 0) return -1;
   const int cx = static_cast<int>(std::floor((q[0] - gridLo[0]) / gridCell[0]));
   const int cy = static_cast<int>(std::floor((q[1] - gridLo[1]) / gridCell[1]));
@@ -56,7 +47,7 @@ int DmReceiver::locate(const std::array<double, 2>& q) const {
   return best >= 0 ? best : bestSliver;
 }
 
-bool DmReceiver::nearBoundary(const std::array<double, 2>& q) const {
+bool DmReceiver::nearBoundary(const Vec2& q) const {
   const size_t n = boundary.size();
   const double tol2 = boundaryTolerance * boundaryTolerance;
   for (size_t i = 0; i < n; ++i) {
@@ -75,7 +66,7 @@ namespace {
 
 /// Clips segment [a, b] to the convex polygon `poly` (2D, either orientation; Cyrus–Beck) unless both
 /// ends are inside it or within `tolerance` of it. False when nothing of positive length is left.
-bool clipToConvex(std::array<double, 2>& a, std::array<double, 2>& b, const std::vector<std::array<double, 2>>& poly,
+bool clipToConvex(Vec2& a, Vec2& b, const std::vector<Vec2>& poly,
                   double tolerance) {
   double area = 0;
   for (size_t i = 0; i < poly.size(); ++i) {
@@ -113,7 +104,7 @@ bool clipToConvex(std::array<double, 2>& a, std::array<double, 2>& b, const std:
     if (!(t0 < t1)) return false;
   }
   if (t0 == 0 && t1 == 1) return true;
-  const std::array<double, 2> a0 = a;
+  const Vec2 a0 = a;
   if (t0 > 0) a = {a0[0] + t0 * dx, a0[1] + t0 * dy};
   if (t1 < 1) b = {a0[0] + t1 * dx, a0[1] + t1 * dy};
   return true;
@@ -148,7 +139,7 @@ void buildGrid(DmReceiver& r) {
 
 }  // namespace
 
-DmTriangleEdge dmTriangleEdge(std::array<double, 2> a, std::array<double, 2> b) {
+DmTriangleEdge dmTriangleEdge(Vec2 a, Vec2 b) {
   if (b < a) std::swap(a, b);
   return {a, b};
 }
@@ -210,7 +201,7 @@ void mergeEqualStructures(DmReceiver& rec) {
     int largest = g[0];
     for (int f : g)
       if (rec.faces[f].area > rec.faces[largest].area) largest = f;
-    std::vector<std::array<std::array<double, 2>, 3>> tris;
+    std::vector<std::array<Vec2, 3>> tris;
     double area = 0;
     bool sliver = true;
     std::vector<int> parts;
@@ -303,9 +294,9 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       rec.polygon = dl.events.receivers[i];
       rec.normal = R.normal;
       rec.offset = dot(R.normal, R.vertices[0]);
-      rec.axis = dominantAxis(R.normal);
+      rec.frame = AxisFrame::unoriented(R.normal);
       for (const Vec3& v : L.vertices) rec.straddles = rec.straddles || dot(R.normal, v) - rec.offset < -tol::kTouch * scale;
-      std::vector<std::array<double, 2>> boundary;
+      std::vector<Vec2> boundary;
       for (const Vec3& v : R.vertices) boundary.push_back(rec.to2D(v));
       rec.boundary = boundary;
       rec.boundaryTolerance = tol::kWeld * scale;
@@ -329,7 +320,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       rec.segments = ra.inputSegments;
       rec.droppedNonFinite = ra.droppedNonFinite;
       rec.vertices = ra.vertices;
-      const double areaScale = 1 / std::fabs(R.normal[rec.axis]);
+      const double areaScale = 1 / std::fabs(R.normal[rec.frame.drop]);
       for (DmFace2& f2 : ra.faces) {
         DmFace f;
         f.triangles = std::move(f2.triangles);

@@ -18,6 +18,7 @@
 #include "dm/arrangement.h"
 #include "dm/backprojection.h"
 #include "dm/events.h"
+#include "geometry/vec2.h"
 #include "scene/scene.h"
 #include "visibility/exact_visibility.h"
 #include "visibility/source_visibility.h"
@@ -37,7 +38,7 @@ struct DmOptions {
 enum class DmShade : uint8_t { kLit, kPenumbra, kUmbra };
 
 struct DmFace {
-  std::vector<std::array<std::array<double, 2>, 3>> triangles;  ///< in the receiver's 2D frame
+  std::vector<std::array<Vec2, 3>> triangles;  ///< in the receiver's 2D frame
   double area = 0;                                              ///< scene units² (3D)
   Vec3 interior;                                                ///< strictly inside, on the receiver
   Backprojection backprojection;
@@ -55,8 +56,8 @@ struct DmFace {
 
 /// A triangle edge of a receiver's faces, its end points in lexicographic order (the key under which
 /// the triangulations of two faces meet along their common arrangement edge, with the same doubles).
-using DmTriangleEdge = std::pair<std::array<double, 2>, std::array<double, 2>>;
-DmTriangleEdge dmTriangleEdge(std::array<double, 2> a, std::array<double, 2> b);
+using DmTriangleEdge = std::pair<Vec2, Vec2>;
+DmTriangleEdge dmTriangleEdge(Vec2 a, Vec2 b);
 /// The faces on each side of every triangle edge of `faces` (a face's own inner diagonals list it twice).
 std::map<DmTriangleEdge, std::vector<int>> facesAlongTriangleEdges(const std::vector<DmFace>& faces);
 /// Both faces labelled (a backprojection) with the same structure (sameStructure).
@@ -64,7 +65,7 @@ bool sameLabelledStructure(const DmFace& a, const DmFace& b);
 
 struct DmReceiver {
   int polygon = -1;
-  int axis = 2;  ///< the dropped coordinate: the 2D frame is (axis+1, axis+2) mod 3
+  AxisFrame frame;  ///< the 2D frame: the normal's dominant coordinate dropped, unoriented (a mirror for half the normals)
   Vec3 normal;
   double offset = 0;
   std::vector<DmFace> faces;
@@ -77,18 +78,18 @@ struct DmReceiver {
   int vertices = 0;
   bool straddles = false;  ///< the receiver's plane cuts the light
   // Point location: a uniform grid over the faces' triangles
-  std::array<double, 2> gridLo{}, gridCell{};
+  Vec2 gridLo{}, gridCell{};
   int gridW = 0, gridH = 0;
   std::vector<std::vector<std::pair<int, int>>> grid;  ///< per cell: (face, triangle)
-  std::vector<std::array<double, 2>> boundary;  ///< the receiver polygon in the 2D frame
+  std::vector<Vec2> boundary;  ///< the receiver polygon in the 2D frame
   double boundaryTolerance = 0;                 ///< tol::kWeld × diagonal
 
-  std::array<double, 2> to2D(const Vec3& p) const { return {p[(axis + 1) % 3], p[(axis + 2) % 3]}; }
-  Vec3 to3D(const std::array<double, 2>& q) const;
+  Vec2 to2D(const Vec3& p) const { return frame(p); }
+  Vec3 to3D(const Vec2& q) const { return frame.lift(q, normal, offset); }
   /// The face containing 2D point q (−1 when none within rounding). O(triangles per grid cell).
-  int locate(const std::array<double, 2>& q) const;
+  int locate(const Vec2& q) const;
   /// True when q is within boundaryTolerance of the receiver polygon's boundary (2D distance).
-  bool nearBoundary(const std::array<double, 2>& q) const;
+  bool nearBoundary(const Vec2& q) const;
 };
 
 struct DmLight {

@@ -16,6 +16,7 @@
 #include "geometry/polygon.h"
 #include "geometry/predicates.h"
 #include "geometry/tolerances.h"
+#include "geometry/vec2.h"
 
 namespace penumbra {
 
@@ -70,9 +71,7 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
 
   // The light's plane as the oracle decides it: a coordinate plane when every light vertex has the same
   // coordinate along the normal's dominant axis, else the plane through the first vertex
-  int axis = 0;
-  for (int k = 1; k < 3; ++k)
-    if (std::fabs(L.normal[k]) > std::fabs(L.normal[axis])) axis = k;
+  const int axis = AxisFrame::unoriented(L.normal).drop;
   bool axisAligned = true;
   for (const Vec3& v : L.vertices) axisAligned &= v[axis] == L.vertices[0][axis];
   const auto strictlyInFrontOfLight = [&](const Vec3& v) {

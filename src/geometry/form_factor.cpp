@@ -1,8 +1,10 @@
 #include "geometry/form_factor.h"
 
 #include "geometry/angle.h"
+#include "geometry/clip.h"
 #include "geometry/predicates.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -25,24 +27,13 @@ double pointPolygonFormFactor(const Vec3& x, const Vec3& n, std::span<const Vec3
 }
 
 std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> loop, const Vec3& x, const Vec3& n) {
-  std::vector<Vec3> out;
-  const size_t count = loop.size();
-  if (count < 3) return out;
-  out.reserve(count + 2);
-  size_t prev = count - 1;
-  double dPrev = planeValue(n, x, loop[prev]);
-  for (size_t i = 0; i < count; ++i) {
-    const double d = planeValue(n, x, loop[i]);
-    // An edge crossing the plane strictly contributes its crossing point
-    if ((dPrev < 0 && d > 0) || (dPrev > 0 && d < 0)) {
-      const double t = dPrev / (dPrev - d);
-      out.push_back(loop[prev] + (loop[i] - loop[prev]) * t);
-    }
-    if (d >= 0) out.push_back(loop[i]);
-    prev = i;
-    dPrev = d;
-  }
-  if (out.size() < 3) out.clear();
+  if (loop.size() < 3) return {};
+  std::vector<Vec3> out = clipLoopToHalfSpace(loop, [&](const Vec3& v) { return planeValue(n, x, v); });
+  if (out.size() < 3) return {};
+  // Start at the crossing point of the edge entering loop[0] when there is one (the order in which
+  // Lambert's sum over the clipped loop has always been taken; the sum's rounding depends on it)
+  const double dLast = planeValue(n, x, loop.back()), dFirst = planeValue(n, x, loop.front());
+  if ((dLast < 0 && dFirst > 0) || (dLast > 0 && dFirst < 0)) std::rotate(out.begin(), out.end() - 1, out.end());
   return out;
 }
 

@@ -26,10 +26,11 @@ namespace penumbra {
 /// formula integrates the winding number of the loop about each direction). O(loop size).
 double pointPolygonFormFactor(const Vec3& x, const Vec3& n, std::span<const Vec3> loop);
 
-/// Sutherland–Hodgman clip of `loop` against the plane through x with normal n, keeping the closed side
-/// n·(v − x) ≥ 0, decided exactly (planeValue, geometry/predicates.h). Vertices on the plane are kept;
-/// each edge crossing the plane strictly contributes its crossing point, from the exact values. Returns the clipped loop (same orientation), empty when nothing of positive length
-/// remains (fewer than 3 vertices). n need not be unit. O(loop size).
+/// Sutherland–Hodgman clip of `loop` against the plane through x with normal n (geometry/clip.h), keeping
+/// the closed side n·(v − x) ≥ 0, decided exactly (planeValue, geometry/predicates.h). Vertices on the
+/// plane are kept; each edge crossing the plane strictly contributes its crossing point, from the exact
+/// values. Returns the clipped loop (same orientation, starting at the crossing point entering loop[0]
+/// when there is one), empty when fewer than 3 vertices remain. n need not be unit. O(loop size).
 std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> loop, const Vec3& x, const Vec3& n);
 
 /// pointPolygonFormFactor of `loop` clipped to the tangent half-space of (x, n): the form factor to the

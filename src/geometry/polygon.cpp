@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "geometry/vec2.h"
+
 namespace penumbra {
 
 Vec3 newellNormal(const std::vector<Vec3>& v) {
@@ -75,14 +77,10 @@ std::optional<std::vector<std::array<int, 3>>> triangulatePolygon(const std::vec
   if (count < 3) return std::nullopt;
   Vec3 n = newellNormal(v);
   // Project to the plane of the dominant axis, oriented so that the loop is counter-clockwise.
-  int drop = dominantAxis(n);
-  int ax = (drop + 1) % 3, ay = (drop + 2) % 3;
-  double sign = n[drop] >= 0 ? 1.0 : -1.0;
-  auto cross2 = [&](int i, int j, int k) {
-    double ux = v[j][ax] - v[i][ax], uy = v[j][ay] - v[i][ay];
-    double wx = v[k][ax] - v[i][ax], wy = v[k][ay] - v[i][ay];
-    return sign * (ux * wy - uy * wx);
-  };
+  const AxisFrame frame = AxisFrame::oriented(n);
+  std::vector<Vec2> p(count);
+  for (int i = 0; i < count; ++i) p[i] = frame(v[i]);
+  auto turn = [&](int i, int j, int k) { return cross2(p[i], p[j], p[k]); };
   std::vector<int> idx(count);
   for (int i = 0; i < count; ++i) idx[i] = i;
   int guard = 0;
@@ -91,13 +89,13 @@ std::optional<std::vector<std::array<int, 3>>> triangulatePolygon(const std::vec
     const int m = static_cast<int>(idx.size());
     for (int e = 0; e < m; ++e) {
       int i = idx[(e + m - 1) % m], j = idx[e], k = idx[(e + 1) % m];
-      if (cross2(i, j, k) <= 0) continue;  // reflex or flat corner: not an ear
+      if (turn(i, j, k) <= 0) continue;  // reflex or flat corner: not an ear
       bool inside = false;
       for (int q : idx) {
         // Copies of the corners (a polygon with a hole joined by a bridge visits the bridge ends twice)
         // lie on the ear, not inside it.
         if (q == i || q == j || q == k || v[q] == v[i] || v[q] == v[j] || v[q] == v[k]) continue;
-        if (cross2(i, j, q) >= 0 && cross2(j, k, q) >= 0 && cross2(k, i, q) >= 0) {
+        if (turn(i, j, q) >= 0 && turn(j, k, q) >= 0 && turn(k, i, q) >= 0) {
           inside = true;
           break;
         }
@@ -110,7 +108,7 @@ std::optional<std::vector<std::array<int, 3>>> triangulatePolygon(const std::vec
     }
     if (!clipped || ++guard > 4 * count) return std::nullopt;
   }
-  if (cross2(idx[0], idx[1], idx[2]) <= 0) return std::nullopt;
+  if (turn(idx[0], idx[1], idx[2]) <= 0) return std::nullopt;
   tris.push_back({idx[0], idx[1], idx[2]});
   return tris;
 }

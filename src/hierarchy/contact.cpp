@@ -3,25 +3,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/clip.h"
 #include "geometry/polygon.h"
 #include "geometry/tolerances.h"
 
 namespace penumbra {
 namespace {
 
-/// The part of convex polygon `poly` on the side dot(m, x − o) ≥ 0 (Sutherland–Hodgman against one
-/// plane); crossing points are interpolated once per crossed edge, so the two sides share them.
+/// The part of convex polygon `poly` on the side dot(m, x − o) ≥ −eps (geometry/clip.h); crossing points
+/// are interpolated once per crossed edge, so the two sides share them.
 std::vector<Vec3> clipHalf(const std::vector<Vec3>& poly, const Vec3& o, const Vec3& m, double eps) {
-  std::vector<Vec3> out;
-  const size_t n = poly.size();
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3& a = poly[i];
-    const Vec3& b = poly[(i + 1) % n];
-    const double da = dot(m, a - o), db = dot(m, b - o);
-    if (da >= -eps) out.push_back(a);
-    if ((da > eps && db < -eps) || (da < -eps && db > eps)) out.push_back(a + (b - a) * (da / (da - db)));
-  }
-  return out;
+  return clipLoopToHalfSpace(poly, [&](const Vec3& x) { return dot(m, x - o); }, eps);
 }
 
 /// Removes consecutive repeats (within eps) that clipping leaves when a vertex lies on the cut.

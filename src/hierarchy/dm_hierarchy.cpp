@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "dm/discontinuity_mesh.h"
+#include "geometry/clip.h"
 #include "geometry/polygon.h"
 #include "geometry/tolerances.h"
 
@@ -29,15 +30,10 @@ using Fb = CGAL::Constrained_triangulation_face_base_2<K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_intersections_tag>;
 
-using P2 = std::array<double, 2>;
-
-double cross2(const P2& a, const P2& b, const P2& c) {
-  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-}
 
 /// A convex polygon in 2D, counter-clockwise in the frame (whatever the frame's handedness).
 struct Convex {
-  std::vector<P2> v;
+  std::vector<Vec2> v;
   void orient() {
     if (area() < 0) std::reverse(v.begin(), v.end());
   }
@@ -47,11 +43,11 @@ struct Convex {
     return 0.5 * a;
   }
   /// Largest signed distance of q outside the edges (≤ 0 inside).
-  double outside(const P2& q) const {
+  double outside(const Vec2& q) const {
     double worst = -INFINITY;
     for (size_t i = 0; i < v.size(); ++i) {
-      const P2& a = v[i];
-      const P2& b = v[(i + 1) % v.size()];
+      const Vec2& a = v[i];
+      const Vec2& b = v[(i + 1) % v.size()];
       const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
       worst = std::max(worst, -cross2(a, b, q) / (len > 0 ? len : 1));
     }
@@ -64,13 +60,13 @@ struct Convex {
 bool overlaps(const Convex& a, const Convex& b, double tol) {
   auto separated = [&](const Convex& p, const Convex& q) {
     for (size_t i = 0; i < p.v.size(); ++i) {
-      const P2& s = p.v[i];
-      const P2& t = p.v[(i + 1) % p.v.size()];
+      const Vec2& s = p.v[i];
+      const Vec2& t = p.v[(i + 1) % p.v.size()];
       const double len = std::hypot(t[0] - s[0], t[1] - s[1]);
       if (len == 0) continue;
       // q entirely on the outer side of edge s→t (or within tol of it).
       bool allOut = true;
-      for (const P2& x : q.v)
+      for (const Vec2& x : q.v)
         if (cross2(s, t, x) / len > tol) {
           allOut = false;
           break;
@@ -86,18 +82,18 @@ bool overlaps(const Convex& a, const Convex& b, double tol) {
 class Snapper {
  public:
   explicit Snapper(double tol) : m_tol(tol) {}
-  void add(const P2& q) {
+  void add(const Vec2& q) {
     if (m_tol > 0) m_cells[key(cell(q[0]), cell(q[1]))].push_back(q);
   }
-  P2 snap(const P2& q) {
+  Vec2 snap(const Vec2& q) {
     const int64_t cx = cell(q[0]), cy = cell(q[1]);
-    const P2* best = nullptr;
+    const Vec2* best = nullptr;
     double bestD = m_tol;
     for (int64_t dy = -1; dy <= 1; ++dy)
       for (int64_t dx = -1; dx <= 1; ++dx) {
         auto it = m_cells.find(key(cx + dx, cy + dy));
         if (it == m_cells.end()) continue;
-        for (const P2& p : it->second) {
+        for (const Vec2& p : it->second) {
           const double d = std::hypot(p[0] - q[0], p[1] - q[1]);
           if (d <= bestD) bestD = d, best = &p;
         }
@@ -111,7 +107,7 @@ class Snapper {
   int64_t cell(double x) const { return static_cast<int64_t>(std::floor(x / m_tol)); }
   static uint64_t key(int64_t x, int64_t y) { return (static_cast<uint64_t>(x) << 32) ^ static_cast<uint64_t>(y & 0xffffffff); }
   double m_tol;
-  std::unordered_map<uint64_t, std::vector<P2>> m_cells;
+  std::unordered_map<uint64_t, std::vector<Vec2>> m_cells;
 };
 
 /// A node of the initial quadtree of one receiver.
@@ -142,29 +138,12 @@ class Builder {
   Builder(Mesh& mesh, const DiscontinuityMesh& dm, const DmHierarchyOptions& options, DmHierarchyStats& stats)
       : m_mesh(mesh), m_dm(dm), m_options(options), m_stats(stats) {}
 
+  /// The mixed hierarchy of polygon `poly`: an initial quadtree (1), the shadow region triangulated along
+  /// the discontinuity-mesh edges (2), the triangles clustered under the quadtree's cells (3). A receiver
+  /// with no shadow, or wholly in umbra, is subdivided as a plain quadtree root.
   void receiver(int poly) {
-    const Scene& scene = m_mesh.scene();
     const int root = m_mesh.root(poly);
-    // Shadow triangles of every light's discontinuity mesh on this polygon, and the 2D frame.
-    m_shadow.clear();
-    m_umbra.clear();
-    const DmReceiver* frame = nullptr;
-    for (const DmLight& l : m_dm.lights()) {
-      const int r = l.receiverOf[poly];
-      if (r < 0) continue;
-      const DmReceiver& rec = l.receivers[r];
-      if (frame && frame->axis != rec.axis) continue;  // the same polygon has the same frame
-      frame = frame ? frame : &rec;
-      for (const DmFace& f : rec.faces) {
-        if (f.shade == DmShade::kLit) continue;
-        for (const auto& t : f.triangles) {
-          Convex c{{t[0], t[1], t[2]}};
-          c.orient();
-          m_shadow.push_back(c);
-          m_umbra.push_back(f.shade == DmShade::kUmbra);
-        }
-      }
-    }
+    const DmReceiver* frame = gatherShadow(poly);
     if (m_shadow.empty()) {
       if (m_mesh.element(root).shape == ElementShape::Polygon) m_mesh.subdivide(root);
       return;
@@ -180,27 +159,69 @@ class Builder {
     }
     m_maxDepth = depth;
     m_stats.maxDepth = std::max(m_stats.maxDepth, depth);
+    if (!initialQuadtree(root)) {  // nothing to follow: the receiver sees none of the light anywhere
+      --m_stats.receivers;
+      if (m_mesh.element(root).shape == ElementShape::Polygon) m_mesh.subdivide(root);
+      return;
+    }
+    CDT cdt;
+    constrainShadowRegion(poly, cdt);
+    addRegionTriangles(poly, rootArea, cdt);
+    clusterTriangles();
+    std::vector<Item> top = items(0);
+    PENUMBRA_CHECK(!top.empty(), "mixed hierarchy: a receiver with shadows got no elements");
+    emit(root, std::move(top));
+  }
 
-    // 1. Initial quadtree.
+ private:
+  /// Fills m_shadow and m_umbra with the shadow triangles of every light's discontinuity mesh on polygon
+  /// `poly` (oriented in the 2D frame); returns the receiver whose 2D frame they are in (null when none).
+  const DmReceiver* gatherShadow(int poly) {
+    m_shadow.clear();
+    m_umbra.clear();
+    const DmReceiver* frame = nullptr;
+    for (const DmLight& l : m_dm.lights()) {
+      const int r = l.receiverOf[poly];
+      if (r < 0) continue;
+      const DmReceiver& rec = l.receivers[r];
+      if (frame && frame->frame.drop != rec.frame.drop) continue;  // the same polygon has the same frame
+      frame = frame ? frame : &rec;
+      for (const DmFace& f : rec.faces) {
+        if (f.shade == DmShade::kLit) continue;
+        for (const auto& t : f.triangles) {
+          Convex c{{t[0], t[1], t[2]}};
+          c.orient();
+          m_shadow.push_back(c);
+          m_umbra.push_back(f.shade == DmShade::kUmbra);
+        }
+      }
+    }
+    return frame;
+  }
+
+  /// 1. The initial quadtree of the root, split down to m_maxDepth where shadow triangles overlap it;
+  /// false (and no cells) when the shadow covers the whole receiver in umbra.
+  bool initialQuadtree(int root) {
     m_cells.clear();
     m_tris.clear();
     m_pending.clear();
     Cell rc;
     rc.el = m_mesh.element(root);
-    for (const Vec3& v : m_mesh.cornerPositions(root)) rc.shape.v.push_back(frame->to2D(v));
+    for (const Vec3& v : m_mesh.cornerPositions(root)) rc.shape.v.push_back(m_frame->to2D(v));
     rc.shape.orient();
     const double extent = std::sqrt(std::fabs(rc.shape.area()));
     m_tol = tol::kCellClip * extent;
     for (int i = 0; i < static_cast<int>(m_shadow.size()); ++i) rc.shadow.push_back(i);
-    if (wholeUmbra(rc)) {  // nothing to follow: the receiver sees none of the light anywhere
-      --m_stats.receivers;
-      if (m_mesh.element(root).shape == ElementShape::Polygon) m_mesh.subdivide(root);
-      return;
-    }
+    if (wholeUmbra(rc)) return false;
     m_cells.push_back(rc);
     split(0);
+    return true;
+  }
 
-    // 2. The shadow region: boundary edges of the region cells, and the DM triangles' edges.
+  /// 2. The shadow region's outline (the boundary edges of the region cells, or the polygon's own outline
+  /// at depth 0) and the discontinuity mesh's meshing edges, snapped, as constraints of `cdt`.
+  void constrainShadowRegion(int poly, CDT& cdt) {
+    const Scene& scene = m_mesh.scene();
     std::map<std::pair<int, int>, int> directed;  // (from, to) → count
     std::vector<int> regionCells;
     for (int c = 0; c < static_cast<int>(m_cells.size()); ++c)
@@ -214,12 +235,11 @@ class Builder {
     }
     for (const auto& [e, n] : directed)
       if (!directed.count({e.second, e.first})) boundary.push_back(e);
-    CDT cdt;
     std::map<int, CDT::Vertex_handle> handleOf;
     auto vertexHandle = [&](int v) {
       auto it = handleOf.find(v);
       if (it != handleOf.end()) return it->second;
-      const P2 q = frame->to2D(m_mesh.vertex(v));
+      const Vec2 q = m_frame->to2D(m_mesh.vertex(v));
       CDT::Vertex_handle h = cdt.insert(K::Point_2(q[0], q[1]));
       h->info().id = v;
       handleOf.emplace(v, h);
@@ -229,7 +249,7 @@ class Builder {
       // D = 0 on a Polygon root: the polygon's own outline (new vertices, as the fan would make).
       std::vector<CDT::Vertex_handle> ring;
       for (const Vec3& v : scene.polygons[poly].vertices) {
-        const P2 q = frame->to2D(v);
+        const Vec2 q = m_frame->to2D(v);
         CDT::Vertex_handle h = cdt.insert(K::Point_2(q[0], q[1]));
         h->info().id = m_mesh.addVertex(v);
         ring.push_back(h);
@@ -242,7 +262,7 @@ class Builder {
     const double snap = m_options.snapTolerance * std::sqrt(m_mesh.minArea());
     Snapper snapper(snap);
     for (const auto& [v, h] : handleOf) {
-      const P2 q = frame->to2D(m_mesh.vertex(v));
+      const Vec2 q = m_frame->to2D(m_mesh.vertex(v));
       snapper.add(q);
     }
     for (auto [a, b] : meshingEdges(poly)) {
@@ -253,24 +273,28 @@ class Builder {
       }
       cdt.insert_constraint(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]));
     }
+  }
 
-    // Triangles inside the region become elements.
+  /// The triangles of `cdt` inside the shadow region become elements (slivers below kMinTriangleArea ×
+  /// the root's area dropped and counted), in m_tris.
+  void addRegionTriangles(int poly, double rootArea, CDT& cdt) {
+    const Scene& scene = m_mesh.scene();
     const Vec3 normal = scene.polygons[poly].normal;
     const double minTriangleArea = tol::kMinTriangleArea * rootArea;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-      std::array<P2, 3> p;
+      std::array<Vec2, 3> p;
       for (int k = 0; k < 3; ++k) {
         const K::Point_2& q = f->vertex(k)->point();
         p[k] = {CGAL::to_double(q.x()), CGAL::to_double(q.y())};
       }
-      const P2 centre{(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3};
+      const Vec2 centre{(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3};
       if (!inRegion(centre)) continue;
       Element t;
       t.shape = ElementShape::Triangle;
       t.cornerCount = 3;
       for (int k = 0; k < 3; ++k) {
         VInfo& info = f->vertex(k)->info();
-        if (info.id < 0) info.id = m_mesh.addVertex(frame->to3D(p[k]));
+        if (info.id < 0) info.id = m_mesh.addVertex(m_frame->to3D(p[k]));
         t.corners[k] = info.id;
       }
       const Vec3 a = m_mesh.vertex(t.corners[0]), b = m_mesh.vertex(t.corners[1]), c = m_mesh.vertex(t.corners[2]);
@@ -293,8 +317,10 @@ class Builder {
       tri.shape.orient();
       m_tris.push_back(tri);
     }
+  }
 
-    // 3. Clustering: each triangle to the deepest shadow cell wholly containing it.
+  /// 3. Clustering: each triangle to the deepest shadow cell wholly containing it.
+  void clusterTriangles() {
     for (int t = 0; t < static_cast<int>(m_tris.size()); ++t) {
       int c = 0;
       for (;;) {
@@ -304,7 +330,7 @@ class Builder {
           const Convex& s = m_cells[k].shape;
           const double slack = tol::kCellTouch * std::sqrt(std::fabs(s.area()));
           bool inside = true;
-          for (const P2& q : m_tris[t].shape.v) inside = inside && s.outside(q) <= slack;
+          for (const Vec2& q : m_tris[t].shape.v) inside = inside && s.outside(q) <= slack;
           if (inside) {
             next = k;
             break;
@@ -315,12 +341,8 @@ class Builder {
       }
       m_cells[c].tris.push_back(t);
     }
-    std::vector<Item> top = items(0);
-    PENUMBRA_CHECK(!top.empty(), "mixed hierarchy: a receiver with shadows got no elements");
-    emit(root, std::move(top));
   }
 
- private:
   void split(int c) {
     if (m_cells[c].depth >= m_maxDepth) {
       m_cells[c].isRegion = true;
@@ -350,20 +372,20 @@ class Builder {
   /// 1e-6 of the scene, far finer than any element, and meshing them at that resolution would give tens
   /// of thousands of sliver triangles. The backprojections do not depend on this: they are evaluated at
   /// every point by point location in the full discontinuity mesh.
-  std::vector<std::pair<P2, P2>> meshingEdges(int poly) {
-    std::vector<std::pair<P2, P2>> out;
+  std::vector<std::pair<Vec2, Vec2>> meshingEdges(int poly) {
+    std::vector<std::pair<Vec2, Vec2>> out;
     const double tol = m_options.eeeTolerance * std::sqrt(m_mesh.minArea());
     for (const DmLight& l : m_dm.lights()) {
       const int r = l.receiverOf[poly];
       if (r < 0) continue;
       const DmReceiver& rec = l.receivers[r];
-      auto shadeAt = [&](const P2& q) {
+      auto shadeAt = [&](const Vec2& q) {
         const int f = rec.locate(q);
         return f < 0 ? -1 : static_cast<int>(rec.faces[f].shade);
       };
       // Kept edges; EEE-only ones grouped by their generator set into chains.
-      std::map<std::vector<int>, std::vector<std::pair<P2, P2>>> eee;
-      std::map<P2, int> degree;  // kept edges at each end point (all kinds)
+      std::map<std::vector<int>, std::vector<std::pair<Vec2, Vec2>>> eee;
+      std::map<Vec2, int> degree;  // kept edges at each end point (all kinds)
       for (const DmEdge2& e : rec.edges) {
         bool boundaryOnly = true, allEee = true;
         for (int g : e.generators) {
@@ -375,7 +397,7 @@ class Builder {
         const double len = std::hypot(dx, dy);
         if (len == 0) continue;
         const double d = tol::kShadeProbe * len;
-        const P2 m{0.5 * (e.a[0] + e.b[0]), 0.5 * (e.a[1] + e.b[1])};
+        const Vec2 m{0.5 * (e.a[0] + e.b[0]), 0.5 * (e.a[1] + e.b[1])};
         const int left = shadeAt({m[0] - dy / len * d, m[1] + dx / len * d});
         const int right = shadeAt({m[0] + dy / len * d, m[1] - dx / len * d});
         const int lit = static_cast<int>(DmShade::kLit), umbra = static_cast<int>(DmShade::kUmbra);
@@ -387,17 +409,17 @@ class Builder {
       }
       // EEE chains: walk from pinned ends (degree ≠ 2 or a meeting with any other kept edge) and simplify.
       for (auto& [gens, pieces] : eee) {
-        std::map<P2, std::vector<int>> at;
+        std::map<Vec2, std::vector<int>> at;
         for (int i = 0; i < static_cast<int>(pieces.size()); ++i) {
           at[pieces[i].first].push_back(i);
           at[pieces[i].second].push_back(i);
         }
-        auto pinned = [&](const P2& q) { return at[q].size() != 2 || degree[q] != 2; };
+        auto pinned = [&](const Vec2& q) { return at[q].size() != 2 || degree[q] != 2; };
         std::vector<char> used(pieces.size(), 0);
-        auto walk = [&](P2 start, int first) {
-          std::vector<P2> chain{start};
+        auto walk = [&](Vec2 start, int first) {
+          std::vector<Vec2> chain{start};
           int i = first;
-          P2 cur = start;
+          Vec2 cur = start;
           while (i >= 0 && !used[i]) {
             used[i] = 1;
             cur = pieces[i].first == cur ? pieces[i].second : pieces[i].first;
@@ -422,11 +444,11 @@ class Builder {
   }
 
   /// Douglas–Peucker: the chords of `chain` (end points kept) within `tol` of it.
-  static std::vector<std::pair<P2, P2>> simplify(const std::vector<P2>& chain, double tol) {
-    std::vector<std::pair<P2, P2>> out;
+  static std::vector<std::pair<Vec2, Vec2>> simplify(const std::vector<Vec2>& chain, double tol) {
+    std::vector<std::pair<Vec2, Vec2>> out;
     auto rec = [&](auto&& self, size_t i, size_t j) -> void {
-      const P2& a = chain[i];
-      const P2& b = chain[j];
+      const Vec2& a = chain[i];
+      const Vec2& b = chain[j];
       const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
       double worst = 0;
       size_t at = i;
@@ -460,24 +482,13 @@ class Builder {
     return !c.shadow.empty() && std::fabs(covered - area) <= tol::kAreaSum * area;
   }
 
-  /// Area of convex `a` ∩ convex `b` (Sutherland–Hodgman).
+  /// Area of convex `a` ∩ convex `b`: `a` clipped by each edge of `b` (geometry/clip.h).
   static double clippedArea(const Convex& a, const Convex& b) {
-    std::vector<P2> poly = a.v;
+    std::vector<Vec2> poly = a.v;
     for (size_t i = 0; i < b.v.size() && !poly.empty(); ++i) {
-      const P2& s = b.v[i];
-      const P2& t = b.v[(i + 1) % b.v.size()];
-      std::vector<P2> out;
-      for (size_t k = 0; k < poly.size(); ++k) {
-        const P2& p = poly[k];
-        const P2& q = poly[(k + 1) % poly.size()];
-        const double sp = cross2(s, t, p), sq = cross2(s, t, q);
-        if (sp >= 0) out.push_back(p);
-        if ((sp >= 0) != (sq >= 0)) {
-          const double u = sp / (sp - sq);
-          out.push_back({p[0] + u * (q[0] - p[0]), p[1] + u * (q[1] - p[1])});
-        }
-      }
-      poly = std::move(out);
+      const Vec2& s = b.v[i];
+      const Vec2& t = b.v[(i + 1) % b.v.size()];
+      poly = clipLoopToHalfSpace(poly, [&](const Vec2& p) { return cross2(s, t, p); });
     }
     return poly.size() >= 3 ? Convex{poly}.area() : 0.0;
   }
@@ -489,7 +500,7 @@ class Builder {
   }
 
   /// True when 2D point q lies in a region cell (descending the quadtree to the cell that contains it).
-  bool inRegion(const P2& q) const {
+  bool inRegion(const Vec2& q) const {
     int c = 0;
     for (;;) {
       const Cell& cell = m_cells[c];
@@ -575,11 +586,11 @@ class Builder {
     collect(collect, its);
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-    std::vector<std::pair<P2, int>> pts;
+    std::vector<std::pair<Vec2, int>> pts;
     for (int v : ids) pts.push_back({m_frame->to2D(m_mesh.vertex(v)), v});
     std::sort(pts.begin(), pts.end());
     if (pts.size() < 3) return ids;
-    std::vector<std::pair<P2, int>> h(2 * pts.size());
+    std::vector<std::pair<Vec2, int>> h(2 * pts.size());
     size_t k = 0;
     for (size_t i = 0; i < pts.size(); ++i) {
       while (k >= 2 && cross2(h[k - 2].first, h[k - 1].first, pts[i].first) <= 0) --k;

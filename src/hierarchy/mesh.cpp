@@ -7,28 +7,9 @@
 #include "geometry/form_factor.h"
 #include "geometry/polygon.h"
 #include "geometry/tolerances.h"
+#include "geometry/vec2.h"
 
 namespace penumbra {
-namespace {
-
-/// 2D coordinates of p in the plane with normal n, dropping n's dominant axis (orientation kept).
-struct PlaneFrame {
-  int ax, ay;
-  double sign;
-  explicit PlaneFrame(const Vec3& n) {
-    int drop = dominantAxis(n);
-    ax = (drop + 1) % 3;
-    ay = (drop + 2) % 3;
-    sign = n[drop] >= 0 ? 1.0 : -1.0;
-  }
-  std::array<double, 2> operator()(const Vec3& p) const { return {p[ax], sign * p[ay]}; }
-};
-
-double cross2(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c) {
-  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-}
-
-}  // namespace
 
 Mesh Mesh::fromScene(const Scene& scene, double minArea, bool fanPolygons) {
   Mesh mesh;
@@ -248,7 +229,7 @@ Vec3 Mesh::samplePoint(int e, double u, double v) const {
 }
 
 int Mesh::locateLeaf(int polygon, const Vec3& p) const {
-  const PlaneFrame frame(m_scene->polygons[polygon].normal);
+  const AxisFrame frame = AxisFrame::oriented(m_scene->polygons[polygon].normal);
   const auto q = frame(p);
   // How far q lies outside the convex polygon of vertex ids `ids` (<= 0 inside), in plane units.
   auto outsideOf = [&](auto begin, size_t n) {
@@ -309,7 +290,7 @@ int Mesh::cornerWeights(int e, const Vec3& p, std::array<double, 4>& w) const {
   const Element& el = m_elements[e];
   w = {0, 0, 0, 0};
   if (el.cornerCount == 0) return 0;
-  const PlaneFrame frame(m_scene->polygons[el.polygon].normal);
+  const AxisFrame frame = AxisFrame::oriented(m_scene->polygons[el.polygon].normal);
   const auto q = frame(p);
   if (el.cornerCount == 3) {
     auto a = frame(m_vertices[el.corners[0]]), b = frame(m_vertices[el.corners[1]]),
@@ -325,7 +306,7 @@ int Mesh::cornerWeights(int e, const Vec3& p, std::array<double, 4>& w) const {
     return 3;
   }
   // Inverse bilinear map by Newton's method from the centre (converges for convex quads).
-  std::array<std::array<double, 2>, 4> c;
+  std::array<Vec2, 4> c;
   for (int k = 0; k < 4; ++k) c[k] = frame(m_vertices[el.corners[k]]);
   double s = 0.5, t = 0.5;
   for (int it = 0; it < 12; ++it) {
@@ -356,13 +337,13 @@ std::vector<EdgeMatch> Mesh::matchLeafEdges() const {
     if (m_elements[e].isLeaf() && m_elements[e].cornerCount >= 3) leavesOf[m_elements[e].polygon].push_back(e);
   std::vector<EdgeMatch> out;
   struct Edge {
-    std::array<double, 2> a, b;
+    Vec2 a, b;
     int leaf, k;
   };
   for (size_t poly = 0; poly < leavesOf.size(); ++poly) {
     const std::vector<int>& ls = leavesOf[poly];
     if (ls.size() < 2) continue;
-    const PlaneFrame frame(m_scene->polygons[poly].normal);
+    const AxisFrame frame = AxisFrame::oriented(m_scene->polygons[poly].normal);
     std::vector<Edge> edges;
     double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
     for (int e : ls) {
@@ -395,10 +376,10 @@ std::vector<EdgeMatch> Mesh::matchLeafEdges() const {
         for (int x = x0; x <= x1; ++x) grid[static_cast<size_t>(y) * side + x].push_back(static_cast<int>(i));
     }
     // Distance of q from the line of e (signed), and the parameter of q along e in length units.
-    auto offLine = [](const Edge& e, const std::array<double, 2>& q, double len) {
+    auto offLine = [](const Edge& e, const Vec2& q, double len) {
       return ((e.b[0] - e.a[0]) * (q[1] - e.a[1]) - (e.b[1] - e.a[1]) * (q[0] - e.a[0])) / len;
     };
-    auto along = [](const Edge& e, const std::array<double, 2>& q, double len) {
+    auto along = [](const Edge& e, const Vec2& q, double len) {
       return ((e.b[0] - e.a[0]) * (q[0] - e.a[0]) + (e.b[1] - e.a[1]) * (q[1] - e.a[1])) / len;
     };
     std::vector<int> seen;
@@ -508,10 +489,10 @@ std::span<const int> Mesh::boundaryWeights(int e, const Vec3& p, std::vector<dou
   }
   // Mean value coordinates (Floater 2003) in the polygon's 2D frame; on an edge piece (or a vertex),
   // linear interpolation along it.
-  const PlaneFrame frame(m_scene->polygons[el.polygon].normal);
+  const AxisFrame frame = AxisFrame::oriented(m_scene->polygons[el.polygon].normal);
   const auto q = frame(p);
   const size_t m = ring.size();
-  std::vector<std::array<double, 2>> s(m);
+  std::vector<Vec2> s(m);
   std::vector<double> r(m);
   double scale = 0;
   for (size_t i = 0; i < m; ++i) {

@@ -13,6 +13,7 @@
 #include "core/log.h"
 #include "core/rng.h"
 #include "core/timer.h"
+#include "geometry/vec2.h"
 #include "visibility/shaft.h"
 
 namespace penumbra {
@@ -20,7 +21,7 @@ namespace {
 
 /// n stratified sample positions in [0,1)²: a jittered √n × √n grid when n is a square, else N-rooks
 /// (one sample per row and per column of an n × n grid).
-void stratifiedSamples(int n, Rng& rng, std::vector<std::array<double, 2>>& out) {
+void stratifiedSamples(int n, Rng& rng, std::vector<Vec2>& out) {
   out.resize(n);
   const int side = static_cast<int>(std::lround(std::sqrt(static_cast<double>(n))));
   if (side * side == n) {
@@ -182,7 +183,7 @@ Link SourceVisibilityLinks::estimateSourceLink(int receiver, int source, long* e
   const Vec3& np = scene.polygons[p.polygon].normal;
   const int m = m_quadrature;
   Rng rng(mixSeed(m_seed, static_cast<uint64_t>(receiver), static_cast<uint64_t>(source)));
-  std::vector<std::array<double, 2>> uv;
+  std::vector<Vec2> uv;
   stratifiedSamples(m, rng, uv);
   double f = 0, fu = 0;
   int full = 0, none = 0, counted = 0;
@@ -273,7 +274,7 @@ Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<boo
   const Vec3& nLo = scene.polygons[eLo.polygon].normal;
   const Vec3& nHi = scene.polygons[eHi.polygon].normal;
   Rng rng(mixSeed(m_seed, static_cast<uint64_t>(lo), static_cast<uint64_t>(hi)));
-  std::vector<std::array<double, 2>> sLo, sHi;
+  std::vector<Vec2> sLo, sHi;
   stratifiedSamples(n, rng, sLo);
   stratifiedSamples(n, rng, sHi);
   std::vector<int> pairing(n);

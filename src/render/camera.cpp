@@ -37,4 +37,14 @@ Vec3 Camera::direction(double px, double py) const {
   return normalize(m_forward + m_right * (ndcX * m_tanHalfX) + m_up * (ndcY * m_tanHalfY));
 }
 
+std::optional<Vec2> Camera::project(const Vec3& p) const {
+  const Vec3 d = p - m_position;
+  const double z = dot(d, m_forward);
+  if (z <= 0) return std::nullopt;
+  const double aspect = static_cast<double>(m_width) / m_height;
+  const double ndcX = dot(d, m_right) / (z * m_tanHalfY * aspect);
+  const double ndcY = dot(d, m_up) / (z * m_tanHalfY);
+  return Vec2{(ndcX + 1) * 0.5 * m_width, (1 - ndcY) * 0.5 * m_height};
+}
+
 }  // namespace penumbra

@@ -1,5 +1,8 @@
 #pragma once
 /// Pinhole camera: maps continuous pixel coordinates to world-space ray directions.
+#include <optional>
+
+#include "geometry/vec2.h"
 #include "geometry/vec3.h"
 #include "scene/scene.h"
 
@@ -26,6 +29,11 @@ class Camera {
 
   /// Unit world-space direction of the ray through continuous pixel position (px, py).
   Vec3 direction(double px, double py) const;
+
+  /// The continuous pixel position of world point p: the inverse of direction (direction(project(p))
+  /// points at p), nullopt when p is not in front of the camera (on or behind the plane through the
+  /// position orthogonal to forward).
+  std::optional<Vec2> project(const Vec3& p) const;
 
   const Vec3& position() const { return m_position; }
   const Vec3& forward() const { return m_forward; }

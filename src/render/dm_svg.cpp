@@ -47,7 +47,7 @@ void writeDmSvg(const std::string& path, const DiscontinuityMesh& dm, int lightI
       throw OutputError(path, "cannot write the drawing");
     }
     cairo_t* cr = cairo_create(surface);
-    auto move = [&](const std::array<double, 2>& q, bool line) {
+    auto move = [&](const Vec2& q, bool line) {
       const double x = margin + (q[0] - lo[0]) * s, y = heightPx - margin - (q[1] - lo[1]) * s;
       line ? cairo_line_to(cr, x, y) : cairo_move_to(cr, x, y);
     };

@@ -12,22 +12,6 @@
 #include "render/tonemap.h"
 
 namespace penumbra {
-namespace {
-
-/// Pixel position of world point p (nullopt behind the camera).
-std::optional<std::array<double, 2>> project(const Camera& cam, const CameraDesc& desc, const Vec3& p) {
-  const Vec3 d = p - desc.position;
-  const double z = dot(d, cam.forward());
-  if (z <= 0) return std::nullopt;
-  const double tanHalf = std::tan(0.5 * desc.fovYDeg * M_PI / 180.0);
-  const double aspect = static_cast<double>(desc.width) / desc.height;
-  const double x = dot(d, cam.right()) / (z * tanHalf * aspect);
-  const double y = dot(d, cam.upImage()) / (z * tanHalf);
-  return std::array<double, 2>{(x + 1) * 0.5 * desc.width, (1 - y) * 0.5 * desc.height};
-}
-
-}  // namespace
-
 void writeDmOverlay(const std::string& path, const Scene& scene, const RayCaster& caster, const CameraDesc& desc,
                     const Image& image, double exposure, const DiscontinuityMesh& dm) {
   const Camera cam(desc);
@@ -52,7 +36,7 @@ void writeDmOverlay(const std::string& path, const Scene& scene, const RayCaster
   for (const DmEdge3& e : dm.edges3D(false)) {
     const auto colour = dmEventColour(e.type);
     cairo_set_source_rgb(cr, colour[0], colour[1], colour[2]);
-    const auto pa = project(cam, desc, e.a), pb = project(cam, desc, e.b);
+    const auto pa = cam.project(e.a), pb = cam.project(e.b);
     if (!pa || !pb) continue;
     const double lenPx = std::hypot((*pb)[0] - (*pa)[0], (*pb)[1] - (*pa)[1]);
     const int pieces = std::max(1, std::min(400, static_cast<int>(lenPx / 2)));
@@ -63,7 +47,7 @@ void writeDmOverlay(const std::string& path, const Scene& scene, const RayCaster
       const double dist = length(dir);
       const Hit hit = caster.closestHit(desc.position, dir / dist);
       if (hit.polygon != e.receiver || std::fabs(hit.t - dist) > 1e-4 * diag) continue;
-      const auto p0 = project(cam, desc, lerp(e.a, e.b, t0)), p1 = project(cam, desc, lerp(e.a, e.b, t1));
+      const auto p0 = cam.project(lerp(e.a, e.b, t0)), p1 = cam.project(lerp(e.a, e.b, t1));
       if (!p0 || !p1) continue;
       cairo_move_to(cr, (*p0)[0], (*p0)[1]);
       cairo_line_to(cr, (*p1)[0], (*p1)[1]);

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "geometry/vec2.h"
 #include "render/camera.h"
 
 namespace penumbra {
@@ -53,18 +54,20 @@ namespace {
 /// Draws the SVG of writeHierarchySvg into `file`; false when Cairo cannot write it.
 bool drawHierarchySvg(const std::string& file, const Mesh& mesh, int polygon, double widthPx) {
   const Polygon& poly = mesh.scene().polygons[polygon];
-  const int drop = dominantAxis(poly.normal);
-  const int ax = (drop + 1) % 3, ay = (drop + 2) % 3;
-  const double flip = poly.normal[drop] >= 0 ? 1.0 : -1.0;  // seen from the front
+  const AxisFrame frame = AxisFrame::oriented(poly.normal);  // seen from the front
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   for (const Vec3& v : poly.vertices) {
-    lo[0] = std::min(lo[0], v[ax]), hi[0] = std::max(hi[0], v[ax]);
-    lo[1] = std::min(lo[1], flip * v[ay]), hi[1] = std::max(hi[1], flip * v[ay]);
+    const Vec2 q = frame(v);
+    lo[0] = std::min(lo[0], q[0]), hi[0] = std::max(hi[0], q[0]);
+    lo[1] = std::min(lo[1], q[1]), hi[1] = std::max(hi[1], q[1]);
   }
   const double span = std::max(hi[0] - lo[0], 1e-300);
   const double scale = (widthPx - 20) / span;
   const double heightPx = (hi[1] - lo[1]) * scale + 20;
-  auto px = [&](const Vec3& v) { return std::array<double, 2>{10 + (v[ax] - lo[0]) * scale, 10 + (hi[1] - flip * v[ay]) * scale}; };
+  auto px = [&](const Vec3& v) {
+    const Vec2 q = frame(v);
+    return Vec2{10 + (q[0] - lo[0]) * scale, 10 + (hi[1] - q[1]) * scale};
+  };
   cairo_surface_t* surface = cairo_svg_surface_create(file.c_str(), widthPx, heightPx);
   if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(surface);

@@ -18,10 +18,12 @@
 #include <utility>
 
 #include "core/error.h"
+#include "geometry/clip.h"
 #include "geometry/form_factor.h"
 #include "geometry/polygon.h"
 #include "geometry/predicates.h"
 #include "geometry/tolerances.h"
+#include "geometry/vec2.h"
 
 namespace penumbra {
 
@@ -146,11 +148,11 @@ struct LightData {
   std::vector<Vec3> light;  ///< the light's vertices
   Vec3 normal;              ///< unit normal of the exact plane (below), in double, on the emitting side
   double offset = 0;        ///< normal · vertex: the exact plane in double, for filters
-  int axis = 2;             ///< the coordinate dropped to go 2D (largest |normal| component)
-  bool flip = false;        ///< normal[axis] < 0: 2D counter-clockwise is clockwise about the normal
+  AxisFrame frame;          ///< the unoriented dominant-axis frame of `normal` (before the turn below)
+  bool flip = false;        ///< frame.mirrored(normal): 2D counter-clockwise is clockwise about the normal
   std::array<int, 3> planeVertices{0, 1, 2};  ///< the exact plane passes through these light vertices
   bool exactlyPlanar = true;                  ///< every light vertex is exactly on that plane
-  bool axisAligned = false;                   ///< every light vertex has the same coordinate `axis`
+  bool axisAligned = false;                   ///< every light vertex has the same coordinate `frame.drop`
   std::vector<Candidate> candidates;
   std::vector<Vec3> vertices;         ///< candidate vertices, contiguous
   std::vector<Vec3> triangleNormals;  ///< fan triangle normals (unnormalised) for back-face culls
@@ -424,6 +426,100 @@ double signedArea(const std::vector<Vec3>& loop, const Vec3& normal) {
 
 }  // namespace
 
+/// A clip plane of the exact path: through x and an edge of the light enlarged kEnlarge times about its
+/// centroid, with its double twin (same formula, same orientation) for the "wholly inside" filter.
+struct ExactPlane {
+  Vec3 a, b;                          ///< the enlarged light edge
+  bool flipped = false;               ///< normal = −(a − x) × (b − x)
+  mutable std::optional<XV3> normal;  ///< value(p) = normal · (p − X) ≥ 0 inside; built when first needed
+  DoublePlane approx;
+};
+
+/// The exact path's state for one query, shared by its steps (ExactVisibility::Impl::exactPath): the
+/// inputs, the light's exact plane and the central projection onto it, S' in 2D, the enlarged cone, and
+/// the occluders' projected pieces with their features.
+struct ExactQuery {
+  ExactQuery(const LightData& d_, const Vec3& x_, const Vec3& n_, int receiver_, const std::vector<FrontVertex>& front_,
+             double margin_, VisibleSourceDetail detail, VisibleSource& result_)
+      : d(d_), x(x_), n(n_), receiver(receiver_), front(front_), margin(margin_),
+        wantLoops(detail != VisibleSourceDetail::kNumbers), wantLabels(detail == VisibleSourceDetail::kLabels),
+        result(result_), X(toRational(x_)), N(n_.x, n_.y, n_.z), ax(d_.frame.drop), au(d_.frame.u), av(d_.frame.v) {}
+
+  const LightData& d;
+  const Vec3& x;
+  const Vec3& n;
+  int receiver;
+  const std::vector<FrontVertex>& front;
+  double margin;
+  bool wantLoops, wantLabels;
+  VisibleSource& result;
+  XP3 X;
+  XV3 N;
+  int ax, au, av;  ///< the light's frame (d.frame): dropped coordinate, 2D coordinates
+  // The light's exact plane
+  Projector projector;
+  XP3 L0;
+  XV3 planeNormal{0, 0, 0};
+  bool axisUp = false;
+  EFT axisValue;
+  EFT gx;  ///< g(X): x's height above the light's plane, exact
+  // S' in 2D, the clip planes, the projected pieces
+  std::vector<Vertex2> s2;
+  std::vector<EP2> sPts;  ///< s2's points, counter-clockwise
+  std::vector<ExactPlane> planes;
+  const DoublePlane* lightPlane = nullptr;  ///< the shaft's last plane (the light's, pushed out)
+  std::vector<Polygon2> pieces;
+  std::vector<char> pieceConvex;  // per piece: convex (counter-clockwise)
+  std::vector<PointFeature> points;
+  std::vector<LineFeature> lines;
+  std::vector<std::pair<Feature, EP2>> projectedCache;  ///< projected vertices shared by several faces
+
+  /// The light plane's exact value: > 0 on the emitting side.
+  EFT g(const XP3& p) const {
+    if (d.axisAligned) return axisUp ? p[ax] - axisValue : axisValue - p[ax];
+    return planeNormal * (p - L0);
+  }
+  /// Central projection of an exact point from x onto the light's plane, in 2D; nullopt for x itself.
+  std::optional<XP2> project(const XP3& p) const {
+    const EFT depth = gx - g(p);
+    if (CGAL::sign(depth) == CGAL::ZERO) return std::nullopt;
+    const EFT t = gx / depth;
+    return Projector::turn(X[au] + t * (p[au] - X[au]), X[av] + t * (p[av] - X[av]));
+  }
+  XP2 to2d(const XP3& p) const {
+    if (d.exactlyPlanar) return Projector::turn(p[au], p[av]);
+    return *project(p);
+  }
+  const XV3& exactNormal(const ExactPlane& pl) const {
+    if (!pl.normal) {
+      const XV3 nrm = CGAL::cross_product(toRational(pl.a) - X, toRational(pl.b) - X);
+      pl.normal = pl.flipped ? -nrm : nrm;
+    }
+    return *pl.normal;
+  }
+  /// Projected vertices shared by several faces are one Epeck point (evaluated exactly at most once).
+  EP2 projectedVertex(const Feature& f, const Vec3& p) {
+    for (const auto& [key, value] : projectedCache)
+      if (key == f) return value;
+    projectedCache.emplace_back(f, projected(projector, p));
+    return projectedCache.back().second;
+  }
+  bool insideAll(const Vec3& p) const {
+    if (!(lightPlane->value(p) > lightPlane->margin)) return false;
+    for (const ExactPlane& pl : planes)
+      if (!(pl.approx.value(p) > pl.approx.margin)) return false;
+    return true;
+  }
+  /// 2D → 3D on the light's plane, in double from the exact 2D point.
+  Vec3 lift(const EP2& p) const {
+    Vec3 out;
+    std::tie(out[au], out[av]) = Projector::unturn(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
+    out[ax] = d.axisAligned ? d.light[0][ax]
+                            : (d.offset - d.normal[au] * out[au] - d.normal[av] * out[av]) / d.normal[ax];
+    return out;
+  }
+};
+
 struct ExactVisibility::Impl {
   const Scene& scene;
   double sceneScale = 1;  ///< bounding-box diagonal
@@ -586,12 +682,12 @@ struct ExactVisibility::Impl {
                                d.light[d.planeVertices[2]] - d.light[d.planeVertices[0]]));
     if (dot(d.normal, newell) < 0) d.normal = -d.normal;
     d.offset = dot(d.normal, d.light[d.planeVertices[0]]);
-    d.axis = dominantAxis(d.normal);
-    d.flip = d.normal[d.axis] < 0;
+    d.frame = AxisFrame::unoriented(d.normal);
+    d.flip = d.frame.mirrored(d.normal);
     d.axisAligned = true;
     for (const Vec3& v : d.light) {
       d.exactlyPlanar &= CGAL::orientation(p0, p1, p2, toExact(v)) == CGAL::COPLANAR;
-      d.axisAligned &= v[d.axis] == d.light[0][d.axis];
+      d.axisAligned &= v[d.frame.drop] == d.light[0][d.frame.drop];
     }
     // Orientation of the front (emitting) side for exact tests
     const CGAL::Orientation frontSide = CGAL::orientation(p0, p1, p2, toExact(d.light[d.planeVertices[0]] + newell));
@@ -814,19 +910,10 @@ struct ExactVisibility::Impl {
       straddles |= inside != c.count;
     }
     if (!straddles) return true;
-    // Clip against the pushed-out planes: nothing left means outside the shaft
-    std::vector<Vec3> loop(v, v + c.count), next;
+    // Clip against the pushed-out planes (geometry/clip.h): nothing left means outside the shaft
+    std::vector<Vec3> loop(v, v + c.count);
     for (const DoublePlane& pl : shaft) {
-      next.clear();
-      const size_t m = loop.size();
-      for (size_t i = 0; i < m; ++i) {
-        const Vec3& a = loop[i];
-        const Vec3& b = loop[(i + 1) % m];
-        const double sa = pl.value(a) + pl.margin, sb = pl.value(b) + pl.margin;
-        if (sa >= 0) next.push_back(a);
-        if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) next.push_back(a + (b - a) * (sa / (sa - sb)));
-      }
-      loop.swap(next);
+      loop = clipLoopToHalfSpace(loop, [&](const Vec3& p) { return pl.value(p) + pl.margin; });
       if (loop.empty()) return false;
     }
     return true;
@@ -872,324 +959,327 @@ struct ExactVisibility::Impl {
 
   // ---- Exact path ---------------------------------------------------------------------------------
 
+  /// The exact path: the visible part V of S' as seen from x, from the survivors of the cull, exactly.
   VisibleSource& exactPath(const LightData& d, const Vec3& x, const Vec3& n, int receiver,
                            const std::vector<FrontVertex>& front, const std::vector<int>& survivors,
                            const std::vector<DoublePlane>& shaft, double margin, VisibleSourceDetail detail,
                            VisibleSource& result) const {
-    const bool wantLoops = detail != VisibleSourceDetail::kNumbers;
-    const bool wantLabels = detail == VisibleSourceDetail::kLabels;
-    const XP3 X = toRational(x);
-    const XV3 N(n.x, n.y, n.z);
-    const int nv = static_cast<int>(d.light.size());
-    const int ax = d.axis, au = (ax + 1) % 3, av = (ax + 2) % 3;
+    ExactQuery q(d, x, n, receiver, front, margin, detail, result);
+    q.lightPlane = &shaft.back();
+    if (!exactLightPlane(q) || !exactSourceInTangentHalfSpace(q)) {
+      result = VisibleSource{};
+      return result;
+    }
+    enlargedCone(q);
+    projectSurvivors(q, survivors);
+    if (dropPiecesMissingSource(q)) return result;  // umbra, decided exactly
+    result.exactOccluders = static_cast<int>(q.pieces.size());
+    visibleRegion(q);
+    return result;
+  }
 
-    // The light's exact plane: g(p) > 0 on the emitting side
-    Projector projector;
+  /// The light's exact plane: g(p) > 0 on the emitting side. False when x is not strictly in front of it.
+  static bool exactLightPlane(ExactQuery& q) {
+    const LightData& d = q.d;
+    const int ax = q.ax, au = q.au, av = q.av;
+    Projector& projector = q.projector;
     projector.ax = ax;
     projector.au = au;
     projector.av = av;
     projector.axisAligned = d.axisAligned;
     projector.axisValue = d.light[0][ax];
-    projector.x = x;
+    projector.x = q.x;
     projector.planeVertices = {d.light[d.planeVertices[0]], d.light[d.planeVertices[1]], d.light[d.planeVertices[2]]};
-    const XP3 L0 = toRational(projector.planeVertices[0]);
-    XV3 planeNormal(0, 0, 0);
+    q.L0 = toRational(projector.planeVertices[0]);
     if (!d.axisAligned) {
-      planeNormal = CGAL::cross_product(toRational(projector.planeVertices[1]) - L0,
-                                        toRational(projector.planeVertices[2]) - L0);
+      q.planeNormal = CGAL::cross_product(toRational(projector.planeVertices[1]) - q.L0,
+                                          toRational(projector.planeVertices[2]) - q.L0);
       const Vec3 approx = cross(projector.planeVertices[1] - projector.planeVertices[0],
                                 projector.planeVertices[2] - projector.planeVertices[0]);
-      if (dot(approx, d.normal) < 0) planeNormal = -planeNormal;
+      if (dot(approx, d.normal) < 0) q.planeNormal = -q.planeNormal;
     }
-    const bool axisUp = d.normal[ax] > 0;
-    const EFT axisValue = d.light[0][ax];
-    auto g = [&](const XP3& p) -> EFT {
-      if (d.axisAligned) return axisUp ? p[ax] - axisValue : axisValue - p[ax];
-      return planeNormal * (p - L0);
-    };
-    const EFT gx = g(X);
-    if (CGAL::sign(gx) != CGAL::POSITIVE) {
-      result = VisibleSource{};
-      return result;
-    }
-    // Central projection of an exact point from x onto the light's plane, in 2D; nullopt for x itself
-    auto project = [&](const XP3& p) -> std::optional<XP2> {
-      const EFT depth = gx - g(p);
-      if (CGAL::sign(depth) == CGAL::ZERO) return std::nullopt;
-      const EFT t = gx / depth;
-      return Projector::turn(X[au] + t * (p[au] - X[au]), X[av] + t * (p[av] - X[av]));
-    };
-    auto to2d = [&](const XP3& p) -> XP2 {
-      if (d.exactlyPlanar) return Projector::turn(p[au], p[av]);
-      return *project(p);
-    };
+    q.axisUp = d.normal[ax] > 0;
+    q.axisValue = d.light[0][ax];
+    q.gx = q.g(q.X);
+    return CGAL::sign(q.gx) == CGAL::POSITIVE;
+  }
 
-    // Exact S': the light clipped to the tangent half-space (exactly, only when it straddles)
+  /// Exact S': the light clipped to the tangent half-space (exactly, only when it straddles), in 2D. False
+  /// when fewer than 3 vertices remain.
+  bool exactSourceInTangentHalfSpace(ExactQuery& q) const {
+    const LightData& d = q.d;
+    const Vec3& x = q.x;
+    const Vec3& n = q.n;
+    const int nv = static_cast<int>(d.light.size());
     std::vector<ExactVertex> sLoop;
     for (int i = 0; i < nv; ++i)
       sLoop.push_back({toRational(d.light[i]), {FType::kSourceEdge, d.polygon, i},
                        {FType::kSourceVertex, d.polygon, i}, true});
-    const Vec3 anchor = tangentAnchor(x, n, receiver);
+    const Vec3 anchor = tangentAnchor(x, n, q.receiver);
     bool straddles = false;
-    for (const Vec3& v : d.light) straddles |= !(planeValue(n, anchor, v) > margin * length(n));
+    for (const Vec3& v : d.light) straddles |= !(planeValue(n, anchor, v) > q.margin * length(n));
     const Feature horizon{FType::kHorizon, -1, -1};
     const XP3 A = toRational(anchor);
-    if (straddles) clipExact(sLoop, [&](const XP3& p) { return N * (p - A); }, horizon);
-    std::vector<Vertex2> s2;
-    for (const ExactVertex& v : sLoop) s2.push_back({leaf(to2d(v.p)), v.edge, v.vertex, v.original});
+    if (straddles) clipExact(sLoop, [&](const XP3& p) { return q.N * (p - A); }, horizon);
+    std::vector<Vertex2>& s2 = q.s2;
+    for (const ExactVertex& v : sLoop) s2.push_back({leaf(q.to2d(v.p)), v.edge, v.vertex, v.original});
     removeDuplicates(s2);
-    if (s2.size() < 3) {
-      result = VisibleSource{};
-      return result;
-    }
-
-    // Clip planes for the occluders: through x and the edges of the light enlarged kEnlarge times about
-    // its centroid (double vertices, exact planes), so that the projections are bounded but no clip edge
-    // comes near S' (the Boolean operations then meet S' edges only in proper crossings). Parts behind
-    // the tangent plane need no clip: they project outside S'. Each exact plane has its double twin
-    // (same formula, same orientation) for the "wholly inside" filter.
-    struct ExactPlane {
-      Vec3 a, b;                   ///< the enlarged light edge
-      bool flipped = false;        ///< normal = −(a − x) × (b − x)
-      mutable std::optional<XV3> normal;  ///< value(p) = normal · (p − X) ≥ 0 inside; built when first needed
-      DoublePlane approx;
-    };
-    std::vector<ExactPlane> planes;
-    {
-      Vec3 c;
-      for (const Vec3& v : d.light) c += v;
-      c = c / static_cast<double>(nv);
-      std::vector<Vec3> big;
-      for (const Vec3& v : d.light) big.push_back(c + (v - c) * kEnlarge);
-      for (int i = 0; i < nv; ++i) {
-        const Vec3& a = big[i];
-        const Vec3& b = big[(i + 1) % nv];
-        Vec3 approx = cross(a - x, b - x);
-        // The centroid's ray is deep inside the enlarged cone: the double sign is certain
-        const bool flipped = dot(approx, c - x) < 0;
-        if (flipped) approx = -approx;
-        planes.push_back({a, b, flipped, std::nullopt, {approx, dot(approx, x), margin * length(approx)}});
-      }
-    }
-    auto exactNormal = [&](const ExactPlane& pl) -> const XV3& {
-      if (!pl.normal) {
-        const XV3 nrm = CGAL::cross_product(toRational(pl.a) - X, toRational(pl.b) - X);
-        pl.normal = pl.flipped ? -nrm : nrm;
-      }
-      return *pl.normal;
-    };
-    const DoublePlane& lightPlane = shaft.back();
-    const Feature enlargedEdge{FType::kSourceEdge, -1, -1};  // never on V: outside S'
-
-    // Clip each survivor to the enlarged cone and the light's plane exactly, then project it
-    std::vector<Polygon2> pieces;
-    std::vector<char> pieceConvex;  // per piece: convex (counter-clockwise)
-    std::vector<PointFeature> points;
-    std::vector<LineFeature> lines;
+    if (s2.size() < 3) return false;
+    // S''s features, and its points counter-clockwise
     for (const Vertex2& v : s2) {
-      if (v.original) points.push_back({v.p, v.vertex});
+      if (v.original) q.points.push_back({v.p, v.vertex});
     }
     for (size_t j = 0; j < s2.size(); ++j) {
       const K::Segment_2 seg(s2[j].p, s2[(j + 1) % s2.size()].p);
-      lines.push_back({seg, s2[j].edge, seg.bbox()});
+      q.lines.push_back({seg, s2[j].edge, seg.bbox()});
     }
-    // Projected vertices shared by several faces are one Epeck point (evaluated exactly at most once)
-    std::vector<std::pair<Feature, EP2>> projectedCache;
-    auto projectedVertex = [&](const Feature& f, const Vec3& p) -> EP2 {
-      for (const auto& [key, value] : projectedCache)
-        if (key == f) return value;
-      projectedCache.emplace_back(f, projected(projector, p));
-      return projectedCache.back().second;
-    };
-    auto insideAll = [&](const Vec3& p) {
-      if (!(lightPlane.value(p) > lightPlane.margin)) return false;
-      for (const ExactPlane& pl : planes)
-        if (!(pl.approx.value(p) > pl.approx.margin)) return false;
-      return true;
-    };
-    // A convex closed group wholly inside the cone projects to the convex hull of its projected vertices:
-    // one piece instead of up to three faces sharing edges. False when that does not apply (then its
-    // faces are processed one by one).
-    std::vector<int> hullGroups, faceGroups;
-    auto hullPiece = [&](int gi) {
-      const ClosedGroup& grp = groups[gi];
-      for (int p : grp.polygons)
-        if (p == receiver) return false;
-      for (const Vec3& w : grp.vertices)
-        if (!insideAll(w)) return false;
-      std::vector<EP2> proj, hull;
-      for (size_t k = 0; k < grp.vertices.size(); ++k) proj.push_back(projectedVertex(grp.vertexLabel[k], grp.vertices[k]));
-      CGAL::convex_hull_2(proj.begin(), proj.end(), std::back_inserter(hull), K());
-      if (hull.size() < 3) return true;  // a solid seen as a segment covers nothing
-      // Hull vertices back to group vertices; each hull edge must be an edge of the solid (not when a
-      // face is seen edge-on, its vertices collinear on the hull boundary)
-      std::vector<int> ids;
-      for (const EP2& h : hull) {
-        int id = -1;
-        for (size_t k = 0; k < proj.size() && id < 0; ++k)
-          if (h.identical(proj[k])) id = static_cast<int>(k);
-        if (id < 0) return false;
-        ids.push_back(id);
-      }
-      std::vector<Feature> edgeOf;
-      for (size_t k = 0; k < ids.size(); ++k) {
-        const auto it = grp.edges.find(std::minmax(ids[k], ids[(k + 1) % ids.size()]));
-        if (it == grp.edges.end()) return false;
-        edgeOf.push_back(it->second);
-      }
-      pieces.emplace_back(hull.begin(), hull.end());
-      pieceConvex.push_back(1);
-      if (wantLabels) {
-        for (size_t k = 0; k < hull.size(); ++k) {
-          points.push_back({hull[k], grp.vertexLabel[ids[k]]});
-          const K::Segment_2 seg(hull[k], hull[(k + 1) % hull.size()]);
-          lines.push_back({seg, edgeOf[k], seg.bbox()});
-        }
-      }
-      return true;
-    };
+    for (const Vertex2& v : s2) q.sPts.push_back(v.p);
+    if (CGAL::orientation_2(q.sPts.begin(), q.sPts.end(), K()) == CGAL::CLOCKWISE) std::reverse(q.sPts.begin(), q.sPts.end());
+    return true;
+  }
 
+  /// Clip planes for the occluders: through x and the edges of the light enlarged kEnlarge times about
+  /// its centroid (double vertices, exact planes), so that the projections are bounded but no clip edge
+  /// comes near S' (the Boolean operations then meet S' edges only in proper crossings). Parts behind
+  /// the tangent plane need no clip: they project outside S'. Each exact plane has its double twin
+  /// (same formula, same orientation) for the "wholly inside" filter.
+  static void enlargedCone(ExactQuery& q) {
+    const LightData& d = q.d;
+    const Vec3& x = q.x;
+    const int nv = static_cast<int>(d.light.size());
+    Vec3 c;
+    for (const Vec3& v : d.light) c += v;
+    c = c / static_cast<double>(nv);
+    std::vector<Vec3> big;
+    for (const Vec3& v : d.light) big.push_back(c + (v - c) * kEnlarge);
+    for (int i = 0; i < nv; ++i) {
+      const Vec3& a = big[i];
+      const Vec3& b = big[(i + 1) % nv];
+      Vec3 approx = cross(a - x, b - x);
+      // The centroid's ray is deep inside the enlarged cone: the double sign is certain
+      const bool flipped = dot(approx, c - x) < 0;
+      if (flipped) approx = -approx;
+      q.planes.push_back({a, b, flipped, std::nullopt, {approx, dot(approx, x), q.margin * length(approx)}});
+    }
+  }
+
+  /// A convex closed group wholly inside the cone projects to the convex hull of its projected vertices:
+  /// one piece instead of up to three faces sharing edges. False when that does not apply (then its
+  /// faces are processed one by one).
+  bool hullPiece(ExactQuery& q, int gi) const {
+    auto& pieces = q.pieces;
+    auto& pieceConvex = q.pieceConvex;
+    auto& points = q.points;
+    auto& lines = q.lines;
+    const ClosedGroup& grp = groups[gi];
+    for (int p : grp.polygons)
+      if (p == q.receiver) return false;
+    for (const Vec3& w : grp.vertices)
+      if (!q.insideAll(w)) return false;
+    std::vector<EP2> proj, hull;
+    for (size_t k = 0; k < grp.vertices.size(); ++k) proj.push_back(q.projectedVertex(grp.vertexLabel[k], grp.vertices[k]));
+    CGAL::convex_hull_2(proj.begin(), proj.end(), std::back_inserter(hull), K());
+    if (hull.size() < 3) return true;  // a solid seen as a segment covers nothing
+    // Hull vertices back to group vertices; each hull edge must be an edge of the solid (not when a
+    // face is seen edge-on, its vertices collinear on the hull boundary)
+    std::vector<int> ids;
+    for (const EP2& h : hull) {
+      int id = -1;
+      for (size_t k = 0; k < proj.size() && id < 0; ++k)
+        if (h.identical(proj[k])) id = static_cast<int>(k);
+      if (id < 0) return false;
+      ids.push_back(id);
+    }
+    std::vector<Feature> edgeOf;
+    for (size_t k = 0; k < ids.size(); ++k) {
+      const auto it = grp.edges.find(std::minmax(ids[k], ids[(k + 1) % ids.size()]));
+      if (it == grp.edges.end()) return false;
+      edgeOf.push_back(it->second);
+    }
+    pieces.emplace_back(hull.begin(), hull.end());
+    pieceConvex.push_back(1);
+    if (q.wantLabels) {
+      for (size_t k = 0; k < hull.size(); ++k) {
+        points.push_back({hull[k], grp.vertexLabel[ids[k]]});
+        const K::Segment_2 seg(hull[k], hull[(k + 1) % hull.size()]);
+        lines.push_back({seg, edgeOf[k], seg.bbox()});
+      }
+    }
+    return true;
+  }
+
+  /// Clip each survivor to the enlarged cone and the light's plane exactly, then project it: the pieces,
+  /// with their features when labels are wanted.
+  void projectSurvivors(ExactQuery& q, const std::vector<int>& survivors) const {
+    std::vector<int> hullGroups, faceGroups;
     std::vector<ExactVertex> loop;
-    std::vector<Vertex2> q;
+    std::vector<Vertex2> v2;
     for (int ci : survivors) {
-      const Candidate& c = d.candidates[ci];
-      const Vec3* v = d.vertices.data() + c.first;
+      const Candidate& c = q.d.candidates[ci];
       if (c.group >= 0) {
         if (std::find(hullGroups.begin(), hullGroups.end(), c.group) != hullGroups.end()) continue;
         if (std::find(faceGroups.begin(), faceGroups.end(), c.group) == faceGroups.end()) {
-          if (hullPiece(c.group)) {
+          if (hullPiece(q, c.group)) {
             hullGroups.push_back(c.group);
             continue;
           }
           faceGroups.push_back(c.group);
         }
       }
-      // Planes the polygon is wholly inside of (by the margin, in double) need no exact clip
-      auto whollyInside = [&](const DoublePlane& pl) {
-        for (int k = 0; k < c.count; ++k)
-          if (!(pl.value(v[k]) > pl.margin)) return false;
-        return true;
-      };
-      bool clip = !whollyInside(lightPlane);
-      for (const ExactPlane& pl : planes) clip |= !whollyInside(pl.approx);
-      q.clear();
-      if (!clip) {
-        // The common case: every vertex strictly inside the cone, projected on demand
-        for (int k = 0; k < c.count; ++k) {
-          const Feature vf = canonical.vertexFeature(c.polygon, k);
-          q.push_back({projectedVertex(vf, v[k]), canonical.edgeFeature(c.polygon, k), vf, true});
-        }
-      } else {
-        loop.clear();
-        for (int k = 0; k < c.count; ++k)
-          loop.push_back({toRational(v[k]), canonical.edgeFeature(c.polygon, k), canonical.vertexFeature(c.polygon, k), true});
-        for (const ExactPlane& pl : planes) {
-          if (whollyInside(pl.approx)) continue;
-          const XV3& nrm = exactNormal(pl);
-          clipExact(loop, [&](const XP3& p) { return nrm * (p - X); }, enlargedEdge);
-          if (loop.empty()) break;
-        }
-        if (loop.empty()) continue;
-        if (!whollyInside(lightPlane)) {
-          clipExact(loop, [&](const XP3& p) { return g(p); }, Feature{FType::kOccluderTrace, c.polygon, -1});
-          if (loop.empty()) continue;
-        }
-        // Project; a vertex at x itself has no projection and is dropped
-        for (const ExactVertex& e : loop) {
-          if (std::optional<XP2> p2 = project(e.p)) q.push_back({leaf(*p2), e.edge, e.vertex, e.original});
-        }
-      }
-      removeDuplicates(q);
-      if (q.size() < 3) continue;
-      std::vector<EP2> pts;
-      for (const Vertex2& e : q) pts.push_back(e.p);
-      pts = withoutCollinear(std::move(pts));
-      if (pts.size() < 3) continue;
-      // Orientation and convexity with filtered predicates (projections of convex polygons are convex)
-      size_t left = 0, right = 0;
-      for (size_t k = 0; k < pts.size(); ++k) {
-        const CGAL::Orientation o = CGAL::orientation(pts[k], pts[(k + 1) % pts.size()], pts[(k + 2) % pts.size()]);
-        left += o == CGAL::LEFT_TURN;
-        right += o == CGAL::RIGHT_TURN;
-      }
-      if (right == pts.size()) std::reverse(pts.begin(), pts.end());
-      if (left == pts.size() || right == pts.size()) {
-        pieces.emplace_back(pts.begin(), pts.end());
-        pieceConvex.push_back(1);
-      } else {
-        // Not convex: a non-planar polygon seen nearly edge-on. Decide exactly; a self-intersecting
-        // projection is replaced by its fan triangles, each simple
-        std::vector<XP2> xs;
-        for (const EP2& p : pts) xs.push_back(CGAL::exact(p));
-        const CGAL::Sign area = CGAL::sign(CGAL::polygon_area_2(xs.begin(), xs.end(), EK()));
-        if (area == CGAL::ZERO) continue;
-        if (area == CGAL::NEGATIVE) std::reverse(pts.begin(), pts.end());
-        if (area == CGAL::NEGATIVE) std::reverse(xs.begin(), xs.end());
-        if (CGAL::is_simple_2(xs.begin(), xs.end(), EK())) {
-          pieces.emplace_back(pts.begin(), pts.end());
-          pieceConvex.push_back(0);
-        } else {
-          for (size_t k = 1; k + 1 < pts.size(); ++k) {
-            std::array<EP2, 3> tri{pts[0], pts[k], pts[k + 1]};
-            const CGAL::Orientation o = CGAL::orientation(tri[0], tri[1], tri[2]);
-            if (o == CGAL::COLLINEAR) continue;
-            if (o == CGAL::CLOCKWISE) std::swap(tri[1], tri[2]);
-            pieces.emplace_back(tri.begin(), tri.end());
-            pieceConvex.push_back(1);
-          }
-        }
-      }
-      if (wantLabels) {
-        for (size_t k = 0; k < q.size(); ++k) {
-          if (q[k].original) points.push_back({q[k].p, q[k].vertex});
-          const FType t = q[k].edge.type;
-          // Edges along the enlarged cone never reach S'
-          if (t != FType::kOccluderEdge && t != FType::kOccluderTrace) continue;
-          const K::Segment_2 seg(q[k].p, q[(k + 1) % q.size()].p);
-          lines.push_back({seg, q[k].edge, seg.bbox()});
-        }
-      }
+      projectFace(q, c, loop, v2);
     }
-    std::vector<EP2> sPts;
-    for (const Vertex2& v : s2) sPts.push_back(v.p);
-    if (CGAL::orientation_2(sPts.begin(), sPts.end(), K()) == CGAL::CLOCKWISE) std::reverse(sPts.begin(), sPts.end());
-    // Pieces whose bounding box misses S''s do not matter; a convex piece containing S' hides it all
-    {
-      CGAL::Bbox_2 sBox = sPts[0].bbox();
-      for (const EP2& p : sPts) sBox += p.bbox();
-      size_t kept = 0;
-      for (size_t k = 0; k < pieces.size(); ++k) {
-        if (!overlaps(pieces[k].bbox(), sBox)) continue;
-        if (pieceConvex[k]) {
-          bool covers = true;
-          const size_t m = pieces[k].size();
-          for (size_t e = 0; e < m && covers; ++e)
-            for (const EP2& p : sPts)
-              if (CGAL::orientation(pieces[k][e], pieces[k][(e + 1) % m], p) == CGAL::RIGHT_TURN) {
-                covers = false;
-                break;
-              }
-          if (covers) {
-            // Umbra, decided exactly
-            const double frontArea = result.frontArea, unoccluded = result.unoccludedFormFactor;
-            const int count = result.exactOccluders;
-            result = VisibleSource{};
-            result.frontArea = frontArea;
-            result.unoccludedFormFactor = unoccluded;
-            result.exactOccluders = count + 1;
-            result.path = VisibilityPath::kExact;
-            return result;
-          }
-        }
-        pieces[kept] = std::move(pieces[k]);
-        pieceConvex[kept] = pieceConvex[k];
-        ++kept;
-      }
-      pieces.resize(kept);
-      pieceConvex.resize(kept);
-    }
-    result.exactOccluders = static_cast<int>(pieces.size());
+  }
 
+  /// One survivor's face clipped and projected (a piece, or its fan triangles when its projection is not
+  /// simple; nothing when nothing of it is left). `loop` and `v2` are scratch.
+  void projectFace(ExactQuery& q, const Candidate& c, std::vector<ExactVertex>& loop, std::vector<Vertex2>& v2) const {
+    const LightData& d = q.d;
+    const DoublePlane& lightPlane = *q.lightPlane;
+    const Feature enlargedEdge{FType::kSourceEdge, -1, -1};  // never on V: outside S'
+    auto& pieces = q.pieces;
+    auto& pieceConvex = q.pieceConvex;
+    const Vec3* v = d.vertices.data() + c.first;
+    // Planes the polygon is wholly inside of (by the margin, in double) need no exact clip
+    auto whollyInside = [&](const DoublePlane& pl) {
+      for (int k = 0; k < c.count; ++k)
+        if (!(pl.value(v[k]) > pl.margin)) return false;
+      return true;
+    };
+    bool clip = !whollyInside(lightPlane);
+    for (const ExactPlane& pl : q.planes) clip |= !whollyInside(pl.approx);
+    v2.clear();
+    if (!clip) {
+      // The common case: every vertex strictly inside the cone, projected on demand
+      for (int k = 0; k < c.count; ++k) {
+        const Feature vf = canonical.vertexFeature(c.polygon, k);
+        v2.push_back({q.projectedVertex(vf, v[k]), canonical.edgeFeature(c.polygon, k), vf, true});
+      }
+    } else {
+      loop.clear();
+      for (int k = 0; k < c.count; ++k)
+        loop.push_back({toRational(v[k]), canonical.edgeFeature(c.polygon, k), canonical.vertexFeature(c.polygon, k), true});
+      for (const ExactPlane& pl : q.planes) {
+        if (whollyInside(pl.approx)) continue;
+        const XV3& nrm = q.exactNormal(pl);
+        clipExact(loop, [&](const XP3& p) { return nrm * (p - q.X); }, enlargedEdge);
+        if (loop.empty()) break;
+      }
+      if (loop.empty()) return;
+      if (!whollyInside(lightPlane)) {
+        clipExact(loop, [&](const XP3& p) { return q.g(p); }, Feature{FType::kOccluderTrace, c.polygon, -1});
+        if (loop.empty()) return;
+      }
+      // Project; a vertex at x itself has no projection and is dropped
+      for (const ExactVertex& e : loop) {
+        if (std::optional<XP2> p2 = q.project(e.p)) v2.push_back({leaf(*p2), e.edge, e.vertex, e.original});
+      }
+    }
+    removeDuplicates(v2);
+    if (v2.size() < 3) return;
+    std::vector<EP2> pts;
+    for (const Vertex2& e : v2) pts.push_back(e.p);
+    pts = withoutCollinear(std::move(pts));
+    if (pts.size() < 3) return;
+    // Orientation and convexity with filtered predicates (projections of convex polygons are convex)
+    size_t left = 0, right = 0;
+    for (size_t k = 0; k < pts.size(); ++k) {
+      const CGAL::Orientation o = CGAL::orientation(pts[k], pts[(k + 1) % pts.size()], pts[(k + 2) % pts.size()]);
+      left += o == CGAL::LEFT_TURN;
+      right += o == CGAL::RIGHT_TURN;
+    }
+    if (right == pts.size()) std::reverse(pts.begin(), pts.end());
+    if (left == pts.size() || right == pts.size()) {
+      pieces.emplace_back(pts.begin(), pts.end());
+      pieceConvex.push_back(1);
+    } else {
+      // Not convex: a non-planar polygon seen nearly edge-on. Decide exactly; a self-intersecting
+      // projection is replaced by its fan triangles, each simple
+      std::vector<XP2> xs;
+      for (const EP2& p : pts) xs.push_back(CGAL::exact(p));
+      const CGAL::Sign area = CGAL::sign(CGAL::polygon_area_2(xs.begin(), xs.end(), EK()));
+      if (area == CGAL::ZERO) return;
+      if (area == CGAL::NEGATIVE) std::reverse(pts.begin(), pts.end());
+      if (area == CGAL::NEGATIVE) std::reverse(xs.begin(), xs.end());
+      if (CGAL::is_simple_2(xs.begin(), xs.end(), EK())) {
+        pieces.emplace_back(pts.begin(), pts.end());
+        pieceConvex.push_back(0);
+      } else {
+        for (size_t k = 1; k + 1 < pts.size(); ++k) {
+          std::array<EP2, 3> tri{pts[0], pts[k], pts[k + 1]};
+          const CGAL::Orientation o = CGAL::orientation(tri[0], tri[1], tri[2]);
+          if (o == CGAL::COLLINEAR) continue;
+          if (o == CGAL::CLOCKWISE) std::swap(tri[1], tri[2]);
+          pieces.emplace_back(tri.begin(), tri.end());
+          pieceConvex.push_back(1);
+        }
+      }
+    }
+    if (q.wantLabels) {
+      for (size_t k = 0; k < v2.size(); ++k) {
+        if (v2[k].original) q.points.push_back({v2[k].p, v2[k].vertex});
+        const FType t = v2[k].edge.type;
+        // Edges along the enlarged cone never reach S'
+        if (t != FType::kOccluderEdge && t != FType::kOccluderTrace) continue;
+        const K::Segment_2 seg(v2[k].p, v2[(k + 1) % v2.size()].p);
+        q.lines.push_back({seg, v2[k].edge, seg.bbox()});
+      }
+    }
+  }
+
+  /// Pieces whose bounding box misses S''s do not matter: dropped. True (and the result set to umbra) when
+  /// a convex piece contains S' and hides it all.
+  static bool dropPiecesMissingSource(ExactQuery& q) {
+    const std::vector<EP2>& sPts = q.sPts;
+    auto& pieces = q.pieces;
+    auto& pieceConvex = q.pieceConvex;
+    VisibleSource& result = q.result;
+    CGAL::Bbox_2 sBox = sPts[0].bbox();
+    for (const EP2& p : sPts) sBox += p.bbox();
+    size_t kept = 0;
+    for (size_t k = 0; k < pieces.size(); ++k) {
+      if (!overlaps(pieces[k].bbox(), sBox)) continue;
+      if (pieceConvex[k]) {
+        bool covers = true;
+        const size_t m = pieces[k].size();
+        for (size_t e = 0; e < m && covers; ++e)
+          for (const EP2& p : sPts)
+            if (CGAL::orientation(pieces[k][e], pieces[k][(e + 1) % m], p) == CGAL::RIGHT_TURN) {
+              covers = false;
+              break;
+            }
+        if (covers) {
+          // Umbra, decided exactly
+          const double frontArea = result.frontArea, unoccluded = result.unoccludedFormFactor;
+          const int count = result.exactOccluders;
+          result = VisibleSource{};
+          result.frontArea = frontArea;
+          result.unoccludedFormFactor = unoccluded;
+          result.exactOccluders = count + 1;
+          result.path = VisibilityPath::kExact;
+          return true;
+        }
+      }
+      pieces[kept] = std::move(pieces[k]);
+      pieceConvex[kept] = pieceConvex[k];
+      ++kept;
+    }
+    pieces.resize(kept);
+    pieceConvex.resize(kept);
+    return false;
+  }
+
+  /// V = S' minus the pieces, as loops on the light's plane, with its form factor and area (no arrangement
+  /// for numbers only and one convex piece: F(V) = F(S') − F(S' ∩ P)).
+  void visibleRegion(ExactQuery& q) const {
+    const LightData& d = q.d;
+    const Vec3& x = q.x;
+    const Vec3& n = q.n;
+    const bool wantLoops = q.wantLoops, wantLabels = q.wantLabels;
+    const std::vector<EP2>& sPts = q.sPts;
+    const auto& pieces = q.pieces;
+    const auto& pieceConvex = q.pieceConvex;
+    const auto& front = q.front;
+    VisibleSource& result = q.result;
     if (pieces.empty()) {
       // Nothing of the survivors is in front of S': V = S'
       result.formFactor = result.unoccludedFormFactor;
@@ -1199,28 +1289,20 @@ struct ExactVisibility::Impl {
         result.polygons.push_back({loopOf(front, wantLabels), {}});
         if (wantLabels) canonicalOrder(result.polygons);
       }
-      return result;
+      return;
     }
 
-    // 2D → 3D on the light's plane, in double from the exact 2D point
-    auto lift = [&](const EP2& p) {
-      Vec3 out;
-      std::tie(out[au], out[av]) = Projector::unturn(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
-      out[ax] = d.axisAligned ? d.light[0][ax]
-                              : (d.offset - d.normal[au] * out[au] - d.normal[av] * out[av]) / d.normal[ax];
-      return out;
-    };
     if (!wantLoops && pieces.size() == 1 && pieceConvex[0]) {
       // Numbers only, one convex piece: F(V) = F(S') − F(S' ∩ P), no arrangement
       std::vector<Vec3> inter;
-      for (const EP2& p : clipConvex(sPts, pieces[0])) inter.push_back(lift(p));
+      for (const EP2& p : clipConvex(sPts, pieces[0])) inter.push_back(q.lift(p));
       if (d.flip) std::reverse(inter.begin(), inter.end());
       const double fHidden = inter.empty() ? 0.0 : pointPolygonFormFactor(x, n, inter);
       const double aHidden = inter.empty() ? 0.0 : signedArea(inter, d.normal);
       result.formFactor = std::clamp(result.unoccludedFormFactor - fHidden, 0.0, result.unoccludedFormFactor);
       result.visibleArea = std::clamp(result.frontArea - aHidden, 0.0, result.frontArea);
       result.visibleFraction = result.visibleArea / result.frontArea;
-      return result;
+      return;
     }
 
     // V = S' \ ∪ pieces (the pieces reach beyond S': only their part inside S' matters)
@@ -1236,9 +1318,9 @@ struct ExactVisibility::Impl {
       std::vector<EP2> pts(boundary.vertices_begin(), boundary.vertices_end());
       if (wantLoops) pts = withoutCollinear(std::move(pts));
       VisibleLoop l;
-      for (const EP2& p : pts) l.points.push_back(lift(p));
+      for (const EP2& p : pts) l.points.push_back(q.lift(p));
       if (wantLabels)
-        for (const EP2& p : pts) l.labels.push_back(labelOf(p, points, lines));
+        for (const EP2& p : pts) l.labels.push_back(labelOf(p, q.points, q.lines));
       // 2D counter-clockwise is counter-clockwise about +axis: about the light's normal unless flipped
       if (d.flip) {
         std::reverse(l.points.begin(), l.points.end());
@@ -1266,7 +1348,6 @@ struct ExactVisibility::Impl {
     result.formFactor = std::clamp(f, 0.0, result.unoccludedFormFactor);
     result.visibleArea = std::clamp(area, 0.0, result.frontArea);
     result.visibleFraction = result.visibleArea / result.frontArea;
-    return result;
   }
 
   /// The label of an output vertex: a point feature at exactly this position, else the crossing of the

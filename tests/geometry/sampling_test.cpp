@@ -7,6 +7,7 @@
 
 #include "core/rng.h"
 #include "geometry/polygon.h"
+#include "geometry/vec2.h"
 
 namespace penumbra {
 namespace {
@@ -30,7 +31,7 @@ void integrate(const PolygonSampler& s, int n, double& area, Vec3& moment) {
 TEST(PolygonSampler, QuadAndFanIntegrateAreaAndCentroid) {
   // A non-parallelogram convex quad and a convex pentagon, in a plane tilted out of the coordinate planes
   const Vec3 o{0.3, -0.2, 1}, e1 = normalize(Vec3{1, 0.2, 0.3}), e2 = normalize(cross(Vec3{0.1, 0.3, 1}, e1));
-  auto planar = [&](std::vector<std::array<double, 2>> uv) {
+  auto planar = [&](std::vector<Vec2> uv) {
     std::vector<Vec3> v;
     for (auto [a, b] : uv) v.push_back(o + e1 * a + e2 * b);
     return v;

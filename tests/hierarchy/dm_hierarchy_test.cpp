@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -34,35 +35,52 @@ struct Fixture : Built {
   }
 };
 
-double cross2(const P2& a, const P2& b, const P2& c) {
+double cross(const P2& a, const P2& b, const P2& c) {
   return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
 }
 
 double area2(const std::vector<P2>& p) {
   double a = 0;
-  for (size_t i = 0; i < p.size(); ++i) a += cross2({0, 0}, p[i], p[(i + 1) % p.size()]);
+  for (size_t i = 0; i < p.size(); ++i) a += p[i][0] * p[(i + 1) % p.size()][1] - p[(i + 1) % p.size()][0] * p[i][1];
   return 0.5 * a;
 }
 
-/// Sutherland–Hodgman: convex `subject` clipped by convex counter-clockwise `clip`.
-std::vector<P2> clipConvex(std::vector<P2> subject, const std::vector<P2>& clip) {
-  for (size_t i = 0; i < clip.size() && !subject.empty(); ++i) {
-    const P2& a = clip[i];
-    const P2& b = clip[(i + 1) % clip.size()];
-    std::vector<P2> out;
-    for (size_t k = 0; k < subject.size(); ++k) {
-      const P2& p = subject[k];
-      const P2& q = subject[(k + 1) % subject.size()];
-      const double sp = cross2(a, b, p), sq = cross2(a, b, q);
-      if (sp >= 0) out.push_back(p);
-      if ((sp >= 0) != (sq >= 0)) {
-        const double t = sp / (sp - sq);
-        out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
-      }
+/// Area of convex counter-clockwise `a` ∩ convex counter-clockwise `b`, by vertex enumeration (an oracle
+/// independent of the production clipper, geometry/clip.h): the intersection's corners are the vertices
+/// of each inside the other and the crossings of their edges; sorted by angle about their mean, they
+/// bound it. A point within distance `slack` outside the other's edges counts as inside (the rounding
+/// of points on the other's boundary); the area this can add is at most slack × the perimeter.
+double intersectionArea(const std::vector<P2>& a, const std::vector<P2>& b, double slack) {
+  std::vector<P2> pts;
+  auto inside = [&](const std::vector<P2>& poly, const P2& q) {
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const P2& s = poly[k];
+      const P2& t = poly[(k + 1) % poly.size()];
+      if (cross(s, t, q) < -slack * std::hypot(t[0] - s[0], t[1] - s[1])) return false;
     }
-    subject = std::move(out);
-  }
-  return subject;
+    return true;
+  };
+  for (const P2& q : a)
+    if (inside(b, q)) pts.push_back(q);
+  for (const P2& q : b)
+    if (inside(a, q)) pts.push_back(q);
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j) {
+      const P2 &p = a[i], &p2 = a[(i + 1) % a.size()], &q = b[j], &q2 = b[(j + 1) % b.size()];
+      const P2 r{p2[0] - p[0], p2[1] - p[1]}, s{q2[0] - q[0], q2[1] - q[1]};
+      const double den = r[0] * s[1] - r[1] * s[0];
+      if (den == 0) continue;  // parallel: their shared points are vertices, counted above
+      const double t = ((q[0] - p[0]) * s[1] - (q[1] - p[1]) * s[0]) / den;
+      const double u = ((q[0] - p[0]) * r[1] - (q[1] - p[1]) * r[0]) / den;
+      if (t >= 0 && t <= 1 && u >= 0 && u <= 1) pts.push_back({p[0] + t * r[0], p[1] + t * r[1]});
+    }
+  if (pts.size() < 3) return 0;
+  P2 c{0, 0};
+  for (const P2& q : pts) c = {c[0] + q[0] / pts.size(), c[1] + q[1] / pts.size()};
+  std::sort(pts.begin(), pts.end(), [&](const P2& x, const P2& y) {
+    return std::atan2(x[1] - c[1], x[0] - c[0]) < std::atan2(y[1] - c[1], y[0] - c[0]);
+  });
+  return std::max(0.0, area2(pts));
 }
 
 std::vector<P2> ccw(std::vector<P2> p) {
@@ -137,10 +155,9 @@ void checkCoverage(const Fixture& f) {
           const double a = area2(tri);
           if (a <= 1e-12 * face.area + 1e-300) continue;  // slivers: their area is the rounding itself
           double covered = 0;
-          for (const auto& leaf : leaves) {
-            const std::vector<P2> c = clipConvex(tri, leaf);
-            if (c.size() >= 3) covered += area2(c);
-          }
+          // A distance: 1e-13 × the receiver's size, a hundred times the rounding of its coordinates
+          const double slack = 1e-13 * std::sqrt(f.scene.polygons[rec.polygon].area);
+          for (const auto& leaf : leaves) covered += intersectionArea(tri, leaf, slack);
           // Relative to the receiver: the tolerance is the rounding of the leaves' corners.
           EXPECT_NEAR(covered, a, 1e-9 * std::sqrt(a) * std::sqrt(f.scene.polygons[rec.polygon].area) + 1e-15)
               << "receiver " << rec.polygon;

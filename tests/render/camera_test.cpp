@@ -104,3 +104,29 @@ TEST(CameraDeathTest, UpParallelToViewIsAContractViolation) {
   desc.up = {0, 0, 2};
   EXPECT_DEATH(Camera{desc}, "parallel");
 }
+
+TEST(Camera, ProjectInvertsDirection) {
+  // project is the inverse of direction: the pixel a ray leaves through is where any point on it
+  // projects (an independent check: direction() is the generating map). Pixel positions of a few
+  // hundred come from O(10) operations on unit vectors: 1e-9 pixels is rounding.
+  CameraDesc desc = testCamera();
+  desc.lookAt = {4, -1, 9};
+  desc.up = {0.3, 1, 0.2};
+  const Camera camera(desc);
+  for (double px : {0.0, 13.5, 200.0, 399.9})
+    for (double py : {0.0, 77.25, 100.0, 199.0})
+      for (double t : {0.5, 3.0, 1000.0}) {
+        const Vec3 p = desc.position + camera.direction(px, py) * t;
+        const auto q = camera.project(p);
+        ASSERT_TRUE(q.has_value());
+        EXPECT_NEAR((*q)[0], px, 1e-9);
+        EXPECT_NEAR((*q)[1], py, 1e-9);
+      }
+  // lookAt is the image centre; points behind the camera, or in its plane, have no pixel
+  const auto c = camera.project(desc.lookAt);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_NEAR((*c)[0], desc.width / 2.0, 1e-9);
+  EXPECT_NEAR((*c)[1], desc.height / 2.0, 1e-9);
+  EXPECT_FALSE(camera.project(desc.position - camera.forward()).has_value());
+  EXPECT_FALSE(camera.project(desc.position + camera.right()).has_value());
+}
