@@ -7,6 +7,7 @@
 #include "core/timer.h"
 #include "dm/discontinuity_mesh.h"
 #include "visibility/exact_visibility.h"
+#include "visibility/ray_visibility.h"
 
 namespace penumbra {
 
@@ -97,6 +98,15 @@ const SourceVisibility* VisibilityCache::exactSources(VisibilityChoice v) {
     case VisibilityChoice::kBp: return &discontinuityMesh();
   }
   return nullptr;
+}
+
+const SourceVisibility& VisibilityCache::pointSources(VisibilityChoice v, int raysPerAxis) {
+  if (const SourceVisibility* exact = exactSources(v)) return *exact;
+  if (!m_rays || m_raysPerAxis != raysPerAxis) {
+    m_rays = std::make_unique<RayVisibility>(m_scene, m_caster, RayVisibilityOptions{raysPerAxis});
+    m_raysPerAxis = raysPerAxis;
+  }
+  return *m_rays;
 }
 
 ConfiguredRun::ConfiguredRun(const Scene& scene, const RayCaster& caster, const Configuration& config,

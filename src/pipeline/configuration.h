@@ -20,6 +20,7 @@
 namespace penumbra {
 class DiscontinuityMesh;
 class ExactVisibility;
+class RayVisibility;
 }  // namespace penumbra
 
 namespace penumbra {
@@ -68,6 +69,9 @@ class VisibilityCache {
   /// backprojections of the discontinuity mesh (kBp, built on first use), nullptr for kRays (links then
   /// cast rays between the elements). The one place a visibility choice becomes an object.
   const SourceVisibility* exactSources(VisibilityChoice v);
+  /// The point visibility of the light sources for probing points: exactSources(v), or for kRays a
+  /// RayVisibility casting raysPerAxis² shadow rays per light (built on first use, for that raysPerAxis).
+  const SourceVisibility& pointSources(VisibilityChoice v, int raysPerAxis);
   double dmSeconds() const { return m_dmSeconds; }
 
  private:
@@ -75,6 +79,8 @@ class VisibilityCache {
   const RayCaster& m_caster;
   std::unique_ptr<ExactVisibility> m_oracle;
   std::unique_ptr<DiscontinuityMesh> m_dm;
+  std::unique_ptr<RayVisibility> m_rays;
+  int m_raysPerAxis = 0;
   double m_dmSeconds = 0;
 };
 

@@ -12,7 +12,6 @@
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
 #include "render/photometric.h"
-#include "visibility/ray_visibility.h"
 
 namespace penumbra {
 
@@ -111,9 +110,7 @@ ProbeResult runProbe(const Scene& scene, std::vector<ProbePoint> pts, const Prob
   // backprojections); rays point-sample the light (`rays` per light)
   const int side = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(options.rays)))));
   VisibilityCache cache(scene, caster);
-  std::unique_ptr<RayVisibility> rays;
-  const SourceVisibility* sources = cache.exactSources(options.visibility);
-  if (!sources) sources = (rays = std::make_unique<RayVisibility>(scene, caster, RayVisibilityOptions{side})).get();
+  const SourceVisibility* sources = &cache.pointSources(options.visibility, side);
 
   // Optional global solution (QT, the same visibility): the interreflected irradiance at each point.
   std::unique_ptr<ConfiguredRun> run;
