@@ -28,37 +28,6 @@ using detail::WarningSink;
 
 /// Deepest nesting of arrays and objects a scene file may have (ours need 4); checked on the text
 /// before parsing, so that a hostile file costs neither time nor memory.
-constexpr int kMaxJsonDepth = 32;
-
-/// Throws InputError at the line where the nesting of `text` first exceeds kMaxJsonDepth.
-void checkJsonDepth(const std::string& path, const std::string& text) {
-  int depth = 0, line = 1;
-  bool inString = false;
-  for (size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n') ++line;
-    if (inString) {
-      if (c == '\\') ++i;
-      else if (c == '"') inString = false;
-    } else if (c == '"') {
-      inString = true;
-    } else if (c == '{' || c == '[') {
-      if (++depth > kMaxJsonDepth)
-        throw InputError(path, line, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    } else if (c == '}' || c == ']') {
-      --depth;
-    }
-  }
-}
-
-/// 1-based line of byte offset `byte` of `text`.
-int lineOfByte(const std::string& text, size_t byte) {
-  int line = 1;
-  for (size_t i = 0; i < std::min(byte, text.size()); ++i)
-    if (text[i] == '\n') ++line;
-  return line;
-}
-
 // ---------------------------------------------------------------------------------------------------
 // JSON scene files
 
@@ -311,13 +280,13 @@ Scene loadModel(const std::string& path, const LoadOptions& options, WarningSink
 
 Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink& warnings) {
   const std::string text = detail::readText(path);
-  checkJsonDepth(path, text);
+  detail::checkJsonDepth(path, text);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // Line of the byte where parsing stopped.
-    const int line = lineOfByte(text, e.byte > 0 ? e.byte - 1 : 0);
+    const int line = detail::lineOfByte(text, e.byte > 0 ? e.byte - 1 : 0);
     std::string what = e.what();
     size_t pos = what.find("syntax error");
     throw InputError(path, line, "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
@@ -329,7 +298,7 @@ Scene loadJson(const std::string& path, const LoadOptions& options, WarningSink&
     int line = 0;
     if (q1 != std::string::npos && q2 > q1) {
       size_t at = text.find(what.substr(q1 + 1, q2 - q1 - 1));
-      if (at != std::string::npos) line = lineOfByte(text, at);
+      if (at != std::string::npos) line = detail::lineOfByte(text, at);
     }
     size_t pos = what.find("] ");
     throw InputError(path, line, "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
@@ -513,21 +482,6 @@ void checkOrientation(const Scene& scene, WarningSink& warnings) {
 }
 
 }  // namespace
-
-void detail::checkJsonText(const std::string& path, const std::string& text) {
-  checkJsonDepth(path, text);
-  try {
-    const nlohmann::json parsed = nlohmann::json::parse(text);
-    (void)parsed;
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    size_t pos = what.find("syntax error");
-    throw InputError(path, lineOfByte(text, e.byte > 0 ? e.byte - 1 : 0),
-                     "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, 0, std::string("invalid JSON: ") + e.what());
-  }
-}
 
 CameraDesc defaultCamera(const Scene& scene) {
   // Look along +z at the centre of the bounding box, far enough back that its bounding sphere fits.

@@ -1,8 +1,10 @@
 #include "scene/load_text.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/error.h"
@@ -204,6 +206,50 @@ std::vector<LoadWarning> WarningSink::finish() const {
     out.push_back(w);
   }
   return out;
+}
+
+constexpr int kMaxJsonDepth = 32;
+
+void checkJsonDepth(const std::string& path, const std::string& text) {
+  int depth = 0, line = 1;
+  bool inString = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') ++line;
+    if (inString) {
+      if (c == '\\') ++i;
+      else if (c == '"') inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '{' || c == '[') {
+      if (++depth > kMaxJsonDepth)
+        throw InputError(path, line, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+}
+
+int lineOfByte(const std::string& text, size_t byte) {
+  int line = 1;
+  for (size_t i = 0; i < std::min(byte, text.size()); ++i)
+    if (text[i] == '\n') ++line;
+  return line;
+}
+
+void checkJsonText(const std::string& path, const std::string& text) {
+  checkJsonDepth(path, text);
+  try {
+    const nlohmann::json parsed = nlohmann::json::parse(text);
+    (void)parsed;
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    size_t pos = what.find("syntax error");
+    throw InputError(path, lineOfByte(text, e.byte > 0 ? e.byte - 1 : 0),
+                     "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, 0, std::string("invalid JSON: ") + e.what());
+  }
 }
 
 }  // namespace detail

@@ -77,7 +77,11 @@ void addModelFace(const std::string& path, int line, std::vector<Vec3> v, int ma
 /// No lights list.
 Scene loadGltf(const std::string& path, const LoadOptions& options, WarningSink& warnings);
 
-/// Validates the text of a JSON file (depth, syntax) with errors naming the line (load.cpp).
+/// Validates the text of a JSON file (depth, syntax) with errors naming the line.
 void checkJsonText(const std::string& path, const std::string& text);
+/// Throws InputError at the line where the nesting of `text` first exceeds 32 levels.
+void checkJsonDepth(const std::string& path, const std::string& text);
+/// 1-based line of byte offset `byte` of `text`.
+int lineOfByte(const std::string& text, size_t byte);
 
 }  // namespace penumbra::detail
