@@ -18,11 +18,6 @@
 
 namespace penumbra {
 
-Image::Image(int width_, int height_) : width(width_), height(height_) {
-  PENUMBRA_CHECK(width_ >= 0 && height_ >= 0, "negative image size");
-  pixels.assign(static_cast<size_t>(width_) * static_cast<size_t>(height_), Rgb());
-}
-
 namespace {
 
 std::string errnoText() { return std::strerror(errno); }

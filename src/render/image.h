@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "core/rgb.h"
 
 namespace penumbra {
@@ -20,8 +21,12 @@ struct Image {
   std::vector<Rgb> pixels;  ///< width × height values; pixel (x, y) at index y × width + x
 
   Image() = default;
-  /// A black image. Precondition: width, height >= 0.
-  Image(int width_, int height_);
+  /// A black image. Precondition: width, height >= 0. (Inline: a value type, so that the tone map
+  /// that makes images and the files that tone-map them do not call each other.)
+  Image(int width_, int height_) : width(width_), height(height_) {
+    PENUMBRA_CHECK(width_ >= 0 && height_ >= 0, "negative image size");
+    pixels.assign(static_cast<size_t>(width_) * static_cast<size_t>(height_), Rgb());
+  }
 
   Rgb& at(int x, int y) { return pixels[static_cast<size_t>(y) * static_cast<size_t>(width) + x]; }
   const Rgb& at(int x, int y) const {

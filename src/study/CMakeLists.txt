@@ -1,6 +1,6 @@
-penumbra_add_library(study SOURCES study.cpp plot.cpp report.cpp truth.cpp
+penumbra_add_library(study SOURCES study.cpp report.cpp truth.cpp
                      DEPS penumbra_pipeline penumbra_reference penumbra_render penumbra_visibility penumbra_dm
-                     PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json TBB::tbb)
+                     PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb)
 
 # The reference cache key includes a hash of every source file that can change a solution, so that a
 # changed solver never reuses a stale reference. CMake re-configures when one of them changes.

@@ -9,7 +9,7 @@
 #include "core/atomic_file.h"
 #include "radiosity/output.h"
 #include "render/tonemap.h"
-#include "study/plot.h"
+#include "render/plot.h"
 #include "study/study.h"
 
 namespace penumbra {

@@ -1,4 +1,4 @@
-#include "study/plot.h"
+#include "render/plot.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>
