@@ -210,7 +210,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
       // traces as computed, not the arrangement's EEE edges: the merge of equal-structure faces drops a
       // chord where the faces on both sides got one structure, which happens where the conic crosses
       // from one side of its chord to the other (stress seed 205: a 5-unit chord, 2.5e-5 from the conic)
-      std::vector<std::array<std::array<double, 2>, 2>> eee;
+      std::vector<std::array<Vec2, 2>> eee;
       for (const DmTrace& t : l.events.traces[l.receiverOf[r.polygon]])
         if (l.events.generators[t.generator].type == DmEventType::kEEE) eee.push_back({r.to2D(t.a), r.to2D(t.b)});
       // A receiver whose plane passes through a light vertex (within kTouch) sees the light clipped by a
