@@ -223,16 +223,6 @@ class EeeSurface {
     return out;
   }
 
-  /// Where the line at u meets the plane (geometry only: no validity test), when it is not parallel.
-  std::optional<Vec3> pointOnPlane(double u, const Plane& plane) const {
-    const Vec3 X = lerp(m_edges[0].a, m_edges[0].b, u);
-    const Vec3 da = m_edges[1].b - m_edges[1].a, db = m_edges[2].b - m_edges[2].a;
-    const Vec3 w = cross(cross(da, m_edges[1].a - X), cross(db, m_edges[2].a - X));
-    const double den = dot(plane.n, w);
-    if (!(std::fabs(den) > 0)) return std::nullopt;
-    return X + w * (-plane.value(X) / den);
-  }
-
   /// The line through the parameter edge's point at u meeting the other two edges' lines.
   LineState at(double u) const {
     LineState st;
@@ -572,48 +562,12 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     const EeeSurface& run = *surf;
     // Adaptive polyline: split a chord while the conic strays from it by more than the tolerance
     std::vector<Vec3> pts;
-    // The conic's point farthest from a chord, by golden-section search in u on the receiver's plane: a
-    // conic arc has no inflection, so its distance to the chord is unimodal along it. The midpoint and
-    // quarter points of u miss a corner of a hyperbola whose turn is concentrated in a tiny part of the
-    // u range (stress seed 584: the polyline cut a corner by 1.4e-4 against a chord tolerance of 5e-8).
-    const Plane& receiverPlane = ctx.receivers[states[k].receiver].plane;
-    const auto farthest = [&](double ua, const Vec3& pa, double ub, const Vec3& pb) {
-      const auto deviation = [&](double u) {
-        const std::optional<Vec3> q = run.pointOnPlane(u, receiverPlane);
-        return q ? distanceToLine(*q, pa, pb) : 0.0;
-      };
-      constexpr double kGolden = 0.6180339887498949;
-      double lo = ua, hi = ub;
-      double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
-      double f1 = deviation(x1), f2 = deviation(x2);
-      for (int it = 0; it < 48 && hi - lo > tol::kParameterResolution; ++it) {
-        if (f1 < f2) {
-          lo = x1, x1 = x2, f1 = f2;
-          x2 = lo + kGolden * (hi - lo), f2 = deviation(x2);
-        } else {
-          hi = x2, x2 = x1, f2 = f1;
-          x1 = hi - kGolden * (hi - lo), f1 = deviation(x1);
-        }
-      }
-      return f1 > f2 ? std::pair{x1, f1} : std::pair{x2, f2};
-    };
     // The parametrisation by u can be far from uniform along the conic (a half of the u range may cover
     // a few per cent of the arc), so the deviation is tested at the quarter points too, not only at the
     // u midpoint; the midpoints found are passed to the halves.
     std::function<void(double, const Vec3&, double, const Vec3&, const LineState&, int)> refine =
         [&](double ua, const Vec3& pa, double ub, const Vec3& pb, const LineState& sm, int depth) {
           const double um = 0.5 * (ua + ub);
-          if (depth < kMaxDepth) {
-            const auto [uf, df] = farthest(ua, pa, ub, pb);
-            if (df > chord && uf > ua && uf < ub) {
-              const LineState sf = run.at(uf);
-              if (sf == states[k]) {
-                refine(ua, pa, uf, sf.p, run.at(0.5 * (ua + uf)), depth + 1);
-                refine(uf, sf.p, ub, pb, run.at(0.5 * (uf + ub)), depth + 1);
-                return;
-              }
-            }
-          }
           if (sm == states[k] && depth < kMaxDepth) {
             const LineState sq1 = run.at(0.5 * (ua + um)), sq3 = run.at(0.5 * (um + ub));
             // Far from the middle of the chord in space: the u midpoint says little about the deviation
