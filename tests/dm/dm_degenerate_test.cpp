@@ -478,8 +478,8 @@ TEST(DmDegenerate, EeeCurveThroughAnEdgeEndingOnAnotherEdge) {
 // 5-unit chord approximates to 2.5e-5; where the conic crosses its chord the faces on both sides got one
 // structure, the merge of equal-structure faces dropped that part of the chord, and the check's points
 // between the conic and the chord (within the chord tolerance of the curve) were no longer excused (seed 1
-// of the check, as `penumbra dm --check 4`, drew two such points). Each of two changes passes it alone: the
-// check excuses by the traces as computed, and the polyline is split at the conic's farthest point.
+// of the check, as `penumbra dm --check 4`, drew two such points). The check now excuses by the traces as
+// computed.
 TEST(DmDegenerate, ChordToleranceExcusedWhereTheMergeDroppedTheChord) {
   Built b;
   Scene& s = b.scene;
