@@ -1017,10 +1017,8 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
         // (stress seeds 792, 984, 997 rotated: a box touching the light along a light edge, its top edge
         // at a sine of 2.5e-16 to it, crossing it inside both at t = 0.18; the vertex of the visible part
         // there had no pencil). Both lie in the light's plane: dropped along its dominant axis.
-        int axis = 0;
-        for (int k = 1; k < 3; ++k)
-          if (std::fabs(nL[k]) > std::fabs(nL[axis])) axis = k;
-        const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+        const AxisFrame frame = AxisFrame::unoriented(nL);
+        const int i = frame.u, j = frame.v;
         const double exactDen = crossOfDifferences(a[i], a[j], b[i], b[j], c[i], c[j], d[i], d[j]);
         if (exactDen == 0) return;  // parallel: no single point
         const double t = crossOfDifferences(a[i], a[j], c[i], c[j], c[i], c[j], d[i], d[j]) / exactDen;
