@@ -23,13 +23,20 @@ SolverOptions fineOptions() {
   return o;
 }
 
-TEST(Solver, ParallelSquaresMatchHowellC11) {
-  // Unit squares at distance 1: F12 = 0.199825 (Howell C-11); receiver B = ρ F12 Ke.
+/// A unit-square light (Ke 1) at height 1 facing down over a receiver [x0,x1]×[y0,y1] at height 0 facing
+/// up (ρ 0.5): polygon 0 the light, 1 the receiver.
+Scene lightOverReceiver(double x0, double x1, double y0, double y1) {
   Scene s;
   const int emit = addMaterial(s, Rgb(0.0), Rgb(1.0));
   const int recv = addMaterial(s, Rgb(0.5));
   addRectZ(s, 0, 1, 0, 1, 1, false, emit);
-  addRectZ(s, 0, 1, 0, 1, 0, true, recv);
+  addRectZ(s, x0, x1, y0, y1, 0, true, recv);
+  return s;
+}
+
+TEST(Solver, ParallelSquaresMatchHowellC11) {
+  // Unit squares at distance 1: F12 = 0.199825 (Howell C-11); receiver B = ρ F12 Ke.
+  Scene s = lightOverReceiver(0, 1, 0, 1);
   Mesh mesh = Mesh::fromScene(s, 1e-3);
   RayCaster caster(s);
   Solver solver(mesh, caster, fineOptions());
@@ -132,11 +139,7 @@ TEST(Solver, FormFactorOfUnequalElementsFromTheSmallSideAlone) {
   // light's side, so the estimate is in effect the receiver's side. It must be reciprocal, exactly, and
   // match the exact mean of F(x → light) over the receiver (a 40 × 40 midpoint rule of Lambert's
   // formula): 16 stratified points and the 8 × 8 grid of light links on a smooth integrand, within 2e-3.
-  Scene s;
-  const int emit = addMaterial(s, Rgb(0.0), Rgb(1.0));
-  const int recv = addMaterial(s, Rgb(0.5));
-  addRectZ(s, 0, 1, 0, 1, 1, false, emit);
-  addRectZ(s, 0.45, 0.55, 0.45, 0.55, 0, true, recv);
+  Scene s = lightOverReceiver(0.45, 0.55, 0.45, 0.55);
   Mesh mesh = Mesh::fromScene(s, 1e-4);
   RayCaster caster(s);
   Solver solver(mesh, caster, fineOptions());
@@ -275,11 +278,7 @@ class UnoccludedLambert : public SourceVisibility {
 };
 
 TEST(SolverWithSources, ParallelSquaresMatchHowellC11) {
-  Scene s;
-  const int emit = addMaterial(s, Rgb(0.0), Rgb(1.0));
-  const int recv = addMaterial(s, Rgb(0.5));
-  addRectZ(s, 0, 1, 0, 1, 1, false, emit);
-  addRectZ(s, 0, 1, 0, 1, 0, true, recv);
+  Scene s = lightOverReceiver(0, 1, 0, 1);
   Mesh mesh = Mesh::fromScene(s, 1e-3);
   RayCaster caster(s);
   UnoccludedLambert sources(s);
