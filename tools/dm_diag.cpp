@@ -29,7 +29,8 @@ int usage() {
                "usage: DM_DIAG_SCENE=NAME dm_diag mismatches|areas|coplanar\n"
                "  mismatches  per mismatching face of the completeness check: the labels that differ and the EEE\n"
                "              triples of their features (DM_DIAG_K=16 points per face, DM_DIAG_TRIPLES, DM_DIAG_ONLY=\n"
-               "              receiver:face, DM_DIAG_FULL, DM_DIAG_AT=x,z, DM_DIAG_RADIUS, DM_DIAG_SCAN, DM_DIAG_GEN)\n"
+               "              receiver:face, DM_DIAG_FULL, DM_DIAG_AT=x,z, DM_DIAG_RADIUS, DM_DIAG_SCAN, DM_DIAG_GEN,\n"
+               "              DM_DIAG_DESCRIBE=a,b,c)\n"
                "  areas       per receiver (DM_DIAG_RECEIVER), the faces' areas against the receiver's\n"
                "  coplanar    per receiver, the degenerate coplanar trace pieces (DM_DIAG_LIST: every piece)\n"
                "NAME is a shipped scene (scenes/NAME/NAME.json).\n");
@@ -208,6 +209,14 @@ int mismatches() {
         const DmGenerator& G = L.events.generators[t.generator];
         if (G.a == ga && G.b == gb && G.c == gc)
           std::printf("    trace (%.9f %.9f %.9f)-(%.9f %.9f %.9f)\n", t.a.x, t.a.y, t.a.z, t.b.x, t.b.y, t.b.z);
+      }
+    }
+    // DM_DIAG_DESCRIBE=a,b,c: the tracer's account of that triple (light edges are −1 − i)
+    if (const char* d = std::getenv("DM_DIAG_DESCRIBE")) {
+      std::array<int, 3> t{};
+      if (std::sscanf(d, "%d,%d,%d", &t[0], &t[1], &t[2]) == 3) {
+        std::sort(t.begin(), t.end());
+        std::printf("  %s", dm::describeTriple(ctx, t, 20000, &m.point).c_str());
       }
     }
     if (!triples) continue;

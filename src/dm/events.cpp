@@ -1187,6 +1187,26 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
   // edge, the light edge: the surface's only lines reach the panel between its bottom and q). Tags only:
   // the EEE tracer decides validity.
   if (options.eee) {
+    // Occluder edges a hair in front of the light and beside it, within kGrazeDistance × diagonal (a
+    // ceiling panel's edge along a flush light's edge, with noise): where the panel's projection covers
+    // the light's edge, such an edge bounds the part of the light a point sees as that light edge does,
+    // and the lines from a piercing point through it start EEE surfaces as the light edges' do (stress
+    // seed 584: a panel edge 1.6e-7 below the light and 7.6e-8 beside it, a box edge piercing the floor).
+    std::vector<int> nearLight;
+    {
+      const double g = tol::kGrazeDistance * ctx.scale;
+      Bounds3 lightBox;
+      for (const Vec3& v : ctx.lightVertices) lightBox.extend(v);
+      for (size_t e = 0; e < ctx.edges.size(); ++e) {
+        if (!usable[e] || !ctx.edges[e].potential) continue;
+        const Vec3 a = clipped[e][0], b = clipped[e][1];
+        if (!(std::fabs(ctx.lightPlane.value(a)) <= g && std::fabs(ctx.lightPlane.value(b)) <= g)) continue;
+        bool overlap = true;
+        for (int k = 0; k < 3; ++k)
+          overlap = overlap && std::min(a[k], b[k]) <= lightBox.hi[k] + g && std::max(a[k], b[k]) >= lightBox.lo[k] - g;
+        if (overlap) nearLight.push_back(static_cast<int>(e));
+      }
+    }
     for (const Receiver& rc : ctx.receivers) {
       const std::vector<Plane> sides = frontSides(rc);
       for (size_t e = 0; e < ctx.edges.size(); ++e) {
@@ -1221,6 +1241,32 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
             std::sort(tr.begin(), tr.end());
             auto& seeds = ctx.eeeTags[tr];
             if (seeds.size() < LightContext::kMaxSeeds) seeds.push_back({q, c - q});
+          }
+        }
+        for (int en : nearLight) {
+          if (en == static_cast<int>(e)) continue;
+          const Vec3 A = clipped[en][0], B = clipped[en][1];
+          const Vec3 normal = cross(A - q, B - q);
+          const double len = length(normal);
+          if (!(len > 0)) continue;
+          const Plane pi{normal / len, dot(normal / len, q)};
+          for (size_t e2 = 0; e2 < ctx.edges.size(); ++e2) {
+            if (e2 == e || static_cast<int>(e2) == en || !usable[e2] || !ctx.edges[e2].potential) continue;
+            const Vec3 c0 = clipped[e2][0], c1 = clipped[e2][1];
+            const double g0 = pi.value(c0), g1 = pi.value(c1);
+            if (!((g0 > ctx.touch && g1 < -ctx.touch) || (g0 < -ctx.touch && g1 > ctx.touch))) continue;
+            const Vec3 c = lerp(c0, c1, g0 / (g0 - g1));
+            if (!(ctx.lightPlane.value(c) < ctx.lightPlane.value(q))) continue;
+            // The line from q through c meets the edge beyond c (t > 1), inside it
+            const Vec3 dir = c - q, ab = B - A;
+            const double den = dot(cross(dir, ab), pi.n);
+            if (den == 0) continue;
+            const double t = dot(cross(A - q, ab), pi.n) / den, sa = dot(cross(A - q, dir), pi.n) / den;
+            if (!(t > 1 && sa >= 0 && sa <= 1)) continue;
+            std::array<int, 3> tr{en, static_cast<int>(e), static_cast<int>(e2)};
+            std::sort(tr.begin(), tr.end());
+            auto& seeds = ctx.eeeTags[tr];
+            if (seeds.size() < LightContext::kMaxSeeds) seeds.push_back({q, dir});
           }
         }
       }

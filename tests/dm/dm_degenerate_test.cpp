@@ -517,5 +517,46 @@ TEST(DmDegenerate, NearlyParallelEdgeInTheLightsPlaneCrossesALightEdge) {
   expectComplete(b, 16);
 }
 
+// Stress seed 584, reduced: a ceiling panel 1.6e-7 below a flush light and 7.6e-8 beside its edge (noise),
+// so that from much of the floor the panel's projection covers a sliver of the light along that edge; a
+// box standing 1.5e-7 through the floor and two bars. The EEE surface of the panel's edge, the box's
+// vertical edge and a bar's edge replaces the light edge's own (hidden by the panel), and ends where the
+// box's edge pierces the floor; it was never tagged (the light edge's surface is obstructed everywhere,
+// and the piercing point's seeds were taken for light edges only). Before: 25 points on 1.1 % of the area.
+TEST(DmDegenerate, EeeSurfaceOfAPanelEdgeBesideAFlushLightFromAPiercingPoint) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.5));
+  addPolygon(s, {{0.00375, 0.00625, 0.01625}, {0.00375, 0.01125, 0.01625}, {0.0125, 0.01125, 0.01625}, {0.0125, 0.00625, 0.01625}},
+             lamp);  // light
+  addPolygon(s, {{-0.017499937284070618, -0.01750015328200843, 1.6752505941188985e-07},
+                 {0.017500062715929382, -0.01750015328200843, 1.6752505941188985e-07},
+                 {0.017500062715929382, 0.01749984671799157, 1.6752505941188985e-07},
+                 {-0.017499937284070618, 0.01749984671799157, 1.6752505941188985e-07}},
+             grey);  // floor
+  addPolygon(s, {{-0.017500075690147655, -0.017499999585120853, 0.016249835662904666},
+                 {-0.017500075690147655, 0.017500000414879147, 0.016249835662904666},
+                 {0.003749924309852346, 0.017500000414879147, 0.016249835662904666},
+                 {0.003749924309852346, -0.017499999585120853, 0.016249835662904666}},
+             grey);  // ceiling panel beside the light
+  addPolygon(s, {{-0.009999877023905826, -0.002500088779266964, -1.534208522354e-07},
+                 {-0.009999877023905826, 0.002499911220733036, -1.534208522354e-07},
+                 {-0.009999877023905826, 0.002499911220733036, 0.011249846579147764},
+                 {-0.009999877023905826, -0.002500088779266964, 0.011249846579147764}},
+             grey);  // box side through the floor
+  addPolygon(s, {{-0.006249920260837539, 0.0025000469958030742, 0.00874990075902324},
+                 {0.01750007973916246, 0.0025000469958030742, 0.00874990075902324},
+                 {0.01750007973916246, 0.0025000469958030742, 0.009999900759023241},
+                 {-0.006249920260837539, 0.0025000469958030742, 0.009999900759023241}},
+             grey);  // bar
+  addPolygon(s, {{0.0174999032993495, 0.0037499514708151556, 0.0087499430014317},
+                 {-0.006250096700650499, 0.0037499514708151556, 0.0087499430014317},
+                 {-0.006250096700650499, 0.0037499514708151556, 0.009999943001431701},
+                 {0.0174999032993495, 0.0037499514708151556, 0.009999943001431701}},
+             grey);  // bar
+  expectComplete(b, 16);
+}
+
 }  // namespace
 }  // namespace penumbra
