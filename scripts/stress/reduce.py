@@ -4,11 +4,16 @@ one at a time while `penumbra dm SCENE --check K` still fails, until no single r
 failure. Writes DIR/reduced/scene.{obj,mtl,json} and prints the remaining polygons.
 
   scripts/stress/reduce.py --penumbra build/release/src/cli/penumbra out/stress/seed_17 [--check 4]
-      [--seed S] [--command "solve ..."]
+      [--seed S] [--min-area PCT] [--min-df X]
+
+--min-area and --min-df keep the failure being reduced: a removal counts only while the check's mismatched
+area stays at least PCT % of the receivers' area and its largest |dF| / F_unoccluded at least X (a big
+mismatch otherwise reduces to whatever tiny one the smaller scene has left).
 Standard library only.
 """
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -50,7 +55,17 @@ def fails(args, directory):
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=args.timeout)
     except subprocess.TimeoutExpired:
         return True
-    return p.returncode not in (0, 2)
+    if p.returncode in (0, 2):
+        return False
+    if args.min_area > 0 or args.min_df > 0:
+        out = p.stdout.decode(errors="replace")
+        area = re.search(r"mismatching points \d+ in \d+ faces \(([0-9.e+-]+)% of the area\)", out)
+        df = re.search(r"largest \|dF\| / F_unoccluded ([0-9.e+-]+|inf|nan)\)", out)
+        if area and float(area.group(1)) < args.min_area:
+            return False
+        if df and float(df.group(1)) < args.min_df:
+            return False
+    return True
 
 
 def main():
@@ -60,6 +75,8 @@ def main():
     ap.add_argument("--check", type=int, default=4)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--timeout", type=float, default=120)
+    ap.add_argument("--min-area", type=float, default=0, help="mismatched area (%%) a failure must keep")
+    ap.add_argument("--min-df", type=float, default=0, help="largest |dF| / F_unoccluded a failure must keep")
     args = ap.parse_args()
     header, blocks = parse(os.path.join(args.dir, "scene.obj"))
     work = os.path.join(args.dir, "reduced")
