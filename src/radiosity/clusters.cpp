@@ -110,7 +110,8 @@ int ClusterTree::pickEmitter(int n, double u) const {
 }
 
 double ClusterTree::transfer(const Mesh& mesh, const RayCaster& caster, int a, int b, int samples, uint64_t seed,
-                             long* rays, bool emitted) const {
+                             long* rays, bool emitted, std::vector<ClusterSample>* sources) const {
+  if (sources) sources->clear();
   if (emitted && !(emittedWeight(b) > 0)) return 0;
   // Point pairs (x, y): polygon by area (the u coordinate stratified), point uniform in it; the kernel
   // cos⁺θ_x cos⁺θ_y / (π r²) at each, times the visibility of the segment x → y.
@@ -141,7 +142,22 @@ double ClusterTree::transfer(const Mesh& mesh, const RayCaster& caster, int a, i
   for (size_t i = 0; i < segments.size(); ++i) sum += out[i] ? 0.0 : kernels[i];
   // The kernel is singular where the two nodes come close: a few samples there can overshoot any
   // physical value. The fraction of b's power reaching a, A_a · transfer, is at most transferBound.
-  return std::min(sum / samples, transferBound(a, b) / m_nodes[a].area);
+  const double mean = sum / samples;
+  const double clamped = std::min(mean, transferBound(a, b) / m_nodes[a].area);
+  if (sources && mean > 0) {
+    const double scale = m_nodes[b].area / samples * (clamped / mean);
+    for (size_t i = 0; i < segments.size(); ++i)
+      if (!out[i]) sources->push_back({segments[i].ignoreB, static_cast<float>(kernels[i] * scale)});
+    std::sort(sources->begin(), sources->end(),
+              [](const ClusterSample& x, const ClusterSample& y) { return x.polygon < y.polygon; });
+    size_t w = 0;
+    for (size_t i = 0; i < sources->size(); ++i) {
+      if (w > 0 && (*sources)[w - 1].polygon == (*sources)[i].polygon) (*sources)[w - 1].weight += (*sources)[i].weight;
+      else (*sources)[w++] = (*sources)[i];
+    }
+    sources->resize(w);
+  }
+  return clamped;
 }
 
 }  // namespace penumbra

@@ -25,6 +25,13 @@ struct ClusterNode {
   bool isLeaf() const { return left < 0; }
 };
 
+/// One source polygon of a cluster link's transfer: the link's receiver gathers Σ weight × (B − E) of its
+/// samples' polygons (the reflected light by the polygons' own radiosities, not the node's mean).
+struct ClusterSample {
+  int polygon = -1;
+  float weight = 0;  ///< A_b × Σ (over the link's point pairs on this polygon) cos⁺ cos⁺ V / (π r²) / N (dimensionless)
+};
+
 /// A link between two nodes: the receiver node gathers transfer × Φ_source (W/m² on each of its polygons),
 /// Φ_source = Σ A_j B_j over the source node's polygons.
 struct ClusterLink {
@@ -35,6 +42,12 @@ struct ClusterLink {
   /// ceiling around it would otherwise spread the light's emission over the ceiling's area.
   double transferEmitted = 0;
   Vec3 direction;                  ///< unit vector from the receiver's centre to the source's
+  /// The estimate test's own transfers (a seed of its own, independent of transfer/transferEmitted;
+  /// 0 under the bound test): what every later refinement decides on. Deciding on the link's transfer
+  /// itself would keep the links whose estimate came out low and reopen the others: biased low.
+  float testTransfer = 0, testTransferEmitted = 0;
+  /// Its source polygons: Solver's sample pool [sampleFirst, sampleFirst + sampleCount).
+  uint32_t sampleFirst = 0, sampleCount = 0;
 };
 
 class ClusterTree {
@@ -63,8 +76,13 @@ class ClusterTree {
   /// Clamped to transferBound(a, b) / A_a (the kernel is singular where the nodes come close).
   /// Deterministic in (a, b, seed). Thread-safe.
   /// emitted: y drawn ∝ emitted power (max_c Ke × area) over b's emitters instead (0 when b has none).
+  /// sources (reflected transfer only): the visible point pairs' source polygons with their weights
+  /// (ClusterSample, merged per polygon, in polygon order, scaled as the clamp scales the transfer), so
+  /// that Σ weight B_polygon is the estimate without assuming b's radiosity uniform: with it, the light a
+  /// node's bright polygons (a desk's lit top, facing the ceiling) send along the node's links was the
+  /// node's mean (a closed office of one reflectance lost 0.65 % of its power).
   double transfer(const Mesh& mesh, const RayCaster& caster, int a, int b, int samples, uint64_t seed,
-                  long* rays, bool emitted = false) const;
+                  long* rays, bool emitted = false, std::vector<ClusterSample>* sources = nullptr) const;
   /// Σ max_c(Ke) × area over node n's polygons (W/m² × m²).
   double emittedWeight(int n) const { return m_emitPrefix[m_nodes[n].first + m_nodes[n].count] - m_emitPrefix[m_nodes[n].first]; }
 

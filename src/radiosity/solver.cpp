@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <numeric>
 
@@ -451,6 +452,7 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
   PENUMBRA_CHECK(caster != nullptr, "clustering needs a link estimator with a ray caster");
   const bool byEstimate = m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate;
   std::vector<std::pair<int, int>> kept;  // pairs that become cluster links
+  std::vector<std::pair<double, double>> keptTest;  // their test estimates (0, 0 when kept by the bound)
   std::vector<long> rays;
   // Round by round: the pairs whose bound reaches ε_BF are estimated together (in parallel, deterministic
   // per pair) and decided in order.
@@ -501,6 +503,7 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
       // At the memory limit the pair stays one cluster link (it carries its transfer, only less finely).
       if (power < m_options.bfEps || m_budget.exceeded()) {
         kept.emplace_back(a, b);
+        keptTest.emplace_back(std::numeric_limits<double>::quiet_NaN(), 0.0);
       } else if (byEstimate && bound < 1) {
         estimateThese.emplace_back(a, b);
       } else {
@@ -526,6 +529,7 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
         const auto [a, b] = estimateThese[k];
         if (clusterLinkPower(a, b, t[k], te[k]) < m_options.bfEps) {
           kept.emplace_back(a, b);
+          keptTest.emplace_back(t[k], te[k]);
         } else {
           open(a, b);
         }
@@ -537,16 +541,37 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
   const size_t first = m_clusterLinks.size();
   m_clusterLinks.resize(first + kept.size());
   rays.assign(kept.size(), 0);
-  tbb::parallel_for(size_t(0), kept.size(), [&](size_t k) {
-    ClusterLink& l = m_clusterLinks[first + k];
-    l.receiver = kept[k].first;
-    l.source = kept[k].second;
-    l.transfer = m_tree->transfer(m_mesh, *caster, l.receiver, l.source, m_options.rays, m_options.seed, &rays[k]);
-    l.transferEmitted =
-        m_tree->transfer(m_mesh, *caster, l.receiver, l.source, m_options.rays, m_options.seed, &rays[k], true);
-    const Vec3 d = m_tree->node(l.source).centre - m_tree->node(l.receiver).centre;
-    l.direction = lengthSquared(d) > 0 ? normalize(d) : Vec3{};
+  // In fixed blocks, each with its own pool of source samples, joined in block order (deterministic).
+  constexpr size_t kBlock = 1024;
+  const size_t blocks = (kept.size() + kBlock - 1) / kBlock;
+  std::vector<std::vector<ClusterSample>> pools(blocks);
+  tbb::parallel_for(size_t(0), blocks, [&](size_t blk) {
+    std::vector<ClusterSample> sources;
+    for (size_t k = blk * kBlock; k < std::min(kept.size(), (blk + 1) * kBlock); ++k) {
+      ClusterLink& l = m_clusterLinks[first + k];
+      l.receiver = kept[k].first;
+      l.source = kept[k].second;
+      l.testTransfer = static_cast<float>(keptTest[k].first);
+      l.testTransferEmitted = static_cast<float>(keptTest[k].second);
+      l.transfer = m_tree->transfer(m_mesh, *caster, l.receiver, l.source, m_options.rays, m_options.seed, &rays[k],
+                                    false, &sources);
+      l.transferEmitted =
+          m_tree->transfer(m_mesh, *caster, l.receiver, l.source, m_options.rays, m_options.seed, &rays[k], true);
+      l.sampleFirst = static_cast<uint32_t>(pools[blk].size());  // within the block, made absolute below
+      l.sampleCount = static_cast<uint32_t>(sources.size());
+      pools[blk].insert(pools[blk].end(), sources.begin(), sources.end());
+      const Vec3 d = m_tree->node(l.source).centre - m_tree->node(l.receiver).centre;
+      l.direction = lengthSquared(d) > 0 ? normalize(d) : Vec3{};
+    }
   });
+  for (size_t blk = 0; blk < blocks; ++blk) {
+    const size_t base = m_clusterSamples.size();
+    PENUMBRA_CHECK(base + pools[blk].size() < std::numeric_limits<uint32_t>::max(), "too many cluster samples");
+    for (size_t k = blk * kBlock; k < std::min(kept.size(), (blk + 1) * kBlock); ++k)
+      m_clusterLinks[first + k].sampleFirst += static_cast<uint32_t>(base);
+    m_clusterSamples.insert(m_clusterSamples.end(), pools[blk].begin(), pools[blk].end());
+    std::vector<ClusterSample>().swap(pools[blk]);
+  }
   m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
   return static_cast<long>(kept.size());
 }
@@ -564,8 +589,8 @@ bool Solver::clusterLinkStays(const ClusterLink& l) const {
   // iteration (the 1 074-polygon office with a light per desk refined until iteration 10 instead of 5).
   constexpr double kClusterReopen = 2;
   return m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate &&
-         m_tree->transferBound(l.receiver, l.source) < 1 &&
-         clusterLinkPower(l.receiver, l.source, l.transfer, l.transferEmitted) < kClusterReopen * m_options.bfEps;
+         m_tree->transferBound(l.receiver, l.source) < 1 && !std::isnan(l.testTransfer) &&
+         clusterLinkPower(l.receiver, l.source, l.testTransfer, l.testTransferEmitted) < kClusterReopen * m_options.bfEps;
 }
 
 Rgb Solver::clusterIrradiance(int polygon, bool reflectedOnly) const {
@@ -581,6 +606,7 @@ void Solver::initialLinks() {
     // One self-link of the root cluster, opened where the sources' power demands.
     if (!m_tree) m_tree = std::make_unique<ClusterTree>(scene);
     m_clusterLinks.clear();
+    m_clusterSamples.clear();
     m_clusterH.assign(n, Rgb());
     m_clusterHd.assign(n, Rgb());
     updateNodePower();
@@ -663,15 +689,29 @@ long Solver::refine() {
   if (m_tree) {
     updateNodePower();
     std::vector<ClusterLink> stay;
-    std::vector<std::pair<int, int>> reopen;
+    std::vector<std::pair<int, int>> reopen, retest;
     stay.reserve(m_clusterLinks.size());
     for (const ClusterLink& l : m_clusterLinks) {
       if (m_budget.hasExceeded() || clusterLinkStays(l)) stay.push_back(l);
+      // A link the bound kept that the estimate test has not judged yet: tested now (it may stay)
+      else if (std::isnan(l.testTransfer) && m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate)
+        retest.emplace_back(l.receiver, l.source);
       else reopen.emplace_back(l.receiver, l.source);
     }
     m_clusterLinks.swap(stay);
+    {  // the pool keeps the samples of the links that stayed only
+      std::vector<ClusterSample> pool;
+      pool.reserve(m_clusterSamples.size());
+      for (ClusterLink& l : m_clusterLinks) {
+        const auto from = m_clusterSamples.begin() + l.sampleFirst;
+        l.sampleFirst = static_cast<uint32_t>(pool.size());
+        pool.insert(pool.end(), from, from + l.sampleCount);
+      }
+      m_clusterSamples.swap(pool);
+    }
     const auto middle = static_cast<std::ptrdiff_t>(m_clusterLinks.size());
     if (!reopen.empty()) newLinks += openClusterPairs(std::move(reopen), work, true);
+    if (!retest.empty()) newLinks += openClusterPairs(std::move(retest), work, false);
     // The links that stayed keep the order of the last sort; the new ones (appended) are sorted and
     // merged in, as the element links below (the pairs are unique: the full sort's order).
     const auto byReceiver = [](const ClusterLink& a, const ClusterLink& b) {
@@ -921,9 +961,16 @@ IterationRecord Solver::solve() {
       std::vector<Vec3> dir(nodes);
       std::vector<double> weight(nodes, 0);
       for (const ClusterLink& l : m_clusterLinks) {
-        h[l.receiver] += m_nodeReflected[l.source] * l.transfer;
+        // The reflected light by the source polygons' own radiosities (ClusterSample), the emitted by
+        // the emitters' power (transferEmitted)
+        Rgb reflected;
+        for (uint32_t s = l.sampleFirst; s < l.sampleFirst + l.sampleCount; ++s) {
+          const ClusterSample& cs = m_clusterSamples[s];
+          reflected += (m_radiosity[m_mesh.root(cs.polygon)] - m_emission[cs.polygon]) * static_cast<double>(cs.weight);
+        }
+        h[l.receiver] += reflected;
         hd[l.receiver] += m_nodeEmitted[l.source] * l.transferEmitted;
-        const Rgb phi = m_nodeReflected[l.source] * l.transfer + m_nodeEmitted[l.source] * l.transferEmitted;
+        const Rgb phi = reflected + m_nodeEmitted[l.source] * l.transferEmitted;
         const double w = phi.r + phi.g + phi.b;
         dir[l.receiver] += l.direction * w;
         weight[l.receiver] += w;

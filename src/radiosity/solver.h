@@ -318,6 +318,7 @@ class Solver {
   std::vector<Frontier> m_frontiers;  ///< Link::frontier indexes it (append-only during a run)
   std::unique_ptr<ClusterTree> m_tree;        ///< with clustering
   std::vector<ClusterLink> m_clusterLinks;    ///< sorted by receiver node after each refinement
+  std::vector<ClusterSample> m_clusterSamples;  ///< the cluster links' source polygons (ClusterLink::sampleFirst)
   std::vector<Rgb> m_nodeReflected, m_nodeEmitted;  ///< per node: Σ A (B − E), Σ A E (W)
   std::vector<Rgb> m_clusterH, m_clusterHd;   ///< per polygon: irradiance over cluster links (reflected, emitted)
   SolverStats m_stats;

@@ -122,6 +122,37 @@ TEST(ClusterTree, FarParallelSquaresTransferTheirFormFactorWithinTheBound) {
   EXPECT_NEAR(tree.transfer(mesh, caster, b, a, 16, 1, nullptr), exact, 0.01 * exact);
 }
 
+TEST(ClusterTree, SourceSamplesCarryThePolygonsOwnRadiosity) {
+  // A source node of two unit squares at z = 10 and 10.5, the lower facing down onto a unit receiver
+  // square at z = 0, the upper facing away. The median split puts the receiver alone on one side. With
+  // the lower square at B = 1 and the upper at 0, the receiver's mean irradiance is F (Howell C-11,
+  // 3.1822e-3). The node-mean transfer is half of it (half the node's area faces away), so
+  // Φ_b · transfer with Φ_b = 1 W gives F/2 only if b's radiosity were uniform; the samples name the
+  // lower square alone (every pair on the upper one has cos⁺ = 0) with weight A_b · transfer = F. The
+  // kernel varies by 2 % over the pair, so 64 stratified pairs give it within 1 %.
+  Scene s;
+  const int m = addMaterial(s, Rgb(0.5));
+  const int recv = addRectZ(s, 0, 1, 0, 1, 0, true, m);
+  const int down = addRectZ(s, 0, 1, 0, 1, 10, false, m);
+  addRectZ(s, 0, 1, 0, 1, 10.5, true, m);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  const ClusterTree tree(s);
+  const ClusterNode& root = tree.node(tree.root());
+  const int a = tree.node(root.left).count == 1 ? root.left : root.right;
+  const int b = a == root.left ? root.right : root.left;
+  ASSERT_EQ(tree.polygonOf(a), recv);
+  ASSERT_EQ(tree.node(b).count, 2);
+  const double exact = parallelRectangles(1, 1, 10);
+  std::vector<ClusterSample> sources;
+  const double t = tree.transfer(mesh, caster, a, b, 64, 1, nullptr, false, &sources);
+  EXPECT_NEAR(t, exact / 2, 0.01 * exact / 2);
+  ASSERT_EQ(sources.size(), 1u);
+  EXPECT_EQ(sources[0].polygon, down);
+  EXPECT_NEAR(sources[0].weight, exact, 0.01 * exact);
+  EXPECT_NEAR(sources[0].weight, tree.node(b).area * t, 1e-6 * exact);  // float weights
+}
+
 TEST(Clustering, ClosedTiledBoxBalancesItsEnergy) {
   // A closed box of 216 tiles, ρ = 0.5, one emitting tile: Σ A B = Φ_e / (1 − ρ). Cluster links carry
   // part of the interreflection (asserted: 10 110 of them), each a 16-sample estimate of its mean
