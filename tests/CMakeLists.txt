@@ -11,6 +11,7 @@ set(PENUMBRA_SLOW_TESTS
     dm.DmComplete.Books dm.DmComplete.DeskChair dm.DmScenes.EeeTest
     hierarchy.DmHierarchy.BooksLocatesEveryLeaf hierarchy.DmHierarchy.DeskChairPartitionsEveryReceiver
     study.BpExact.DeskChairBackprojectionsAnswerAsTheOracleWhereTheSolverAsks
+    study.FinalGather.ShortHitsInASlitAgreeWithThePathTracer
     visibility.ExactVisibilityRandom.AgreesWithMonteCarloRayCaster)
 
 function(penumbra_add_module_tests module)

@@ -52,6 +52,15 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
                   "Final gather: the direct light at each ray's hit by a shadow ray to each light (false: the fine "
                   "solution's vertex-interpolated display)")
       ->capture_default_str();
+  sub->add_option("--reference-gather-short-hits", opt->study.referenceGatherShortHits,
+                  "Final gather: a pixel ray that hits a surface nearer than this × the hit leaf's side gathers "
+                  "again at the hit (--reference-gather-vertex-rays² rays) instead of taking the vertex values "
+                  "(slits, concave corners, contact lines; 0: off)")
+      ->check(CLI::Range(0.0, 100.0))->capture_default_str();
+  sub->add_option("--reference-gather-short-levels", opt->study.referenceGatherShortLevels,
+                  "Final gather at short hits: levels of it (a short hit of that gather gathers again, with half "
+                  "the rays per axis)")
+      ->check(CLI::Range(1, 4))->capture_default_str();
   sub->add_option("--samples", opt->study.pixelSamples, "Pixel samples per axis of every image")
       ->check(CLI::Range(1, 16))->capture_default_str();
   sub->add_option("--max-tuning-runs", opt->study.maxTuningRuns, "Solver runs of the ε_BF bisection at most")

@@ -255,7 +255,8 @@ std::string referenceRowName(const ReferenceResult& ref) {
          (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherBounces) + " bounces (" +
                                       std::to_string(ref.gatherVertexRays * ref.gatherVertexRays) + " rays/vertex)"
                                 : "") +
-         (ref.gatherHitDirect ? ", direct light at the hits" : "") + ")";
+         (ref.gatherHitDirect ? ", direct light at the hits" : "") +
+         (ref.gatherShortHits > 0 ? ", gathered again at short hits" : "") + ")";
 }
 
 /// table.csv: the columns of the issue, one row per solution.
@@ -377,7 +378,8 @@ nlohmann::json studyJson(const StudyResult& r) {
                     {"uncertainty", ref.uncertainty}, {"against_truth", truthJson(ref.truth)},
                     {"display_against_truth", truthJson(ref.displayTruth)},
                     {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
-                    {"gather_hit_direct", ref.gatherHitDirect}, {"seconds_gather", ref.secondsGather},
+                    {"gather_hit_direct", ref.gatherHitDirect}, {"gather_short_hits", ref.gatherShortHits},
+                    {"seconds_gather", ref.secondsGather},
                     {"gather_vertex_rays_per_axis", ref.gatherVertexRays},
                     {"gather_vertex_points", ref.gatherVertexPoints},
                     {"seconds_gather_vertex", ref.secondsGatherVertex},

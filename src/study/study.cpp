@@ -436,6 +436,9 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
     if (options.referenceGather > 0 && options.referenceGatherBounces > 1 && options.referenceGatherVertexRays > 0 &&
         options.referenceGatherVertexRays != options.referenceGather)
       params << " vertex-rays " << options.referenceGatherVertexRays;
+    if (options.referenceGather > 0 && options.referenceGatherHitDirect && options.referenceGatherShortHits > 0)
+      params << " short-hits " << options.referenceGatherShortHits << ' ' << options.referenceGatherVertexRays << ' '
+             << options.referenceGatherShortLevels;
     // The polygons the solver meshes (the scene files alone do not say whether contact footprints were
     // split off, cli --contact-split)
     params << ' ' << scene.polygons.size();
@@ -453,6 +456,9 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
                                                                       : options.referenceGather)
                              : 0;
   ref.gatherHitDirect = options.referenceGather > 0 && options.referenceGatherHitDirect;
+  ref.gatherShortHits = ref.gatherHitDirect ? options.referenceGatherShortHits : 0;
+  ref.gatherShortHitRays = options.referenceGatherVertexRays > 0 ? options.referenceGatherVertexRays : options.referenceGather;
+  ref.gatherShortLevels = options.referenceGatherShortLevels;
   std::vector<std::string> referenceFiles = {"exact.exr", "rays.exr", "exact_indirect.exr", "direct.exr"};
   if (ref.gatherRaysPerAxis > 0) referenceFiles.push_back("gather_indirect.exr");
   std::string why;
@@ -492,12 +498,19 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
             (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherVertexRays * ref.gatherVertexRays) +
                                          " rays per vertex point"
                                    : std::string()) +
-            (ref.gatherHitDirect ? ", the hits' direct light by shadow rays)" : ")"));
+            (ref.gatherHitDirect ? ", the hits' direct light by shadow rays" : "") +
+            (ref.gatherShortHits > 0 ? ", a gather of " + std::to_string(ref.gatherShortHitRays * ref.gatherShortHitRays) +
+                                           " rays at hits nearer than " + std::to_string(ref.gatherShortHits) +
+                                           " leaf sides, " + std::to_string(ref.gatherShortLevels) + " level(s)"
+                                     : std::string()) +
+            ")");
         Timer gather;
         GatherStats stats;
         ref.gatherIndirect = finalGatherIndirectImage(scene, caster, run.solver(), scene.cameras.front(),
                                                       imageOptions(options), ref.gatherRaysPerAxis, ref.gatherBounces,
-                                                      ref.gatherHitDirect, ref.gatherVertexRays, &stats);
+                                                      ref.gatherHitDirect, ref.gatherVertexRays, &stats,
+                                                      ShortHitGather{ref.gatherShortHits, ref.gatherShortHitRays,
+                                                                     ref.gatherShortLevels});
         ref.secondsGather = gather.seconds();
         ref.secondsGatherVertex = stats.vertexSeconds;
         ref.gatherVertexPoints = stats.vertexPoints;
@@ -533,6 +546,7 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
                           {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea},
                           {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
                           {"gather_hit_direct", ref.gatherHitDirect},
+                          {"gather_short_hits", ref.gatherShortHits}, {"gather_short_levels", ref.gatherShortLevels},
                           {"seconds_gather", ref.secondsGather},
                           {"gather_vertex_rays_per_axis", ref.gatherVertexRays},
                           {"gather_vertex_points", ref.gatherVertexPoints},

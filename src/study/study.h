@@ -38,6 +38,11 @@ struct StudyOptions {
   /// at the hit (finalGatherIndirectImage's directAtHits), not the fine solution's vertex-interpolated
   /// display; false: the display's (the row of session 8).
   bool referenceGatherHitDirect = true;
+  /// The pixel pass's rays that hit a surface nearer than this × the hit leaf's side gather again at the
+  /// hit (ShortHitGather, referenceGatherVertexRays² rays, or referenceGather²'s when that is 0); 0: off.
+  /// Needs referenceGatherHitDirect.
+  double referenceGatherShortHits = 0;
+  int referenceGatherShortLevels = 2;  ///< ShortHitGather::levels
   /// The truth (`penumbra reference`'s path tracer, cached): batches of truthBatchSpp samples per pixel,
   /// at least truthMinBatches, added until the standard error of E is at most truthTargetError or
   /// truthMaxSpp is reached.
@@ -117,6 +122,9 @@ struct ReferenceResult {
   long gatherVertexPoints = 0;   ///< gather points of one vertex pass (0 from older cache entries)
   double secondsGatherVertex = 0;  ///< the vertex passes' part of secondsGather
   bool gatherHitDirect = false;  ///< StudyOptions::referenceGatherHitDirect
+  double gatherShortHits = 0;    ///< StudyOptions::referenceGatherShortHits (0: off)
+  int gatherShortHitRays = 0;    ///< rays per axis of those gathers at short hits
+  int gatherShortLevels = 0;     ///< StudyOptions::referenceGatherShortLevels
   Image gatherIndirect;          ///< with gatherRaysPerAxis > 0: the final gather's indirect part (the row's)
   Image display;                 ///< the fine solution's own display (vertex-interpolated direct light too)
   Image rays;

@@ -144,9 +144,12 @@ namespace {
 /// the vertex values `values` (Solver::radiosityAt): the reflected radiance at x, emission left out. With
 /// `hitDirect`, `values` hold only the interreflected part of the display and the hit's direct light is
 /// estimated at the hit itself (HitDirectLight::irradiance), so B − Ke = values(hit) + ρ_h Ê_direct(hit).
+/// With `shortHits` (and `hitDirect`), a ray whose hit lies closer than shortHits->factor × the side of the
+/// hit's leaf takes the hit's interreflected light from a gather of shortHits->raysPerAxis² rays at the hit
+/// itself, not from `values` interpolated over that leaf (ShortHitGather).
 Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, const std::vector<Rgb>& values,
              int polygon, const Vec3& x, const Vec3& n, int raysPerAxis, uint64_t seed,
-             const HitDirectLight* hitDirect = nullptr) {
+             const HitDirectLight* hitDirect = nullptr, const ShortHitGather* shortHits = nullptr) {
   const Rgb rho = scene.materialOf(polygon).reflectance;
   if (rho.isZero()) return Rgb();
   // A stream per point: deterministic on any thread count
@@ -162,10 +165,22 @@ Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, 
     const Hit h = caster.closestHit(x, dir, 0, INFINITY, polygon);
     if (h.polygon < 0 || !(dot(dir, scene.polygons[h.polygon].normal) < 0)) continue;  // miss or back side
     if (hitDirect) {
-      // The hit's own direct light, not the display's
-      e += solver.radiosityAt(h.polygon, h.point, values) +
-           scene.materialOf(h.polygon).reflectance *
-               hitDirect->irradiance(h.polygon, h.point, scene.polygons[h.polygon].normal, rng);
+      // The hit's own direct light, not the display's; its interreflected light from the values, or for a
+      // hit nearer than its leaf's size, gathered at the hit
+      const Vec3& nh = scene.polygons[h.polygon].normal;
+      Rgb reflected;
+      const Mesh& mesh = solver.mesh();
+      if (shortHits && shortHits->factor > 0 && shortHits->levels > 0 &&
+          h.t < shortHits->factor * std::sqrt(mesh.element(mesh.locateLeaf(h.polygon, h.point)).area)) {
+        // Each level deeper with half the rays per axis (its estimate is averaged over the rays above)
+        const ShortHitGather deeper{shortHits->factor, std::max(1, shortHits->raysPerAxis / 2), shortHits->levels - 1};
+        reflected = gatherAt(scene, caster, solver, values, h.polygon, h.point, nh, shortHits->raysPerAxis,
+                             mixSeed(seed, 0x73686f7274ULL), hitDirect, &deeper) *
+                    std::numbers::pi;
+      }
+      else
+        reflected = solver.radiosityAt(h.polygon, h.point, values);
+      e += reflected + scene.materialOf(h.polygon).reflectance * hitDirect->irradiance(h.polygon, h.point, nh, rng);
     } else {
       e += solver.radiosityAt(h.polygon, h.point, values) - scene.materialOf(h.polygon).emission;
     }
@@ -177,8 +192,11 @@ Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, 
 
 Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                                const CameraDesc& camera, const RenderOptions& options, int raysPerAxis,
-                               int bounces, bool directAtHits, int vertexRaysPerAxis, GatherStats* stats) {
+                               int bounces, bool directAtHits, int vertexRaysPerAxis, GatherStats* stats,
+                               const ShortHitGather& shortHits) {
   PENUMBRA_CHECK(raysPerAxis >= 1 && bounces >= 1 && vertexRaysPerAxis >= 0, "final gather needs a ray and a bounce");
+  PENUMBRA_CHECK(!(shortHits.factor > 0) || (directAtHits && shortHits.raysPerAxis >= 1),
+                 "a gather at short hits needs the direct light at the hits and a ray");
   const int vertexRays = vertexRaysPerAxis > 0 ? vertexRaysPerAxis : raysPerAxis;
   Timer vertexTimer;
   std::vector<Rgb> values = solver.vertexRadiosity();
@@ -237,7 +255,8 @@ Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, cons
   const std::vector<Rgb>& seen = directAtHits ? reflected : values;
   const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
     if (!sp.frontFacing) return Rgb();
-    return gatherAt(scene, caster, solver, seen, sp.polygon, sp.point, sp.normal, raysPerAxis, options.seed, hitDirect);
+    return gatherAt(scene, caster, solver, seen, sp.polygon, sp.point, sp.normal, raysPerAxis, options.seed, hitDirect,
+                    &shortHits);
   };
   Image image = renderImage(scene, caster, camera, options, radiance);
   if (stats) stats->pixelSeconds = pixelTimer.seconds();

@@ -111,6 +111,19 @@ class HitDirectLight {
 /// and each pixel sample's rays average them over the many vertices they hit, so the extra bounces can
 /// use far fewer rays than the pixel pass (docs/decisions.md). `stats`, when given, receives the points
 /// and seconds of each part.
+/// The pixel pass's gather at short hits: a ray from a pixel sample that hits a surface closer than
+/// `factor` × the side (√area) of the hit's leaf takes the hit's interreflected light from raysPerAxis²
+/// cosine rays gathered at the hit point (their hits taking the values and their direct light as the
+/// pixel's rays do), not from the vertex values interpolated over that leaf. Between close surfaces (the
+/// sides of books in a slit, a concave corner, a contact line) the interreflected light varies over a
+/// distance of the order of the gap, far less than a leaf, and the vertex values, gathered a quarter of
+/// the way into the leaf and interpolated, miss it (docs/results.md, session 11). factor 0: off. Needs
+/// directAtHits. Cost: raysPerAxis² more rays and shadow rays for each short hit.
+struct ShortHitGather {
+  double factor = 0;
+  int raysPerAxis = 4;
+  int levels = 2;  ///< a short hit of such a gather gathers again (half the rays per axis), down to this many levels
+};
 struct GatherStats {
   long vertexPoints = 0;       ///< gather points of one vertex pass (Σ_leaves |ring|)
   double vertexSeconds = 0;    ///< wall time of all vertex passes
@@ -119,7 +132,7 @@ struct GatherStats {
 Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                                const CameraDesc& camera, const RenderOptions& options, int raysPerAxis,
                                int bounces = 1, bool directAtHits = false, int vertexRaysPerAxis = 0,
-                               GatherStats* stats = nullptr);
+                               GatherStats* stats = nullptr, const ShortHitGather& shortHits = {});
 
 /// All the figures of one solution image (and its indirect part) against the truth.
 TruthError measureAgainstTruth(const Image& image, const Image& indirect, const TruthResult& truth, double exposure);

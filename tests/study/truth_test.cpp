@@ -4,11 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 
 #include "core/rng.h"
 #include "geometry/form_factor.h"
+#include "reference/path_tracer.h"
+#include "reference/reference.h"
+#include "render/camera.h"
 #include "render/compare.h"
 #include "support/build_scene.h"
 
@@ -223,4 +227,95 @@ TEST(HitDirectLight, OccluderConfigurationWithinThreeSigma) {
   // Beside the shadow (far from the axis, the occluder out of every line to the light): exact
   const double fu = pointPolygonFormFactorClipped({2.5, 0, 0}, {0, 0, 1}, s.polygons[0].vertices);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(light.irradiance(2, {2.5, 0, 0}, {0, 0, 1}, rng).g, fu);
+}
+
+namespace {
+
+/// closedBox(0.7, 9) with a slit standing on its floor: plate A's face at x = 0.45 facing +x and plate B's
+/// at x = 0.47 facing −x (a 2 cm gap), both 0.3 deep (y 0.5 … 0.8) and 0.4 high, open at the front
+/// (y = 0.5), the back and the top, under the ceiling's lamp. Returns A's polygon.
+int addSlit(Scene& s) {
+  const int grey = penumbra::testing::addMaterial(s, Rgb(0.7));
+  const int a = penumbra::testing::addPolygon(s, {{0.45, 0.5, 0}, {0.45, 0.8, 0}, {0.45, 0.8, 0.4}, {0.45, 0.5, 0.4}}, grey);
+  penumbra::testing::addPolygon(s, {{0.47, 0.5, 0}, {0.47, 0.5, 0.4}, {0.47, 0.8, 0.4}, {0.47, 0.8, 0}}, grey);
+  return a;
+}
+
+/// From the front right, into the slit: plate A's face shows its first ~3 cm behind the opening.
+CameraDesc slitCamera() {
+  CameraDesc c;
+  c.position = {0.75, 0.1, 0.3};
+  c.lookAt = {0.45, 0.51, 0.2};
+  c.up = {0, 0, 1};
+  c.fovYDeg = 12;
+  c.width = 64;
+  c.height = 48;
+  return c;
+}
+
+}  // namespace
+
+// Between close parallel faces the interreflected light varies over the gap's width, far less than a leaf
+// (here 2 cm against leaves of a few cm), and what the fine solution's links and vertex values give there
+// is dark: a pixel's gather rays that hit the opposite face take vertex values gathered a quarter of the way
+// into its leaves (their own hits taking the links' light) and interpolated. The pixels of A near the
+// opening come out 5 % dark of the path-traced truth that way (measured 0.950; the books' slits,
+// docs/results.md session 11). Gathering again at short hits (ShortHitGather) moves the links' light one
+// level further per level: measured 0.980 with one level, 1.006 with two. Tolerances: the truth's σ on the
+// region's mean is 0.5 % (printed) and the gathers' noise below that, so two levels are within 2 %
+// (4 σ of the truth), one level at least half-way from the plain gather to 1, the plain gather beyond 3 %.
+TEST(FinalGather, ShortHitsInASlitAgreeWithThePathTracer) {
+  Scene s = penumbra::testing::closedBox(0.7, 9.0);
+  const int a = addSlit(s);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  Solver solver(mesh, caster, boxOptions());
+  solver.run();
+  const CameraDesc cam = slitCamera();
+  // The truth
+  const PathTracer tracer(s, caster);
+  ReferenceOptions ro;
+  ro.samplesPerBatch = 16;
+  ro.batches = 16;
+  const ReferenceImage truth = renderReference(tracer, cam, ro);
+  // A's pixels (their centres)
+  const Camera camera(cam);
+  std::vector<size_t> region;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Hit h = caster.closestHit(camera.position(), camera.direction(x + 0.5, y + 0.5));
+      if (h.polygon == a) region.push_back(static_cast<size_t>(y) * cam.width + x);
+    }
+  ASSERT_GT(region.size(), 200u);
+  double t = 0, t2 = 0;
+  for (size_t i : region) {
+    t += truth.mean.pixels[i].g;
+    t2 += truth.sigma.pixels[i].g * truth.sigma.pixels[i].g;
+  }
+  std::printf("  slit face: %zu px, the truth's σ of their mean %.4f\n", region.size(), std::sqrt(t2) / t);
+  EXPECT_LT(std::sqrt(t2) / t, 0.006);
+  // The exact direct light by 64 shadow rays per pixel sample (HitDirectLight: unbiased)
+  RenderOptions render;
+  render.samplesPerAxis = 2;
+  const HitDirectLight lights(s, caster);
+  const Image direct = renderImage(s, caster, cam, render, [&](const SurfacePoint& sp) -> Rgb {
+    if (!sp.frontFacing) return Rgb();
+    Rng rng(mixSeed(std::bit_cast<uint64_t>(sp.point.x), std::bit_cast<uint64_t>(sp.point.y),
+                    std::bit_cast<uint64_t>(sp.point.z)));
+    Rgb e;
+    for (int k = 0; k < 64; ++k) e += lights.irradiance(sp.polygon, sp.point, sp.normal, rng);
+    return s.materialOf(sp.polygon).reflectance * e / (64 * M_PI);
+  });
+  const auto ratio = [&](const ShortHitGather& shortHits) {
+    const Image indirect = finalGatherIndirectImage(s, caster, solver, cam, render, 8, 2, true, 4, nullptr, shortHits);
+    double r = 0;
+    for (size_t i : region) r += direct.pixels[i].g + indirect.pixels[i].g;
+    return r / t;
+  };
+  const double plain = ratio({}), one = ratio({1.0, 4, 1}), two = ratio({1.0, 4, 2});
+  std::printf("  reference / truth: vertex values at every hit %.4f; gathered at short hits, 1 level %.4f, 2 levels %.4f\n",
+              plain, one, two);
+  EXPECT_LT(plain, 0.97);
+  EXPECT_GT(one, plain + 0.5 * (1 - plain));
+  EXPECT_NEAR(two, 1.0, 0.02);
 }
