@@ -177,9 +177,9 @@ Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, 
         reflected = gatherAt(scene, caster, solver, values, h.polygon, h.point, nh, shortHits->raysPerAxis,
                              mixSeed(seed, 0x73686f7274ULL), hitDirect, &deeper) *
                     std::numbers::pi;
-      }
-      else
+      } else {
         reflected = solver.radiosityAt(h.polygon, h.point, values);
+      }
       e += reflected + scene.materialOf(h.polygon).reflectance * hitDirect->irradiance(h.polygon, h.point, nh, rng);
     } else {
       e += solver.radiosityAt(h.polygon, h.point, values) - scene.materialOf(h.polygon).emission;
