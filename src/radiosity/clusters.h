@@ -43,8 +43,9 @@ struct ClusterLink {
   double transferEmitted = 0;
   Vec3 direction;                  ///< unit vector from the receiver's centre to the source's
   /// The estimate test's own transfers (a seed of its own, independent of transfer/transferEmitted;
-  /// 0 under the bound test): what every later refinement decides on. Deciding on the link's transfer
-  /// itself would keep the links whose estimate came out low and reopen the others: biased low.
+  /// NaN when the bound kept the link, untested): what every later refinement decides on. Deciding on
+  /// the link's transfer itself would keep the links whose estimate came out low and reopen the others:
+  /// biased low.
   float testTransfer = 0, testTransferEmitted = 0;
   /// Its source polygons: Solver's sample pool [sampleFirst, sampleFirst + sampleCount).
   uint32_t sampleFirst = 0, sampleCount = 0;
