@@ -223,16 +223,6 @@ class EeeSurface {
     return out;
   }
 
-  /// Where the line at u meets the plane (geometry only: no validity test), when it is not parallel.
-  std::optional<Vec3> pointOnPlane(double u, const Plane& plane) const {
-    const Vec3 X = lerp(m_edges[0].a, m_edges[0].b, u);
-    const Vec3 da = m_edges[1].b - m_edges[1].a, db = m_edges[2].b - m_edges[2].a;
-    const Vec3 w = cross(cross(da, m_edges[1].a - X), cross(db, m_edges[2].a - X));
-    const double den = dot(plane.n, w);
-    if (!(std::fabs(den) > 0)) return std::nullopt;
-    return X + w * (-plane.value(X) / den);
-  }
-
   /// The line through the parameter edge's point at u meeting the other two edges' lines.
   LineState at(double u) const {
     LineState st;
@@ -575,36 +565,6 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     // The parametrisation by u can be far from uniform along the conic (a half of the u range may cover
     // a few per cent of the arc), so the deviation is tested at the quarter points too, not only at the
     // u midpoint; the midpoints found are passed to the halves.
-    // The midpoint and quarter points of u miss the corner of a hyperbola whose turn is concentrated in a
-    // tiny part of the u range (stress seed 584: a corner cut by 1.4e-4 against a chord tolerance of 5e-8),
-    // so the conic's greatest distance from the chord is also found, by golden-section search in u on the
-    // receiver's plane (a conic arc has no inflection: the distance is unimodal along it). It only decides
-    // whether to split; the split stays at the u midpoint, so that nearly coincident curves of the same
-    // parametrisation keep their vertices together (splitting at the farthest point made such polylines
-    // cross at every vertex: stress seed 869, 3 889 -> 22 934 arrangement edges, session 10). (Splitting
-    // at the farthest point only where the midpoint's line is not the run's, stress seed 136's chord 1.5e-5
-    // from the conic, recursed without bound on seed 869: tried and removed.)
-    const Plane& receiverPlane = ctx.receivers[states[k].receiver].plane;
-    const auto farthestDeviation = [&](double ua, const Vec3& pa, double ub, const Vec3& pb) {
-      const auto deviation = [&](double u) {
-        const std::optional<Vec3> q = run.pointOnPlane(u, receiverPlane);
-        return q ? distanceToLine(*q, pa, pb) : 0.0;
-      };
-      constexpr double kGolden = 0.6180339887498949;
-      double lo = ua, hi = ub;
-      double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
-      double f1 = deviation(x1), f2 = deviation(x2);
-      for (int it = 0; it < 60 && hi - lo > tol::kParameterResolution; ++it) {
-        if (f1 < f2) {
-          lo = x1, x1 = x2, f1 = f2;
-          x2 = lo + kGolden * (hi - lo), f2 = deviation(x2);
-        } else {
-          hi = x2, x2 = x1, f2 = f1;
-          x1 = hi - kGolden * (hi - lo), f1 = deviation(x1);
-        }
-      }
-      return std::max(f1, f2);
-    };
     std::function<void(double, const Vec3&, double, const Vec3&, const LineState&, int)> refine =
         [&](double ua, const Vec3& pa, double ub, const Vec3& pb, const LineState& sm, int depth) {
           const double um = 0.5 * (ua + ub);
@@ -615,8 +575,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
             const bool skewed = std::max(la, lb) > 3 * std::min(la, lb) && la + lb > 16 * chord;
             const bool far = depth < 1 || skewed || distanceToLine(sm.p, pa, pb) > chord ||
                              (sq1 == states[k] && distanceToLine(sq1.p, pa, pb) > chord) ||
-                             (sq3 == states[k] && distanceToLine(sq3.p, pa, pb) > chord) ||
-                             farthestDeviation(ua, pa, ub, pb) > chord;
+                             (sq3 == states[k] && distanceToLine(sq3.p, pa, pb) > chord);
             if (far) {
               refine(ua, pa, um, sm.p, sq1, depth + 1);
               refine(um, sm.p, ub, pb, sq3, depth + 1);
