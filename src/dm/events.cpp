@@ -1209,57 +1209,56 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
     }
     // The lines from a point q of occluder edge e through another edge e2 that reach a light edge σ (or
     // an edge in nearLight, beyond e2) are lines of the surface (σ, e, e2): tag it, seeded with that line.
+    // The crossings c of the usable edges e2 (other than e and `other`) with the plane through q and the
+    // segment [A, B]: fn(e2, c, the plane).
+    auto forCrossings = [&](const Vec3& q, const Vec3& A, const Vec3& B, size_t e, int other, const auto& fn) {
+      const Vec3 normal = cross(A - q, B - q);
+      const double len = length(normal);
+      if (!(len > 0)) return;
+      const Plane pi{normal / len, dot(normal / len, q)};
+      for (size_t e2 = 0; e2 < ctx.edges.size(); ++e2) {
+        if (e2 == e || static_cast<int>(e2) == other || !usable[e2] || !ctx.edges[e2].potential) continue;
+        const Vec3 c0 = clipped[e2][0], c1 = clipped[e2][1];
+        const double g0 = pi.value(c0), g1 = pi.value(c1);
+        if (!((g0 > ctx.touch && g1 < -ctx.touch) || (g0 < -ctx.touch && g1 > ctx.touch))) continue;
+        fn(e2, lerp(c0, c1, g0 / (g0 - g1)), pi);
+      }
+    };
+    auto tagTriple = [&](int x, int y, int z, const Vec3& q, const Vec3& dir) {
+      std::array<int, 3> tr{x, y, z};
+      std::sort(tr.begin(), tr.end());
+      auto& seeds = ctx.eeeTags[tr];
+      if (seeds.size() < LightContext::kMaxSeeds) seeds.push_back({q, dir});
+    };
+    // The lines from a point q of occluder edge e through another edge e2 that reach a light edge σ (or
+    // an edge in nearLight, beyond e2) are lines of the surface (σ, e, e2): tag it, seeded with that line.
     auto seedThrough = [&](const Vec3& q, size_t e) {
       for (int i = 0; i < nl; ++i) {
         const Vec3 s0 = ctx.lightVertices[i], s1 = ctx.lightVertices[(i + 1) % nl];
-        const Vec3 normal = cross(s0 - q, s1 - q);
-        const double len = length(normal);
-        if (!(len > 0)) continue;
-        const Plane pi{normal / len, dot(normal / len, q)};
-        for (size_t e2 = 0; e2 < ctx.edges.size(); ++e2) {
-          if (e2 == e || !usable[e2] || !ctx.edges[e2].potential) continue;
-          const Vec3 c0 = clipped[e2][0], c1 = clipped[e2][1];
-          const double g0 = pi.value(c0), g1 = pi.value(c1);
-          if (!((g0 > ctx.touch && g1 < -ctx.touch) || (g0 < -ctx.touch && g1 > ctx.touch))) continue;
-          const Vec3 c = lerp(c0, c1, g0 / (g0 - g1));
+        forCrossings(q, s0, s1, e, -1, [&](size_t e2, const Vec3& c, const Plane&) {
           // The line from q through c reaches the light's plane on the segment σ, c between them
           const double hq = ctx.lightPlane.value(q), hc = ctx.lightPlane.value(c);
-          if (!(hc > 0 && hc < hq)) continue;
+          if (!(hc > 0 && hc < hq)) return;
           const Vec3 l = q + (c - q) * (hq / (hq - hc));
           const Vec3 sd = s1 - s0;
           const double t = dot(l - s0, sd) / dot(sd, sd);
-          if (t < 0 || t > 1) continue;
-          std::array<int, 3> tr{-1 - i, static_cast<int>(e), static_cast<int>(e2)};
-          std::sort(tr.begin(), tr.end());
-          auto& seeds = ctx.eeeTags[tr];
-          if (seeds.size() < LightContext::kMaxSeeds) seeds.push_back({q, c - q});
-        }
+          if (t < 0 || t > 1) return;
+          tagTriple(-1 - i, static_cast<int>(e), static_cast<int>(e2), q, c - q);
+        });
       }
       for (int en : nearLight) {
         if (en == static_cast<int>(e)) continue;
         const Vec3 A = clipped[en][0], B = clipped[en][1];
-        const Vec3 normal = cross(A - q, B - q);
-        const double len = length(normal);
-        if (!(len > 0)) continue;
-        const Plane pi{normal / len, dot(normal / len, q)};
-        for (size_t e2 = 0; e2 < ctx.edges.size(); ++e2) {
-          if (e2 == e || static_cast<int>(e2) == en || !usable[e2] || !ctx.edges[e2].potential) continue;
-          const Vec3 c0 = clipped[e2][0], c1 = clipped[e2][1];
-          const double g0 = pi.value(c0), g1 = pi.value(c1);
-          if (!((g0 > ctx.touch && g1 < -ctx.touch) || (g0 < -ctx.touch && g1 > ctx.touch))) continue;
-          const Vec3 c = lerp(c0, c1, g0 / (g0 - g1));
-          if (!(ctx.lightPlane.value(c) < ctx.lightPlane.value(q))) continue;
+        forCrossings(q, A, B, e, en, [&](size_t e2, const Vec3& c, const Plane& pi) {
+          if (!(ctx.lightPlane.value(c) < ctx.lightPlane.value(q))) return;
           // The line from q through c meets the edge beyond c (t > 1), inside it
           const Vec3 dir = c - q, ab = B - A;
           const double den = dot(cross(dir, ab), pi.n);
-          if (den == 0) continue;
+          if (den == 0) return;
           const double t = dot(cross(A - q, ab), pi.n) / den, sa = dot(cross(A - q, dir), pi.n) / den;
-          if (!(t > 1 && sa >= 0 && sa <= 1)) continue;
-          std::array<int, 3> tr{en, static_cast<int>(e), static_cast<int>(e2)};
-          std::sort(tr.begin(), tr.end());
-          auto& seeds = ctx.eeeTags[tr];
-          if (seeds.size() < LightContext::kMaxSeeds) seeds.push_back({q, dir});
-        }
+          if (!(t > 1 && sa >= 0 && sa <= 1)) return;
+          tagTriple(en, static_cast<int>(e), static_cast<int>(e2), q, dir);
+        });
       }
     };
     for (const Receiver& rc : ctx.receivers) {

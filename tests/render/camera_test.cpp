@@ -17,14 +17,8 @@ double angleBetween(const Vec3& a, const Vec3& b) {
 }
 
 CameraDesc testCamera() {
-  CameraDesc c;
-  c.position = {1, 2, 3};
-  c.lookAt = {1, 2, 13};
-  c.up = {0, 1, 0};
-  c.fovYDeg = 60;
-  c.width = 400;
-  c.height = 200;
-  return c;
+  return {.position = {1, 2, 3}, .lookAt = {1, 2, 13},
+          .up = {0, 1, 0}, .fovYDeg = 60, .width = 400, .height = 200};
 }
 
 }  // namespace

@@ -88,14 +88,8 @@ namespace {
 
 /// A camera inside the unit box looking at the corner (1, 1, 0): floor, two walls and their corners.
 CameraDesc boxCamera() {
-  CameraDesc c;
-  c.position = {0.2, 0.25, 0.8};
-  c.lookAt = {0.9, 0.85, 0.15};
-  c.up = {0, 0, 1};
-  c.fovYDeg = 70;
-  c.width = 48;
-  c.height = 36;
-  return c;
+  return {.position = {0.2, 0.25, 0.8}, .lookAt = {0.9, 0.85, 0.15},
+          .up = {0, 0, 1}, .fovYDeg = 70, .width = 48, .height = 36};
 }
 
 /// The mean of an image's green channel (the closed boxes are grey).
@@ -243,14 +237,8 @@ int addSlit(Scene& s) {
 
 /// From the front right, into the slit: plate A's face shows its first ~3 cm behind the opening.
 CameraDesc slitCamera() {
-  CameraDesc c;
-  c.position = {0.75, 0.1, 0.3};
-  c.lookAt = {0.45, 0.51, 0.2};
-  c.up = {0, 0, 1};
-  c.fovYDeg = 12;
-  c.width = 64;
-  c.height = 48;
-  return c;
+  return {.position = {0.75, 0.1, 0.3}, .lookAt = {0.45, 0.51, 0.2},
+          .up = {0, 0, 1}, .fovYDeg = 12, .width = 64, .height = 48};
 }
 
 }  // namespace
