@@ -13,6 +13,7 @@
 #include "dm/discontinuity_mesh.h"
 #include "pipeline/dm_outputs.h"
 #include "pipeline/outputs.h"
+#include "pipeline/solve.h"
 #include "radiosity/output.h"
 #include "raycast/ray_caster.h"
 #include "render/direct.h"
@@ -31,6 +32,7 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
     int check = 0;
     uint64_t seed = 1;
     bool svg = true;
+    bool contactSplit = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("dm", "The complete discontinuity mesh with backprojections, and its check");
@@ -40,8 +42,12 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
                   "Completeness check: K random points per face, the oracle's structure must equal the face's")
       ->check(CLI::Range(1, 100000));
   sub->add_option("--seed", opt->seed, "Random seed of the check")->capture_default_str();
+  sub->add_option("--contact-split", opt->contactSplit,
+                  "Mesh the scene with its receivers split along hidden contact footprints, as `study` does for its "
+                  "exact direct image (default: the input)")
+      ->capture_default_str();
   return {sub, [opt, &load]() {
-            Scene scene = loadInput(opt->scene, load);
+            Scene scene = solverScene(loadInput(opt->scene, load), opt->contactSplit);
             const std::string dir = opt->out.empty() ? "" : prepareOutputDir(opt->out);
             RayCaster caster(scene);
             ExactVisibility oracle(scene, caster);

@@ -1,6 +1,8 @@
 #include "dm/events.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cstdio>
 #include <array>
 #include <cmath>
 #include <map>
@@ -502,14 +504,83 @@ void mergeInto(EventSet& out, const EventSet& part) {
 /// in the plane meets the light chord [s0, s1] and every segment of `through` without crossing a
 /// blocker (the occluders' cuts with the plane; polygon `skipPolygon`, the plane's own, excluded).
 /// Exact up to rounding: validity along the chord changes only where p is on a line through two end
-/// points (of the chord, the segments, the blockers), so it is tested once between consecutive such
-/// lines. Cost O(m² log m + m·k) for m end points and k blockers near the region.
+/// points (of the chord, the segments, the blockers) that meets every window (the chord and the
+/// segments), so it is tested once between consecutive such lines. First without blockers: a point from
+/// which no line meets the windows sees nothing through them whatever the blockers (most pairs of
+/// coplanar edges end here), and [lo, hi] narrows to where some line does. Cost O(m² + c·k) for m end
+/// points, c cuts and k blockers near the region.
 static std::vector<std::pair<double, double>> visibleAlongChord(const LightContext& ctx, const Receiver& rc,
                                                                 const Vec3& n, const Vec3& s0, const Vec3& s1,
                                                                 std::span<const std::array<Vec3, 2>> through,
                                                                 const std::vector<Blocker>& blockers, const Vec3& rho0,
                                                                 const Vec3& rd, double lo, double hi, int skipPolygon) {
   const double touch = ctx.touch;
+  std::vector<std::array<Vec3, 2>> windows{{s0, s1}};
+  for (const auto& seg : through) windows.push_back(seg);
+  // The parameters in (lo, hi) where p is on a line through two of `ends` meeting every window. Where p,
+  // u and v are collinear the directions to u and v swap order, which changes the validity only when
+  // that direction lies in every window's interval, i.e. when the line through u and v meets every
+  // window (closed). A line missing a window by more than kWindowSlack is no cut (the slack errs toward
+  // keeping cuts: an extra cut costs one validity test and changes nothing)
+  const double windowSlack = tol::kWindowSlack * ctx.scale;
+  auto cutsThrough = [&](const std::vector<Vec3>& ends, double tlo, double thi) {
+    std::vector<double> cuts{tlo, thi};
+    for (size_t u = 0; u < ends.size(); ++u)
+      for (size_t v = u + 1; v < ends.size(); ++v) {
+        const Vec3 dq = ends[v] - ends[u];
+        const double den = dot(cross(rd, dq), n);
+        if (std::fabs(den) <= tol::kDivisionFloor) continue;
+        const double t = dot(cross(ends[u] - rho0, dq), n) / den;
+        if (!(t > tlo && t < thi)) continue;
+        const double slack = windowSlack * length(dq);
+        bool meetsAll = true;
+        for (const auto& w : windows) {
+          const double o0 = dot(cross(dq, w[0] - ends[u]), n), o1 = dot(cross(dq, w[1] - ends[u]), n);
+          if ((o0 > slack && o1 > slack) || (o0 < -slack && o1 < -slack)) {
+            meetsAll = false;
+            break;
+          }
+        }
+        if (meetsAll) cuts.push_back(t);
+      }
+    std::sort(cuts.begin(), cuts.end());
+    return cuts;
+  };
+  auto validAt = [&](double t, const std::vector<std::array<Vec3, 2>>& bl) {
+    Pencil pc;
+    pc.c = rho0 + rd * t;
+    pc.touch = touch;
+    const Vec3 toward = (s0 + s1) * 0.5 - pc.c;
+    if (length(toward) <= touch) return false;
+    pc.e0 = normalize(toward);
+    pc.e1 = cross(n, pc.e0);
+    Intervals d = pc.seen(s0, s1);
+    for (const auto& seg : through) d = intersect(d, pc.seen(seg[0], seg[1]));
+    for (const auto& b : bl) {
+      if (d.empty()) break;
+      for (const auto& [blo, bhi] : pc.seen(b[0], b[1])) subtractOpen(d, blo + tol::kAngleMargin, bhi - tol::kAngleMargin);
+    }
+    return !d.empty();
+  };
+  auto piecesOf = [&](const std::vector<double>& cuts, const std::vector<std::array<Vec3, 2>>& bl) {
+    std::vector<std::pair<double, double>> pieces;
+    for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+      if (!(cuts[k + 1] > cuts[k])) continue;
+      if (!validAt(0.5 * (cuts[k] + cuts[k + 1]), bl)) continue;
+      if (!pieces.empty() && pieces.back().second == cuts[k]) pieces.back().second = cuts[k + 1];
+      else pieces.push_back({cuts[k], cuts[k + 1]});
+    }
+    return pieces;
+  };
+  std::vector<Vec3> ends;
+  for (const auto& w : windows) ends.push_back(w[0]), ends.push_back(w[1]);
+  {
+    // Without blockers: where any line meets the windows
+    const auto open = piecesOf(cutsThrough(ends, lo, hi), {});
+    if (open.empty()) return {};
+    lo = open.front().first;
+    hi = open.back().second;
+  }
   std::vector<std::array<Vec3, 2>> bl;
   {
     // Blockers that can matter: near the region spanned by the chord, the segments and the trace
@@ -534,43 +605,8 @@ static std::vector<std::pair<double, double>> visibleAlongChord(const LightConte
       if (overlaps) bl.push_back({A, B});
     }
   }
-  std::vector<Vec3> ends{s0, s1};
-  for (const auto& seg : through) ends.push_back(seg[0]), ends.push_back(seg[1]);
   for (const auto& b : bl) ends.push_back(b[0]), ends.push_back(b[1]);
-  std::vector<double> cuts{lo, hi};
-  for (size_t u = 0; u < ends.size(); ++u)
-    for (size_t v = u + 1; v < ends.size(); ++v) {
-      const Vec3 dq = ends[v] - ends[u];
-      const double den = dot(cross(rd, dq), n);
-      if (std::fabs(den) <= tol::kDivisionFloor) continue;
-      const double t = dot(cross(ends[u] - rho0, dq), n) / den;
-      if (t > lo && t < hi) cuts.push_back(t);
-    }
-  std::sort(cuts.begin(), cuts.end());
-  auto validAt = [&](double t) {
-    Pencil pc;
-    pc.c = rho0 + rd * t;
-    pc.touch = touch;
-    const Vec3 toward = (s0 + s1) * 0.5 - pc.c;
-    if (length(toward) <= touch) return false;
-    pc.e0 = normalize(toward);
-    pc.e1 = cross(n, pc.e0);
-    Intervals d = pc.seen(s0, s1);
-    for (const auto& seg : through) d = intersect(d, pc.seen(seg[0], seg[1]));
-    for (const auto& b : bl) {
-      if (d.empty()) break;
-      for (const auto& [blo, bhi] : pc.seen(b[0], b[1])) subtractOpen(d, blo + tol::kAngleMargin, bhi - tol::kAngleMargin);
-    }
-    return !d.empty();
-  };
-  std::vector<std::pair<double, double>> pieces;
-  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
-    if (!(cuts[k + 1] > cuts[k])) continue;
-    if (!validAt(0.5 * (cuts[k] + cuts[k + 1]))) continue;
-    if (!pieces.empty() && pieces.back().second == cuts[k]) pieces.back().second = cuts[k + 1];
-    else pieces.push_back({cuts[k], cuts[k + 1]});
-  }
-  return pieces;
+  return piecesOf(cutsThrough(ends, lo, hi), bl);
 }
 
 /// Narrows [lo, hi] (parameters along the receiver chord rho0 + t·rd, rl2 = |rd|²) to the in-plane

@@ -120,6 +120,11 @@ inline constexpr double kAngleMargin = 1e-10;
 /// angle is computed from a constructed point; 10× kAngleMargin). Also the slack (a parameter along a
 /// receiver's cut) by which a receiver segment's reach through an edge pair is widened.
 inline constexpr double kAngleSlack = 1e-9;
+/// × diagonal: in a critical plane's 2D visibility (events.cpp, visibleAlongChord), a line through two
+/// end points that misses a window (the light's chord, an edge every line must meet) by more than this
+/// cannot change which points see through the windows, so it is not a cut. Conservative, 100× kAngleMargin
+/// × diagonal: a cut kept needlessly costs one validity test and changes nothing.
+inline constexpr double kWindowSlack = 1e-8;
 /// Radians: a visible interval of a pencil narrower than this is empty (an ulp-wide sliver between two
 /// obstructions that touch).
 inline constexpr double kEmptyInterval = 1e-15;
