@@ -51,6 +51,10 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--dm-eee-tolerance", opt->hierarchy.eeeTolerance,
                   "Mixed hierarchy: EEE polylines are meshed within this × sqrt(A_eps)")
       ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  sub->add_option("--dm-footprints", opt->hierarchy.contactFootprints,
+                  "Mixed hierarchy: the hidden contact footprints' outlines as constraints, so that no element "
+                  "straddles one (with --contact-split; the DM stays the input's)")
+      ->capture_default_str();
   sub->add_option("--direct-vertices", opt->directVertices,
                   "With exact or bp visibility, the vertices with the exact direct irradiance: all (every leaf vertex, "
                   "as the paper) or dm (the discontinuity-mesh vertices and the vertices of leaves linked to a "
@@ -98,6 +102,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
             SolveRequest request;
             request.config = {*parseMeshChoice(opt->mesh), *parseVisibilityChoice(opt->visibility)};
             request.hierarchy = opt->hierarchy;
+            request.hierarchy.contactFootprints = opt->hierarchy.contactFootprints && opt->contactSplit;
             request.samplesPerAxis = opt->samples;
             request.luminance = opt->luminance;
             // Validate: the scene. The DM bounds contact footprints with its own contact events

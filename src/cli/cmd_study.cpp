@@ -101,6 +101,17 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
   sub->add_option("--dm-eee-tolerance", opt->study.hierarchy.eeeTolerance,
                   "DM rows' mixed hierarchy: EEE polylines are meshed within this × sqrt(A_eps)")
       ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  sub->add_option("--dm-footprints", opt->study.hierarchy.contactFootprints,
+                  "DM rows' mixed hierarchy: the hidden contact footprints' outlines as constraints, so that no "
+                  "element straddles one (when the DM rows mesh the input: --contact-split true, --dm-mesh-split false)")
+      ->capture_default_str();
+  sub->add_option("--dm-footprint-cell-factor", opt->study.hierarchy.footprintCellFactor,
+                  "DM rows' mixed hierarchy: cells crossed by a footprint's outline alone are triangulated along it "
+                  "once at most this × A_eps")
+      ->check(CLI::Range(1.0, 1e9))->capture_default_str();
+  sub->add_option("--dm-footprint-links", opt->study.hierarchy.markStraddling,
+                  "DM rows' mixed hierarchy with --dm-footprints: no link stays on an element straddling a footprint")
+      ->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   sub->add_option("--points", opt->study.points,
                   "Error-cost curves: thresholds per configuration, the matched (ε_BF, ε_src) times "
@@ -117,6 +128,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
             StudyOptions so = opt->study;
             // the DM rows mesh the input (docs/decisions.md), unless told to mesh the split scene
             if (opt->contactSplit && !opt->dmMeshSplit) so.dmScene = &input;
+            so.hierarchy.contactFootprints = so.hierarchy.contactFootprints && so.dmScene != nullptr;
             so.targetLeaves = opt->targetLeaves;
             so.sourceRefinement = *parseSourceRefinement(opt->srcRefine);
             std::stringstream ss(opt->configs);

@@ -31,16 +31,11 @@ struct Cutter {
 
 }  // namespace
 
-Scene splitContactFootprints(const Scene& scene, const ContactSplitOptions& options, ContactSplitStats* stats,
-                             std::vector<int>* inputPolygon) {
-  Scene out = scene;
+std::vector<std::vector<std::vector<Vec3>>> contactFootprints(const Scene& scene, const ContactSplitOptions& options) {
   const int n = static_cast<int>(scene.polygons.size());
-  std::vector<int> origin(n);
-  for (int i = 0; i < n; ++i) origin[i] = i;
-  ContactSplitStats st;
+  std::vector<std::vector<std::vector<Vec3>>> out(n);
   std::vector<double> diameter(n);
   for (int i = 0; i < n; ++i) diameter[i] = polygonDiameter(scene.polygons[i].vertices);
-
   for (int r = 0; r < n; ++r) {
     const Polygon& R = scene.polygons[r];
     // A two-sided surface and its twin must stay one pair of the same outline (the ray caster traces
@@ -52,7 +47,6 @@ Scene splitContactFootprints(const Scene& scene, const ContactSplitOptions& opti
     const double eps = tol::kPlanarity * diameter[r];       // on-the-plane tolerance of R
     const double minArea = tol::kDegenerateArea * diameter[r] * diameter[r];
     // Footprints on R: polygons parallel to R, wholly within the gap in front of it
-    std::vector<Cutter> cutters;
     for (int a = 0; a < n; ++a) {
       if (a == r) continue;
       const Polygon& A = scene.polygons[a];
@@ -83,8 +77,29 @@ Scene splitContactFootprints(const Scene& scene, const ContactSplitOptions& opti
       if (f.size() < 3) continue;
       const double area = polygonArea(f);
       if (area <= minArea || area >= R.area * (1 - tol::kWholeReceiver)) continue;  // nothing hidden, or all of R
-      cutters.push_back({std::move(f)});
+      out[r].push_back(std::move(f));
     }
+  }
+  return out;
+}
+
+Scene splitContactFootprints(const Scene& scene, const ContactSplitOptions& options, ContactSplitStats* stats,
+                             std::vector<int>* inputPolygon) {
+  Scene out = scene;
+  const int n = static_cast<int>(scene.polygons.size());
+  std::vector<int> origin(n);
+  for (int i = 0; i < n; ++i) origin[i] = i;
+  ContactSplitStats st;
+  const std::vector<std::vector<std::vector<Vec3>>> footprints = contactFootprints(scene, options);
+
+  for (int r = 0; r < n; ++r) {
+    const Polygon& R = scene.polygons[r];
+    const Vec3& nr = R.normal;
+    const double diameter = polygonDiameter(R.vertices);
+    const double eps = tol::kPlanarity * diameter;
+    const double minArea = tol::kDegenerateArea * diameter * diameter;
+    std::vector<Cutter> cutters;
+    for (const std::vector<Vec3>& f : footprints[r]) cutters.push_back({f});
     if (cutters.empty()) continue;
 
     // Cut R by each footprint: the part outside each footprint edge in turn is a convex piece, what is

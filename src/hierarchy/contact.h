@@ -27,6 +27,13 @@ struct ContactSplitStats {
   int footprints = 0;       ///< (receiver, cutter) pairs applied
 };
 
+/// The hidden footprints on every polygon of `scene` (the rule of splitContactFootprints, below): per
+/// polygon, the convex outlines of the polygons lying on it or hanging just in front of it, projected
+/// onto its plane, clipped to it and counter-clockwise about its normal, in the order they are found.
+/// Empty for polygons nothing covers, for two-sided ones (see the file comment of contact.cpp) and where
+/// a footprint would cover all of the polygon or none of it. O(n²) over polygon pairs.
+std::vector<std::vector<std::vector<Vec3>>> contactFootprints(const Scene& scene, const ContactSplitOptions& options = {});
+
 /// The scene with its receivers split along hidden footprints (see the file comment). Polygon i of the
 /// input stays polygon i (its first piece); further pieces are appended, with the same material, object
 /// and source line; `inputPolygon` (size of the result) maps every polygon to the input polygon it is

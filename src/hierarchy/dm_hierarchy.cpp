@@ -78,6 +78,15 @@ bool overlaps(const Convex& a, const Convex& b, double tol) {
   return !separated(a, b) && !separated(b, a);
 }
 
+/// Distance from q to segment p–r.
+double segmentDistance(const Vec2& p, const Vec2& r, const Vec2& q) {
+  const double dx = r[0] - p[0], dy = r[1] - p[1];
+  const double len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? ((q[0] - p[0]) * dx + (q[1] - p[1]) * dy) / len2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(q[0] - p[0] - t * dx, q[1] - p[1] - t * dy);
+}
+
 /// Snaps 2D points to the first point registered within `tol` (a hash grid of cell `tol`).
 class Snapper {
  public:
@@ -110,13 +119,24 @@ class Snapper {
   std::unordered_map<uint64_t, std::vector<Vec2>> m_cells;
 };
 
+/// The 2D frame of one receiver: its discontinuity mesh's where it has one (so that the DM's edges and
+/// faces need no conversion), else the same kind of frame built from the polygon.
+struct Frame {
+  AxisFrame axes;
+  Vec3 normal;
+  double offset = 0;
+  Vec2 to2D(const Vec3& p) const { return axes(p); }
+  Vec3 to3D(const Vec2& q) const { return axes.lift(q, normal, offset); }
+};
+
 /// A node of the initial quadtree of one receiver.
 struct Cell {
   Element el;               ///< geometry (corners; the root may be a Polygon without corners)
   Convex shape;             ///< in 2D
   int depth = 0;
   std::vector<int> kids;    ///< cell indices (regular children), empty for leaves
-  std::vector<int> shadow;  ///< indices of the shadow triangles overlapping it
+  std::vector<int> shadow;  ///< indices of the shadow triangles overlapping it (none when wholly in umbra)
+  std::vector<int> cuts;    ///< indices of the contact footprints whose outline crosses it
   std::vector<int> tris;    ///< initial triangles attached here (indices into the triangle list)
   bool isRegion = false;    ///< a depth-D cell overlapping penumbra/umbra
 };
@@ -136,30 +156,40 @@ struct Item {
 class Builder {
  public:
   Builder(Mesh& mesh, const DiscontinuityMesh& dm, const DmHierarchyOptions& options, DmHierarchyStats& stats)
-      : m_mesh(mesh), m_dm(dm), m_options(options), m_stats(stats) {}
+      : m_mesh(mesh), m_dm(dm), m_options(options), m_stats(stats) {
+    if (options.contactFootprints) m_footprints3 = contactFootprints(mesh.scene(), options.contact);
+  }
 
   /// The mixed hierarchy of polygon `poly`: an initial quadtree (1), the shadow region triangulated along
-  /// the discontinuity-mesh edges (2), the triangles clustered under the quadtree's cells (3). A receiver
-  /// with no shadow, or wholly in umbra, is subdivided as a plain quadtree root.
+  /// the discontinuity-mesh edges and the contact footprints' outlines (2), the triangles clustered under
+  /// the quadtree's cells (3). A receiver with no shadow and no footprint, or wholly in umbra without
+  /// one, is subdivided as a plain quadtree root.
   void receiver(int poly) {
     const int root = m_mesh.root(poly);
     const DmReceiver* frame = gatherShadow(poly);
-    if (m_shadow.empty()) {
+    const bool hasFootprints = !m_footprints3.empty() && !m_footprints3[poly].empty();
+    if (m_shadow.empty() && !hasFootprints) {
       if (m_mesh.element(root).shape == ElementShape::Polygon) m_mesh.subdivide(root);
       return;
     }
-    m_frame = frame;
+    const Polygon& polygon = m_mesh.scene().polygons[poly];
+    if (frame) m_frame = {frame->frame, frame->normal, frame->offset};
+    else m_frame = {AxisFrame::unoriented(polygon.normal), polygon.normal, dot(polygon.normal, polygon.vertices[0])};
+    gatherFootprints(poly);
     m_poly = poly;
     ++m_stats.receivers;
     const double rootArea = m_mesh.element(root).area;
+    auto depthFor = [&](double factor) {
+      int d = 0;
+      while (d < 12 && rootArea / std::pow(4.0, d + 1) >= factor * m_mesh.minArea()) ++d;
+      return d;
+    };
     int depth = m_options.maxDepth;
-    if (depth < 0) {
-      depth = 0;
-      while (depth < 12 && rootArea / std::pow(4.0, depth + 1) >= m_options.cellAreaFactor * m_mesh.minArea()) ++depth;
-    }
+    if (depth < 0) depth = depthFor(m_options.cellAreaFactor);
     m_maxDepth = depth;
+    m_footprintDepth = std::min(depth, depthFor(m_options.footprintCellFactor));
     m_stats.maxDepth = std::max(m_stats.maxDepth, depth);
-    if (!initialQuadtree(root)) {  // nothing to follow: the receiver sees none of the light anywhere
+    if (!initialQuadtree(root)) {  // nothing to follow: wholly in umbra, no footprint's outline crosses it
       --m_stats.receivers;
       if (m_mesh.element(root).shape == ElementShape::Polygon) m_mesh.subdivide(root);
       return;
@@ -170,6 +200,7 @@ class Builder {
     clusterTriangles();
     std::vector<Item> top = items(0);
     PENUMBRA_CHECK(!top.empty(), "mixed hierarchy: a receiver with shadows got no elements");
+    if (m_options.markStraddling && !m_cells[0].cuts.empty()) m_mesh.markStraddling(root);
     emit(root, std::move(top));
   }
 
@@ -199,20 +230,50 @@ class Builder {
     return frame;
   }
 
-  /// 1. The initial quadtree of the root, split down to m_maxDepth where shadow triangles overlap it;
-  /// false (and no cells) when the shadow covers the whole receiver in umbra.
+  /// The contact footprints on polygon `poly` in the 2D frame (m_footprints), counted in the stats.
+  void gatherFootprints(int poly) {
+    m_footprints.clear();
+    if (m_footprints3.empty()) return;
+    for (const std::vector<Vec3>& f : m_footprints3[poly]) {
+      Convex c;
+      for (const Vec3& v : f) c.v.push_back(m_frame.to2D(v));
+      c.orient();
+      m_footprints.push_back(std::move(c));
+    }
+    m_stats.footprints += static_cast<int>(m_footprints.size());
+  }
+
+  /// True when the outline of footprint f crosses cell shape s: their interiors overlap (by more than
+  /// m_tol) and s is not wholly inside f.
+  bool crosses(const Convex& s, int f) const {
+    const Convex& fp = m_footprints[f];
+    if (!overlaps(s, fp, m_tol)) return false;
+    for (const Vec2& q : s.v)
+      if (fp.outside(q) > m_tol) return true;
+    return false;
+  }
+
+  /// A cell the hierarchy must follow: shadows (other than a whole umbra) or a footprint's outline.
+  bool featured(const Cell& c) const { return !c.shadow.empty() || !c.cuts.empty(); }
+
+  /// 1. The initial quadtree of the root, split down to m_maxDepth where shadow triangles overlap it (and
+  /// to m_footprintDepth where only a footprint's outline crosses it); false (and no cells) when the
+  /// shadow covers the whole receiver in umbra and no footprint's outline crosses it.
   bool initialQuadtree(int root) {
     m_cells.clear();
     m_tris.clear();
     m_pending.clear();
     Cell rc;
     rc.el = m_mesh.element(root);
-    for (const Vec3& v : m_mesh.cornerPositions(root)) rc.shape.v.push_back(m_frame->to2D(v));
+    for (const Vec3& v : m_mesh.cornerPositions(root)) rc.shape.v.push_back(m_frame.to2D(v));
     rc.shape.orient();
     const double extent = std::sqrt(std::fabs(rc.shape.area()));
     m_tol = tol::kCellClip * extent;
     for (int i = 0; i < static_cast<int>(m_shadow.size()); ++i) rc.shadow.push_back(i);
-    if (wholeUmbra(rc)) return false;
+    if (wholeUmbra(rc)) rc.shadow.clear();
+    for (int f = 0; f < static_cast<int>(m_footprints.size()); ++f)
+      if (crosses(rc.shape, f)) rc.cuts.push_back(f);
+    if (!featured(rc)) return false;
     m_cells.push_back(rc);
     split(0);
     return true;
@@ -239,7 +300,7 @@ class Builder {
     auto vertexHandle = [&](int v) {
       auto it = handleOf.find(v);
       if (it != handleOf.end()) return it->second;
-      const Vec2 q = m_frame->to2D(m_mesh.vertex(v));
+      const Vec2 q = m_frame.to2D(m_mesh.vertex(v));
       CDT::Vertex_handle h = cdt.insert(K::Point_2(q[0], q[1]));
       h->info().id = v;
       handleOf.emplace(v, h);
@@ -249,7 +310,7 @@ class Builder {
       // D = 0 on a Polygon root: the polygon's own outline (new vertices, as the fan would make).
       std::vector<CDT::Vertex_handle> ring;
       for (const Vec3& v : scene.polygons[poly].vertices) {
-        const Vec2 q = m_frame->to2D(v);
+        const Vec2 q = m_frame.to2D(v);
         CDT::Vertex_handle h = cdt.insert(K::Point_2(q[0], q[1]));
         h->info().id = m_mesh.addVertex(v);
         ring.push_back(h);
@@ -262,15 +323,33 @@ class Builder {
     const double snap = m_options.snapTolerance * std::sqrt(m_mesh.minArea());
     Snapper snapper(snap);
     for (const auto& [v, h] : handleOf) {
-      const Vec2 q = m_frame->to2D(m_mesh.vertex(v));
+      const Vec2 q = m_frame.to2D(m_mesh.vertex(v));
       snapper.add(q);
     }
+    // The contact footprints' outlines, as they are (exact to rounding: no element may straddle one); the
+    // meshing edges snap onto their corners, and those lying along an outline (the DM's contact edges
+    // where the footprint's edge sees the light) are left to it.
+    std::vector<std::pair<Vec2, Vec2>> outlines;
+    for (const Convex& f : m_footprints)
+      for (size_t k = 0; k < f.v.size(); ++k) {
+        outlines.push_back({f.v[k], f.v[(k + 1) % f.v.size()]});
+        snapper.add(f.v[k]);
+        cdt.insert_constraint(K::Point_2(f.v[k][0], f.v[k][1]),
+                              K::Point_2(f.v[(k + 1) % f.v.size()][0], f.v[(k + 1) % f.v.size()][1]));
+      }
+    const double along = std::max(snap, m_tol);
+    auto onOutline = [&](const Vec2& a, const Vec2& b) {
+      for (const auto& [p, q] : outlines)
+        if (segmentDistance(p, q, a) <= along && segmentDistance(p, q, b) <= along) return true;
+      return false;
+    };
     for (auto [a, b] : meshingEdges(poly)) {
       if (snap > 0) {
         a = snapper.snap(a);
         b = snapper.snap(b);
         if (a == b) continue;
       }
+      if (!outlines.empty() && onOutline(a, b)) continue;
       cdt.insert_constraint(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]));
     }
   }
@@ -294,7 +373,7 @@ class Builder {
       t.cornerCount = 3;
       for (int k = 0; k < 3; ++k) {
         VInfo& info = f->vertex(k)->info();
-        if (info.id < 0) info.id = m_mesh.addVertex(m_frame->to3D(p[k]));
+        if (info.id < 0) info.id = m_mesh.addVertex(m_frame.to3D(p[k]));
         t.corners[k] = info.id;
       }
       const Vec3 a = m_mesh.vertex(t.corners[0]), b = m_mesh.vertex(t.corners[1]), c = m_mesh.vertex(t.corners[2]);
@@ -326,7 +405,7 @@ class Builder {
       for (;;) {
         int next = -1;
         for (int k : m_cells[c].kids) {
-          if (m_cells[k].shadow.empty()) continue;
+          if (!featured(m_cells[k])) continue;
           const Convex& s = m_cells[k].shape;
           const double slack = tol::kCellTouch * std::sqrt(std::fabs(s.area()));
           bool inside = true;
@@ -344,8 +423,10 @@ class Builder {
   }
 
   void split(int c) {
-    if (m_cells[c].depth >= m_maxDepth) {
+    const bool outlineOnly = m_cells[c].shadow.empty();  // crossed by a footprint's outline, no penumbra
+    if (m_cells[c].depth >= (outlineOnly ? m_footprintDepth : m_maxDepth)) {
       m_cells[c].isRegion = true;
+      if (outlineOnly) ++m_stats.footprintCells;
       return;
     }
     std::vector<Element> kids = m_mesh.regularChildren(m_cells[c].el);
@@ -353,17 +434,19 @@ class Builder {
       Cell kc;
       kc.el = k;
       kc.depth = m_cells[c].depth + 1;
-      for (const Vec3& v : cornersOf(k)) kc.shape.v.push_back(m_frame->to2D(v));
+      for (const Vec3& v : cornersOf(k)) kc.shape.v.push_back(m_frame.to2D(v));
       kc.shape.orient();
       for (int s : m_cells[c].shadow)
         if (overlaps(kc.shape, m_shadow[s], m_tol)) kc.shadow.push_back(s);
       if (wholeUmbra(kc)) kc.shadow.clear();  // one shade all over: a quadtree leaf, like a lit one
+      for (int f : m_cells[c].cuts)
+        if (crosses(kc.shape, f)) kc.cuts.push_back(f);
       const int id = static_cast<int>(m_cells.size());
       m_cells.push_back(kc);
       m_cells[c].kids.push_back(id);
     }
     for (int k : std::vector<int>(m_cells[c].kids))
-      if (!m_cells[k].shadow.empty()) split(k);
+      if (featured(m_cells[k])) split(k);
   }
 
   /// The discontinuity-mesh edges the hierarchy follows, for every light: those with penumbra on a side
@@ -525,7 +608,7 @@ class Builder {
   std::vector<Item> items(int c) {
     std::vector<Item> out;
     for (int k : m_cells[c].kids) {
-      if (m_cells[k].shadow.empty()) {
+      if (!featured(m_cells[k])) {
         out.push_back({m_cells[k].el, -1});
         ++m_stats.litLeaves;
       } else if (auto it = describe(k); it.el.area > 0) {
@@ -567,6 +650,8 @@ class Builder {
     const int first = m_mesh.attachChildren(e, els);
     for (size_t k = 0; k < kids.size(); ++k) {
       if (kids[k].cell < 0) continue;
+      if (m_options.markStraddling && !m_cells[kids[k].cell].cuts.empty())
+        m_mesh.markStraddling(first + static_cast<int>(k));
       std::vector<Item> sub = std::move(m_pending.at(kids[k].cell));  // emitted once; nested cells stay
       if (kids[k].el.shape == ElementShape::Cluster) m_mesh.setOutline(first + static_cast<int>(k), hull(sub));
       emit(first + static_cast<int>(k), std::move(sub));
@@ -587,7 +672,7 @@ class Builder {
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     std::vector<std::pair<Vec2, int>> pts;
-    for (int v : ids) pts.push_back({m_frame->to2D(m_mesh.vertex(v)), v});
+    for (int v : ids) pts.push_back({m_frame.to2D(m_mesh.vertex(v)), v});
     std::sort(pts.begin(), pts.end());
     if (pts.size() < 3) return ids;
     std::vector<std::pair<Vec2, int>> h(2 * pts.size());
@@ -619,12 +704,15 @@ class Builder {
   const DiscontinuityMesh& m_dm;
   const DmHierarchyOptions& m_options;
   DmHierarchyStats& m_stats;
-  const DmReceiver* m_frame = nullptr;
+  Frame m_frame;
   int m_maxDepth = 0;
+  int m_footprintDepth = 0;
   int m_poly = -1;
   double m_tol = 0;
   std::vector<Convex> m_shadow;
   std::vector<char> m_umbra;  ///< per shadow triangle: in an umbra face
+  std::vector<std::vector<std::vector<Vec3>>> m_footprints3;  ///< per polygon: its contact footprints (3D)
+  std::vector<Convex> m_footprints;  ///< the current receiver's, in its 2D frame
   std::vector<Cell> m_cells;
   std::vector<Tri> m_tris;
   std::map<int, std::vector<Item>> m_pending;  ///< per described cell: its contents

@@ -19,6 +19,7 @@
 /// Every initial triangle lies in one discontinuity-mesh face (the DM's edges are constraints) except
 /// within the EEE simplification tolerance of a simplified conic; backprojections are evaluated by point
 /// location in the full discontinuity mesh, so they stay exact everywhere.
+#include "hierarchy/contact.h"
 #include "hierarchy/mesh.h"
 
 namespace penumbra {
@@ -37,6 +38,19 @@ struct DmHierarchyOptions {
   /// corners): tiny faces and slivers of the discontinuity mesh, much smaller than any element the solver
   /// may make, do not become elements (0: keep every vertex).
   double snapTolerance = 0.2;
+  /// Hidden contact footprints as constraints (hierarchy/contact.h, contactFootprints): the cells a
+  /// footprint's outline crosses are triangulated along it, so that no element straddles a footprint (the
+  /// boundaries the contact split gives the quadtree, without splitting the scene: the discontinuity mesh
+  /// stays the input's). Independent of visibility: an element inside a footprint is an element like any
+  /// other, and receives what its links see (nearly nothing). false: the discontinuity mesh's edges only.
+  bool contactFootprints = false;
+  ContactSplitOptions contact;
+  /// Cells crossed by a footprint's outline and by no penumbra are subdivided while their area is above
+  /// this × A_ε (and not below the depth D of the shadows), then triangulated along the outline.
+  double footprintCellFactor = 64;
+  /// The elements that straddle a footprint's outline are marked (Mesh::markStraddling), so that the
+  /// solver keeps no link on them (false: they hold links like any other, averaging the hidden part in).
+  bool markStraddling = true;
 };
 
 struct DmHierarchyStats {
@@ -46,6 +60,8 @@ struct DmHierarchyStats {
   int dmTriangles = 0;     ///< initial triangles inside penumbra/umbra faces
   int fillTriangles = 0;   ///< initial triangles in the lit part of the shadow region
   int clusters = 0;        ///< internal nodes grouping triangles
+  int footprints = 0;      ///< contact footprints constrained (contactFootprints)
+  int footprintCells = 0;  ///< region cells made for a footprint's outline alone (no penumbra in them)
   int slivers = 0;         ///< triangles dropped for zero area after rounding
   double sliverArea = 0;   ///< their total area (scene units²; rounding-sized)
   int maxDepth = 0;        ///< the largest D used

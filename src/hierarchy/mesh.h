@@ -121,6 +121,15 @@ class Mesh {
   }
   /// True for the vertices of the initial discontinuity-mesh triangles (see markDmVertex).
   bool isDmVertex(int v) const { return v < static_cast<int>(m_dmVertex.size()) && m_dmVertex[v]; }
+  /// For builders: marks element e (one with pre-built children) as straddling a hidden contact
+  /// footprint's outline, part of it hidden and part not (hierarchy/contact.h): the solver keeps no link
+  /// on it, since its mean would average the hidden part in; its children, which do not straddle, take them.
+  void markStraddling(int e) {
+    if (static_cast<int>(m_straddling.size()) <= e) m_straddling.resize(e + 1, 0);
+    m_straddling[e] = 1;
+  }
+  /// True for the elements marked by markStraddling.
+  bool straddlesFootprint(int e) const { return e < static_cast<int>(m_straddling.size()) && m_straddling[e]; }
   /// Area and centroid of an element from its corners.
   void finish(Element& e) const { finishElement(e); }
 
@@ -190,6 +199,7 @@ class Mesh {
   std::unordered_map<uint64_t, int> m_midpoints;  ///< (min vertex, max vertex) → midpoint vertex
   std::unordered_map<int, std::vector<int>> m_outlines;  ///< cluster → convex outline (vertex ids)
   std::vector<uint8_t> m_dmVertex;                       ///< per vertex: of an initial DM triangle
+  std::vector<uint8_t> m_straddling;                     ///< per element: straddles a footprint (markStraddling)
   struct BoundaryCache {
     std::mutex mutex;                  ///< taken only to recompute
     std::atomic<int> elementCount{-1};  ///< the mesh state the boundaries are of (published last)

@@ -90,7 +90,8 @@ nlohmann::json statsJson(const Scene& scene, const SolveRequest& request, const 
                              {"region_cells", h.regionCells},    {"lit_leaves", h.litLeaves},
                              {"dm_triangles", h.dmTriangles},    {"fill_triangles", h.fillTriangles},
                              {"clusters", h.clusters},           {"slivers_dropped", h.slivers},
-                             {"sliver_area", h.sliverArea}};
+                             {"sliver_area", h.sliverArea},      {"footprints", h.footprints},
+                             {"footprint_cells", h.footprintCells}};
   }
   stats["time_s"]["total_T"] = run.totalSeconds();
   stats["time_s"]["dm"] = run.dmSeconds();

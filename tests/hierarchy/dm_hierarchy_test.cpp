@@ -7,15 +7,19 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 
 #include "dm/discontinuity_mesh.h"
 #include "geometry/polygon.h"
 #include "raycast/ray_caster.h"
 #include "scene/scene.h"
+#include "support/build_scene.h"
 #include "support/built_dm.h"
 #include "visibility/exact_visibility.h"
 
 using namespace penumbra;
+using penumbra::testing::BoxUnderTable;
+using penumbra::testing::boxUnderTable;
 
 namespace {
 
@@ -241,6 +245,115 @@ TEST(DmHierarchy, BooksLocatesEveryLeaf) {
   EXPECT_GT(f.stats.receivers, 50);
   f.mesh->validate();
   checkLocation(f);
+}
+
+}  // namespace
+
+namespace {
+
+std::vector<P2> footprint2(const BoxUnderTable& b) {
+  std::vector<P2> out;
+  for (const Vec3& v : b.footprint) out.push_back({v.x, v.y});
+  return out;
+}
+
+/// area(leaf ∩ footprint) of every floor leaf of `mesh`, with the leaf's area.
+std::vector<std::pair<double, double>> floorOverlaps(const Mesh& mesh, const BoxUnderTable& b) {
+  std::vector<std::pair<double, double>> out;
+  for (int e : mesh.leaves()) {
+    if (mesh.element(e).polygon != b.floor) continue;
+    std::vector<P2> p;
+    for (const Vec3& v : mesh.cornerPositions(e)) p.push_back({v.x, v.y});
+    out.push_back({intersectionArea(ccw(p), footprint2(b), 1e-13), mesh.element(e).area});
+  }
+  return out;
+}
+
+TEST(DmHierarchy, ContactFootprintsSplitTheCellsTheirOutlinesCross) {
+  BoxUnderTable b = boxUnderTable();
+  Built built;
+  built.scene = b.scene;
+  built.build();
+  const double footprintArea = 0.3 * 0.3;
+  for (bool footprints : {false, true}) {
+    SCOPED_TRACE(footprints ? "footprints" : "the discontinuity mesh alone");
+    Mesh mesh = Mesh::fromScene(built.scene, 12.0 / 4096, false);
+    DmHierarchyOptions o;
+    o.contactFootprints = footprints;
+    const DmHierarchyStats st = buildDmHierarchy(mesh, *built.dm, o);
+    mesh.validate();
+    // The leaves tile the floor: their areas sum to it (the tolerance is rounding)
+    double floorLeaves = 0;
+    for (int e : mesh.leaves())
+      if (mesh.element(e).polygon == b.floor) floorLeaves += mesh.element(e).area;
+    EXPECT_NEAR(floorLeaves, 12.0, 1e-9 * 12.0);
+    // A leaf straddles the footprint when it overlaps it by more than rounding and is not inside it.
+    // Tolerance: 1e-9 of the footprint's area, far above the corners' rounding, far below any leaf.
+    const double tol = 1e-9 * footprintArea;
+    int straddling = 0;
+    double inside = 0;
+    for (const auto& [overlap, area] : floorOverlaps(mesh, b)) {
+      if (overlap > tol && overlap < area - tol) ++straddling;
+      if (overlap >= area - tol) inside += area;
+    }
+    if (footprints) {
+      EXPECT_EQ(st.footprints, 1);  // the box's bottom on the floor, nothing else lies on anything
+      EXPECT_GT(st.footprintCells, 0);
+      EXPECT_EQ(straddling, 0);
+      EXPECT_NEAR(inside, footprintArea, 1e-9 * footprintArea);  // the footprint is tiled by leaves of its own
+      // The elements marked as straddling are the floor's inner nodes that do; no leaf is marked
+      int marked = 0;
+      for (int e = 0; e < mesh.elementCount(); ++e) {
+        if (!mesh.straddlesFootprint(e)) continue;
+        ++marked;
+        EXPECT_FALSE(mesh.element(e).isLeaf());
+        EXPECT_EQ(mesh.element(e).polygon, b.floor);
+      }
+      EXPECT_TRUE(mesh.straddlesFootprint(mesh.root(b.floor)));
+      EXPECT_GT(marked, 1);
+    } else {
+      // The reason for the option: in umbra the discontinuity mesh has no edge along the footprint
+      EXPECT_EQ(st.footprints, 0);
+      EXPECT_GT(straddling, 0);
+    }
+  }
+}
+
+TEST(DmHierarchy, ContactFootprintsOnAReceiverWithoutShadow) {
+  // A box on an open floor, a light far above and to the side, the floor lit all over but the box's
+  // shadow; a second box on a tile the light does not reach at all (it faces away: no discontinuity
+  // mesh receiver): its footprint still splits the tile.
+  using namespace penumbra::testing;
+  Scene s;
+  const int grey = addMaterial(s, Rgb(0.5));
+  const int lamp = addMaterial(s, Rgb(0.0), Rgb(5.0));
+  addRectZ(s, -1, 1, -1, 1, 3, false, lamp);
+  const int tile = addRectZ(s, 0, 2, 0, 2, 4, true, grey);  // above the light, facing up: never lit
+  addRectZ(s, 0.5, 1.1, 0.7, 1.3, 4, false, grey);         // a box's bottom lying on it (its other faces left out)
+  Built built;
+  built.scene = s;
+  built.build();
+  Mesh mesh = Mesh::fromScene(built.scene, 4.0 / 1024, false);
+  DmHierarchyOptions o;
+  o.contactFootprints = true;
+  const DmHierarchyStats st = buildDmHierarchy(mesh, *built.dm, o);
+  mesh.validate();
+  EXPECT_EQ(st.footprints, 1);
+  double inside = 0, total = 0;
+  int straddling = 0;
+  for (int e : mesh.leaves()) {
+    if (mesh.element(e).polygon != tile) continue;
+    std::vector<P2> p;
+    for (const Vec3& v : mesh.cornerPositions(e)) p.push_back({v.x, v.y});
+    const double a = mesh.element(e).area;
+    const double overlap = intersectionArea(ccw(p), {{0.5, 0.7}, {1.1, 0.7}, {1.1, 1.3}, {0.5, 1.3}}, 1e-13);
+    total += a;
+    if (overlap >= a - 1e-9 * 0.36) inside += a;
+    else if (overlap > 1e-9 * 0.36) ++straddling;
+  }
+  EXPECT_NEAR(total, 4.0, 4e-9);
+  EXPECT_NEAR(inside, 0.36, 0.36e-9);
+  EXPECT_EQ(straddling, 0);
 }
 
 }  // namespace

@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
+#include <string>
 
 #include "dm/discontinuity_mesh.h"
+#include "geometry/polygon.h"
 #include "hierarchy/dm_hierarchy.h"
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
@@ -24,10 +27,10 @@ struct DmRun : Built {
   std::unique_ptr<Mesh> mesh;
   std::unique_ptr<LinkEstimator> links;
   std::unique_ptr<Solver> solver;
-  void solve(SolverOptions o, bool backprojections) {
+  void solve(SolverOptions o, bool backprojections, const DmHierarchyOptions& hierarchy = {}) {
     build();
     mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, o.minArea, false));
-    buildDmHierarchy(*mesh, *dm);
+    buildDmHierarchy(*mesh, *dm, hierarchy);
     o.progress = false;
     if (backprojections) links = std::make_unique<SourceVisibilityLinks>(*mesh, *caster, *dm, o);
     else links = std::make_unique<RayLinks>(*mesh, *caster, o);
@@ -138,6 +141,79 @@ TEST(DmSolver, ClosedBoxWithOccluderBalancesEnergy) {
     const double emitted = ke / 9.0;
     EXPECT_NEAR(r.solver->emittedPower().g, emitted, 1e-12);
     EXPECT_NEAR(r.solver->totalPower().g, emitted / (1 - rho), 1e-3 * emitted / (1 - rho));
+  }
+}
+
+}  // namespace
+
+namespace {
+
+/// The part of leaf e's area inside the convex polygon `footprint` (on the floor z = 0, counter-clockwise
+/// from above), by clipping the leaf's outline by each footprint edge (Sutherland–Hodgman, written here).
+double areaInside(const Mesh& mesh, int e, const std::vector<Vec3>& footprint) {
+  std::vector<Vec3> poly = mesh.cornerPositions(e);
+  for (size_t k = 0; k < footprint.size() && !poly.empty(); ++k) {
+    const Vec3 a = footprint[k], b = footprint[(k + 1) % footprint.size()];
+    auto side = [&](const Vec3& p) { return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x); };
+    std::vector<Vec3> out;
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const Vec3 &p = poly[i], &q = poly[(i + 1) % poly.size()];
+      const double sp = side(p), sq = side(q);
+      if (sp >= 0) out.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
+    }
+    poly = std::move(out);
+  }
+  return poly.size() >= 3 ? polygonArea(poly) : 0.0;
+}
+
+TEST(DmSolver, ContactFootprintsLeaveTheHiddenPartDark) {
+  // The box under the table (build_scene.h): its footprint lies in umbra, lit only by interreflection.
+  // With the footprints as constraints every floor leaf is inside the footprint or outside it, and the
+  // hidden leaves get nothing (every link to them is blocked by the box standing on them), while the
+  // floor around the box, in the same umbra, gets its interreflected light; without them the leaves
+  // that straddle the footprint carry their visible part's light into it (the control).
+  for (bool bp : {false, true}) {
+    for (bool footprints : {true, false}) {
+      SCOPED_TRACE(std::string(bp ? "DM/BP" : "DM/RT") + (footprints ? ", footprints" : ", no footprints"));
+      BoxUnderTable b = boxUnderTable();
+      DmRun r;
+      r.scene = b.scene;
+      SolverOptions o;
+      o.minArea = 12.0 / 4096;
+      o.bfEps = 1e-3;
+      o.maxIterations = 12;
+      DmHierarchyOptions h;
+      h.contactFootprints = footprints;
+      r.solve(o, bp, h);
+      // Area-weighted mean radiosity inside the footprint, and the mean of the leaves at 16 points of the
+      // floor's ring around it (0.3 from the box's centre, 0.09–0.15 from the box: in the table's umbra)
+      double hidden = 0, hiddenArea = 0, ring = 0, hiddenLeafMax = 0;
+      const Vec3 centre{2.1, 1.4, 0};
+      for (int k = 0; k < 16; ++k) {
+        const double a = 2 * std::numbers::pi * (k + 0.5) / 16;
+        ring += r.solver->radiosity(r.mesh->locateLeaf(b.floor, centre + Vec3{0.3 * std::cos(a), 0.3 * std::sin(a), 0})).g / 16;
+      }
+      for (int e : r.mesh->leaves()) {
+        const Element& el = r.mesh->element(e);
+        if (el.polygon != b.floor) continue;
+        const double in = areaInside(*r.mesh, e, b.footprint);
+        const double B = r.solver->radiosity(e).g;
+        hidden += B * in;
+        hiddenArea += in;
+        if (in >= el.area * (1 - 1e-9)) hiddenLeafMax = std::max(hiddenLeafMax, B);
+      }
+      ASSERT_NEAR(hiddenArea, 0.09, 1e-9);  // the leaves' parts inside tile the footprint (0.3 × 0.3)
+      hidden /= hiddenArea;
+      EXPECT_GT(ring, 1e-4);  // the umbra around the box is lit by the room (measured 2.1e-3–2.4e-3)
+      if (footprints) {
+        // Nothing reaches the hidden part: 1e-6 of the ring allows for a ray grazing the contact
+        EXPECT_LE(hiddenLeafMax, 1e-6 * ring);
+        EXPECT_LE(hidden, 1e-6 * ring);
+      } else {
+        EXPECT_GT(hidden, 0.05 * ring);  // the straddling leaves average their lit part in
+      }
+    }
   }
 }
 

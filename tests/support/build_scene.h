@@ -1,5 +1,8 @@
 #pragma once
 // Hand-built scenes for tests: polygons added directly, no files.
+#include <cmath>
+#include <numbers>
+#include <utility>
 #include <vector>
 
 #include "geometry/polygon.h"
@@ -51,6 +54,41 @@ inline Scene closedBox(double rho, double ke) {
   addPolygon(s, {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}}, wall);  // x = 0, facing +x
   addPolygon(s, {{1, 0, 0}, {1, 0, 1}, {1, 1, 1}, {1, 1, 0}}, wall);  // x = 1, facing -x
   return s;
+}
+
+/// A floor (4 × 3, z = 0) with a wall, a table whose top (z = 0.8–0.82) hides a small light from the
+/// floor's middle, and under it a box standing on the floor, turned by 30° about z: the box's footprint
+/// lies in the table's umbra, so the discontinuity mesh has no edge along it (its bottom edges see no
+/// light) and only the contact footprints can make the hierarchy follow it.
+struct BoxUnderTable {
+  Scene scene;
+  int floor = -1;
+  std::vector<Vec3> footprint;  ///< the box's bottom on the floor, counter-clockwise about +z
+};
+
+inline BoxUnderTable boxUnderTable() {
+  BoxUnderTable b;
+  Scene& s = b.scene;
+  const int grey = addMaterial(s, Rgb(0.6));
+  const int lamp = addMaterial(s, Rgb(0.0), Rgb(10.0));
+  b.floor = addRectZ(s, 0, 4, 0, 3, 0, true, grey);
+  addPolygon(s, {{0, 3, 0}, {4, 3, 0}, {4, 3, 2.5}, {0, 3, 2.5}}, grey);  // y = 3, facing −y
+  addRectZ(s, 1, 3, 0.5, 2.5, 0.82, true, grey);   // table top
+  addRectZ(s, 1, 3, 0.5, 2.5, 0.80, false, grey);  // its underside
+  addRectZ(s, 1.8, 2.2, 1.3, 1.7, 2.5, false, lamp);
+  const double c = std::cos(std::numbers::pi / 6), sn = std::sin(std::numbers::pi / 6), h = 0.15, z1 = 0.3;
+  std::vector<Vec3> bottom, top;
+  for (const auto& [u, v] : std::vector<std::pair<double, double>>{{-h, -h}, {h, -h}, {h, h}, {-h, h}}) {
+    const Vec3 p{2.1 + c * u - sn * v, 1.4 + sn * u + c * v, 0};
+    b.footprint.push_back(p);
+    bottom.push_back(p);
+    top.push_back(p + Vec3{0, 0, z1});
+  }
+  addPolygon(s, top, grey);                                                  // counter-clockwise from above: faces up
+  addPolygon(s, {bottom[3], bottom[2], bottom[1], bottom[0]}, grey);         // faces down, on the floor
+  for (int k = 0; k < 4; ++k)
+    addPolygon(s, {bottom[k], bottom[(k + 1) % 4], top[(k + 1) % 4], top[k]}, grey);  // sides, facing out
+  return b;
 }
 
 }  // namespace penumbra::testing
