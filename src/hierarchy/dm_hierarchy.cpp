@@ -267,8 +267,8 @@ class Builder {
     rc.el = m_mesh.element(root);
     for (const Vec3& v : m_mesh.cornerPositions(root)) rc.shape.v.push_back(m_frame.to2D(v));
     rc.shape.orient();
-    const double extent = std::sqrt(std::fabs(rc.shape.area()));
-    m_tol = tol::kCellClip * extent;
+    m_extent = std::sqrt(std::fabs(rc.shape.area()));
+    m_tol = tol::kCellClip * m_extent;
     for (int i = 0; i < static_cast<int>(m_shadow.size()); ++i) rc.shadow.push_back(i);
     if (wholeUmbra(rc)) rc.shadow.clear();
     for (int f = 0; f < static_cast<int>(m_footprints.size()); ++f)
@@ -337,7 +337,10 @@ class Builder {
         cdt.insert_constraint(K::Point_2(f.v[k][0], f.v[k][1]),
                               K::Point_2(f.v[(k + 1) % f.v.size()][0], f.v[(k + 1) % f.v.size()][1]));
       }
-    const double along = std::max(snap, m_tol);
+    // along an outline: both end points on one of its edges to the mesh's collinearity tolerance (not
+    // the snap distance: a penumbra boundary a few mm beside the footprint, the shadow of a keyboard's
+    // edge, must stay)
+    const double along = tol::kMeshCollinear * m_extent;
     auto onOutline = [&](const Vec2& a, const Vec2& b) {
       for (const auto& [p, q] : outlines)
         if (segmentDistance(p, q, a) <= along && segmentDistance(p, q, b) <= along) return true;
@@ -709,6 +712,7 @@ class Builder {
   int m_footprintDepth = 0;
   int m_poly = -1;
   double m_tol = 0;
+  double m_extent = 0;  ///< √ of the receiver's area
   std::vector<Convex> m_shadow;
   std::vector<char> m_umbra;  ///< per shadow triangle: in an umbra face
   std::vector<std::vector<std::vector<Vec3>>> m_footprints3;  ///< per polygon: its contact footprints (3D)
