@@ -10,6 +10,7 @@ set(PENUMBRA_SLOW_TESTS
     cli.clustering_office cli.study_curves
     dm.DmComplete.Books dm.DmComplete.DeskChair dm.DmScenes.EeeTest
     hierarchy.DmHierarchy.BooksLocatesEveryLeaf hierarchy.DmHierarchy.DeskChairPartitionsEveryReceiver
+    hierarchy.DmHierarchy.ContactFootprintsOnDeskChairAndBooks
     study.BpExact.DeskChairBackprojectionsAnswerAsTheOracleWhereTheSolverAsks
     study.FinalGather.ShortHitsInASlitAgreeWithThePathTracer
     visibility.ExactVisibilityRandom.AgreesWithMonteCarloRayCaster)

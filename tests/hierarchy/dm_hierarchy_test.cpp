@@ -29,13 +29,13 @@ using P2 = std::array<double, 2>;
 struct Fixture : Built {
   std::unique_ptr<Mesh> mesh;
   DmHierarchyStats stats;
-  explicit Fixture(const std::string& name, double minArea = 0) {
+  explicit Fixture(const std::string& name, double minArea = 0, const DmHierarchyOptions& options = {}) {
     scene = shippedScene(name);
     build();
     double maxArea = 0;
     for (const Polygon& p : scene.polygons) maxArea = std::max(maxArea, p.area);
     mesh = std::make_unique<Mesh>(Mesh::fromScene(scene, minArea > 0 ? minArea : maxArea / 4096, false));
-    stats = buildDmHierarchy(*mesh, *dm);
+    stats = buildDmHierarchy(*mesh, *dm, options);
   }
 };
 
@@ -237,6 +237,27 @@ TEST(DmHierarchy, DeskChairPartitionsEveryReceiver) {
 }  // namespace
 
 namespace {
+
+TEST(DmHierarchy, ContactFootprintsOnDeskChairAndBooks) {
+  // With the contact footprints as constraints the hierarchy is still a partition of every receiver
+  // (areas, neighbours, point location), and it still covers every penumbra/umbra triangle of the DM
+  // exactly once (desk_chair); the footprints are those of the contact split (20 on desk_chair, 68 on
+  // books: the stderr line of solve and study).
+  DmHierarchyOptions o;
+  o.contactFootprints = true;
+  {
+    Fixture f("desk_chair", 0.002, o);
+    EXPECT_EQ(f.stats.footprints, 20);
+    checkStructure(f);
+    checkCoverage(f);
+  }
+  {
+    Fixture f("books", 0.001, o);
+    EXPECT_EQ(f.stats.footprints, 68);
+    f.mesh->validate();
+    checkLocation(f);
+  }
+}
 
 TEST(DmHierarchy, BooksLocatesEveryLeaf) {
   // books has shadowed receivers facing −x and −z (a mirrored 2D frame): point location must find every
