@@ -25,6 +25,7 @@ struct Options {
   int samples = 3;
   bool luminance = false;
   DmHierarchyOptions hierarchy;
+  std::string footprintLinks = "both";
   std::string directVertices = "all";
 };
 
@@ -55,6 +56,10 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                   "Mixed hierarchy: the hidden contact footprints' outlines as constraints, so that no element "
                   "straddles one (with --contact-split; the DM stays the input's)")
       ->capture_default_str();
+  sub->add_option("--dm-footprint-links", opt->footprintLinks,
+                  "Mixed hierarchy with --dm-footprints: no link stays on an element straddling a footprint, as "
+                  "receiver or source (both), as receiver (receivers), or the rule is off (none)")
+      ->check(CLI::IsMember({"none", "receivers", "both"}))->capture_default_str();
   sub->add_option("--direct-vertices", opt->directVertices,
                   "With exact or bp visibility, the vertices with the exact direct irradiance: all (every leaf vertex, "
                   "as the paper) or dm (the discontinuity-mesh vertices and the vertices of leaves linked to a "
@@ -103,6 +108,10 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
             request.config = {*parseMeshChoice(opt->mesh), *parseVisibilityChoice(opt->visibility)};
             request.hierarchy = opt->hierarchy;
             request.hierarchy.contactFootprints = opt->hierarchy.contactFootprints && opt->contactSplit;
+            using Links = DmHierarchyOptions::FootprintLinks;
+            request.hierarchy.footprintLinks = opt->footprintLinks == "none"        ? Links::kNone
+                                               : opt->footprintLinks == "receivers" ? Links::kReceivers
+                                                                                    : Links::kBoth;
             request.samplesPerAxis = opt->samples;
             request.luminance = opt->luminance;
             // Validate: the scene. The DM bounds contact footprints with its own contact events

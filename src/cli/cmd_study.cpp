@@ -24,6 +24,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
     // irradiance: with ε_src fixed, the power criterion's source links alone make 11-12 k leaves on
     // desk_chair's exact rows, so they could not be matched (docs/results.md, issue 14)
     std::string srcRefine = "irradiance";
+    std::string footprintLinks = "both";
     StudyOptions study;
   };
   auto opt = std::make_shared<Options>();
@@ -109,9 +110,10 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
                   "DM rows' mixed hierarchy: cells crossed by a footprint's outline alone are triangulated along it "
                   "once at most this × A_eps")
       ->check(CLI::Range(1.0, 1e9))->capture_default_str();
-  sub->add_option("--dm-footprint-links", opt->study.hierarchy.markStraddling,
-                  "DM rows' mixed hierarchy with --dm-footprints: no link stays on an element straddling a footprint")
-      ->capture_default_str();
+  sub->add_option("--dm-footprint-links", opt->footprintLinks,
+                  "DM rows' mixed hierarchy with --dm-footprints: no link stays on an element straddling a footprint, "
+                  "as receiver or source (both), as receiver (receivers), or the rule is off (none)")
+      ->check(CLI::IsMember({"none", "receivers", "both"}))->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   sub->add_option("--points", opt->study.points,
                   "Error-cost curves: thresholds per configuration, the matched (ε_BF, ε_src) times "
@@ -129,6 +131,10 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
             // the DM rows mesh the input (docs/decisions.md), unless told to mesh the split scene
             if (opt->contactSplit && !opt->dmMeshSplit) so.dmScene = &input;
             so.hierarchy.contactFootprints = so.hierarchy.contactFootprints && so.dmScene != nullptr;
+            using Links = DmHierarchyOptions::FootprintLinks;
+            so.hierarchy.footprintLinks = opt->footprintLinks == "none"        ? Links::kNone
+                                          : opt->footprintLinks == "receivers" ? Links::kReceivers
+                                                                               : Links::kBoth;
             so.targetLeaves = opt->targetLeaves;
             so.sourceRefinement = *parseSourceRefinement(opt->srcRefine);
             std::stringstream ss(opt->configs);

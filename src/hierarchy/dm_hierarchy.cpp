@@ -200,7 +200,7 @@ class Builder {
     clusterTriangles();
     std::vector<Item> top = items(0);
     PENUMBRA_CHECK(!top.empty(), "mixed hierarchy: a receiver with shadows got no elements");
-    if (m_options.markStraddling && !m_cells[0].cuts.empty()) m_mesh.markStraddling(root);
+    if (marks() && !m_cells[0].cuts.empty()) m_mesh.markStraddling(root, marksSources());
     emit(root, std::move(top));
   }
 
@@ -252,6 +252,9 @@ class Builder {
       if (fp.outside(q) > m_tol) return true;
     return false;
   }
+
+  bool marks() const { return m_options.footprintLinks != DmHierarchyOptions::FootprintLinks::kNone; }
+  bool marksSources() const { return m_options.footprintLinks == DmHierarchyOptions::FootprintLinks::kBoth; }
 
   /// A cell the hierarchy must follow: shadows (other than a whole umbra) or a footprint's outline.
   bool featured(const Cell& c) const { return !c.shadow.empty() || !c.cuts.empty(); }
@@ -653,8 +656,8 @@ class Builder {
     const int first = m_mesh.attachChildren(e, els);
     for (size_t k = 0; k < kids.size(); ++k) {
       if (kids[k].cell < 0) continue;
-      if (m_options.markStraddling && !m_cells[kids[k].cell].cuts.empty())
-        m_mesh.markStraddling(first + static_cast<int>(k));
+      if (marks() && !m_cells[kids[k].cell].cuts.empty())
+        m_mesh.markStraddling(first + static_cast<int>(k), marksSources());
       std::vector<Item> sub = std::move(m_pending.at(kids[k].cell));  // emitted once; nested cells stay
       if (kids[k].el.shape == ElementShape::Cluster) m_mesh.setOutline(first + static_cast<int>(k), hull(sub));
       emit(first + static_cast<int>(k), std::move(sub));

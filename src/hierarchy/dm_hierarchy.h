@@ -19,6 +19,8 @@
 /// Every initial triangle lies in one discontinuity-mesh face (the DM's edges are constraints) except
 /// within the EEE simplification tolerance of a simplified conic; backprojections are evaluated by point
 /// location in the full discontinuity mesh, so they stay exact everywhere.
+#include <cstdint>
+
 #include "hierarchy/contact.h"
 #include "hierarchy/mesh.h"
 
@@ -49,8 +51,11 @@ struct DmHierarchyOptions {
   /// this × A_ε (and not below the depth D of the shadows), then triangulated along the outline.
   double footprintCellFactor = 64;
   /// The elements that straddle a footprint's outline are marked (Mesh::markStraddling), so that the
-  /// solver keeps no link on them (false: they hold links like any other, averaging the hidden part in).
-  bool markStraddling = true;
+  /// solver keeps no link on them: neither as receivers nor as sources (kBoth), as receivers only
+  /// (kReceivers: far fewer links on books, docs/results.md "Session 12"), or not at all (kNone: they hold
+  /// links like any other, averaging the hidden part in).
+  enum class FootprintLinks : uint8_t { kNone, kReceivers, kBoth };
+  FootprintLinks footprintLinks = FootprintLinks::kBoth;
 };
 
 struct DmHierarchyStats {

@@ -123,13 +123,16 @@ class Mesh {
   bool isDmVertex(int v) const { return v < static_cast<int>(m_dmVertex.size()) && m_dmVertex[v]; }
   /// For builders: marks element e (one with pre-built children) as straddling a hidden contact
   /// footprint's outline, part of it hidden and part not (hierarchy/contact.h): the solver keeps no link
-  /// on it, since its mean would average the hidden part in; its children, which do not straddle, take them.
-  void markStraddling(int e) {
+  /// that gathers on it (its mean would average the hidden part in; its children, which do not straddle,
+  /// take them), and with `asSource` none that shoots from it either.
+  void markStraddling(int e, bool asSource) {
     if (static_cast<int>(m_straddling.size()) <= e) m_straddling.resize(e + 1, 0);
-    m_straddling[e] = 1;
+    m_straddling[e] = asSource ? 3 : 1;
   }
   /// True for the elements marked by markStraddling.
   bool straddlesFootprint(int e) const { return e < static_cast<int>(m_straddling.size()) && m_straddling[e]; }
+  /// True for the elements marked by markStraddling with `asSource`.
+  bool straddlesAsSource(int e) const { return e < static_cast<int>(m_straddling.size()) && (m_straddling[e] & 2); }
   /// Area and centroid of an element from its corners.
   void finish(Element& e) const { finishElement(e); }
 

@@ -239,6 +239,8 @@ Link SourceVisibilityLinks::estimateSourceLink(int receiver, int source, long* e
 
 bool Solver::straddles(int e) const { return m_mesh.straddlesFootprint(e) && canSplit(e); }
 
+bool Solver::straddlesAsSource(int e) const { return m_mesh.straddlesAsSource(e) && canSplit(e); }
+
 bool Solver::canSplit(int e) const {
   // With exact source visibility the source stays whole (the paper): links to it are refined on the
   // receiver side only.
@@ -393,7 +395,7 @@ bool Solver::surelySplits(const Link& l) const {
   // office's sampled links (lowest ratio grid / N points 0.40, docs/results.md): with a margin of 4 the
   // full estimate decides every link it could decide otherwise. The visibility is the same rays' in both.
   constexpr double kSplitMargin = 4;
-  if (straddles(l.receiver) || straddles(l.source)) return true;
+  if (straddles(l.receiver) || straddlesAsSource(l.source)) return true;
   if (l.interpolationError >= 0) return false;
   if (!(canSplit(l.receiver) || canSplit(l.source))) return false;
   const double b = m_radiosity[l.source].maxComponent();
@@ -409,7 +411,7 @@ bool Solver::surelySplits(const Link& l) const {
 
 bool Solver::wantsRefinement(const Link& l) const {
   // No link stays on an element straddling a hidden contact footprint (Mesh::markStraddling)
-  if (straddles(l.receiver) || straddles(l.source)) return true;
+  if (straddles(l.receiver) || straddlesAsSource(l.source)) return true;
   const double b = m_radiosity[l.source].maxComponent();
   const double area = m_mesh.element(l.receiver).area;
   // Links from a light source against their own threshold, a fraction of the source's power (srcEps)
@@ -666,7 +668,7 @@ long Solver::refine() {
   // parent's radiosity so the criterion can be evaluated on the new links in this same pass.
   auto split = [&](const Link& l, std::vector<std::pair<int, int>>& out) {
     const bool canR = canSplit(l.receiver), canS = canSplit(l.source);
-    const bool straddleR = straddles(l.receiver), straddleS = straddles(l.source);
+    const bool straddleR = straddles(l.receiver), straddleS = straddlesAsSource(l.source);
     const bool splitReceiver =
         straddleR || (!straddleS && canR && (!canS || m_mesh.element(l.receiver).area >= m_mesh.element(l.source).area));
     const int e = splitReceiver ? l.receiver : l.source;

@@ -289,9 +289,11 @@ class Solver {
   /// would pass wantsRefinement with the full estimate too (LinkEstimator::estimateOrSplit).
   bool surelySplits(const Link& l) const;
   bool canSplit(int e) const;
-  /// True for an element straddling a hidden contact footprint (Mesh::straddlesFootprint): links on it
-  /// are split, on its side, whatever they carry.
+  /// True for an element straddling a hidden contact footprint (Mesh::straddlesFootprint): links that
+  /// gather on it are split, on its side, whatever they carry.
   bool straddles(int e) const;
+  /// The same for links that shoot from it (Mesh::straddlesAsSource).
+  bool straddlesAsSource(int e) const;
   bool isLightElement(int e) const { return m_isLight[m_mesh.element(e).polygon]; }
   void updateVertexDirect();
   /// Sets Link::frontier of the current links, computing weights where needed (see sourceFrontier).

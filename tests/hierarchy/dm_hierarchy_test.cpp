@@ -331,7 +331,21 @@ TEST(DmHierarchy, ContactFootprintsSplitTheCellsTheirOutlinesCross) {
         EXPECT_EQ(mesh.element(e).polygon, b.floor);
       }
       EXPECT_TRUE(mesh.straddlesFootprint(mesh.root(b.floor)));
+      EXPECT_TRUE(mesh.straddlesAsSource(mesh.root(b.floor)));  // FootprintLinks::kBoth, the default
       EXPECT_GT(marked, 1);
+      // kReceivers marks the same elements for gathering only; kNone marks none
+      for (auto links : {DmHierarchyOptions::FootprintLinks::kReceivers, DmHierarchyOptions::FootprintLinks::kNone}) {
+        Mesh other = Mesh::fromScene(built.scene, 12.0 / 4096, false);
+        DmHierarchyOptions lo = o;
+        lo.footprintLinks = links;
+        buildDmHierarchy(other, *built.dm, lo);
+        int otherMarked = 0;
+        for (int e = 0; e < other.elementCount(); ++e) {
+          otherMarked += other.straddlesFootprint(e);
+          EXPECT_FALSE(other.straddlesAsSource(e));
+        }
+        EXPECT_EQ(otherMarked, links == DmHierarchyOptions::FootprintLinks::kNone ? 0 : marked);
+      }
     } else {
       // The reason for the option: in umbra the discontinuity mesh has no edge along the footprint
       EXPECT_EQ(st.footprints, 0);
