@@ -269,7 +269,10 @@ class EeeSurface {
     int hitOcc = -1;
     thread_local std::vector<std::pair<double, int>> hits;  // (t, occluder) of hits beyond the generators
     hits.clear();
-    for (int o = 0; o < static_cast<int>(m_ctx.occluders.size()); ++o) {
+    // Only the occluders whose inside test can pass somewhere along the line beyond the light point
+    thread_local std::vector<int> along;
+    m_ctx.occluderHitTree.alongLine(l, w, m_ctx.eeeTouch - m_ctx.cullPad, INFINITY, m_ctx.cullPad, along);
+    for (int o : along) {
       const Occluder& oc = m_ctx.occluders[o];
       const double den = dot(oc.plane.n, w);
       if (std::fabs(den) < tol::kLinePlaneParallel) continue;
@@ -355,7 +358,9 @@ class EeeSurface {
 std::vector<int> grazedEdges(const LightContext& ctx, const std::array<int, 3>& own, const Vec3& l, const Vec3& w) {
   std::vector<int> out;
   const double near = tol::kGrazeDistance * ctx.scale;
-  for (int e = 0; e < static_cast<int>(ctx.edges.size()); ++e) {
+  thread_local std::vector<int> candidates;  // the edges whose box comes within `near` of the line
+  ctx.edgeTree.alongLine(l, w, -INFINITY, INFINITY, near + ctx.cullPad, candidates);
+  for (int e : candidates) {
     if (!ctx.edges[e].potential || e == own[0] || e == own[1] || e == own[2]) continue;
     const Vec3 a = ctx.vertices[ctx.edges[e].a], b = ctx.vertices[ctx.edges[e].b];
     // Distance between the line and the segment (closest point of the edge's line, clamped to the edge)

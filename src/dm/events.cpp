@@ -225,11 +225,14 @@ LightContext::LightContext(const Scene& scene_, int light_) : scene(scene_), lig
     if (edges[e].potential && std::fabs(lightPlane.value(vertices[edges[e].a])) <= touch &&
         std::fabs(lightPlane.value(vertices[edges[e].b])) <= touch)
       edgesInLightPlane.push_back(static_cast<int>(e));
+  buildCulling();
 }
 
 void LightContext::blockersInPlane(const Plane& pi, std::vector<Blocker>& out) const {
   out.clear();
-  for (int o = 0; o < static_cast<int>(occluders.size()); ++o) {
+  thread_local std::vector<int> near;
+  occluderTree.nearPlane(pi, touch + cullPad, near);
+  for (int o : near) {
     // Missing the plane, lying in it or touching it along the boundary only: no line crosses it
     Vec3 A, B;
     bool crosses = false;
@@ -284,7 +287,9 @@ int LightContext::tracePencil(const Vec3& c, bool /*centreOnLight*/, const Vec3&
   bool haveBlockers = false;
   int pieces = 0;
   int genId = -1;
-  for (int ri = 0; ri < static_cast<int>(receivers.size()); ++ri) {
+  thread_local std::vector<int> cut;  // the receivers whose front part may meet the pencil's plane
+  receiverTree.nearPlane(pi, touch + cullPad, cut);
+  for (int ri : cut) {
     const Receiver& r = receivers[ri];
     const double fc = r.plane.value(c);
     if (fc <= touch) continue;  // centre in or behind the receiver's plane: no line reaches it beyond c
@@ -604,17 +609,19 @@ static void inPlaneShadow(const Plane& plane, const Vec3& s0, const Vec3& s1, co
 static void traceCoplanarChunk(const LightContext& ctx, const std::vector<std::array<Vec3, 2>>& clipped,
                                const std::vector<bool>& usable, int begin, int end, EventSet& out) {
   const double touch = ctx.touch;
-  const int ne = static_cast<int>(ctx.edges.size());
   out.traces.resize(ctx.receivers.size());
   std::vector<Blocker> blockers;
+  std::vector<int> wedge, cut;
   for (int i = begin; i < end; ++i) {
     if (!usable[i]) continue;
     const Vec3 a0 = clipped[i][0], a1 = clipped[i][1];
     const Vec3 d1 = a1 - a0;
     const double l1 = length(d1);
     if (l1 <= touch) continue;
-    for (int j = i + 1; j < ne; ++j) {
-      if (!usable[j]) continue;
+    // The edges that may lie in a plane through this one that cuts the light
+    ctx.edgeTree.inLineWedge(a0, d1, ctx.lightVertices, touch + ctx.cullPad, ctx.cullPad * ctx.scale, wedge);
+    for (int j : wedge) {
+      if (j <= i || !usable[j]) continue;
       const Vec3 b0 = clipped[j][0], b1 = clipped[j][1];
       // Coplanar, not collinear
       const Vec3 r = distanceToLine(b0, a0, a1) > distanceToLine(b1, a0, a1) ? b0 : b1;
@@ -630,7 +637,8 @@ static void traceCoplanarChunk(const LightContext& ctx, const std::vector<std::a
       ++out.counts.candidates;
       bool haveBlockers = false;
       int genId = -1;
-      for (int ri = 0; ri < static_cast<int>(ctx.receivers.size()); ++ri) {
+      ctx.receiverTree.nearPlane(pi, touch + ctx.cullPad, cut);
+      for (int ri : cut) {
         const Receiver& rc = ctx.receivers[ri];
         Vec3 rho0, rho1;
         if (!cutPolygon(rc.front, pi, touch, rho0, rho1)) continue;
@@ -876,7 +884,10 @@ void traceReceiverCuts(const LightContext& ctx, EventSet& out) {
     const Receiver& rc = ctx.receivers[ri];
     const std::vector<Plane> sides = frontSides(rc);
     int genId = -1;
-    for (const Occluder& o : ctx.occluders) {
+    std::vector<int> near;  // the occluders that may cross the receiver's front part
+    ctx.occluderTree.overlapping(polygonBox(rc.front), touch + ctx.cullPad, near);
+    for (int oi : near) {
+      const Occluder& o = ctx.occluders[oi];
       if (o.polygon == rc.polygon) continue;
       Vec3 A, B;
       bool crosses = false;
@@ -897,7 +908,9 @@ void traceContactEdges(const LightContext& ctx, EventSet& out) {
     const Receiver& rc = ctx.receivers[ri];
     const std::vector<Plane> sides = frontSides(rc);
     int genId = -1;
-    for (int e = 0; e < static_cast<int>(ctx.edges.size()); ++e) {
+    std::vector<int> near;  // the edges that may lie on the receiver's front part
+    ctx.edgeTree.overlapping(polygonBox(rc.front), touch + ctx.cullPad, near);
+    for (int e : near) {
       const Edge& edge = ctx.edges[e];
       Vec3 A = ctx.vertices[edge.a], B = ctx.vertices[edge.b];
       if (std::fabs(rc.plane.value(A)) > touch || std::fabs(rc.plane.value(B)) > touch) continue;
@@ -1130,9 +1143,13 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
     }
   }
   // Non-source EV: occluder edge + occluder vertex, lines through the vertex and the edge stabbing the light
+  std::vector<int> wedge;  // the vertices whose plane with the edge may cut the light
   for (size_t e = 0; e < ctx.edges.size(); ++e) {
     if (!usable[e] && !edgeOnLight[e]) continue;
-    for (size_t v = 0; v < ctx.vertices.size(); ++v) {
+    ctx.vertexTree.inLineWedge(clipped[e][0], clipped[e][1] - clipped[e][0], L, ctx.touch + ctx.cullPad,
+                               ctx.cullPad * ctx.scale, wedge);
+    for (int vi : wedge) {
+      const size_t v = static_cast<size_t>(vi);
       if (!vertexUsable[v] || static_cast<int>(v) == ctx.edges[e].a || static_cast<int>(v) == ctx.edges[e].b) continue;
       edgePencil(ctx.vertices[v], e, 0, {DmEventType::kEVNonSource, static_cast<int>(e), static_cast<int>(v), -1});
     }
@@ -1211,12 +1228,15 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
     // an edge in nearLight, beyond e2) are lines of the surface (σ, e, e2): tag it, seeded with that line.
     // The crossings c of the usable edges e2 (other than e and `other`) with the plane through q and the
     // segment [A, B]: fn(e2, c, the plane).
+    std::vector<int> crossing;  // the edges that may cross forCrossings' plane
     auto forCrossings = [&](const Vec3& q, const Vec3& A, const Vec3& B, size_t e, int other, const auto& fn) {
       const Vec3 normal = cross(A - q, B - q);
       const double len = length(normal);
       if (!(len > 0)) return;
       const Plane pi{normal / len, dot(normal / len, q)};
-      for (size_t e2 = 0; e2 < ctx.edges.size(); ++e2) {
+      ctx.edgeTree.nearPlane(pi, ctx.touch + ctx.cullPad, crossing);
+      for (int e2i : crossing) {
+        const size_t e2 = static_cast<size_t>(e2i);
         if (e2 == e || static_cast<int>(e2) == other || !usable[e2] || !ctx.edges[e2].potential) continue;
         const Vec3 c0 = clipped[e2][0], c1 = clipped[e2][1];
         const double g0 = pi.value(c0), g1 = pi.value(c1);
@@ -1261,6 +1281,7 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
         });
       }
     };
+    std::vector<int> near;  // the edges that may pierce the receiver inside it (to touch)
     for (const Receiver& rc : ctx.receivers) {
       const std::vector<Plane> sides = frontSides(rc);
       auto inside = [&](const Vec3& q) {
@@ -1268,7 +1289,9 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
           if (!(side.value(q) >= -ctx.touch)) return false;
         return ctx.lightPlane.value(q) > ctx.touch;
       };
-      for (size_t e = 0; e < ctx.edges.size(); ++e) {
+      ctx.edgeTree.overlapping(grownPolygonBox(rc.front, rc.plane, ctx.touch), ctx.cullPad, near);
+      for (int ei : near) {
+        const size_t e = static_cast<size_t>(ei);
         if (!usable[e] || !ctx.edges[e].potential) continue;
         const Vec3 a = clipped[e][0], b = clipped[e][1];
         const double fa = rc.plane.value(a), fb = rc.plane.value(b);

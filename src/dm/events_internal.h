@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "dm/culling.h"
 #include "dm/events.h"
 #include "geometry/plane.h"
 
@@ -105,6 +106,15 @@ struct LightContext {
 
   /// Every EEE triple traced, with its number of chords (diagnostics)
   mutable std::map<std::array<int, 3>, int> eeeTraced;
+
+  /// Spatial culling (dm/culling.h; built by buildCulling, in culling.cpp): boxes of the occluders
+  /// (Occluder::vertices), of the regions where a point on an occluder's plane is inside it to eeeTouch
+  /// (EeeSurface::at's test: the polygon with its edges moved out by eeeTouch), of the receivers' front
+  /// parts, of the canonical edges and vertices. Queries take `cullPad` on top of their tolerance: a
+  /// margin for the rounding of the points the exact tests compute (1e-9 × diagonal, far above it).
+  BoxTree occluderTree, occluderHitTree, receiverTree, edgeTree, vertexTree;
+  double cullPad = 0;
+  void buildCulling();
 
   /// The part of polygon v in front of the light's plane (vertices within `touch` of it kept as they
   /// are), as the light sees it; v itself when nothing is behind.

@@ -98,6 +98,12 @@ inline constexpr double kUmbraMargin = 1e-10;
 /// (seeds 0–199: 62 scenes failing the check at 1e-9, 55 at 1e-13, 56 at 1e-15).
 inline constexpr double kTouch = 1e-13;
 
+/// The spatial culling of the DM's event generation (dm/culling.h) grows every box it asks about by
+/// kDmCullMargin × diagonal beyond the tolerance of the exact test it stands in front of: a margin for the
+/// rounding of the points those tests compute (~1e-16 × diagonal), so that culling never drops an item
+/// the exact test would keep. Only the cost depends on it.
+inline constexpr double kDmCullMargin = 1e-9;
+
 /// The oracle's in-plane test (× diagonal): an occluder with every vertex within kInPlane of the
 /// receiver's plane through the query point lies in that plane, and blocks nothing: every segment from
 /// the point to the light's front part leaves the plane at the point. Without it, two coincident polygons
