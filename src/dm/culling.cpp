@@ -63,9 +63,20 @@ int BoxTree::build(std::vector<int>& items, int first, int count, const std::vec
   return id;
 }
 
+BoxTree BoxTree::everything(size_t n) {
+  BoxTree t;
+  t.m_count = n;
+  t.m_everything = true;
+  return t;
+}
+
 template <class Accept>
 void BoxTree::collect(const Accept& accept, std::vector<int>& out) const {
   out.clear();
+  if (m_everything) {
+    for (int i = 0; i < static_cast<int>(m_count); ++i) out.push_back(i);
+    return;
+  }
   if (m_nodes.empty()) return;
   std::array<int, 128> stack;
   int top = 0;
@@ -223,6 +234,14 @@ void LightContext::buildCulling() {
   boxes.assign(vertices.size(), {});
   for (size_t v = 0; v < vertices.size(); ++v) boxes[v].extend(vertices[v]);
   vertexTree = BoxTree(boxes);
+}
+
+void LightContext::disableCulling() {
+  occluderTree = BoxTree::everything(occluders.size());
+  occluderHitTree = BoxTree::everything(occluders.size());
+  receiverTree = BoxTree::everything(receivers.size());
+  edgeTree = BoxTree::everything(edges.size());
+  vertexTree = BoxTree::everything(vertices.size());
 }
 
 }  // namespace penumbra::dm

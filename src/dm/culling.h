@@ -18,6 +18,9 @@ class BoxTree {
   BoxTree() = default;
   /// Builds over `boxes` (item i has boxes[i]; empty boxes are never returned). O(n log n).
   explicit BoxTree(const std::vector<Bounds3>& boxes);
+  /// A tree that culls nothing: every query returns every item 0 … n − 1 (the all-pairs loops, to test
+  /// the culling against).
+  static BoxTree everything(size_t n);
 
   size_t size() const { return m_count; }
 
@@ -53,6 +56,7 @@ class BoxTree {
   std::vector<int> m_items;
   std::vector<Bounds3> m_boxes;
   size_t m_count = 0;
+  bool m_everything = false;
 };
 
 Bounds3 polygonBox(const std::vector<Vec3>& v);

@@ -267,9 +267,18 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     const long c = static_cast<long>(count), i = static_cast<long>(k);
     progress.advance(units * (i + 1) / c - units * i / c);
   };
-  for (int light : scene.lights) {
-    m_lightIndex[light] = static_cast<int>(m_lights.size());
-    DmLight& dl = m_lights.emplace_back();
+  // The lights in parallel (issue 15, item 3), each with its phases in parallel inside: a light's mesh
+  // depends on nothing but the scene and the light, so the result does not depend on the order the
+  // lights finish in; the phases' times are summed over the lights (seconds of a light's own clock,
+  // more than the wall time when lights overlap)
+  const size_t nlights = scene.lights.size();
+  m_lights.resize(nlights);
+  for (size_t li = 0; li < nlights; ++li) m_lightIndex[scene.lights[li]] = static_cast<int>(li);
+  std::vector<DmTimings> lightTimings(nlights);
+  forEach(nlights, [&](size_t li) {
+    const int light = scene.lights[li];
+    DmLight& dl = m_lights[li];
+    DmTimings& timings = lightTimings[li];
     dl.light = light;
     const Polygon& L = scene.polygons[light];
 
@@ -278,7 +287,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
     DmEventOptions eo;
     eo.eee = options.eee;
     dl.events = computeEvents(scene, light, eo);
-    m_timings.events += t.seconds();
+    timings.events += t.seconds();
     progress.advance(kUnitsPerLight * 4 / 10);
 
     // One arrangement per receiver
@@ -343,7 +352,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       spread(arranged, nr, kUnitsPerLight / 10);
     });
     if (nr == 0) progress.advance(kUnitsPerLight / 10);
-    m_timings.arrangements += t.seconds();
+    timings.arrangements += t.seconds();
 
     // A backprojection per face: the oracle's labelled structure at its interior point
     t.reset();
@@ -361,7 +370,7 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       spread(projected, jobs.size(), kUnitsPerLight * 5 / 10);
     });
     if (jobs.empty()) progress.advance(kUnitsPerLight * 5 / 10);
-    m_timings.backprojections += t.seconds();
+    timings.backprojections += t.seconds();
     if (options.mergeEqualStructures) {
       t.reset();
       forEach(nr, [&](size_t i) {
@@ -369,8 +378,14 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
         mergeEqualStructures(rec);
         if (rec.mergedFaces > 0) buildGrid(rec);
       });
-      m_timings.merge += t.seconds();
+      timings.merge += t.seconds();
     }
+  });
+  for (const DmTimings& lt : lightTimings) {
+    m_timings.events += lt.events;
+    m_timings.arrangements += lt.arrangements;
+    m_timings.backprojections += lt.backprojections;
+    m_timings.merge += lt.merge;
   }
   m_timings.total = total.seconds();
 }

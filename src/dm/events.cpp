@@ -938,7 +938,8 @@ static bool pointInConvexPolygon(const Vec3& p, const std::vector<Vec3>& v, cons
 }
 
 EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& options) {
-  const dm::LightContext ctx(scene, light);
+  dm::LightContext ctx(scene, light);
+  if (!options.cull) ctx.disableCulling();
   return dm::computeEvents(ctx, options);
 }
 

@@ -39,6 +39,9 @@ struct DmTrace {
 
 struct DmEventOptions {
   bool eee = true;  ///< trace EEE surfaces (the expensive part)
+  /// Spatial culling of the candidates (dm/culling.h); false runs the all-pairs loops, which give the
+  /// same events (tests)
+  bool cull = true;
 };
 
 struct DmEventCounts {

@@ -115,6 +115,8 @@ struct LightContext {
   BoxTree occluderTree, occluderHitTree, receiverTree, edgeTree, vertexTree;
   double cullPad = 0;
   void buildCulling();
+  /// Trees that return every item (DmEventOptions::cull false)
+  void disableCulling();
 
   /// The part of polygon v in front of the light's plane (vertices within `touch` of it kept as they
   /// are), as the light sees it; v itself when nothing is behind.
