@@ -194,7 +194,7 @@ Bounds3 grownPolygonBox(const std::vector<Vec3>& v, const Plane& plane, double m
     const Vec3& m1 = m[(k + kept.size() - 1) % kept.size()];
     const Vec3& m2 = m[k];
     const double den = 1 + dot(m1, m2);
-    if (!(den > 1e-6)) {
+    if (!(den > tol::kDmCullSpike)) {
       box.lo = Vec3{-kUnbounded, -kUnbounded, -kUnbounded};
       box.hi = Vec3{kUnbounded, kUnbounded, kUnbounded};
       return box;

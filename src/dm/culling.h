@@ -65,7 +65,7 @@ Bounds3 polygonBox(const std::vector<Vec3>& v);
 /// insideMargin, frontSides' tests with a tolerance): the polygon with each edge line moved out by
 /// margin, whose vertex between edges with outward unit normals m1, m2 moves by
 /// margin (m1 + m2) / (1 + m1·m2); grown by the vertices' distance to the plane and by margin again.
-/// An edge turning back on the one before (1 + m1·m2 below 1e-6: a spike) or fewer than three edges
+/// An edge turning back on the one before (1 + m1·m2 below tol::kDmCullSpike) or fewer than three edges
 /// give a box holding everything.
 Bounds3 grownPolygonBox(const std::vector<Vec3>& v, const Plane& plane, double margin);
 

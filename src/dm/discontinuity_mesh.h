@@ -106,7 +106,9 @@ struct DmLight {
 };
 
 struct DmTimings {
-  double events = 0, arrangements = 0, backprojections = 0, merge = 0, total = 0;  ///< seconds (wall clock)
+  /// seconds (wall clock); the phases summed over the lights, which are built in parallel (their sum
+  /// may exceed `total`)
+  double events = 0, arrangements = 0, backprojections = 0, merge = 0, total = 0;
 };
 
 /// One DM edge in 3D, for drawings over camera images.

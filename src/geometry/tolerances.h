@@ -103,6 +103,10 @@ inline constexpr double kTouch = 1e-13;
 /// rounding of the points those tests compute (~1e-16 × diagonal), so that culling never drops an item
 /// the exact test would keep. Only the cost depends on it.
 inline constexpr double kDmCullMargin = 1e-9;
+/// A corner whose edges turn back on each other, 1 + cos(turn) below this (a spike thinner than 0.08°),
+/// moves its edges' offset corner by margin √(2 / (1 + cos)), over 1 400 margins, with a rounded
+/// denominator: the culling then keeps the polygon for every query (dm::grownPolygonBox).
+inline constexpr double kDmCullSpike = 1e-6;
 
 /// The oracle's in-plane test (× diagonal): an occluder with every vertex within kInPlane of the
 /// receiver's plane through the query point lies in that plane, and blocks nothing: every segment from
