@@ -248,10 +248,10 @@ std::string regionsCsv(const StudyResult& r) {
 }
 
 /// The reference row's name: with a final gather its interreflected light is not the mesh's.
-std::string referenceRowName(const ReferenceResult& ref) {
+std::string referenceRowName(const ReferenceResult& ref, int studySamples) {
   if (ref.gatherRaysPerAxis <= 0) return "radiosity reference";
   return "radiosity reference (final gather, " + std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) +
-         " rays/sample" +
+         " rays/sample" + (ref.samples != studySamples ? ", " + std::to_string(ref.samples) + "×" + std::to_string(ref.samples) + " samples" : std::string()) +
          (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherBounces) + " bounces (" +
                                       std::to_string(ref.gatherVertexRays * ref.gatherVertexRays) + " rays/vertex)"
                                 : "") +
@@ -283,7 +283,7 @@ std::string tableCsv(const StudyResult& r) {
 std::string tableMarkdown(const StudyResult& r) {
   const ReferenceResult& ref = r.reference;
   const TruthResult& truth = r.truth;
-  const std::string refName = referenceRowName(ref);
+  const std::string refName = referenceRowName(ref, r.pixelSamples);
   const auto truthMd = [&](const TruthError& t) {
     return fixed(t.e, 2) + " | **" + fixed(t.eTrue, 2) + "** ± " + fixed(t.eTrueSigma, 2) + " | " +
            fixed(t.eDirect, 2) + " | " + fixed(t.eIndirect, 2) + " | " + fixed(t.meanRatio, 4);
@@ -325,6 +325,11 @@ std::string tableMarkdown(const StudyResult& r) {
        << "interpolated), which gives E_true " << fixed(ref.linksTruth.eTrue, 2) << ", E_indirect "
        << fixed(ref.linksTruth.eIndirect, 2) << ", mean ratio " << fixed(ref.linksTruth.meanRatio, 4)
        << " (regions.csv, last column).";
+  if (ref.gatherRaysPerAxis > 0 && ref.samples != r.pixelSamples)
+    md << " The reference row is rendered at " << ref.samples << "×" << ref.samples << " pixel samples (its exact direct "
+       << "light and its gather), the other rows at " << r.pixelSamples << "×" << r.pixelSamples
+       << "; the exact direct images at the two differ by E " << fixed(ref.pixelSamplingError, 2)
+       << ": the other rows' own pixel-sampling error at edges, part of their E_true.";
   md << "\n\nTruth: " << truth.spp << " spp in "
      << truth.batches << " batches (" << fixed(truth.seconds, 1) << " s when computed" << (truth.fromCache ? ", cached" : "")
      << "), σ_E " << fixed(truth.sigmaE, 3) << " (from split halves " << fixed(truth.sigmaESplit, 3)
@@ -383,7 +388,14 @@ nlohmann::json studyJson(const StudyResult& r) {
                     {"gather_vertex_rays_per_axis", ref.gatherVertexRays},
                     {"gather_vertex_points", ref.gatherVertexPoints},
                     {"seconds_gather_vertex", ref.secondsGatherVertex},
-                    {"without_final_gather_against_truth", truthJson(ref.linksTruth)}};
+                    {"without_final_gather_against_truth", truthJson(ref.linksTruth)},
+                    {"samples_per_axis", ref.samples}, {"gather_key", ref.gatherKey},
+                    {"gather_from_cache", ref.gatherFromCache}, {"direct_key", ref.directKey},
+                    {"direct_from_cache", ref.directFromCache}, {"seconds_direct", ref.secondsDirect},
+                    {"reference_direct_key", ref.referenceDirectKey},
+                    {"reference_direct_from_cache", ref.referenceDirectFromCache},
+                    {"seconds_reference_direct", ref.secondsReferenceDirect},
+                    {"pixel_sampling_error", ref.pixelSamplingError}};
   j["truth"] = {{"key", truth.key}, {"from_cache", truth.fromCache}, {"spp", truth.spp}, {"batches", truth.batches},
                 {"seconds", truth.seconds}, {"sigma_E", truth.sigmaE}, {"sigma_E_split", truth.sigmaESplit},
                 {"sigma_relative_l2", truth.sigmaRelative}};
@@ -434,7 +446,7 @@ void writeConvergenceFigure(const StudyResult& r, const std::string& dir) {
 std::string reportHtml(const StudyResult& r) {
   const ReferenceResult& ref = r.reference;
   const TruthResult& truth = r.truth;
-  const std::string refName = referenceRowName(ref);
+  const std::string refName = referenceRowName(ref, r.pixelSamples);
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Penumbra study: "
     << htmlEscape(r.scene) << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1400px}"

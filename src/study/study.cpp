@@ -38,6 +38,12 @@ constexpr const char* kReferenceVersion = "penumbra-reference-" PENUMBRA_SOLUTIO
 #define PENUMBRA_TRUTH_HASH "unknown"
 #endif
 constexpr const char* kTruthVersion = "penumbra-truth-" PENUMBRA_TRUTH_HASH;
+/// The same for the exact direct image: the scene's, the discontinuity mesh's, the backprojections' and
+/// the renderer's sources (src/study/CMakeLists.txt), not the solver's, the gather's or this file's.
+#ifndef PENUMBRA_DIRECT_HASH
+#define PENUMBRA_DIRECT_HASH "unknown"
+#endif
+constexpr const char* kDirectVersion = "penumbra-direct-" PENUMBRA_DIRECT_HASH;
 
 /// FNV-1a, 64 bits: a cache key, not a cryptographic hash.
 uint64_t fnv1a(const std::string& bytes, uint64_t h = 1469598103934665603ULL) {
@@ -161,9 +167,13 @@ std::string hexKey(const std::string& params, uint64_t seed) {
   return buf;
 }
 
-/// The path-traced truth of the study's view, from the cache or computed (and cached).
-void computeTruth(const Scene& scene, const RayCaster& caster, const StudyOptions& options, TruthResult& truth,
-                  const std::function<void(const std::string&)>& say) {
+SolverOptions quiet(SolverOptions s) {
+  s.progress = false;
+  return s;
+}
+
+/// The truth's sampling parameters (ReferenceOptions) from the study's.
+ReferenceOptions truthOptions(const Scene& scene, const StudyOptions& options) {
   ReferenceOptions ro;
   ro.samplesPerBatch = options.truthBatchSpp;
   ro.batches = options.truthMinBatches;
@@ -171,12 +181,61 @@ void computeTruth(const Scene& scene, const RayCaster& caster, const StudyOption
   ro.maxBatches = std::max<long>(ro.batches, options.truthMaxSpp / options.truthBatchSpp);
   ro.seed = options.seed;
   ro.exposure = scene.exposure;
-  {
-    std::ostringstream params;
-    params << kTruthVersion << ' ' << ro.samplesPerBatch << ' ' << ro.batches << ' ' << *ro.targetError << ' '
-           << ro.maxBatches << ' ' << ro.seed;
-    truth.key = std::string(scene.name) + "-truth-" + hexKey(params.str(), sceneHash(scene));
+  return ro;
+}
+
+/// The radiosity reference's solver parameters: a quadtree with A_ε and ε_BF divided by 4^level, τ by 10.
+SolverOptions referenceSolverOptions(const Scene& scene, const StudyOptions& options) {
+  SolverOptions refOptions = quiet(sceneSolverOptions(scene));
+  refOptions.seed = options.seed;
+  refOptions.srcEps = 0;  // every link by ε_BF, as the reference was defined (and cached) before ε_src
+  refOptions.sourceRefinement = SolverOptions::SourceRefinement::kPower;
+  const double shrink = std::pow(4.0, options.referenceLevel);
+  refOptions.minArea /= shrink;
+  refOptions.bfEps /= shrink;
+  refOptions.tolerance /= 10;
+  refOptions.maxIterations = std::max(refOptions.maxIterations, 30);
+  return refOptions;
+}
+
+/// The reference row's pixel samples per axis (StudyOptions::referenceSamples; without a final gather the
+/// row is the fine solution's own indirect light, rendered at the study's samples).
+int referenceRowSamples(const StudyOptions& o) {
+  return o.referenceGather > 0 && o.referenceSamples > 0 ? o.referenceSamples : o.pixelSamples;
+}
+
+/// What the exact direct image sees of the scene, as loaded and split (not its files: the contact split
+/// changes the polygons, and a variant's JSON may name the same OBJ): every polygon's vertices, its
+/// material's reflectance and emission, the lights and the first camera.
+uint64_t directSceneHash(const Scene& scene) {
+  std::string bytes;
+  const auto put = [&](double v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  const auto putVec = [&](const Vec3& v) { put(v.x), put(v.y), put(v.z); };
+  for (const Polygon& p : scene.polygons) {
+    put(static_cast<double>(p.vertices.size()));
+    for (const Vec3& v : p.vertices) putVec(v);
+    const Material& m = scene.materials[p.material];
+    for (int c = 0; c < 3; ++c) put(m.reflectance[c]), put(m.emission[c]);
+    put(static_cast<double>(p.twin));
   }
+  for (int l : scene.lights) put(static_cast<double>(l));
+  const CameraDesc& c = scene.cameras.front();
+  putVec(c.position), putVec(c.lookAt), putVec(c.up), put(c.fovYDeg), put(c.width), put(c.height);
+  return fnv1a(bytes);
+}
+
+std::string directKey(const Scene& scene, const StudyOptions& options, int samples) {
+  std::ostringstream params;
+  params << kDirectVersion << ' ' << samples << ' ' << options.seed;
+  return std::string(scene.name) + "-direct-" + hexKey(params.str(), directSceneHash(scene));
+}
+
+
+/// The path-traced truth of the study's view, from the cache or computed (and cached).
+void computeTruth(const Scene& scene, const RayCaster& caster, const StudyOptions& options, TruthResult& truth,
+                  const std::function<void(const std::string&)>& say) {
+  const ReferenceOptions ro = truthOptions(scene, options);
+  truth.key = studyCacheKeys(scene, options).truth;
   const fs::path cache = fs::path(options.cacheDir) / truth.key;
   const std::vector<std::string> truthFiles = {"truth.exr", "sigma.exr"};
   std::string why;
@@ -259,12 +318,44 @@ std::vector<RegionRatio> regionRatios(const Scene& scene, const RayCaster& caste
   return out;
 }
 
-SolverOptions quiet(SolverOptions s) {
-  s.progress = false;
-  return s;
-}
-
 }  // namespace
+
+StudyCacheKeys studyCacheKeys(const Scene& scene, const StudyOptions& options) {
+  PENUMBRA_CHECK(!scene.cameras.empty(), "a scene always has a camera");
+  StudyCacheKeys k;
+  const uint64_t files = sceneHash(scene);
+  // The fine solution: its solver's parameters, the images' samples and seed, the polygons it meshes
+  // (the scene files alone do not say whether contact footprints were split off, cli --contact-split)
+  const SolverOptions refOptions = referenceSolverOptions(scene, options);
+  std::ostringstream params;
+  params << kReferenceVersion << ' ' << options.referenceLevel << ' ' << options.referenceRays << ' '
+         << options.pixelSamples << ' ' << options.seed << ' ' << refOptions.bfEps << ' ' << refOptions.minArea
+         << ' ' << refOptions.tolerance << ' ' << refOptions.maxIterations << ' ' << refOptions.rays;
+  params << ' ' << scene.polygons.size();
+  for (const Polygon& p : scene.polygons) params << ' ' << p.vertices.size();
+  k.solution = std::string(scene.name) + "-" + hexKey(params.str(), files);
+  // Its final gather: every option of it and the reference row's samples
+  if (options.referenceGather > 0) {
+    std::ostringstream g;
+    g << k.solution << " gather " << options.referenceGather << " samples " << referenceRowSamples(options)
+      << " bounces " << options.referenceGatherBounces;
+    if (options.referenceGatherBounces > 1)
+      g << " vertex-rays " << (options.referenceGatherVertexRays > 0 ? options.referenceGatherVertexRays : options.referenceGather);
+    g << " hit-direct " << options.referenceGatherHitDirect;
+    if (options.referenceGatherHitDirect && options.referenceGatherShortHits > 0)
+      g << " short-hits " << options.referenceGatherShortHits << ' ' << options.referenceGatherVertexRays << ' '
+        << options.referenceGatherShortLevels;
+    k.gather = std::string(scene.name) + "-gather-" + hexKey(g.str(), files);
+  }
+  k.direct = directKey(scene, options, options.pixelSamples);
+  k.referenceDirect = directKey(scene, options, referenceRowSamples(options));
+  const ReferenceOptions ro = truthOptions(scene, options);
+  std::ostringstream t;
+  t << kTruthVersion << ' ' << ro.samplesPerBatch << ' ' << ro.batches << ' ' << *ro.targetError << ' ' << ro.maxBatches
+    << ' ' << ro.seed;
+  k.truth = std::string(scene.name) + "-truth-" + hexKey(t.str(), files);
+  return k;
+}
 
 std::string configSlug(const Configuration& c) {
   std::string s = c.name();
@@ -409,46 +500,69 @@ namespace {
 
 using Say = std::function<void(const std::string&)>;
 
+/// The index of a cached image entry (one EXR and its index), or nullopt with a word on why not.
+std::optional<nlohmann::json> readImageEntry(const fs::path& cache, const std::string& index, const std::string& key,
+                                             const std::string& file, Image& image, const Say& say) {
+  std::string why;
+  std::optional<nlohmann::json> j = readCacheIndex(cache, index, key, {file}, why);
+  if (!why.empty()) say("cache " + cache.string() + " not used: " + why);
+  if (j) image = readImage((cache / file).string()).image;
+  return j;
+}
+
+void writeImageEntry(const fs::path& cache, const std::string& index, const std::string& key, const std::string& file,
+                     const Image& image, const nlohmann::json& fields) {
+  std::error_code ec;
+  fs::create_directories(cache, ec);
+  if (ec) return;
+  writeExr((cache / file).string(), image);
+  writeCacheIndex(cache, index, key, fields, {file});  // last: it validates the image
+}
+
+/// The exact direct image at `samples` per axis, from its cache entry or computed (the discontinuity
+/// mesh's backprojections at every pixel sample) and cached.
+Image cachedDirectImage(const Scene& scene, const RayCaster& caster, VisibilityCache& shared,
+                        const StudyOptions& options, int samples, const std::string& key, bool& fromCache,
+                        double& seconds, const Say& say) {
+  const fs::path cache = fs::path(options.cacheDir) / key;
+  Image image;
+  if (const std::optional<nlohmann::json> j = readImageEntry(cache, "direct.json", key, "direct.exr", image, say)) {
+    fromCache = true;
+    seconds = j->value("seconds", 0.0);
+    say("exact direct image (" + std::to_string(samples) + "×" + std::to_string(samples) + " samples) from cache " +
+        cache.string());
+    return image;
+  }
+  say("exact direct image (" + std::to_string(samples) + "×" + std::to_string(samples) +
+      " samples, backprojections at every pixel sample; cache " + cache.string() + ")");
+  Timer t;
+  RenderOptions ro = imageOptions(options);
+  ro.samplesPerAxis = samples;
+  image = exactDirectImage(scene, caster, shared.discontinuityMesh(), scene.cameras.front(), ro);
+  seconds = t.seconds();
+  fromCache = false;
+  say("exact direct image: " + std::to_string(seconds) + " s (the discontinuity mesh's part " +
+      std::to_string(shared.dmSeconds()) + " s)");
+  writeImageEntry(cache, "direct.json", key, "direct.exr", image, {{"seconds", seconds}, {"samples", samples}});
+  return image;
+}
+
 /// The radiosity reference (StudyResult::reference): a finer quadtree to convergence, with exact and with
-/// many-ray visibility, and the exact direct image (the truth's `direct`, the backprojections at every
-/// pixel sample); from the cache (its index validated) or computed and cached.
+/// many-ray visibility, its final gather and the exact direct images (the truth's `direct`, the
+/// backprojections at every pixel sample); each from its own cache entry (StudyCacheKeys, the index
+/// validated) or computed and cached.
 void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache& shared, const StudyOptions& options,
                     StudyResult& result, const Say& say) {
   ReferenceResult& ref = result.reference;
-  SolverOptions refOptions = result.base;
-  refOptions.srcEps = 0;  // every link by ε_BF, as the reference was defined (and cached) before ε_src
-  refOptions.sourceRefinement = SolverOptions::SourceRefinement::kPower;
-  const double shrink = std::pow(4.0, options.referenceLevel);
-  refOptions.minArea /= shrink;
-  refOptions.bfEps /= shrink;
-  refOptions.tolerance /= 10;
-  refOptions.maxIterations = std::max(refOptions.maxIterations, 30);
+  const SolverOptions refOptions = referenceSolverOptions(scene, options);
   ref.bfEps = refOptions.bfEps;
   ref.minArea = refOptions.minArea;
-  {
-    std::ostringstream params;
-    params << kReferenceVersion << ' ' << options.referenceLevel << ' ' << options.referenceRays << ' '
-           << options.pixelSamples << ' ' << options.seed << ' ' << refOptions.bfEps << ' ' << refOptions.minArea
-           << ' ' << refOptions.tolerance << ' ' << refOptions.maxIterations << ' ' << refOptions.rays;
-    if (options.referenceGather > 0) params << " gather " << options.referenceGather;  // older keys unchanged
-    if (options.referenceGather > 0 && options.referenceGatherBounces > 1) params << " bounces " << options.referenceGatherBounces;
-    if (options.referenceGather > 0 && options.referenceGatherHitDirect) params << " hit-direct";
-    if (options.referenceGather > 0 && options.referenceGatherBounces > 1 && options.referenceGatherVertexRays > 0 &&
-        options.referenceGatherVertexRays != options.referenceGather)
-      params << " vertex-rays " << options.referenceGatherVertexRays;
-    if (options.referenceGather > 0 && options.referenceGatherHitDirect && options.referenceGatherShortHits > 0)
-      params << " short-hits " << options.referenceGatherShortHits << ' ' << options.referenceGatherVertexRays << ' '
-             << options.referenceGatherShortLevels;
-    // The polygons the solver meshes (the scene files alone do not say whether contact footprints were
-    // split off, cli --contact-split)
-    params << ' ' << scene.polygons.size();
-    for (const Polygon& p : scene.polygons) params << ' ' << p.vertices.size();
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%016llx",
-                  static_cast<unsigned long long>(fnv1a(params.str(), sceneHash(scene))));
-    ref.key = std::string(scene.name) + "-" + buf;
-  }
-  const fs::path cache = fs::path(options.cacheDir) / ref.key;
+  const StudyCacheKeys keys = studyCacheKeys(scene, options);
+  ref.key = keys.solution;
+  ref.gatherKey = keys.gather;
+  ref.directKey = keys.direct;
+  ref.referenceDirectKey = keys.referenceDirect;
+  ref.samples = referenceRowSamples(options);
   ref.gatherRaysPerAxis = options.referenceGather;
   ref.gatherBounces = options.referenceGatherBounces;
   ref.gatherVertexRays = options.referenceGatherBounces > 1
@@ -459,8 +573,10 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
   ref.gatherShortHits = ref.gatherHitDirect ? options.referenceGatherShortHits : 0;
   ref.gatherShortHitRays = options.referenceGatherVertexRays > 0 ? options.referenceGatherVertexRays : options.referenceGather;
   ref.gatherShortLevels = options.referenceGatherShortLevels;
-  std::vector<std::string> referenceFiles = {"exact.exr", "rays.exr", "exact_indirect.exr", "direct.exr"};
-  if (ref.gatherRaysPerAxis > 0) referenceFiles.push_back("gather_indirect.exr");
+
+  // The fine solution's images, and its final gather: two entries
+  const fs::path cache = fs::path(options.cacheDir) / ref.key;
+  const std::vector<std::string> referenceFiles = {"exact.exr", "rays.exr", "exact_indirect.exr"};
   std::string why;
   const std::optional<nlohmann::json> index = readCacheIndex(cache, "reference.json", ref.key, referenceFiles, why);
   if (!why.empty()) say("reference cache " + cache.string() + " not used: " + why);
@@ -471,57 +587,75 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
     ref.secondsExact = j.at("seconds_exact");
     ref.secondsRays = j.at("seconds_rays");
     ref.uncertainty = j.at("uncertainty");
-    ref.secondsGather = j.value("seconds_gather", 0.0);
-    ref.secondsGatherVertex = j.value("seconds_gather_vertex", 0.0);
-    ref.gatherVertexPoints = j.value("gather_vertex_points", 0L);
     ref.exact = readImage((cache / "exact.exr").string()).image;
     ref.rays = readImage((cache / "rays.exr").string()).image;
     ref.exactIndirect = readImage((cache / "exact_indirect.exr").string()).image;
-    if (ref.gatherRaysPerAxis > 0) ref.gatherIndirect = readImage((cache / "gather_indirect.exr").string()).image;
-    result.truth.direct = readImage((cache / "direct.exr").string()).image;
     ref.fromCache = true;
     say("reference from cache " + cache.string());
-  } else {
+  }
+  const fs::path gatherCache = fs::path(options.cacheDir) / ref.gatherKey;
+  if (ref.gatherRaysPerAxis > 0) {
+    if (const std::optional<nlohmann::json> j =
+            readImageEntry(gatherCache, "gather.json", ref.gatherKey, "gather_indirect.exr", ref.gatherIndirect, say)) {
+      ref.secondsGather = j->value("seconds_gather", 0.0);
+      ref.secondsGatherVertex = j->value("seconds_gather_vertex", 0.0);
+      ref.gatherVertexPoints = j->value("gather_vertex_points", 0L);
+      ref.gatherFromCache = true;
+      say("final gather from cache " + gatherCache.string());
+    }
+  }
+  const bool needGather = ref.gatherRaysPerAxis > 0 && !ref.gatherFromCache;
+  if (!ref.fromCache || needGather) {
     say("reference (cache " + cache.string() + ", exact visibility), ε_BF " + std::to_string(refOptions.bfEps) + ", A_ε " +
         std::to_string(refOptions.minArea));
-    {
-      ConfiguredRun run(scene, caster, *parseConfiguration("QT/exact"), refOptions, &shared);
-      run.run();
+    ConfiguredRun run(scene, caster, *parseConfiguration("QT/exact"), refOptions, &shared);
+    run.run();
+    if (!ref.fromCache) {
       ref.leavesExact = run.mesh().leafCount();
       ref.secondsExact = run.totalSeconds();
       ref.exact = renderSolution(scene, caster, run.solver(), options);
       ref.exactIndirect = renderIndirect(scene, caster, run.solver(), options);
-      if (ref.gatherRaysPerAxis > 0) {
-        say("final gather of the reference's interreflected light (" +
-            std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) + " rays per pixel sample, " +
-            std::to_string(ref.gatherBounces) + " bounce(s)" +
-            (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherVertexRays * ref.gatherVertexRays) +
-                                         " rays per vertex point"
-                                   : std::string()) +
-            (ref.gatherHitDirect ? ", the hits' direct light by shadow rays" : "") +
-            (ref.gatherShortHits > 0 ? ", a gather of " + std::to_string(ref.gatherShortHitRays * ref.gatherShortHitRays) +
-                                           " rays at hits nearer than " + std::to_string(ref.gatherShortHits) +
-                                           " leaf sides, " + std::to_string(ref.gatherShortLevels) + " level(s)"
-                                     : std::string()) +
-            ")");
-        Timer gather;
-        GatherStats stats;
-        ref.gatherIndirect = finalGatherIndirectImage(scene, caster, run.solver(), scene.cameras.front(),
-                                                      imageOptions(options), ref.gatherRaysPerAxis, ref.gatherBounces,
-                                                      ref.gatherHitDirect, ref.gatherVertexRays, &stats,
-                                                      ShortHitGather{ref.gatherShortHits, ref.gatherShortHitRays,
-                                                                     ref.gatherShortLevels});
-        ref.secondsGather = gather.seconds();
-        ref.secondsGatherVertex = stats.vertexSeconds;
-        ref.gatherVertexPoints = stats.vertexPoints;
-        say("final gather: " + std::to_string(ref.secondsGather) + " s (vertex passes " +
-            std::to_string(stats.vertexSeconds) + " s over " + std::to_string(stats.vertexPoints) +
-            " points, pixel pass " + std::to_string(stats.pixelSeconds) + " s)");
-      }
     }
-    say("exact direct image (backprojections at every pixel sample)");
-    result.truth.direct = exactDirectImage(scene, caster, shared.discontinuityMesh(), scene.cameras.front(),
-                                           imageOptions(options));
+    if (needGather) {
+      say("final gather of the reference's interreflected light (" +
+          std::to_string(ref.gatherRaysPerAxis * ref.gatherRaysPerAxis) + " rays per pixel sample, " +
+          std::to_string(ref.samples) + "×" + std::to_string(ref.samples) + " samples, " +
+          std::to_string(ref.gatherBounces) + " bounce(s)" +
+          (ref.gatherBounces > 1 ? ", " + std::to_string(ref.gatherVertexRays * ref.gatherVertexRays) +
+                                       " rays per vertex point"
+                                 : std::string()) +
+          (ref.gatherHitDirect ? ", the hits' direct light by shadow rays" : "") +
+          (ref.gatherShortHits > 0 ? ", a gather of " + std::to_string(ref.gatherShortHitRays * ref.gatherShortHitRays) +
+                                         " rays at hits nearer than " + std::to_string(ref.gatherShortHits) +
+                                         " leaf sides, " + std::to_string(ref.gatherShortLevels) + " level(s)"
+                                   : std::string()) +
+          ")");
+      Timer gather;
+      GatherStats stats;
+      RenderOptions ro = imageOptions(options);
+      ro.samplesPerAxis = ref.samples;
+      ref.gatherIndirect = finalGatherIndirectImage(scene, caster, run.solver(), scene.cameras.front(), ro,
+                                                    ref.gatherRaysPerAxis, ref.gatherBounces, ref.gatherHitDirect,
+                                                    ref.gatherVertexRays, &stats,
+                                                    ShortHitGather{ref.gatherShortHits, ref.gatherShortHitRays,
+                                                                   ref.gatherShortLevels});
+      ref.secondsGather = gather.seconds();
+      ref.secondsGatherVertex = stats.vertexSeconds;
+      ref.gatherVertexPoints = stats.vertexPoints;
+      say("final gather: " + std::to_string(ref.secondsGather) + " s (vertex passes " +
+          std::to_string(stats.vertexSeconds) + " s over " + std::to_string(stats.vertexPoints) +
+          " points, pixel pass " + std::to_string(stats.pixelSeconds) + " s)");
+      writeImageEntry(gatherCache, "gather.json", ref.gatherKey, "gather_indirect.exr", ref.gatherIndirect,
+                      {{"solution_key", ref.key}, {"samples", ref.samples},
+                       {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
+                       {"gather_hit_direct", ref.gatherHitDirect}, {"gather_short_hits", ref.gatherShortHits},
+                       {"gather_short_levels", ref.gatherShortLevels}, {"seconds_gather", ref.secondsGather},
+                       {"gather_vertex_rays_per_axis", ref.gatherVertexRays},
+                       {"gather_vertex_points", ref.gatherVertexPoints},
+                       {"seconds_gather_vertex", ref.secondsGatherVertex}});
+    }
+  }
+  if (!ref.fromCache) {
     say("reference (" + std::to_string(options.referenceRays) + " rays per link)");
     {
       SolverOptions o = refOptions;
@@ -539,23 +673,28 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
       writeExr((cache / "exact.exr").string(), ref.exact);
       writeExr((cache / "rays.exr").string(), ref.rays);
       writeExr((cache / "exact_indirect.exr").string(), ref.exactIndirect);
-      writeExr((cache / "direct.exr").string(), result.truth.direct);
-      if (ref.gatherRaysPerAxis > 0) writeExr((cache / "gather_indirect.exr").string(), ref.gatherIndirect);
-      nlohmann::json j = {{"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
-                          {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
-                          {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea},
-                          {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
-                          {"gather_hit_direct", ref.gatherHitDirect},
-                          {"gather_short_hits", ref.gatherShortHits}, {"gather_short_levels", ref.gatherShortLevels},
-                          {"seconds_gather", ref.secondsGather},
-                          {"gather_vertex_rays_per_axis", ref.gatherVertexRays},
-                          {"gather_vertex_points", ref.gatherVertexPoints},
-                          {"seconds_gather_vertex", ref.secondsGatherVertex}};
+      const nlohmann::json j = {{"leaves_exact", ref.leavesExact}, {"leaves_rays", ref.leavesRays},
+                                {"seconds_exact", ref.secondsExact}, {"seconds_rays", ref.secondsRays},
+                                {"uncertainty", ref.uncertainty}, {"bf_eps", ref.bfEps}, {"min_area", ref.minArea}};
       writeCacheIndex(cache, "reference.json", ref.key, j, referenceFiles);  // last: it validates the images
     }
   }
   say("reference: " + std::to_string(ref.leavesExact) + " leaves (exact), " + std::to_string(ref.leavesRays) +
       " (rays); their L2 difference " + std::to_string(ref.uncertainty));
+
+  // The exact direct images: the study's samples (E_direct of every row), and the reference row's
+  result.truth.direct = cachedDirectImage(scene, caster, shared, options, options.pixelSamples, ref.directKey,
+                                          ref.directFromCache, ref.secondsDirect, say);
+  if (ref.samples == options.pixelSamples) {
+    ref.direct = result.truth.direct;
+  } else {
+    ref.direct = cachedDirectImage(scene, caster, shared, options, ref.samples, ref.referenceDirectKey,
+                                   ref.referenceDirectFromCache, ref.secondsReferenceDirect, say);
+    ref.pixelSamplingError = compareImages(result.truth.direct, ref.direct, scene.exposure).l2Srgb8;
+    say("the study's " + std::to_string(options.pixelSamples) + "×" + std::to_string(options.pixelSamples) +
+        " pixel samples against the reference row's " + std::to_string(ref.samples) + "×" + std::to_string(ref.samples) +
+        " (exact direct images): E " + std::to_string(ref.pixelSamplingError));
+  }
 }
 
 /// The reference row against the truth: the exact direct light at every pixel sample plus the fine
@@ -576,10 +715,14 @@ void referenceRow(const TruthResult& truth, double exposure, ReferenceResult& re
     // The row: exact direct + the final gather's interreflected light (docs/decisions.md)
     say("radiosity reference without the final gather (exact direct + its links' indirect, interpolated): E_true " +
         std::to_string(ref.linksTruth.eTrue) + ", mean ratio " + std::to_string(ref.linksTruth.meanRatio));
-    PENUMBRA_CHECK(ref.gatherIndirect.pixels.size() == truth.direct.pixels.size(), "final gather image of another size");
+    // at the row's own pixel samples (StudyOptions::referenceSamples): its direct part is the exact
+    // direct image at those samples, and its E_direct is measured against that
+    PENUMBRA_CHECK(ref.gatherIndirect.pixels.size() == ref.direct.pixels.size(), "final gather image of another size");
     for (size_t i = 0; i < ref.exact.pixels.size(); ++i)
-      ref.exact.pixels[i] = truth.direct.pixels[i] + ref.gatherIndirect.pixels[i];
-    ref.truth = measureAgainstTruth(ref.exact, ref.gatherIndirect, truth, exposure);
+      ref.exact.pixels[i] = ref.direct.pixels[i] + ref.gatherIndirect.pixels[i];
+    TruthResult rowTruth = truth;
+    rowTruth.direct = ref.direct;
+    ref.truth = measureAgainstTruth(ref.exact, ref.gatherIndirect, rowTruth, exposure);
   }
   say("radiosity reference against the truth: E " + std::to_string(ref.truth.e) + ", E_true " +
       std::to_string(ref.truth.eTrue) + " ± " + std::to_string(ref.truth.eTrueSigma) + ", mean ratio " +
@@ -748,6 +891,7 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   result.points = std::max(options.points, 1);
   result.seeds = std::max(options.seeds, 1);
   result.sweepStep = options.sweepStep;
+  result.pixelSamples = options.pixelSamples;
   // curves.csv in a stable order: configuration (table order), coarse to fine, seed
   std::stable_sort(result.curves.begin(), result.curves.end(), [&](const CurveRun& a, const CurveRun& b) {
     const auto rank = [&](const Configuration& x) { return std::find(configs.begin(), configs.end(), x) - configs.begin(); };

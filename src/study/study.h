@@ -23,7 +23,12 @@ struct StudyOptions {
   /// `referenceRays` rays per link and once with exact visibility of the sources.
   int referenceLevel = 1;
   int referenceRays = 64;
-  int pixelSamples = 2;  ///< per axis, for every image of the study (the same for all, and the reference)
+  int pixelSamples = 2;  ///< per axis, for every image of the study (the same for all; see referenceSamples)
+  /// Pixel samples per axis of the radiosity reference row alone (its exact direct image and its final
+  /// gather; 0: pixelSamples). The row is measured against the truth's pixel integral, and its jittered
+  /// samples' own error at edges is part of its E_true (docs/results.md, issue 12 sessions 11–12): more
+  /// samples here with fewer gather rays each (referenceGather) keep the gather's rays per pixel.
+  int referenceSamples = 0;
   /// The radiosity reference's interreflected light by a final gather at every pixel sample
   /// (finalGatherIndirectImage), referenceGather² cosine rays per sample into the fine solution; 0: the
   /// fine solution's own indirect light (its links, vertex-interpolated). docs/decisions.md.
@@ -103,8 +108,19 @@ struct ConfigResult {
 };
 
 struct ReferenceResult {
-  std::string key;               ///< cache key (hash of scene files and parameters)
-  bool fromCache = false;
+  std::string key;               ///< cache key of the fine solution's images (StudyCacheKeys::solution)
+  bool fromCache = false;        ///< the fine solution's images came from the cache
+  std::string gatherKey, directKey, referenceDirectKey;  ///< StudyCacheKeys
+  bool gatherFromCache = false, directFromCache = false, referenceDirectFromCache = false;
+  double secondsDirect = 0;          ///< the exact direct image at the study's samples (when computed)
+  double secondsReferenceDirect = 0; ///< the same at the reference row's samples (when computed, and other)
+  int samples = 2;               ///< pixel samples per axis of the row (StudyOptions::referenceSamples)
+  /// The exact direct image at the row's samples (TruthResult::direct when they are the study's)
+  Image direct;
+  /// E (8-bit, no noise to debias) between the exact direct images at the study's and at the row's pixel
+  /// samples, when they differ: the study's jittered pixel sampling's own error at edges, which every
+  /// configuration's E_true carries (0 when the samples are the same).
+  double pixelSamplingError = 0;
   double bfEps = 0, minArea = 0;
   long leavesExact = 0, leavesRays = 0;
   double secondsExact = 0, secondsRays = 0;
@@ -188,10 +204,26 @@ struct StudyResult {
   std::vector<CurveRun> curves;      ///< every measured run (the table's and the sweeps'), curves.csv
   int points = 1, seeds = 1;
   double sweepStep = 2;
+  int pixelSamples = 2;              ///< StudyOptions::pixelSamples (every row but the reference's)
   std::vector<RegionRatio> regions;  ///< regions of at least kMinRegionPixels pixels, largest first
   std::vector<int> pixelRegion;      ///< per pixel, its region's index (all regions, also small ones), or -1
   double seconds = 0;
 };
+
+/// The cache keys of a study's expensive parts, each a folder of StudyOptions::cacheDir. Each says only
+/// what its images depend on, so that an experiment on one part keeps the others' entries:
+/// - solution: the fine solution's display, its indirect part and the 64-ray reference (scene files, the
+///   solver's sources, the reference's solver parameters, the study's pixel samples and seed);
+/// - gather: the final gather of that solution (the solution key, every gather option, the reference
+///   row's pixel samples); empty when referenceGather is 0;
+/// - direct: the exact direct image at the study's pixel samples (the scene's geometry, materials and
+///   camera as loaded and split, the direct image's own sources, the pixel samples and seed, nothing of
+///   the solver or the gather); referenceDirect: the same at the reference row's samples;
+/// - truth: the path-traced truth (scene files, the path tracer's sources, its sampling parameters).
+struct StudyCacheKeys {
+  std::string solution, gather, direct, referenceDirect, truth;
+};
+StudyCacheKeys studyCacheKeys(const Scene& scene, const StudyOptions& options);
 
 /// Runs the study. Cost: the reference (cached) plus
 /// up to maxTuningRuns solver runs per configuration.

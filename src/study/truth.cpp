@@ -51,24 +51,6 @@ DebiasedError debiasedError(const Image& image, const Image& truthMean, const Im
   return out;
 }
 
-Image exactDirectImage(const Scene& scene, const RayCaster& caster, const SourceVisibility& exact,
-                       const CameraDesc& camera, const RenderOptions& options) {
-  const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
-    if (!sp.frontFacing) return Rgb();
-    const Material& m = scene.materialOf(sp.polygon);
-    Rgb e;
-    for (int light : scene.lights) {
-      if (light == sp.polygon) continue;
-      const Polygon& lp = scene.polygons[light];
-      // One-sided lights: a point behind the light's plane receives nothing
-      if (!(dot(lp.normal, sp.point - lp.vertices[0]) > 0)) continue;
-      e += scene.materialOf(light).emission * exact.evaluate(sp.point, sp.normal, sp.polygon, light, 0).formFactor;
-    }
-    return (m.emission + m.reflectance * e) / std::numbers::pi;
-  };
-  return renderImage(scene, caster, camera, options, radiance);
-}
-
 Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                             const CameraDesc& camera, const RenderOptions& options) {
   const Mesh& mesh = solver.mesh();
