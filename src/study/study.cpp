@@ -562,6 +562,10 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
   ref.gatherKey = keys.gather;
   ref.directKey = keys.direct;
   ref.referenceDirectKey = keys.referenceDirect;
+  say("cache entries (" + options.cacheDir + "): fine solution " + keys.solution + ", final gather " +
+      (keys.gather.empty() ? "none" : keys.gather) + ", exact direct " + keys.direct +
+      (keys.referenceDirect != keys.direct ? ", the reference row's exact direct " + keys.referenceDirect : "") +
+      ", truth " + keys.truth);
   ref.samples = referenceRowSamples(options);
   ref.gatherRaysPerAxis = options.referenceGather;
   ref.gatherBounces = options.referenceGatherBounces;
