@@ -5,7 +5,15 @@
 // direct image plus its final gather, two cache entries). The scene is the solver's (contact split as
 // the study's default). Printed figures, no assertions.
 //
-//   region_ratios SCENE TRUTH.exr TRUTH_SIGMA.exr [--min-pixels N] [--filter TEXT] IMAGE[+IMAGE...]...
+// With --by-row, each region's pixels are also split by image row (a band along an edge shows);
+// --columns X0 X1 keeps the pixels of those image columns only.
+//
+// With --e8 A B, it prints only the paper's 8-bit E between the two image sums A and B at the scene's
+// exposure (the study's pixel-sampling error of a row: its direct image at two sample counts, the same
+// indirect image added to both).
+//
+//   region_ratios SCENE TRUTH.exr TRUTH_SIGMA.exr [--min-pixels N] [--filter TEXT] [--by-row] IMAGE[+IMAGE...]...
+//   region_ratios SCENE --e8 A[+A2...] B[+B2...]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +25,7 @@
 
 #include "pipeline/solve.h"
 #include "raycast/ray_caster.h"
+#include "render/compare.h"
 #include "render/image.h"
 #include "scene/scene.h"
 #include "study/truth.h"
@@ -49,12 +58,24 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: region_ratios SCENE TRUTH.exr TRUTH_SIGMA.exr [--min-pixels N] [--filter TEXT] IMAGE[+IMAGE]...\n");
     return 2;
   }
+  if (argc == 5 && !std::strcmp(argv[2], "--e8")) {
+    const Scene scene = loadScene(argv[1]);
+    std::printf("E %.4f\n", compareImages(sumOf(argv[3]), sumOf(argv[4]), scene.exposure).l2Srgb8);
+    return 0;
+  }
   long minPixels = 20;
   std::string filter;
+  bool byRow = false;
+  long x0 = 0, x1 = 1L << 30;
   std::vector<std::string> specs;
   for (int i = 4; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--min-pixels") && i + 1 < argc) {
       minPixels = std::atol(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--columns") && i + 2 < argc) {
+      x0 = std::atol(argv[++i]);
+      x1 = std::atol(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--by-row")) {
+      byRow = true;
     } else if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) {
       filter = argv[++i];
     } else {
@@ -69,10 +90,24 @@ int main(int argc, char** argv) {
   for (const std::string& s : specs) images.push_back(sumOf(s));
   std::map<std::string, std::vector<size_t>> regions;
   for (size_t i = 0; i < objects.size(); ++i)
-    if (!objects[i].empty()) regions[objects[i]].push_back(i);
+    if (!objects[i].empty() && static_cast<long>(i % static_cast<size_t>(truth.width)) >= x0 &&
+        static_cast<long>(i % static_cast<size_t>(truth.width)) <= x1)
+      regions[objects[i]].push_back(i);
   std::printf("region,pixels,truth_mean,truth_sigma_rel");
   for (const std::string& s : specs) std::printf(",%s", s.c_str());
   std::printf("\n");
+  if (byRow) {
+    // Each region split by image row: "name@y"
+    std::map<std::string, std::vector<size_t>> rows;
+    const size_t w = static_cast<size_t>(truth.width);
+    for (const auto& [name, idx] : regions)
+      for (size_t i : idx) {
+        char buf[16];
+        std::snprintf(buf, sizeof buf, "@%04zu", i / w);
+        rows[name + buf].push_back(i);
+      }
+    regions = std::move(rows);
+  }
   for (const auto& [name, idx] : regions) {
     if (static_cast<long>(idx.size()) < minPixels) continue;
     if (!filter.empty() && name.find(filter) == std::string::npos) continue;

@@ -65,8 +65,8 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
       ->check(CLI::Range(1, 16))->capture_default_str();
   sub->add_option("--reference-samples", opt->study.referenceSamples,
                   "Pixel samples per axis of the radiosity reference row alone (its exact direct image and final "
-                  "gather; 0: --samples); with --reference-gather lowered in proportion the gather's rays per "
-                  "pixel stay the same")
+                  "gather; 0: twice --samples); with --reference-gather lowered in proportion the gather's rays "
+                  "per pixel stay the same")
       ->check(CLI::Range(0, 16))->capture_default_str();
   sub->add_option("--max-tuning-runs", opt->study.maxTuningRuns, "Solver runs of the ε_BF bisection at most")
       ->check(CLI::Range(1, 100))->capture_default_str();

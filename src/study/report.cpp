@@ -328,8 +328,8 @@ std::string tableMarkdown(const StudyResult& r) {
   if (ref.gatherRaysPerAxis > 0 && ref.samples != r.pixelSamples)
     md << " The reference row is rendered at " << ref.samples << "×" << ref.samples << " pixel samples (its exact direct "
        << "light and its gather), the other rows at " << r.pixelSamples << "×" << r.pixelSamples
-       << "; the exact direct images at the two differ by E " << fixed(ref.pixelSamplingError, 2)
-       << ": the other rows' own pixel-sampling error at edges, part of their E_true.";
+       << "; the exact direct images at the two, each plus the same gather, differ by E " << fixed(ref.pixelSamplingError, 2)
+       << ": the other rows' own pixel-sampling error at edges (with the row's), part of their E_true.";
   md << "\n\nTruth: " << truth.spp << " spp in "
      << truth.batches << " batches (" << fixed(truth.seconds, 1) << " s when computed" << (truth.fromCache ? ", cached" : "")
      << "), σ_E " << fixed(truth.sigmaE, 3) << " (from split halves " << fixed(truth.sigmaESplit, 3)
@@ -395,7 +395,8 @@ nlohmann::json studyJson(const StudyResult& r) {
                     {"reference_direct_key", ref.referenceDirectKey},
                     {"reference_direct_from_cache", ref.referenceDirectFromCache},
                     {"seconds_reference_direct", ref.secondsReferenceDirect},
-                    {"pixel_sampling_error", ref.pixelSamplingError}};
+                    {"pixel_sampling_error", ref.pixelSamplingError},
+                    {"pixel_sampling_error_direct_only", ref.pixelSamplingErrorDirect}};
   j["truth"] = {{"key", truth.key}, {"from_cache", truth.fromCache}, {"spp", truth.spp}, {"batches", truth.batches},
                 {"seconds", truth.seconds}, {"sigma_E", truth.sigmaE}, {"sigma_E_split", truth.sigmaESplit},
                 {"sigma_relative_l2", truth.sigmaRelative}};

@@ -198,10 +198,11 @@ SolverOptions referenceSolverOptions(const Scene& scene, const StudyOptions& opt
   return refOptions;
 }
 
-/// The reference row's pixel samples per axis (StudyOptions::referenceSamples; without a final gather the
-/// row is the fine solution's own indirect light, rendered at the study's samples).
+/// The reference row's pixel samples per axis (StudyOptions::referenceSamples, 0: twice the study's;
+/// without a final gather the row is the fine solution's own indirect light, at the study's samples).
 int referenceRowSamples(const StudyOptions& o) {
-  return o.referenceGather > 0 && o.referenceSamples > 0 ? o.referenceSamples : o.pixelSamples;
+  if (o.referenceGather <= 0) return o.pixelSamples;
+  return o.referenceSamples > 0 ? o.referenceSamples : std::min(16, 2 * o.pixelSamples);
 }
 
 /// What the exact direct image sees of the scene, as loaded and split (not its files: the contact split
@@ -694,10 +695,20 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
   } else {
     ref.direct = cachedDirectImage(scene, caster, shared, options, ref.samples, ref.referenceDirectKey,
                                    ref.referenceDirectFromCache, ref.secondsReferenceDirect, say);
-    ref.pixelSamplingError = compareImages(result.truth.direct, ref.direct, scene.exposure).l2Srgb8;
+    // The two sample counts' E in the whole image's radiance: the same interreflected light (the row's
+    // gather) added to both exact direct images, since the 8-bit curve is steepest in the dark and the
+    // direct images alone (black shadows) exaggerate it about twofold
+    ref.pixelSamplingErrorDirect = compareImages(result.truth.direct, ref.direct, scene.exposure).l2Srgb8;
+    Image atStudySamples = result.truth.direct, atRowSamples = ref.direct;
+    for (size_t i = 0; i < atStudySamples.pixels.size(); ++i) {
+      atStudySamples.pixels[i] += ref.gatherIndirect.pixels[i];
+      atRowSamples.pixels[i] += ref.gatherIndirect.pixels[i];
+    }
+    ref.pixelSamplingError = compareImages(atStudySamples, atRowSamples, scene.exposure).l2Srgb8;
     say("the study's " + std::to_string(options.pixelSamples) + "×" + std::to_string(options.pixelSamples) +
         " pixel samples against the reference row's " + std::to_string(ref.samples) + "×" + std::to_string(ref.samples) +
-        " (exact direct images): E " + std::to_string(ref.pixelSamplingError));
+        ": E " + std::to_string(ref.pixelSamplingError) + " (exact direct images plus the same gather; the direct "
+        "images alone: " + std::to_string(ref.pixelSamplingErrorDirect) + ")");
   }
 }
 

@@ -25,14 +25,16 @@ struct StudyOptions {
   int referenceRays = 64;
   int pixelSamples = 2;  ///< per axis, for every image of the study (the same for all; see referenceSamples)
   /// Pixel samples per axis of the radiosity reference row alone (its exact direct image and its final
-  /// gather; 0: pixelSamples). The row is measured against the truth's pixel integral, and its jittered
-  /// samples' own error at edges is part of its E_true (docs/results.md, issue 12 sessions 11–12): more
-  /// samples here with fewer gather rays each (referenceGather) keep the gather's rays per pixel.
+  /// gather; 0, the default: twice pixelSamples, at most 16). The row is measured against the truth's
+  /// pixel integral, and its jittered samples' own error at edges is part of its E_true (docs/results.md,
+  /// issue 12 session 12): 4× the samples with a quarter of the gather's rays each (referenceGather 4,
+  /// was 8) keep the gather's rays per pixel, and took desk_chair's E_true from 1.40 to 0.99 at the same
+  /// cost (the exact direct image at 4 × 4 costs 3–5 s more). Without a final gather: pixelSamples.
   int referenceSamples = 0;
   /// The radiosity reference's interreflected light by a final gather at every pixel sample
   /// (finalGatherIndirectImage), referenceGather² cosine rays per sample into the fine solution; 0: the
   /// fine solution's own indirect light (its links, vertex-interpolated). docs/decisions.md.
-  int referenceGather = 8;
+  int referenceGather = 4;
   /// Bounces of that final gather (finalGatherIndirectImage): 1 gathers from the fine solution's display,
   /// 2 first re-gathers the display's interreflected light at its vertices (docs/decisions.md).
   int referenceGatherBounces = 2;
@@ -118,9 +120,11 @@ struct ReferenceResult {
   /// The exact direct image at the row's samples (TruthResult::direct when they are the study's)
   Image direct;
   /// E (8-bit, no noise to debias) between the exact direct images at the study's and at the row's pixel
-  /// samples, when they differ: the study's jittered pixel sampling's own error at edges, which every
+  /// samples, each plus the same interreflected light (the row's gather), when the samples differ: the
+  /// study's jittered pixel sampling's own error at edges (with the row's, in quadrature), which every
   /// configuration's E_true carries (0 when the samples are the same).
   double pixelSamplingError = 0;
+  double pixelSamplingErrorDirect = 0;  ///< the same between the exact direct images alone (about twice it)
   double bfEps = 0, minArea = 0;
   long leavesExact = 0, leavesRays = 0;
   double secondsExact = 0, secondsRays = 0;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include "render/compare.h"
 #include "scene/scene.h"
 #include "study/study.h"
 
@@ -38,17 +39,27 @@ void expectMoved(const char* what, const Moved& m, const Moved& expected) {
 
 TEST(StudyCache, KeysSayWhatTheirImagesDependOn) {
   const Scene scene = cornellBox();
-  const StudyOptions base;
+  // The reference row at the study's samples (the default, 0, is twice them: below)
+  StudyOptions base;
+  base.referenceSamples = base.pixelSamples;
   const StudyCacheKeys k0 = studyCacheKeys(scene, base);
   // The same inputs, the same keys; the row at the study's samples shares its direct image
   const StudyCacheKeys again = studyCacheKeys(scene, base);
   expectMoved("nothing", moved(k0, again), {false, false, false, false, false});
   EXPECT_EQ(k0.direct, k0.referenceDirect);
   EXPECT_FALSE(k0.gather.empty());
+  {
+    // The default: the row at twice the study's samples per axis
+    StudyOptions d;
+    StudyOptions twice = base;
+    twice.referenceSamples = 2 * base.pixelSamples;
+    EXPECT_EQ(studyCacheKeys(scene, d).referenceDirect, studyCacheKeys(scene, twice).referenceDirect);
+    EXPECT_EQ(studyCacheKeys(scene, d).gather, studyCacheKeys(scene, twice).gather);
+  }
 
   // Every option of the final gather moves the gather's key alone
   const std::vector<std::pair<const char*, std::function<void(StudyOptions&)>>> gatherOptions = {
-      {"referenceGather", [](StudyOptions& o) { o.referenceGather = 4; }},
+      {"referenceGather", [](StudyOptions& o) { o.referenceGather = 8; }},
       {"referenceGatherBounces", [](StudyOptions& o) { o.referenceGatherBounces = 1; }},
       {"referenceGatherVertexRays", [](StudyOptions& o) { o.referenceGatherVertexRays = 2; }},
       {"referenceGatherHitDirect", [](StudyOptions& o) { o.referenceGatherHitDirect = false; }},
@@ -80,6 +91,7 @@ TEST(StudyCache, KeysSayWhatTheirImagesDependOn) {
     EXPECT_EQ(k.referenceDirect, studyCacheKeys(scene, s).direct);
     // and without a final gather the row is the fine solution's own, at the study's samples
     o.referenceGather = 0;
+    o.referenceSamples = 0;
     EXPECT_EQ(studyCacheKeys(scene, o).referenceDirect, k0.direct);
     EXPECT_TRUE(studyCacheKeys(scene, o).gather.empty());
   }
@@ -96,7 +108,8 @@ TEST(StudyCache, KeysSayWhatTheirImagesDependOn) {
   {
     StudyOptions o = base;
     o.pixelSamples = 3;
-    expectMoved("pixelSamples", moved(k0, studyCacheKeys(scene, o)), {true, true, true, true, false});
+    // (the row's own samples are given: its direct image stays)
+    expectMoved("pixelSamples", moved(k0, studyCacheKeys(scene, o)), {true, true, true, false, false});
     o = base;
     o.seed = 2;
     expectMoved("seed", moved(k0, studyCacheKeys(scene, o)), {true, true, true, true, true});
@@ -134,6 +147,7 @@ TEST(StudyCache, AGatherExperimentReusesTheDirectImageAndTheTruth) {
   o.referenceLevel = 0;
   o.pixelSamples = 1;
   o.referenceGather = 2;
+  o.referenceSamples = 1;  // the study's: one direct image
   o.referenceGatherVertexRays = 2;
   o.truthBatchSpp = 4;
   o.truthMinBatches = 2;
@@ -163,6 +177,17 @@ TEST(StudyCache, AGatherExperimentReusesTheDirectImageAndTheTruth) {
                   1e-6 * std::max(1.0, std::abs(first.truth.direct.pixels[i][c])));
   // The row at 2×2 samples against the study's 1×1: the two direct images differ at edges
   EXPECT_GT(second.reference.pixelSamplingError, 0);
+  {
+    // which is E between the two direct images, each plus the same gather (the whole image's radiance)
+    Image a = second.truth.direct, b = second.reference.direct;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+      a.pixels[i] += second.reference.gatherIndirect.pixels[i];
+      b.pixels[i] += second.reference.gatherIndirect.pixels[i];
+    }
+    EXPECT_NEAR(second.reference.pixelSamplingError, compareImages(a, b, scene.exposure).l2Srgb8, 1e-12);
+    EXPECT_NEAR(second.reference.pixelSamplingErrorDirect,
+                compareImages(second.truth.direct, second.reference.direct, scene.exposure).l2Srgb8, 1e-12);
+  }
   EXPECT_EQ(second.reference.samples, 2);
   EXPECT_EQ(second.reference.direct.pixels.size(), first.truth.direct.pixels.size());
 
