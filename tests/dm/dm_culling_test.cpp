@@ -140,7 +140,7 @@ TEST(DmCulling, GrownPolygonBoxHoldsTheOffsetPolygon) {
 /// `lights` ceiling panels at z = 2 over a floor with the occluders of a seeded scene (boxes, panels).
 Scene multiLightScene(uint64_t seed, int lights, int occluders) {
   using testing::addMaterial;
-  using testing::addPolygon;
+  using testing::addBox;
   using testing::addRectZ;
   Scene s;
   Rng rng(seed);
@@ -154,12 +154,7 @@ Scene multiLightScene(uint64_t seed, int lights, int occluders) {
     const double w = 0.1 + grid(4, 0.1), d = 0.1 + grid(4, 0.1);
     const double z0 = rng.uniform() < 0.5 ? 0 : 0.2 + grid(6, 0.2), h = 0.1 + grid(4, 0.1);
     const double x1 = x0 + w, y1 = y0 + d, z1 = z0 + h;
-    addRectZ(s, x0, x1, y0, y1, z1, true, grey);
-    if (z0 > 0) addRectZ(s, x0, x1, y0, y1, z0, false, grey);
-    addPolygon(s, {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}, grey);
-    addPolygon(s, {{x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}}, grey);
-    addPolygon(s, {{x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}}, grey);
-    addPolygon(s, {{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}}, grey);
+    addBox(s, {x0, y0, z0}, {x1, y1, z1}, grey, /*bottom=*/z0 > 0);
   }
   return s;
 }

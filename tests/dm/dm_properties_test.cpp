@@ -138,7 +138,7 @@ TEST(DmProperties, UnlabelledStructureGivesNoBackprojection) {
 /// contacts and parallel edges are frequent) and turned by multiples of 90°.
 Scene randomScene(uint64_t seed, int count) {
   using testing::addMaterial;
-  using testing::addPolygon;
+  using testing::addBox;
   using testing::addRectZ;
   Scene s;
   Rng rng(seed);
@@ -154,12 +154,7 @@ Scene randomScene(uint64_t seed, int count) {
       // A box, on the floor or floating
       const double z0 = rng.uniform() < 0.5 ? 0 : 0.2 + grid(6, 0.2), h = 0.1 + grid(4, 0.1);
       const double x1 = x0 + w, y1 = y0 + d, z1 = z0 + h;
-      addRectZ(s, x0, x1, y0, y1, z1, true, grey);
-      if (z0 > 0) addRectZ(s, x0, x1, y0, y1, z0, false, grey);
-      addPolygon(s, {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}, grey);
-      addPolygon(s, {{x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}}, grey);
-      addPolygon(s, {{x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}}, grey);
-      addPolygon(s, {{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}}, grey);
+      addBox(s, {x0, y0, z0}, {x1, y1, z1}, grey, /*bottom=*/z0 > 0);
     } else {
       addRectZ(s, x0, x0 + w, y0, y0 + d, 0.3 + grid(7, 0.2), true, grey);
     }

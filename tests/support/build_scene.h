@@ -39,6 +39,18 @@ inline int addRectZ(Scene& s, double x0, double x1, double y0, double y1, double
   return addPolygon(s, {{x0, y0, z}, {x0, y1, z}, {x1, y1, z}, {x1, y0, z}}, material);
 }
 
+/// Axis-aligned box [lo, hi] as outward-facing quads (bottom face optional). Returns the first index.
+inline int addBox(Scene& s, const Vec3& lo, const Vec3& hi, int material, bool bottom) {
+  const int first = static_cast<int>(s.polygons.size());
+  if (bottom) addRectZ(s, lo.x, hi.x, lo.y, hi.y, lo.z, false, material);
+  addRectZ(s, lo.x, hi.x, lo.y, hi.y, hi.z, true, material);
+  addPolygon(s, {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z}}, material);  // −y
+  addPolygon(s, {{lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, hi.y, lo.z}}, material);  // +y
+  addPolygon(s, {{lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {lo.x, hi.y, lo.z}}, material);  // −x
+  addPolygon(s, {{hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}}, material);  // +x
+  return first;
+}
+
 /// The inside of the box [0,1]³ (six faces facing inward) with reflectance rho everywhere; the ceiling
 /// (z = 1) is split into a 3×3 grid whose centre cell also emits `ke`.
 inline Scene closedBox(double rho, double ke) {

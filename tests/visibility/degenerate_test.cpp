@@ -19,24 +19,13 @@ namespace {
 
 using testing::addMaterial;
 using testing::addPolygon;
+using testing::addBox;
 using testing::addRectZ;
 
 constexpr long kSamples = 1000000;
 constexpr double kSigmas = 4;
 constexpr double kRounding = 1e-12;
 constexpr double kPlacement = 1e-7;
-
-/// Axis-aligned box [lo, hi] as outward-facing quads (bottom face optional). Returns the first index.
-int addBox(Scene& s, const Vec3& lo, const Vec3& hi, int material, bool bottom) {
-  const int first = static_cast<int>(s.polygons.size());
-  if (bottom) addRectZ(s, lo.x, hi.x, lo.y, hi.y, lo.z, false, material);
-  addRectZ(s, lo.x, hi.x, lo.y, hi.y, hi.z, true, material);
-  addPolygon(s, {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z}}, material);  // −y
-  addPolygon(s, {{lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, hi.y, lo.z}}, material);  // +y
-  addPolygon(s, {{lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {lo.x, hi.y, lo.z}}, material);  // −x
-  addPolygon(s, {{hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}}, material);  // +x
-  return first;
-}
 
 struct Rig {
   Scene scene;
