@@ -4,7 +4,7 @@ one at a time while `penumbra dm SCENE --check K` still fails, until no single r
 failure. Writes DIR/reduced/scene.{obj,mtl,json} and prints the remaining polygons.
 
   scripts/stress/reduce.py --penumbra build/release/src/cli/penumbra out/stress/seed_17 [--check 4]
-      [--seed S] [--min-area PCT] [--min-df X]
+      [--seed S] [--min-area PCT] [--min-df X] [--extra "--contact-split true"] [--match REGEX]
 
 --min-area and --min-df keep the failure being reduced: a removal counts only while the check's mismatched
 area stays at least PCT % of the receivers' area and its largest |dF| / F_unoccluded at least X (a big
@@ -50,11 +50,14 @@ def write(directory, src, header, blocks):
 
 def fails(args, directory):
     cmd = [args.penumbra, "--threads", "2", "dm", os.path.join(directory, "scene.json"), "--check", str(args.check),
-           "--seed", str(args.seed)]
+           "--seed", str(args.seed)] + args.extra.split()
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=args.timeout)
     except subprocess.TimeoutExpired:
         return True
+    if args.match:
+        # Reduce while the output matches (e.g. a count that must stay above zero), whatever the exit code
+        return p.returncode != 2 and re.search(args.match, p.stdout.decode(errors="replace")) is not None
     if p.returncode in (0, 2):
         return False
     if args.min_area > 0 or args.min_df > 0:
@@ -76,6 +79,9 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--timeout", type=float, default=120)
     ap.add_argument("--min-area", type=float, default=0, help="mismatched area (%%) a failure must keep")
+    ap.add_argument("--extra", default="", help="more options of penumbra dm, e.g. '--contact-split true'")
+    ap.add_argument("--match", default=None, help="reduce while dm's output matches this regular expression "
+                    "instead of while the check fails")
     ap.add_argument("--min-df", type=float, default=0, help="largest |dF| / F_unoccluded a failure must keep")
     args = ap.parse_args()
     header, blocks = parse(os.path.join(args.dir, "scene.obj"))

@@ -92,6 +92,32 @@ def classify_exit(rc):
     return None
 
 
+def dm_check(args, base, path, d, scene, extra, key):
+    """`penumbra dm --check` on one scene (with `extra` options): (outcome, seconds, detail, command, size)."""
+    cmd = base + ["dm", path, "--check", str(args.check)] + extra
+    rc, out, err, secs = run(cmd, args.timeout)
+    outcome = classify_exit(rc) or ("ok" if rc == 0 else "mismatch")
+    detail = ""
+    if outcome == "mismatch":
+        m = re.search(r"mismatching points (\d+) in (\d+) faces \(([^)]*)\)", out)
+        kinds = re.search(r"form factor wrong (\d+), label only (\d+).*resolution of a DM edge (\d+)", out)
+        detail = m.group(0) if m else out.strip().splitlines()[-1:]
+        if kinds:
+            detail = "%s; form factor wrong %s, label only %s, within the resolution %s" % (
+                detail, kinds.group(1), kinds.group(2), kinds.group(3))
+            if m and int(kinds.group(3)) == int(m.group(1)):
+                outcome = "resolution"  # every mismatching point within the DM's resolution of an edge
+    elif outcome in ("crash", "input"):
+        detail = (err.strip().splitlines() or ["rc %s" % rc])[-1][:200] + " (rc %s)" % rc
+    if outcome != "ok":
+        with open(os.path.join(d, key + "_check.txt"), "w") as f:
+            f.write(out + err)
+    fm = re.search(r"check \(\d+ points per face\): (\d+) faces", out)
+    rm = re.search(r"structural regions (\d+)", out)
+    size = (int(fm.group(1)), int(rm.group(1)), len(scene.polygons)) if fm and rm else None
+    return (outcome, secs, detail, " ".join(cmd), size)
+
+
 def one_seed(args, seed):
     scene = scenes.generate(seed)
     d = os.path.join(args.out, "seed_%d" % seed)
@@ -102,29 +128,9 @@ def one_seed(args, seed):
     base = [args.penumbra, "--threads", str(args.threads)]
     if args.snap is not None:
         base += ["--snap", repr(args.snap)]
-    if "dm" in args.commands:
-        cmd = base + ["dm", path, "--check", str(args.check)]
-        rc, out, err, secs = run(cmd, args.timeout)
-        outcome = classify_exit(rc) or ("ok" if rc == 0 else "mismatch")
-        detail = ""
-        if outcome == "mismatch":
-            m = re.search(r"mismatching points (\d+) in (\d+) faces \(([^)]*)\)", out)
-            kinds = re.search(r"form factor wrong (\d+), label only (\d+).*resolution of a DM edge (\d+)", out)
-            detail = m.group(0) if m else out.strip().splitlines()[-1:]
-            if kinds:
-                detail = "%s; form factor wrong %s, label only %s, within the resolution %s" % (
-                    detail, kinds.group(1), kinds.group(2), kinds.group(3))
-                if m and int(kinds.group(3)) == int(m.group(1)):
-                    outcome = "resolution"  # every mismatching point within the DM's resolution of an edge
-        elif outcome in ("crash", "input"):
-            detail = (err.strip().splitlines() or ["rc %s" % rc])[-1][:200] + " (rc %s)" % rc
-        if outcome != "ok":
-            with open(os.path.join(d, "dm_check.txt"), "w") as f:
-                f.write(out + err)
-        fm = re.search(r"check \(\d+ points per face\): (\d+) faces", out)
-        rm = re.search(r"structural regions (\d+)", out)
-        size = (int(fm.group(1)), int(rm.group(1)), len(scene.polygons)) if fm and rm else None
-        results["dm"] = (outcome, secs, detail, " ".join(cmd), size)
+    for key, extra in (("dm", []), ("dm_split", ["--contact-split", "true"])):
+        if key in args.commands:
+            results[key] = dm_check(args, base, path, d, scene, extra, key)
     if "solve" in args.commands:
         sol = os.path.join(d, "solve")
         cmd = base + ["solve", path, "--mesh", "dm", "--visibility", "bp", "--samples", "1", "--out", sol]

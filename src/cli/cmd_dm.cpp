@@ -91,9 +91,11 @@ Command addDmCommand(CLI::App& app, const LoadOptions& load) {
                         static_cast<unsigned long long>(r.formFactorWrongPoints),
                         static_cast<unsigned long long>(r.labelOnlyPoints), r.maxMismatchFormFactorDiff,
                         static_cast<unsigned long long>(r.withinResolutionPoints));
-            std::printf("  excused (within the EEE chord tolerance) %llu, horizon-equivalent %llu, edge-on %llu, slivers %llu\n",
+            std::printf("  excused (within the EEE chord tolerance) %llu, horizon-equivalent %llu, collinear-equivalent %llu, "
+                        "edge-on %llu, slivers %llu\n",
                         static_cast<unsigned long long>(r.excusedPoints),
                         static_cast<unsigned long long>(r.horizonEquivalentPoints),
+                        static_cast<unsigned long long>(r.collinearEquivalentPoints),
                         static_cast<unsigned long long>(r.edgeOnPoints),
                         static_cast<unsigned long long>(r.sliverFaces));
             std::printf("  largest relative form-factor difference backprojection/oracle %.3g\n",

@@ -158,6 +158,94 @@ LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const 
   return polys;
 }
 
+/// The structures of two points up to the naming of collinear occluder edges (stress seeds 35, 54 and 69
+/// with their receivers split along contact footprints): two occluder edges on one 3D line (within
+/// `touch` of each other's line: the pieces of a receiver split by `--contact-split` share the input
+/// polygon's edges, cut at points computed in doubles) project onto one line from every point, so a
+/// boundary running along that line is one straight piece whichever segment the oracle or the mesh names,
+/// and where it passes from one segment to the next there is no vertex of the region (the "crossing" of
+/// the two is a point of a straight boundary, placed by rounding). Both structures are rewritten with each
+/// such edge named by the smallest edge of its line among those the two structures mention; crossings of
+/// two edges of one line are dropped, and consecutive equal names merged. Same region, same form factor.
+bool collinearEquivalent(const VisibleSource& a, const VisibleSource& b, const Scene& scene, double touch) {
+  std::vector<Feature> edges;
+  auto collect = [&](const VisibleSource& vs) {
+    for (const VisiblePolygon& p : vs.polygons) {
+      auto loop = [&](const VisibleLoop& l) {
+        for (const VertexLabel& lb : l.labels)
+          for (const Feature& f : {lb.a, lb.b})
+            if (f.type == Feature::Type::kOccluderEdge) edges.push_back(f);
+      };
+      loop(p.outer);
+      for (const VisibleLoop& h : p.holes) loop(h);
+    }
+  };
+  collect(a);
+  collect(b);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  auto ends = [&](const Feature& f) {
+    const auto& v = scene.polygons[f.polygon].vertices;
+    return std::array<Vec3, 2>{v[f.index], v[(f.index + 1) % v.size()]};
+  };
+  auto onLine = [&](const Vec3& p, const std::array<Vec3, 2>& e) {
+    const Vec3 d = e[1] - e[0];
+    const double l = length(d);
+    return l > 0 && length(cross(p - e[0], d)) <= touch * l;
+  };
+  // Each edge named by the smallest edge (in Feature order) on its line
+  std::map<Feature, Feature> canon;
+  bool any = false;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    canon[edges[i]] = edges[i];
+    const auto ei = ends(edges[i]);
+    for (size_t j = 0; j < i; ++j) {
+      const auto ej = ends(edges[j]);
+      if (onLine(ei[0], ej) && onLine(ei[1], ej) && onLine(ej[0], ei) && onLine(ej[1], ei)) {
+        canon[edges[i]] = canon[edges[j]];
+        any = true;
+        break;
+      }
+    }
+  }
+  if (!any) return false;  // nothing to rename: the structures differ
+  auto name = [&](const Feature& f) { return f.type == Feature::Type::kOccluderEdge ? canon.at(f) : f; };
+  auto loop = [&](const VisibleLoop& l) {
+    std::vector<std::string> out;
+    for (const VertexLabel& lb : l.labels) {
+      std::string s;
+      if (lb.a.isLine() && lb.b.isLine() && lb.kind != VertexLabel::Kind::kSourceVertex &&
+          lb.kind != VertexLabel::Kind::kOccluderVertex) {
+        const Feature fa = name(lb.a), fb = name(lb.b);
+        if (fa == fb) continue;  // two segments of one line: no vertex of the region
+        VertexLabel renamed = lb;
+        renamed.a = std::min(fa, fb);
+        renamed.b = std::max(fa, fb);
+        s = toString(renamed);
+      } else {
+        s = toString(lb);
+      }
+      if (out.empty() || out.back() != s) out.push_back(std::move(s));
+    }
+    while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+    if (!out.empty()) std::rotate(out.begin(), std::min_element(out.begin(), out.end()), out.end());
+    return out;
+  };
+  auto normalised = [&](const VisibleSource& vs) {
+    LabelLoops polys;
+    for (const VisiblePolygon& p : vs.polygons) {
+      std::vector<std::vector<std::string>> loops{loop(p.outer)}, holes;
+      for (const VisibleLoop& h : p.holes) holes.push_back(loop(h));
+      std::sort(holes.begin(), holes.end());
+      loops.insert(loops.end(), holes.begin(), holes.end());
+      polys.push_back(std::move(loops));
+    }
+    std::sort(polys.begin(), polys.end());
+    return polys;
+  };
+  return normalised(a) == normalised(b);
+}
+
 }  // namespace
 
 /// Connected unions of faces of equal structure on one receiver (DmCheckResult::structuralRegions):
@@ -230,7 +318,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
         // each as the face it was: the same points per part, and slivers told apart as before
         std::vector<size_t> ends(face.parts.begin(), face.parts.end());
         if (ends.empty()) ends.push_back(face.triangles.size());
-        uint64_t points = 0, bad = 0, excused = 0, horizon = 0, edgeOn = 0, ffWrong = 0, labelOnly = 0, withinResolution = 0;
+        uint64_t points = 0, bad = 0, excused = 0, horizon = 0, collinearCount = 0, edgeOn = 0, ffWrong = 0, labelOnly = 0, withinResolution = 0;
         uint64_t sliverParts = 0;
         double sliverArea = 0, checkedArea = 0, badArea = 0;
         double maxMismatchDiff = 0;
@@ -281,8 +369,16 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
                 horizonNormalised(vs, scene, r, touch) == horizonNormalised(face.backprojection.structure(), scene, r, touch) &&
                 std::fabs(face.backprojection.formFactor(x, r.normal) - vs.formFactor) <=
                     tol::kLabelOnlyTolerance * vs.unoccludedFormFactor;
+            // Collinear-equivalent: the same region, its straight boundary pieces named by other segments
+            // of one line (collinearEquivalent); never a different form factor
+            const bool collinear =
+                !same && !equivalent && collinearEquivalent(vs, face.backprojection.structure(), scene, touch) &&
+                std::fabs(face.backprojection.formFactor(x, r.normal) - vs.formFactor) <=
+                    tol::kLabelOnlyTolerance * vs.unoccludedFormFactor;
             if (equivalent) {
               ++horizon;
+            } else if (collinear) {
+              ++collinearCount;
             } else if (!same && std::fabs(vs.unoccludedFormFactor) <= tol::kEdgeOnFormFactor &&
                        std::fabs(vs.formFactor) <= tol::kEdgeOnFormFactor &&
                        std::fabs(face.backprojection.formFactor(x, r.normal)) <= tol::kEdgeOnFormFactor) {
@@ -327,6 +423,7 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
         result.points += points;
         result.excusedPoints += excused;
         result.horizonEquivalentPoints += horizon;
+        result.collinearEquivalentPoints += collinearCount;
         result.edgeOnPoints += edgeOn;
         result.maxFormFactorDiffOfUnoccluded = std::max(result.maxFormFactorDiffOfUnoccluded, maxDiffUnoccluded);
         if (maxDiff > result.maxRelativeFormFactorDiff) {

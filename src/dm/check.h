@@ -61,6 +61,10 @@ struct DmCheckResult {
   /// receiver's plane projects onto the horizon, and the oracle names a vertex on that line by either,
   /// depending on rounding (receivers whose plane cuts the light only). Same region, same form factor.
   uint64_t horizonEquivalentPoints = 0;
+  /// Points whose structures differ only in naming collinear occluder edges (two edges on one 3D line,
+  /// such as the pieces of a receiver split along contact footprints: collinearEquivalent in check.cpp).
+  /// Same region, same form factor (checked to kLabelOnlyTolerance); counted apart, not as mismatches.
+  uint64_t collinearEquivalentPoints = 0;
   /// Points that see the light edge-on: the oracle's unoccluded form factor and the face's form factor
   /// are both zero to rounding (below kEdgeOnFormFactor), so whatever the two structures say, no light
   /// of any measure reaches the point (a receiver 1e-11 below a flush light and parallel to it). Counted

@@ -86,6 +86,7 @@ nlohmann::json dmCheckJson(const DmCheckResult& r) {
   j["max_relative_form_factor_difference"] = r.maxRelativeFormFactorDiff;
   j["max_form_factor_difference_of_unoccluded"] = r.maxFormFactorDiffOfUnoccluded;
   j["horizon_equivalent_points"] = r.horizonEquivalentPoints;
+  j["collinear_equivalent_points"] = r.collinearEquivalentPoints;
   j["edge_on_points"] = r.edgeOnPoints;
   j["sliver_faces"] = r.sliverFaces;
   j["sliver_area"] = r.sliverArea;

@@ -1,0 +1,62 @@
+// The discontinuity mesh of contact-split scenes (hierarchy/contact.h then dm/): every study meshes the
+// scene with its receivers split along hidden footprints for its exact direct image, and the pieces of a
+// split receiver share the input polygon's edges, cut at points computed in doubles. Literal scenes from
+// the stress corpus run with `--contact-split true` (scripts/stress/run.py --commands dm_split).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "dm/check.h"
+#include "hierarchy/contact.h"
+#include "support/build_scene.h"
+#include "support/built_dm.h"
+
+namespace penumbra {
+namespace {
+
+using testing::addMaterial;
+using testing::addPolygon;
+
+// Stress seed 35 (rotated grid), reduced to seven polygons: a table top's side and underside, the tops of
+// two legs lying against the underside (so the underside is split along their footprints) and a third
+// leg's side, a wall. The underside's pieces have edges on the input polygon's edges, so the visible part
+// of the light is bounded along one line by two collinear segments: the mesh named the boundary by one
+// segment and the oracle by the other, and the meeting point of the two was a vertex for one of them
+// only. The check counted such points as label-only mismatches (same form factor to 1e-15); it now names
+// occluder edges by their line (DmCheckResult::collinearEquivalentPoints).
+TEST(ContactSplitDm, CollinearPiecesOfASplitReceiverNameOneBoundary) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int wall = addMaterial(s, Rgb(0.7));
+  const int box = addMaterial(s, Rgb(0.5, 0.4, 0.3));
+  addPolygon(s, {{6.546685750274774, 2.6722473102520317, 23.75}, {2.6722473102520317, -6.546685750274774, 23.75},
+                 {-6.546685750274774, -2.6722473102520317, 23.75}, {-2.6722473102520317, 6.546685750274774, 23.75}}, lamp);
+  addPolygon(s, {{15.514895525563762, 11.106327783333317, 6.25}, {20.124362055827163, 9.1691085633219451, 6.25},
+                 {20.124362055827163, 9.1691085633219451, 7.5}, {15.514895525563762, 11.106327783333317, 7.5}}, box);
+  addPolygon(s, {{20.124362055827163, 9.1691085633219451, 6.25}, {15.514895525563762, 11.106327783333317, 6.25},
+                 {17.452114745575134, 15.715794313596721, 6.25}, {22.061581275838535, 13.778575093585349, 6.25}}, box);
+  addPolygon(s, {{20.424909838269841, 13.110513266022341, 0}, {21.577276470835692, 12.626208461019498, 0},
+                 {21.577276470835692, 12.626208461019498, 6.25}, {20.424909838269841, 13.110513266022341, 6.25}}, box);
+  addPolygon(s, {{20.608666860830009, 10.321475195887796, 6.25}, {19.456300228264158, 10.805780000890639, 6.25},
+                 {18.971995423261315, 9.653413368324788, 6.25}, {20.124362055827163, 9.1691085633219451, 6.25}}, box);
+  addPolygon(s, {{17.151566963132456, 11.774389610896325, 6.25}, {15.999200330566605, 12.258694415899168, 6.25},
+                 {15.514895525563762, 11.106327783333317, 6.25}, {16.667262158129613, 10.622022978330474, 6.25}}, box);
+  addPolygon(s, {{5.2603865923536173, 22.19551380119384, 27.5}, {-12.174586387748722, -19.289684971176786, 27.5},
+                 {-12.174586387748722, -19.289684971176786, 0}, {5.2603865923536173, 22.19551380119384, 0}}, wall);
+  ContactSplitStats stats;
+  s = splitContactFootprints(s, {}, &stats);
+  ASSERT_GE(stats.receiversSplit, 1);  // the underside, along the legs' tops
+  b.build();
+  const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {16, 11, 5});
+  for (const DmCheckMismatch& m : r.mismatches)
+    std::printf("  mismatch (%s) receiver %d face %d: face %s, oracle %s\n", m.formFactorWrong ? "form factor" : "label only",
+                m.receiver, m.face, m.expected.c_str(), m.found.c_str());
+  EXPECT_EQ(r.mismatchedPoints, 0u);
+  // The case this test is about occurs: points where only the naming of collinear segments differs
+  EXPECT_GT(r.collinearEquivalentPoints, 0u);
+  EXPECT_GT(r.points, 100u);
+}
+
+}  // namespace
+}  // namespace penumbra
