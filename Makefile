@@ -45,7 +45,7 @@ bench: build
 
 STRESS_COUNT ?= 1000
 stress: build
-	scripts/stress/run.py --penumbra $(PENUMBRA) --count $(STRESS_COUNT) --jobs $(JOBS) --out out/stress
+	scripts/stress/run.py --penumbra $(PENUMBRA) --count $(STRESS_COUNT) --jobs $(JOBS) --commands dm,dm_split,solve --out out/stress
 
 clean:
 	rm -rf build out

@@ -3,6 +3,9 @@
 
 For each seed, scripts/stress/scenes.py writes a scene; then
   penumbra dm SCENE --check 4                                  (completeness check)
+  penumbra dm SCENE --check 4 --contact-split true             (the same on the scene with its receivers
+                                                                split along hidden contact footprints,
+                                                                as every study meshes it: "dm_split")
   penumbra solve SCENE --mesh dm --visibility bp --out DIR     (DM/BP solve)
 run under a timeout, and the outcome of each is classified:
   ok, ok_guarded (a solve that needed DiscontinuityMesh::evaluate's invariant check: backprojected form
@@ -206,7 +209,7 @@ def main():
                     help="penumbra's --snap for every run (default: penumbra's own, 1e-6; 0: the input as "
                          "generated, to measure the discontinuity mesh's own robustness to near-coincidences)")
     ap.add_argument("--check", type=int, default=4, help="points per face of dm --check")
-    ap.add_argument("--commands", default="dm,solve")
+    ap.add_argument("--commands", default="dm,solve", help="comma-separated: dm, dm_split, solve")
     ap.add_argument("--out", default="out/stress")
     ap.add_argument("--keep", action="store_true", help="keep the outputs of passing seeds too")
     ap.add_argument("--exact-every", type=int, default=10,

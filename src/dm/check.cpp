@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <optional>
 
 #include "core/rng.h"
 #include "core/timer.h"
@@ -158,23 +159,31 @@ LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const 
   return polys;
 }
 
-/// The structures of two points up to the naming of collinear occluder edges (stress seeds 35, 54 and 69
-/// with their receivers split along contact footprints): two occluder edges on one 3D line (within
-/// `touch` of each other's line: the pieces of a receiver split by `--contact-split` share the input
-/// polygon's edges, cut at points computed in doubles) project onto one line from every point, so a
-/// boundary running along that line is one straight piece whichever segment the oracle or the mesh names,
-/// and where it passes from one segment to the next there is no vertex of the region (the "crossing" of
-/// the two is a point of a straight boundary, placed by rounding). Both structures are rewritten with each
-/// such edge named by the smallest edge of its line among those the two structures mention; crossings of
-/// two edges of one line are dropped, and consecutive equal names merged. Same region, same form factor.
-bool collinearEquivalent(const VisibleSource& a, const VisibleSource& b, const Scene& scene, double touch) {
+/// The structures of two points renamed so that collinear features have one name (stress seeds 35, 54, 69,
+/// 166 and 184 with their receivers split along contact footprints). Two edges (light or occluder) on one
+/// 3D line (each end of each within `touch` of the other's line: the pieces of a receiver or of a light
+/// split by `--contact-split` keep the input polygon's edges, cut at points computed in doubles, and a box
+/// top split off a light shares its cut edge with the light piece) project onto one line from every point,
+/// so a boundary running along that line is one straight piece whichever segment names it, and where it
+/// passes from one segment to the next the "crossing" of the two is no vertex of the region. Both
+/// structures are rewritten: every edge they mention named by the smallest edge (Feature order: light
+/// edges first) on its line; a crossing of two edges of one line dropped; a crossing of two edges of
+/// which one has an end on the other's line named by that end (the smallest such vertex: the same point,
+/// e.g. a light piece's corner on a box top's edge, or an occluder vertex on a light edge); equal
+/// neighbours merged, loops left with fewer than three vertices dropped (zero area); loops, holes and
+/// polygons in canonical order again (VisibleSource). Labels only, no points.
+std::pair<VisibleSource, VisibleSource> collinearRenamed(const VisibleSource& a, const VisibleSource& b, const Scene& scene,
+                                                         double touch) {
+  auto isEdge = [](const Feature& f) {
+    return f.type == Feature::Type::kOccluderEdge || f.type == Feature::Type::kSourceEdge;
+  };
   std::vector<Feature> edges;
   auto collect = [&](const VisibleSource& vs) {
     for (const VisiblePolygon& p : vs.polygons) {
       auto loop = [&](const VisibleLoop& l) {
         for (const VertexLabel& lb : l.labels)
           for (const Feature& f : {lb.a, lb.b})
-            if (f.type == Feature::Type::kOccluderEdge) edges.push_back(f);
+            if (isEdge(f)) edges.push_back(f);
       };
       loop(p.outer);
       for (const VisibleLoop& h : p.holes) loop(h);
@@ -188,6 +197,11 @@ bool collinearEquivalent(const VisibleSource& a, const VisibleSource& b, const S
     const auto& v = scene.polygons[f.polygon].vertices;
     return std::array<Vec3, 2>{v[f.index], v[(f.index + 1) % v.size()]};
   };
+  auto endFeatures = [&](const Feature& f) {
+    const int m = static_cast<int>(scene.polygons[f.polygon].vertices.size());
+    const Feature::Type t = f.type == Feature::Type::kSourceEdge ? Feature::Type::kSourceVertex : Feature::Type::kOccluderVertex;
+    return std::array<Feature, 2>{Feature{t, f.polygon, f.index}, Feature{t, f.polygon, (f.index + 1) % m}};
+  };
   auto onLine = [&](const Vec3& p, const std::array<Vec3, 2>& e) {
     const Vec3 d = e[1] - e[0];
     const double l = length(d);
@@ -195,7 +209,6 @@ bool collinearEquivalent(const VisibleSource& a, const VisibleSource& b, const S
   };
   // Each edge named by the smallest edge (in Feature order) on its line
   std::map<Feature, Feature> canon;
-  bool any = false;
   for (size_t i = 0; i < edges.size(); ++i) {
     canon[edges[i]] = edges[i];
     const auto ei = ends(edges[i]);
@@ -203,47 +216,70 @@ bool collinearEquivalent(const VisibleSource& a, const VisibleSource& b, const S
       const auto ej = ends(edges[j]);
       if (onLine(ei[0], ej) && onLine(ei[1], ej) && onLine(ej[0], ei) && onLine(ej[1], ei)) {
         canon[edges[i]] = canon[edges[j]];
-        any = true;
         break;
       }
     }
   }
-  if (!any) return false;  // nothing to rename: the structures differ
-  auto name = [&](const Feature& f) { return f.type == Feature::Type::kOccluderEdge ? canon.at(f) : f; };
+  auto name = [&](const Feature& f) { return isEdge(f) ? canon.at(f) : f; };
   auto loop = [&](const VisibleLoop& l) {
-    std::vector<std::string> out;
+    std::vector<VertexLabel> out;
+    auto push = [&](const VertexLabel& lb) {
+      if (out.empty() || out.back() != lb) out.push_back(lb);
+    };
     for (const VertexLabel& lb : l.labels) {
-      std::string s;
-      if (lb.a.isLine() && lb.b.isLine() && lb.kind != VertexLabel::Kind::kSourceVertex &&
-          lb.kind != VertexLabel::Kind::kOccluderVertex) {
-        const Feature fa = name(lb.a), fb = name(lb.b);
-        if (fa == fb) continue;  // two segments of one line: no vertex of the region
-        VertexLabel renamed = lb;
-        renamed.a = std::min(fa, fb);
-        renamed.b = std::max(fa, fb);
-        s = toString(renamed);
-      } else {
-        s = toString(lb);
+      if (!lb.a.isLine() || !lb.b.isLine()) {  // a vertex
+        push(lb);
+        continue;
       }
-      if (out.empty() || out.back() != s) out.push_back(std::move(s));
+      const Feature fa = name(lb.a), fb = name(lb.b);
+      if (isEdge(lb.a) && isEdge(lb.b)) {
+        if (fa == fb) continue;  // two segments of one line: no vertex of the region
+        // The crossing at an end of one of the two edges is that end
+        std::optional<Feature> at;
+        for (const auto& [e, other] : {std::pair{lb.a, lb.b}, std::pair{lb.b, lb.a}}) {
+          const auto pe = ends(e);
+          const auto fe = endFeatures(e);
+          for (int k = 0; k < 2; ++k)
+            if (onLine(pe[k], ends(other)) && (!at || fe[k] < *at)) at = fe[k];
+        }
+        if (at) {
+          push(VertexLabel::point(*at));
+          continue;
+        }
+      }
+      if (fa.type == Feature::Type::kSourceEdge && fb.type == Feature::Type::kSourceEdge) {
+        VertexLabel r = lb;  // two light edges meeting nowhere near an end: kept as they are, renamed
+        r.a = std::min(fa, fb);
+        r.b = std::max(fa, fb);
+        push(r);
+        continue;
+      }
+      push(VertexLabel::lines(fa, fb));
     }
     while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+    if (out.size() < 3) out.clear();  // zero area
     if (!out.empty()) std::rotate(out.begin(), std::min_element(out.begin(), out.end()), out.end());
-    return out;
+    VisibleLoop r;
+    r.labels = std::move(out);
+    return r;
   };
-  auto normalised = [&](const VisibleSource& vs) {
-    LabelLoops polys;
+  auto renamed = [&](const VisibleSource& vs) {
+    VisibleSource r;
+    r.formFactor = vs.formFactor;
+    r.unoccludedFormFactor = vs.unoccludedFormFactor;
     for (const VisiblePolygon& p : vs.polygons) {
-      std::vector<std::vector<std::string>> loops{loop(p.outer)}, holes;
-      for (const VisibleLoop& h : p.holes) holes.push_back(loop(h));
-      std::sort(holes.begin(), holes.end());
-      loops.insert(loops.end(), holes.begin(), holes.end());
-      polys.push_back(std::move(loops));
+      VisiblePolygon q{loop(p.outer), {}};
+      if (q.outer.labels.empty()) continue;  // zero area
+      for (const VisibleLoop& h : p.holes)
+        if (VisibleLoop hl = loop(h); !hl.labels.empty()) q.holes.push_back(std::move(hl));
+      std::sort(q.holes.begin(), q.holes.end(), [](const VisibleLoop& x, const VisibleLoop& y) { return x.labels < y.labels; });
+      r.polygons.push_back(std::move(q));
     }
-    std::sort(polys.begin(), polys.end());
-    return polys;
+    std::sort(r.polygons.begin(), r.polygons.end(),
+              [](const VisiblePolygon& x, const VisiblePolygon& y) { return x.outer.labels < y.outer.labels; });
+    return r;
   };
-  return normalised(a) == normalised(b);
+  return {renamed(a), renamed(b)};
 }
 
 }  // namespace
@@ -371,10 +407,15 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
                     tol::kLabelOnlyTolerance * vs.unoccludedFormFactor;
             // Collinear-equivalent: the same region, its straight boundary pieces named by other segments
             // of one line (collinearEquivalent); never a different form factor
-            const bool collinear =
-                !same && !equivalent && collinearEquivalent(vs, face.backprojection.structure(), scene, touch) &&
+            // (and, where the horizon equivalence applies, the two so renamed horizon-equivalent)
+            bool collinear = false;
+            if (!same && !equivalent &&
                 std::fabs(face.backprojection.formFactor(x, r.normal) - vs.formFactor) <=
-                    tol::kLabelOnlyTolerance * vs.unoccludedFormFactor;
+                    tol::kLabelOnlyTolerance * vs.unoccludedFormFactor) {
+              const auto [ra, rb] = collinearRenamed(vs, face.backprojection.structure(), scene, touch);
+              collinear = sameStructure(ra, rb) ||
+                          ((r.straddles || touchesLight) && horizonNormalised(ra, scene, r, touch) == horizonNormalised(rb, scene, r, touch));
+            }
             if (equivalent) {
               ++horizon;
             } else if (collinear) {

@@ -58,5 +58,37 @@ TEST(ContactSplitDm, CollinearPiecesOfASplitReceiverNameOneBoundary) {
   EXPECT_GT(r.points, 100u);
 }
 
+// Stress seed 184 (rotated grid, scale 1000), reduced to four polygons: a box whose top lies in a flush
+// light's plane and overlaps the light's edge. The contact split cuts the light along the box top's
+// outline (the part over the box emits into it), so a light piece's edge and the box side's top edge are
+// one line, and the piece's corner lies on that edge: the mesh named the corner as the crossing of the box
+// edge with one light edge, the oracle as the light vertex (9.9 % of the floor's area in label-only
+// points, the form factors equal to 3e-15).
+TEST(ContactSplitDm, LightPieceSharingABoxTopEdgeNamesOneCorner) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int floor = addMaterial(s, Rgb(0.6));
+  const int box = addMaterial(s, Rgb(0.5, 0.4, 0.3));
+  addPolygon(s, {{2508.3479062721822, 456.27927971798158, 1875}, {2646.5136073739732, 107.66023399751245, 1875},
+                 {1833.0691673595452, -214.72640190666669, 1875}, {1694.903466257754, 133.89264381380244, 1875}}, lamp);
+  addPolygon(s, {{1543.3245272036388, 3569.7548100299077, 0}, {-3569.7548100299077, 1543.3245272036388, 0},
+                 {-1543.3245272036388, -3569.7548100299077, 0}, {3569.7548100299077, -1543.3245272036388, 0}}, floor);
+  addPolygon(s, {{1811.109814831244, 179.94787751439949, 1875}, {1578.6971176842644, 87.837410113205394, 1875},
+                 {1624.7523513848614, -28.368938460284319, 1875}, {1857.165048531841, 63.741528940909788, 1875}}, box);
+  addPolygon(s, {{1857.165048531841, 63.741528940909788, 1500}, {1811.109814831244, 179.94787751439949, 1500},
+                 {1811.109814831244, 179.94787751439949, 1875}, {1857.165048531841, 63.741528940909788, 1875}}, box);
+  s = splitContactFootprints(s);
+  ASSERT_GT(s.lights.size(), 1u);  // the light cut along the box top
+  b.build();
+  const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {16, 11, 5});
+  for (const DmCheckMismatch& m : r.mismatches)
+    std::printf("  mismatch (%s) receiver %d face %d: face %s, oracle %s\n", m.formFactorWrong ? "form factor" : "label only",
+                m.receiver, m.face, m.expected.c_str(), m.found.c_str());
+  EXPECT_EQ(r.mismatchedPoints, 0u);
+  EXPECT_GT(r.collinearEquivalentPoints, 0u);
+  EXPECT_GT(r.points, 50u);
+}
+
 }  // namespace
 }  // namespace penumbra
