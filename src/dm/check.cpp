@@ -167,10 +167,11 @@ LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const 
 /// so a boundary running along that line is one straight piece whichever segment names it, and where it
 /// passes from one segment to the next the "crossing" of the two is no vertex of the region. Both
 /// structures are rewritten: every edge they mention named by the smallest edge (Feature order: light
-/// edges first) on its line; a crossing of two edges of one line dropped; a crossing of two edges of
-/// which one has an end on the other's line named by that end (the smallest such vertex: the same point,
+/// edges first) on its line; a crossing of two edges of one line dropped; a crossing of two lines where
+/// an end of a segment of one lies on the other named by that end (the smallest such vertex: the same point,
 /// e.g. a light piece's corner on a box top's edge, or an occluder vertex on a light edge); equal
-/// neighbours merged, loops left with fewer than three vertices dropped (zero area); loops, holes and
+/// neighbours merged; a vertex on a line that both its neighbours are on dropped (a straight vertex);
+/// loops left with fewer than three vertices dropped (zero area); loops, holes and
 /// polygons in canonical order again (VisibleSource). Labels only, no points.
 std::pair<VisibleSource, VisibleSource> collinearRenamed(const VisibleSource& a, const VisibleSource& b, const Scene& scene,
                                                          double touch) {
@@ -221,6 +222,8 @@ std::pair<VisibleSource, VisibleSource> collinearRenamed(const VisibleSource& a,
     }
   }
   auto name = [&](const Feature& f) { return isEdge(f) ? canon.at(f) : f; };
+  std::map<Feature, std::vector<Feature>> members;  // the edges of each line, by its name
+  for (const Feature& e : edges) members[canon.at(e)].push_back(e);
   auto loop = [&](const VisibleLoop& l) {
     std::vector<VertexLabel> out;
     auto push = [&](const VertexLabel& lb) {
@@ -234,14 +237,16 @@ std::pair<VisibleSource, VisibleSource> collinearRenamed(const VisibleSource& a,
       const Feature fa = name(lb.a), fb = name(lb.b);
       if (isEdge(lb.a) && isEdge(lb.b)) {
         if (fa == fb) continue;  // two segments of one line: no vertex of the region
-        // The crossing at an end of one of the two edges is that end
+        // The crossing at an end of an edge of one of the two lines is that end (the same point whichever
+        // segment of the line the label names: the candidates are every segment's ends)
         std::optional<Feature> at;
-        for (const auto& [e, other] : {std::pair{lb.a, lb.b}, std::pair{lb.b, lb.a}}) {
-          const auto pe = ends(e);
-          const auto fe = endFeatures(e);
-          for (int k = 0; k < 2; ++k)
-            if (onLine(pe[k], ends(other)) && (!at || fe[k] < *at)) at = fe[k];
-        }
+        for (const auto& [line, other] : {std::pair{fa, fb}, std::pair{fb, fa}})
+          for (const Feature& e : members.at(line)) {
+            const auto pe = ends(e);
+            const auto fe = endFeatures(e);
+            for (int k = 0; k < 2; ++k)
+              if (onLine(pe[k], ends(other)) && (!at || fe[k] < *at)) at = fe[k];
+          }
         if (at) {
           push(VertexLabel::point(*at));
           continue;
@@ -257,6 +262,26 @@ std::pair<VisibleSource, VisibleSource> collinearRenamed(const VisibleSource& a,
       push(VertexLabel::lines(fa, fb));
     }
     while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+    // A vertex on a line along which the boundary runs on both sides of it (its two neighbours are on
+    // that line) is a straight vertex of no position: the end of one segment of the line where the next
+    // begins (stress seed 694: a split piece's corner between two collinear boundary pieces)
+    auto onLabelLine = [&](const VertexLabel& lb, const Feature& line) { return lb.a == line || lb.b == line; };
+    for (bool dropped = true; dropped && out.size() > 3;) {
+      dropped = false;
+      for (size_t i = 0; i < out.size() && out.size() > 3; ++i) {
+        const VertexLabel& v = out[i];
+        if (v.kind != VertexLabel::Kind::kSourceVertex && v.kind != VertexLabel::Kind::kOccluderVertex) continue;
+        const VertexLabel& prev = out[(i + out.size() - 1) % out.size()];
+        const VertexLabel& next = out[(i + 1) % out.size()];
+        for (const Feature& line : {prev.a, prev.b}) {
+          if (!isEdge(line) || !onLabelLine(next, line) || !onLine(scene.polygons[v.a.polygon].vertices[v.a.index], ends(line)))
+            continue;
+          out.erase(out.begin() + static_cast<std::ptrdiff_t>(i));
+          dropped = true;
+          break;
+        }
+      }
+    }
     if (out.size() < 3) out.clear();  // zero area
     if (!out.empty()) std::rotate(out.begin(), std::min_element(out.begin(), out.end()), out.end());
     VisibleLoop r;
