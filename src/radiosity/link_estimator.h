@@ -54,13 +54,14 @@ class LinkEstimator {
 /// Every link by shadow rays between SolverOptions::rays jittered stratified pairs of points of its two
 /// elements: the symmetric estimate A_p F_pq ≈ G_pq of docs/algorithms.md (exact point-to-element form
 /// factors at both ends times the ray's visibility; SolverOptions::nearPoints more points for the
-/// unoccluded part of near pairs and of links with a light within SolverOptions::lightGridReach). Light
+/// unoccluded part of near pairs and of links with a light within SolverOptions::lightGridReach; pairs
+/// wholly in front of each other by a midpoint rule instead, SolverOptions::midpointRule). Light
 /// sources may be split. estimateOrSplit returns the N-point estimate, before those more points, when it
 /// already satisfies the test.
 class RayLinks final : public LinkEstimator {
  public:
-  /// `mesh` and `caster` must outlive the estimator. Reads rays, nearPoints, lightGridReach, seed and
-  /// kernelVisibility of `options`.
+  /// `mesh` and `caster` must outlive the estimator. Reads rays, nearPoints, lightGridReach, seed,
+  /// kernelVisibility and midpointRule of `options`.
   RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOptions& options);
   Link estimate(int receiver, int source, LinkCost& cost) const override;
   Link estimateOrSplit(int receiver, int source, const std::function<bool(const Link&)>& surelySplit,
@@ -71,6 +72,14 @@ class RayLinks final : public LinkEstimator {
 
  private:
   bool isLightElement(int e) const { return m_isLight[m_mesh.element(e).polygon]; }
+  /// True when every corner of b lies strictly in front of a's plane (a, b with corners).
+  bool whollyInFront(const Element& a, const Element& b) const;
+  /// Points per axis of the midpoint rule (SolverOptions::midpointRule) for a pair at centroid distance²
+  /// r2 with areas A_p + A_q = `areas`, `near` and `grid` as the jittered estimate decides them.
+  static int midpointSide(double r2, double areas, bool near, bool grid);
+  /// The midpoint rule's G = ½-weighted Σ A F (as the jittered estimate's symmetric G) of lo, hi on a
+  /// side × side grid per element; both wholly in front of each other (Lambert on the corners, no clip).
+  double midpointG(int lo, int hi, double wLo, double wHi, int side) const;
 
   const Mesh& m_mesh;
   const RayCaster& m_caster;
@@ -79,6 +88,7 @@ class RayLinks final : public LinkEstimator {
   double m_lightGridReach;
   uint64_t m_seed;
   bool m_kernelVisibility;         ///< partial links: visibility weighted by each ray's kernel
+  bool m_midpointRule;             ///< SolverOptions::midpointRule (with kernelVisibility)
   std::vector<uint8_t> m_isLight;  ///< per polygon
 };
 

@@ -5,15 +5,19 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <span>
 
 #include "core/error.h"
 #include "core/log.h"
 #include "core/rng.h"
 #include "core/timer.h"
+#include "geometry/form_factor.h"
+#include "geometry/predicates.h"
 #include "geometry/vec2.h"
 #include "visibility/shaft.h"
 
@@ -116,7 +120,8 @@ Solver::Solver(Mesh& mesh, std::unique_ptr<LinkEstimator> own, SolverOptions opt
 RayLinks::RayLinks(const Mesh& mesh, const RayCaster& caster, const SolverOptions& options)
     : m_mesh(mesh), m_caster(caster), m_rays(options.rays), m_nearPoints(options.nearPoints),
       m_lightGridReach(options.lightGridReach), m_seed(options.seed),
-      m_kernelVisibility(options.kernelVisibility), m_isLight(lightPolygons(mesh.scene())) {
+      m_kernelVisibility(options.kernelVisibility), m_midpointRule(options.midpointRule && options.kernelVisibility),
+      m_isLight(lightPolygons(mesh.scene())) {
   PENUMBRA_CHECK(m_rays >= 1, "rays per link must be at least 1");
 }
 
@@ -252,6 +257,46 @@ Link RayLinks::estimate(int receiver, int source, LinkCost& cost) const {
   return estimateOrSplit(receiver, source, nullptr, cost);
 }
 
+bool RayLinks::whollyInFront(const Element& a, const Element& b) const {
+  if (a.cornerCount == 0 || b.cornerCount == 0) return false;
+  const Polygon& pa = m_mesh.scene().polygons[a.polygon];
+  for (int k = 0; k < b.cornerCount; ++k)
+    if (planeSide(pa.normal, pa.vertices[0], m_mesh.vertex(b.corners[k])) <= 0) return false;
+  return true;
+}
+
+int RayLinks::midpointSide(double r2, double areas, bool near, bool grid) {
+  // The smallest rules whose errors against a 48 × 48 rule were below the jittered estimate's they
+  // replace in median, 99th percentile and maximum, per band of r² / (A_p + A_q) (docs/results.md,
+  // "Session 13"): the grid's 8 × 8 by 6 × 6 for near pairs and 4 × 4 for light links, the N points by
+  // 3 × 3 within 16 and 2 × 2 beyond.
+  if (grid) return near ? 6 : 4;
+  return r2 < 16 * areas ? 3 : 2;
+}
+
+double RayLinks::midpointG(int lo, int hi, double wLo, double wHi, int side) const {
+  // Each element's corners once; every point of one element is strictly in front of the other's plane
+  // and sees all of it in front of its own tangent plane, so Lambert's formula needs no clip (the value
+  // Mesh::pointFormFactor would return, without its tests).
+  const Element& eLo = m_mesh.element(lo);
+  const Element& eHi = m_mesh.element(hi);
+  const Scene& scene = m_mesh.scene();
+  const Vec3& nLo = scene.polygons[eLo.polygon].normal;
+  const Vec3& nHi = scene.polygons[eHi.polygon].normal;
+  std::array<Vec3, 4> cLo, cHi;
+  for (int k = 0; k < eLo.cornerCount; ++k) cLo[k] = m_mesh.vertex(eLo.corners[k]);
+  for (int k = 0; k < eHi.cornerCount; ++k) cHi[k] = m_mesh.vertex(eHi.corners[k]);
+  const std::span<const Vec3> loopLo(cLo.data(), eLo.cornerCount), loopHi(cHi.data(), eHi.cornerCount);
+  double fLo = 0, fHi = 0;
+  for (int a = 0; a < side; ++a)
+    for (int b = 0; b < side; ++b) {
+      const double u = (a + 0.5) / side, v = (b + 0.5) / side;
+      fLo += std::max(0.0, pointPolygonFormFactor(m_mesh.samplePoint(lo, u, v), nLo, loopHi));
+      fHi += std::max(0.0, pointPolygonFormFactor(m_mesh.samplePoint(hi, u, v), nHi, loopLo));
+    }
+  return (wLo * eLo.area * fLo + wHi * eHi.area * fHi) / (side * side);
+}
+
 Link Solver::estimate(int receiver, int source, long* rays, long* evaluations) const {
   LinkCost cost;
   const Link link = m_estimator->estimate(receiver, source, cost);
@@ -285,6 +330,9 @@ Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<boo
   std::vector<int> pairing(n);
   std::iota(pairing.begin(), pairing.end(), 0);
   for (int i = n - 1; i > 0; --i) std::swap(pairing[i], pairing[rng.nextU32() % static_cast<uint32_t>(i + 1)]);
+  // Each element wholly in front of the other: the unoccluded part by the midpoint rule below, and every
+  // pair of points is a valid ray (the rays give the visible fraction only)
+  const bool smooth = m_midpointRule && whollyInFront(eLo, eHi) && whollyInFront(eHi, eLo);
 
   // Per pair i: the point form factors at both ends, and the shadow ray where the pair is a possible
   // light path (each point in front of the other).
@@ -296,10 +344,12 @@ Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<boo
   for (int i = 0; i < n; ++i) {
     const Vec3 x = m_mesh.samplePoint(lo, sLo[i][0], sLo[i][1]);
     const Vec3 y = m_mesh.samplePoint(hi, sHi[pairing[i]][0], sHi[pairing[i]][1]);
-    ffLo[i] = m_mesh.pointFormFactor(x, nLo, hi);
-    ffHi[i] = m_mesh.pointFormFactor(y, nHi, lo);
-    unoccLo += ffLo[i];
-    unoccHi += ffHi[i];
+    if (!smooth) {
+      ffLo[i] = m_mesh.pointFormFactor(x, nLo, hi);
+      ffHi[i] = m_mesh.pointFormFactor(y, nHi, lo);
+      unoccLo += ffLo[i];
+      unoccHi += ffHi[i];
+    }
     const Vec3 d = y - x;
     if (dot(nLo, d) > 0 && dot(nHi, d) < 0) {
       segmentOf[i] = static_cast<int>(segments.size());
@@ -313,9 +363,6 @@ Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<boo
   // variance of A·mean F grows with the element's area: a small element next to a large one has its
   // peak of F(y → small) in a sliver of the large one), which keeps G symmetric in the pair.
   const double wLo = eHi.area * eHi.area / (eLo.area * eLo.area + eHi.area * eHi.area), wHi = 1 - wLo;
-  double gUnocc = (wLo * eLo.area * unoccLo + wHi * eHi.area * unoccHi) / n;
-  link.unoccluded = gUnocc / p.area;
-  if (gUnocc <= 0) return link;
   // Near pairs (centroids closer than about their size, e.g. elements meeting at a concave corner):
   // F(x → q) varies fast over p there (logarithmically at a shared edge), and the N points err by
   // several per cent on one link; links to light sources carry the most power, and take the grid while
@@ -327,6 +374,10 @@ Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<boo
   const bool near = r2 < 2 * areas;
   const bool grid =
       side > 0 && (near || ((isLightElement(lo) || isLightElement(hi)) && r2 < m_lightGridReach * areas));
+  const double gUnocc = smooth ? midpointG(lo, hi, wLo, wHi, midpointSide(r2, areas, near, grid))
+                               : (wLo * eLo.area * unoccLo + wHi * eHi.area * unoccHi) / n;
+  link.unoccluded = gUnocc / p.area;
+  if (gUnocc <= 0) return link;
 
   // Visibility of each pair; pairs without a valid ray take the mean of the others.
   std::unique_ptr<bool[]> blocked(new bool[segments.size() + 1]);
@@ -363,6 +414,12 @@ Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<boo
     link.formFactor = kernelFraction >= 0 ? g * kernelFraction / p.area
                                           : scale * (wLo * eLo.area * visLo + wHi * eHi.area * visHi) / n / p.area;
   };
+  if (smooth) {  // every pair a ray, so the classes' fractions are exact: 1, 0, or the kernel's
+    link.formFactor = link.cls == LinkClass::Unoccluded ? link.unoccluded
+                      : link.cls == LinkClass::Occluded ? 0.0
+                                                        : link.unoccluded * kernelFraction;
+    return link;
+  }
   setFormFactor(gUnocc, 1);
   if (!grid) return link;
   // A link the N points already put well above the refinement threshold is split whatever the grid

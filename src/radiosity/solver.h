@@ -75,6 +75,15 @@ struct SolverOptions {
   /// 0.11 % (median), 0.7 % (99th percentile), 5 % at most, while those links were 77 % of the grids
   /// computed (docs/results.md, "Scale"). ∞: every link with a light (before session 9).
   double lightGridReach = 64;
+  /// Pairs of elements each wholly in front of the other's plane (F(x → q) smooth over p: nothing to clip,
+  /// no kink where x crosses q's plane) estimate their unoccluded part by a midpoint product rule of
+  /// m × m Lambert points per element instead of the rays' N jittered points and the nearPoints grid:
+  /// m = 2 from (A_p + A_q)·16 in centroid distance², 3 nearer, 4 for links with a light within
+  /// lightGridReach, 6 for near pairs (RayLinks::midpointSide). On the 1 074-polygon office its median
+  /// error against a 48 × 48 rule was 2–10 × lower than theirs, at 8–72 point form factors per link
+  /// instead of 32–160 (docs/results.md, "Session 13"). Needs kernelVisibility (the rays then give only
+  /// the visible fraction). false: every pair as the others.
+  bool midpointRule = true;
   /// Display vertices gather their reflected light at the vertex (Solver::vertexGather) instead of
   /// averaging their leaves' constants (which extrapolates half a leaf at polygon boundaries).
   bool vertexGather = true;
