@@ -266,10 +266,10 @@ bool RayLinks::whollyInFront(const Element& a, const Element& b) const {
 }
 
 int RayLinks::midpointSide(double r2, double areas, bool near, bool grid) {
-  // The smallest rules whose errors against a 48 × 48 rule were below the jittered estimate's they
-  // replace in median, 99th percentile and maximum, per band of r² / (A_p + A_q) (docs/results.md,
-  // "Session 13"): the grid's 8 × 8 by 6 × 6 for near pairs and 4 × 4 for light links, the N points by
-  // 3 × 3 within 16 and 2 × 2 beyond.
+  // Small rules whose errors against a 48 × 48 rule were below those of the jittered estimate they
+  // replace in median and 99th percentile, per band of r² / (A_p + A_q), the maxima about the same
+  // (docs/results.md, "Session 13"): the grid's 8 × 8 by 6 × 6 for near pairs and 4 × 4 for light
+  // links, the N points by 3 × 3 within 16 and 2 × 2 beyond.
   if (grid) return near ? 6 : 4;
   return r2 < 16 * areas ? 3 : 2;
 }

@@ -80,9 +80,9 @@ struct SolverOptions {
   /// m × m Lambert points per element instead of the rays' N jittered points and the nearPoints grid:
   /// m = 2 from (A_p + A_q)·16 in centroid distance², 3 nearer, 4 for links with a light within
   /// lightGridReach, 6 for near pairs (RayLinks::midpointSide). On the 1 074-polygon office its median
-  /// error against a 48 × 48 rule was 2–10 × lower than theirs, at 8–72 point form factors per link
-  /// instead of 32–160 (docs/results.md, "Session 13"). Needs kernelVisibility (the rays then give only
-  /// the visible fraction). false: every pair as the others.
+  /// error against a 48 × 48 rule was 2–6 × lower than theirs and its 99th percentile 2–3 × lower, at
+  /// 8–72 point form factors per link instead of 32–160 (docs/results.md, "Session 13"). Needs
+  /// kernelVisibility (the rays then give only the visible fraction). false: every pair as the others.
   bool midpointRule = true;
   /// Display vertices gather their reflected light at the vertex (Solver::vertexGather) instead of
   /// averaging their leaves' constants (which extrapolates half a leaf at polygon boundaries).
