@@ -159,6 +159,21 @@ LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const 
   return polys;
 }
 
+/// Whether a structure has a vertex on the horizon line.
+bool hasHorizon(const VisibleSource& vs) {
+  auto loop = [](const VisibleLoop& l) {
+    for (const VertexLabel& lb : l.labels)
+      if (lb.kind == VertexLabel::Kind::kHorizon) return true;
+    return false;
+  };
+  for (const VisiblePolygon& p : vs.polygons) {
+    if (loop(p.outer)) return true;
+    for (const VisibleLoop& h : p.holes)
+      if (loop(h)) return true;
+  }
+  return false;
+}
+
 /// The structures of two points renamed so that collinear features have one name (stress seeds 35, 54, 69,
 /// 166 and 184 with their receivers split along contact footprints). Two edges (light or occluder) on one
 /// 3D line (each end of each within `touch` of the other's line: the pieces of a receiver or of a light
@@ -172,9 +187,10 @@ LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const 
 /// e.g. a light piece's corner on a box top's edge, or an occluder vertex on a light edge); equal
 /// neighbours merged; a vertex on a line that both its neighbours are on dropped (a straight vertex);
 /// loops left with fewer than three vertices dropped (zero area); loops, holes and
-/// polygons in canonical order again (VisibleSource). Labels only, no points.
+/// polygons in canonical order again (VisibleSource). Labels only, no points. `atEnds` false: crossings
+/// at an end are kept as crossings (the form the horizon normalisation names).
 std::pair<VisibleSource, VisibleSource> collinearRenamed(const VisibleSource& a, const VisibleSource& b, const Scene& scene,
-                                                         double touch) {
+                                                         double touch, bool atEnds) {
   auto isEdge = [](const Feature& f) {
     return f.type == Feature::Type::kOccluderEdge || f.type == Feature::Type::kSourceEdge;
   };
@@ -241,6 +257,7 @@ std::pair<VisibleSource, VisibleSource> collinearRenamed(const VisibleSource& a,
         // segment of the line the label names: the candidates are every segment's ends)
         std::optional<Feature> at;
         for (const auto& [line, other] : {std::pair{fa, fb}, std::pair{fb, fa}})
+          if (atEnds)
           for (const Feature& e : members.at(line)) {
             const auto pe = ends(e);
             const auto fe = endFeatures(e);
@@ -424,9 +441,14 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
             ++points;
             const VisibleSource vs = dm.oracle().visibleSource(x, r.normal, r.polygon, l.light, VisibleSourceDetail::kLabels);
             const bool same = sameStructure(vs, face.backprojection.structure());
-            // Horizon-equivalent: the same region up to measure zero, and never a different form factor
+            // Horizon-equivalent: the same region up to measure zero, and never a different form factor.
+            // Where the receiver's plane cuts the light, or either structure has a vertex on the horizon
+            // (a receiver the DM does not count as straddling whose plane still clips the light at x, by a
+            // sliver of rounding or more: stress seed 252 with --contact-split, a split piece's own edge
+            // named by the oracle where the face says horizon)
+            const bool horizonApplies = r.straddles || touchesLight || hasHorizon(vs) || hasHorizon(face.backprojection.structure());
             const bool equivalent =
-                !same && (r.straddles || touchesLight) &&
+                !same && horizonApplies &&
                 horizonNormalised(vs, scene, r, touch) == horizonNormalised(face.backprojection.structure(), scene, r, touch) &&
                 std::fabs(face.backprojection.formFactor(x, r.normal) - vs.formFactor) <=
                     tol::kLabelOnlyTolerance * vs.unoccludedFormFactor;
@@ -437,9 +459,14 @@ DmCheckResult checkDiscontinuityMesh(const DiscontinuityMesh& dm, const DmCheckO
             if (!same && !equivalent &&
                 std::fabs(face.backprojection.formFactor(x, r.normal) - vs.formFactor) <=
                     tol::kLabelOnlyTolerance * vs.unoccludedFormFactor) {
-              const auto [ra, rb] = collinearRenamed(vs, face.backprojection.structure(), scene, touch);
-              collinear = sameStructure(ra, rb) ||
-                          ((r.straddles || touchesLight) && horizonNormalised(ra, scene, r, touch) == horizonNormalised(rb, scene, r, touch));
+              // With crossings at a segment's end named by that end, and without (the horizon normalisation
+              // names a point of the horizon by the edge crossing it, not by a vertex that lies there:
+              // stress seed 252 with --contact-split)
+              for (const bool atEnds : {true, false}) {
+                const auto [ra, rb] = collinearRenamed(vs, face.backprojection.structure(), scene, touch, atEnds);
+                collinear = collinear || sameStructure(ra, rb) ||
+                            (horizonApplies && horizonNormalised(ra, scene, r, touch) == horizonNormalised(rb, scene, r, touch));
+              }
             }
             if (equivalent) {
               ++horizon;
