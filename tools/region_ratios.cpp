@@ -8,12 +8,23 @@
 // With --by-row, each region's pixels are also split by image row (a band along an edge shows);
 // --columns X0 X1 keeps the pixels of those image columns only.
 //
+// With --budget IMAGE (one image spec), it prints where IMAGE's E_true² against the truth comes from: per
+// region (pixels whose 3 × 3 neighbourhood lies in one region; the rest are the class "edges", split by
+// the region of the centre as "edges/NAME"), its pixels, its share of the whole image's debiased E²
+// (Σ over its pixels and channels of d² − s², d the 8-bit difference, s the truth's σ through the tone
+// curve's slope, as study/truth.h's debiasedError, divided by the image's 3 N), its own E_true
+// (the same over its own pixels) and its mean ratio; sorted by share. Summed, the shares give E_true².
+// With --bin K the three images are first averaged over K × K blocks (a block of several regions is
+// "(mixed)"): an error that is noise from pixel to pixel falls about K-fold, a smooth bias does not.
+//
 // With --e8 A B, it prints only the paper's 8-bit E between the two image sums A and B at the scene's
 // exposure (the study's pixel-sampling error of a row: its direct image at two sample counts, the same
 // indirect image added to both).
 //
 //   region_ratios SCENE TRUTH.exr TRUTH_SIGMA.exr [--min-pixels N] [--filter TEXT] [--by-row] IMAGE[+IMAGE...]...
 //   region_ratios SCENE --e8 A[+A2...] B[+B2...]
+//   region_ratios SCENE TRUTH.exr TRUTH_SIGMA.exr --budget IMAGE[+IMAGE...] [--bin K]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,7 +37,9 @@
 #include "pipeline/solve.h"
 #include "raycast/ray_caster.h"
 #include "render/compare.h"
+#include "reference/reference.h"
 #include "render/image.h"
+#include "render/tonemap.h"
 #include "scene/scene.h"
 #include "study/truth.h"
 
@@ -51,6 +64,83 @@ Image sumOf(const std::string& spec) {
   return sum;
 }
 
+/// --budget: each region's share of IMAGE's debiased E² (see the header comment).
+int budget(const char* scenePath, const char* truthPath, const char* sigmaPath, const std::string& spec, int bin) {
+  const Scene scene = solverScene(loadScene(scenePath), true);
+  const RayCaster caster(scene);
+  std::vector<std::string> objects = pixelObjects(scene, caster, scene.cameras.front());
+  Image truth = readImage(truthPath).image, sigma = readImage(sigmaPath).image, image = sumOf(spec);
+  if (bin > 1) {
+    // Means over bin × bin blocks (σ of a mean: √(Σ σ²) / bin²); a block of several regions is an edge
+    const int bw = truth.width / bin, bh = truth.height / bin;
+    Image t2(bw, bh), s2(bw, bh), a2(bw, bh);
+    std::vector<std::string> o2(static_cast<size_t>(bw) * bh);
+    for (int y = 0; y < bh; ++y)
+      for (int x = 0; x < bw; ++x) {
+        Rgb t, a, v;
+        std::string name = objects[static_cast<size_t>(y * bin) * truth.width + x * bin];
+        for (int j = 0; j < bin; ++j)
+          for (int i = 0; i < bin; ++i) {
+            const size_t k = static_cast<size_t>(y * bin + j) * truth.width + x * bin + i;
+            t += truth.pixels[k], a += image.pixels[k];
+            for (int c = 0; c < 3; ++c) v[c] += sigma.pixels[k][c] * sigma.pixels[k][c];
+            if (objects[k] != name) name = "(mixed)";
+          }
+        const double m = 1.0 / (bin * bin);
+        t2.at(x, y) = t * m, a2.at(x, y) = a * m;
+        for (int c = 0; c < 3; ++c) s2.at(x, y)[c] = std::sqrt(v[c]) * m;
+        o2[static_cast<size_t>(y) * bw + x] = name;
+      }
+    truth = std::move(t2), sigma = std::move(s2), image = std::move(a2), objects = std::move(o2);
+  }
+  const double scale = std::exp2(scene.exposure);
+  const std::vector<uint8_t> qa = toneMap(image, scene.exposure), qt = toneMap(truth, scene.exposure);
+  const int w = truth.width, h = truth.height;
+  struct Share {
+    long pixels = 0;
+    double d2 = 0, s2 = 0, a = 0, t = 0;
+  };
+  std::map<std::string, Share> shares;
+  double d2All = 0, s2All = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      bool interior = true;
+      for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1); ++v)
+        for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u)
+          if (objects[static_cast<size_t>(v) * w + u] != objects[i]) interior = false;
+      const std::string name = objects[i].empty() ? "(background)" : objects[i];
+      Share& s = shares[interior ? name : "edges/" + name];
+      ++s.pixels;
+      for (int c = 0; c < 3; ++c) {
+        const double d = static_cast<double>(qa[3 * i + c]) - static_cast<double>(qt[3 * i + c]);
+        const double e = toneCurveSlope(truth.pixels[i][c], scale) * sigma.pixels[i][c];
+        s.d2 += d * d, s.s2 += e * e;
+      }
+      s.a += image.pixels[i].sum(), s.t += truth.pixels[i].sum();
+    }
+  std::vector<std::pair<double, std::string>> order;
+  double edgeShare = 0;
+  const double n = 3.0 * static_cast<double>(truth.pixels.size());
+  for (const auto& [name, s] : shares) {
+    d2All += s.d2, s2All += s.s2;
+    order.emplace_back((s.d2 - s.s2) / n, name);
+    if (name.rfind("edges/", 0) == 0) edgeShare += (s.d2 - s.s2) / n;
+  }
+  std::sort(order.rbegin(), order.rend());
+  std::printf("E %.4f, sigma_E %.4f, E_true^2 %.4f (E_true %.4f); edges' share %.4f\n", std::sqrt(d2All / n),
+              std::sqrt(s2All / n), (d2All - s2All) / n, std::sqrt(std::max(0.0, (d2All - s2All) / n)), edgeShare);
+  std::printf("region,pixels,share_of_E_true2,E_true_own,E_own,sigma_E_own,ratio\n");
+  for (const auto& [share, name] : order) {
+    const Share& s = shares[name];
+    const double m = 3.0 * static_cast<double>(s.pixels);
+    std::printf("%s,%ld,%.5f,%.3f,%.3f,%.3f,%.4f\n", name.c_str(), s.pixels, share,
+                std::sqrt(std::max(0.0, (s.d2 - s.s2) / m)), std::sqrt(s.d2 / m), std::sqrt(s.s2 / m),
+                s.t > 0 ? s.a / s.t : 0.0);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,6 +153,8 @@ int main(int argc, char** argv) {
     std::printf("E %.4f\n", compareImages(sumOf(argv[3]), sumOf(argv[4]), scene.exposure).l2Srgb8);
     return 0;
   }
+  if ((argc == 6 || argc == 8) && !std::strcmp(argv[4], "--budget"))
+    return budget(argv[1], argv[2], argv[3], argv[5], argc == 8 && !std::strcmp(argv[6], "--bin") ? std::atoi(argv[7]) : 1);
   long minPixels = 20;
   std::string filter;
   bool byRow = false;

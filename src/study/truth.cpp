@@ -120,6 +120,15 @@ Rgb HitDirectLight::irradiance(int polygon, const Vec3& x, const Vec3& n, Rng& r
   return e;
 }
 
+Vec2 gatherSubCell(Rng& pixelRng, int sample, int samplesPerAxis) {
+  // A random cyclic shift of the n² sub-cells per cell: sample k takes sub-cell (k + shift) mod n², so
+  // the pixel's samples take every sub-cell once, and each alone a uniformly random one
+  const int n2 = samplesPerAxis * samplesPerAxis;
+  const int shift = std::min(n2 - 1, static_cast<int>(pixelRng.uniform() * n2));
+  const int k = (sample % n2 + shift) % n2;
+  return Vec2{static_cast<double>(k % samplesPerAxis), static_cast<double>(k / samplesPerAxis)};
+}
+
 namespace {
 
 /// ρ/π × (1/N) Σ (B − Ke) over N = n² stratified cosine-weighted rays from x (on `polygon`, normal n) into
@@ -131,7 +140,8 @@ namespace {
 /// itself, not from `values` interpolated over that leaf (ShortHitGather).
 Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, const std::vector<Rgb>& values,
              int polygon, const Vec3& x, const Vec3& n, int raysPerAxis, uint64_t seed,
-             const HitDirectLight* hitDirect = nullptr, const ShortHitGather* shortHits = nullptr) {
+             const HitDirectLight* hitDirect = nullptr, const ShortHitGather* shortHits = nullptr,
+             const PixelStrata* strata = nullptr) {
   const Rgb rho = scene.materialOf(polygon).reflectance;
   if (rho.isZero()) return Rgb();
   // A stream per point: deterministic on any thread count
@@ -140,9 +150,21 @@ Rgb gatherAt(const Scene& scene, const RayCaster& caster, const Solver& solver, 
   // With density cos θ / π, E_r ≈ (1/N) Σ (B − Ke) at the hits
   Rgb e;
   const int nn = raysPerAxis * raysPerAxis;
+  // With `strata`, the ray of cell s takes the sub-cell of this pixel sample (gatherSubCell); otherwise it
+  // is jittered over its whole cell
+  std::optional<Rng> pixelRng;
+  if (strata) pixelRng.emplace(strata->pixelSeed);
   for (int s = 0; s < nn; ++s) {
-    const double u1 = (s % raysPerAxis + rng.uniform()) / raysPerAxis;
-    const double u2 = (s / raysPerAxis + rng.uniform()) / raysPerAxis;
+    double u1 = 0, u2 = 0;
+    if (strata) {
+      const Vec2 c = gatherSubCell(*pixelRng, strata->sample, strata->samplesPerAxis);
+      const double m = strata->samplesPerAxis;
+      u1 = (s % raysPerAxis + (c[0] + rng.uniform()) / m) / raysPerAxis;
+      u2 = (s / raysPerAxis + (c[1] + rng.uniform()) / m) / raysPerAxis;
+    } else {
+      u1 = (s % raysPerAxis + rng.uniform()) / raysPerAxis;
+      u2 = (s / raysPerAxis + rng.uniform()) / raysPerAxis;
+    }
     const Vec3 dir = sampleCosineHemisphere(n, u1, u2);
     const Hit h = caster.closestHit(x, dir, 0, INFINITY, polygon);
     if (h.polygon < 0 || !(dot(dir, scene.polygons[h.polygon].normal) < 0)) continue;  // miss or back side
@@ -235,10 +257,25 @@ Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, cons
   if (stats) stats->vertexSeconds = vertexTimer.seconds();
   Timer pixelTimer;
   const std::vector<Rgb>& seen = directAtHits ? reflected : values;
+  const Camera cam(camera);
+  const int n = options.samplesPerAxis;
   const RadianceFunction radiance = [&](const SurfacePoint& sp) -> Rgb {
     if (!sp.frontFacing) return Rgb();
+    // The pixel and the stratum (i, j) of the pixel's n × n jittered samples this point lies in, from its
+    // projection (renderImage's jitter: x + (i + u) / n): the pixel's n² samples then share their rays'
+    // directions out as one (raysPerAxis n)² stratification (gatherSubCell)
+    std::optional<PixelStrata> strata;
+    if (n > 1)
+      if (const std::optional<Vec2> q = cam.project(sp.point)) {
+        const double px = std::floor((*q)[0]), py = std::floor((*q)[1]);
+        const int i = std::clamp(static_cast<int>(((*q)[0] - px) * n), 0, n - 1);
+        const int j = std::clamp(static_cast<int>(((*q)[1] - py) * n), 0, n - 1);
+        const uint64_t pixel = static_cast<uint64_t>(std::max(0.0, py)) * static_cast<uint64_t>(cam.width()) +
+                               static_cast<uint64_t>(std::max(0.0, px));
+        strata = PixelStrata{mixSeed(options.seed, 0x7374726174ULL, pixel), j * n + i, n};
+      }
     return gatherAt(scene, caster, solver, seen, sp.polygon, sp.point, sp.normal, raysPerAxis, options.seed, hitDirect,
-                    &shortHits);
+                    &shortHits, strata ? &*strata : nullptr);
   };
   Image image = renderImage(scene, caster, camera, options, radiance);
   if (stats) stats->pixelSeconds = pixelTimer.seconds();

@@ -8,6 +8,7 @@
 
 #include "core/rng.h"
 #include "geometry/sampling.h"
+#include "geometry/vec2.h"
 #include "radiosity/solver.h"
 #include "raycast/ray_caster.h"
 #include "render/image.h"
@@ -124,6 +125,24 @@ struct ShortHitGather {
   int raysPerAxis = 4;
   int levels = 2;  ///< a short hit of such a gather gathers again (half the rays per axis), down to this many levels
 };
+/// The pixel pass's rays shared out between the samples of one pixel: with n × n samples per pixel and
+/// raysPerAxis² rays per sample, each ray's cell of the raysPerAxis × raysPerAxis grid of directions (the
+/// unit square of sampleCosineHemisphere) is split into n × n sub-cells, and each sample of the pixel
+/// takes a different one in every cell, so the pixel's n² raysPerAxis² rays are one stratification of
+/// (n raysPerAxis)² cells instead of n² independent ones of raysPerAxis² (the variance of a pixel's
+/// gather falls by about that much more stratification, docs/results.md, session 13). Every ray stays
+/// uniform over its cell, so each sample's estimate is unbiased on its own.
+struct PixelStrata {
+  uint64_t pixelSeed = 0;  ///< the same for every sample of the pixel
+  int sample = 0;          ///< which of the pixel's samples, 0 … n² − 1
+  int samplesPerAxis = 1;  ///< n
+};
+/// The sub-cell (sx, sy), each in 0 … n − 1, that pixel sample `sample` takes in the next cell: one draw
+/// from `pixelRng` (seeded by PixelStrata::pixelSeed, drawn cell by cell in the same order by every sample
+/// of the pixel), a random cyclic shift of the n² sub-cells, so that the pixel's samples take each sub-cell
+/// of a cell exactly once and each sample alone a uniformly random one.
+Vec2 gatherSubCell(Rng& pixelRng, int sample, int samplesPerAxis);
+
 struct GatherStats {
   long vertexPoints = 0;       ///< gather points of one vertex pass (Σ_leaves |ring|)
   double vertexSeconds = 0;    ///< wall time of all vertex passes

@@ -307,3 +307,87 @@ TEST(FinalGather, ShortHitsInASlitAgreeWithThePathTracer) {
   EXPECT_GT(one, plain + 0.5 * (1 - plain));
   EXPECT_NEAR(two, 1.0, 0.02);
 }
+
+// The pixel pass's rays shared out between a pixel's samples (PixelStrata, gatherSubCell): in every cell
+// of the ray grid the n² samples of a pixel take the n² sub-cells exactly once (so the pixel's rays are
+// one stratification, n × the ray grid per axis), and each sample alone takes every sub-cell equally
+// often over many pixels (so each sample's estimate stays unbiased). 2 000 pixels × 16 cells: each of a
+// sample's n² sub-cells is expected 32 000 / n² times; the tolerance, 5 binomial standard deviations
+// (√(N p (1 − p)) ≤ 179 at n = 2), fails by chance with probability below 1e-5 per count (seeds fixed).
+TEST(FinalGather, PixelSamplesShareOutTheRayCells) {
+  for (const int n : {2, 3, 4}) {
+    const int n2 = n * n, cells = 16, pixels = 2000;
+    std::vector<long> firstSample(static_cast<size_t>(n2), 0);
+    for (int p = 0; p < pixels; ++p) {
+      const uint64_t pixelSeed = mixSeed(7, 0x7374726174ULL, static_cast<uint64_t>(p));
+      std::vector<Rng> streams(static_cast<size_t>(n2), Rng(pixelSeed));
+      for (int c = 0; c < cells; ++c) {
+        std::vector<int> taken(static_cast<size_t>(n2), 0);
+        for (int k = 0; k < n2; ++k) {
+          const Vec2 sub = gatherSubCell(streams[static_cast<size_t>(k)], k, n);
+          ASSERT_GE(sub[0], 0);
+          ASSERT_LT(sub[0], n);
+          ASSERT_GE(sub[1], 0);
+          ASSERT_LT(sub[1], n);
+          const int index = static_cast<int>(sub[1]) * n + static_cast<int>(sub[0]);
+          ++taken[static_cast<size_t>(index)];
+          if (k == 0) ++firstSample[static_cast<size_t>(index)];
+        }
+        for (int t : taken) ASSERT_EQ(t, 1) << "n " << n << " pixel " << p << " cell " << c;
+      }
+    }
+    const double expected = static_cast<double>(pixels) * cells / n2;
+    const double sd = std::sqrt(expected * (1 - 1.0 / n2));
+    for (long count : firstSample) EXPECT_NEAR(static_cast<double>(count), expected, 5 * sd) << "n " << n;
+  }
+}
+
+// The same sharing in the image: in the closed box lit by its ceiling tile, the gather at 4 × 4 pixel
+// samples of 2 × 2 rays each (a pixel's 64 rays one 8 × 8 stratification, above) agrees in the mean with
+// the solution's links like AgreesWithTheLinksInAClosedBox (2 %: the links' quadrature and interpolation
+// at the corners, measured below 1 % there), and its pixels are less noisy than the mean of 16 gathers
+// with other seeds at one sample of 2 × 2 rays per pixel (the same 64 rays per pixel in 16 independent
+// 2 × 2 stratifications: the pass before the sharing). Noise: the RMS difference of horizontally
+// neighbouring pixels over the mean, which in the box's smooth light is mostly the gather's noise:
+// measured 0.037 against 0.059 (a 2.5-fold cut of the variance); asserted below 0.8 of it, which the
+// unshared pass (the same estimator in distribution, ratio 1 ± a few per cent over 1 700 pixel pairs)
+// cannot reach.
+TEST(FinalGather, SharedPixelStrataKeepTheMeanAndCutTheNoise) {
+  const Scene s = penumbra::testing::closedBox(0.5, 9.0);
+  Mesh mesh = Mesh::fromScene(s, 1e-3);
+  RayCaster caster(s);
+  Solver solver(mesh, caster, boxOptions());
+  solver.run();
+  RenderOptions shared;
+  shared.samplesPerAxis = 4;
+  const Image gather = finalGatherIndirectImage(s, caster, solver, boxCamera(), shared, 2, 1, true);
+  Image independent = gather;
+  for (Rgb& p : independent.pixels) p = Rgb();
+  for (uint64_t seed = 1; seed <= 16; ++seed) {
+    RenderOptions one;
+    one.samplesPerAxis = 1;
+    one.seed = seed;
+    const Image img = finalGatherIndirectImage(s, caster, solver, boxCamera(), one, 2, 1, true);
+    for (size_t i = 0; i < img.pixels.size(); ++i) independent.pixels[i] += img.pixels[i] / 16.0;
+  }
+  shared.samplesPerAxis = 2;
+  const Image links = solutionIndirectImage(s, caster, solver, boxCamera(), shared);
+  const auto noise = [](const Image& img) {
+    double d2 = 0, sum = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x + 1 < img.width; ++x) {
+        const double d = img.at(x + 1, y).g - img.at(x, y).g;
+        d2 += d * d;
+        sum += img.at(x, y).g;
+      }
+    const double n = static_cast<double>(img.height) * (img.width - 1);
+    return std::sqrt(d2 / n) / (sum / n);
+  };
+  double g = 0, l = 0;
+  for (size_t i = 0; i < gather.pixels.size(); ++i) g += gather.pixels[i].g, l += links.pixels[i].g;
+  const double ns = noise(gather), ni = noise(independent);
+  std::printf("  shared strata: gather / links %.5f; neighbour differences %.4f shared, %.4f in 16 independent "
+              "stratifications\n", g / l, ns, ni);
+  EXPECT_NEAR(g / l, 1.0, 0.02);
+  EXPECT_LT(ns, 0.8 * ni);
+}
