@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "render/compare.h"
 #include "render/direct.h"
@@ -134,4 +135,36 @@ TEST(Reference, NoiseEstimatesPredictASecondSeed) {
   // Relative L2 of the difference, against b: Σ(a−b)² / Σ b² ≈ (σ_a² + σ_b²) Σ b² / Σ b²
   const double predictedRel = std::hypot(a.sigmaRelative, b.sigmaRelative);
   EXPECT_NEAR(e.relativeL2Linear, predictedRel, 0.15 * predictedRel);
+}
+
+// The issue's check of the truth against itself (issue 12, "within its σ of a second run with another
+// seed"): on cornell_box and desk_chair, two seeds differ by their stated per-pixel σ alone. 16 batches of
+// 2 samples, so each σ is estimated from 15 degrees of freedom: the mean z² of a difference over two
+// estimated variances is then about 1.07, not 1 (measured 1.056 and 1.065 at 32 spp in session 11);
+// [0.9, 1.25] holds that and the scatter of a mean over ~10 000 values (±0.02) with room for the paths'
+// heavier tails. Values beyond 3 σ: 0.27 % for Gaussian noise, up to ~0.6 % with estimated σ and those
+// tails (measured 0.27 % and 0.33 %); asserted below 1 %. The image means per channel within 3.5 of their
+// σ (|z| of the means measured ≤ 1.2): no bias between the seeds' streams.
+TEST(Reference, TwoSeedsAgreeWithinTheirSigmaOnCornellBoxAndDeskChair) {
+  for (const auto& [name, w, h] : {std::tuple{"cornell_box", 64, 64}, std::tuple{"desk_chair", 64, 48}}) {
+    const Scene s = loadShipped(name, w, h);
+    const RayCaster caster(s);
+    const PathTracer tracer(s, caster);
+    ReferenceOptions ro;
+    ro.samplesPerBatch = 2;
+    ro.batches = 16;
+    ro.exposure = s.exposure;
+    ro.seed = 1;
+    const ReferenceImage a = renderReference(tracer, s.cameras[0], ro);
+    ro.seed = 5;
+    const ReferenceImage b = renderReference(tracer, s.cameras[0], ro);
+    const NoiseAgreement agree = noiseAgreement(a.mean, a.sigma, b.mean, b.sigma);
+    std::printf("  %s: mean z² %.4f, beyond 3 σ %.3f %% of %ld values, z of the means %.2f %.2f %.2f\n", name,
+                agree.meanZ2, 100 * agree.fractionBeyond3, agree.values, agree.meanZ.r, agree.meanZ.g, agree.meanZ.b);
+    EXPECT_GT(agree.values, 5000) << name;
+    EXPECT_GT(agree.meanZ2, 0.9) << name;
+    EXPECT_LT(agree.meanZ2, 1.25) << name;
+    EXPECT_LT(agree.fractionBeyond3, 0.01) << name;
+    for (int c = 0; c < 3; ++c) EXPECT_LT(std::abs(agree.meanZ[c]), 3.5) << name << " channel " << c;
+  }
 }
