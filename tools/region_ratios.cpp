@@ -16,6 +16,7 @@
 // (the same over its own pixels) and its mean ratio; sorted by share. Summed, the shares give E_true².
 // With --bin K the three images are first averaged over K × K blocks (a block of several regions is
 // "(mixed)"): an error that is noise from pixel to pixel falls about K-fold, a smooth bias does not.
+// With --whole the regions keep their edge pixels (no "edges/" classes).
 //
 // With --e8 A B, it prints only the paper's 8-bit E between the two image sums A and B at the scene's
 // exposure (the study's pixel-sampling error of a row: its direct image at two sample counts, the same
@@ -23,7 +24,7 @@
 //
 //   region_ratios SCENE TRUTH.exr TRUTH_SIGMA.exr [--min-pixels N] [--filter TEXT] [--by-row] IMAGE[+IMAGE...]...
 //   region_ratios SCENE --e8 A[+A2...] B[+B2...]
-//   region_ratios SCENE TRUTH.exr TRUTH_SIGMA.exr --budget IMAGE[+IMAGE...] [--bin K]
+//   region_ratios SCENE TRUTH.exr TRUTH_SIGMA.exr --budget IMAGE[+IMAGE...] [--bin K] [--whole]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -65,7 +66,8 @@ Image sumOf(const std::string& spec) {
 }
 
 /// --budget: each region's share of IMAGE's debiased E² (see the header comment).
-int budget(const char* scenePath, const char* truthPath, const char* sigmaPath, const std::string& spec, int bin) {
+int budget(const char* scenePath, const char* truthPath, const char* sigmaPath, const std::string& spec, int bin,
+           bool splitEdges) {
   const Scene scene = solverScene(loadScene(scenePath), true);
   const RayCaster caster(scene);
   std::vector<std::string> objects = pixelObjects(scene, caster, scene.cameras.front());
@@ -99,6 +101,7 @@ int budget(const char* scenePath, const char* truthPath, const char* sigmaPath, 
   struct Share {
     long pixels = 0;
     double d2 = 0, s2 = 0, a = 0, t = 0;
+    double tg = 0, diff = 0, diff2 = 0, var = 0;  // green: Σ t, Σ (a − t), Σ (a − t)², Σ σ²
   };
   std::map<std::string, Share> shares;
   double d2All = 0, s2All = 0;
@@ -106,7 +109,7 @@ int budget(const char* scenePath, const char* truthPath, const char* sigmaPath, 
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y) * w + x;
       bool interior = true;
-      for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1); ++v)
+      for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1) && splitEdges; ++v)
         for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u)
           if (objects[static_cast<size_t>(v) * w + u] != objects[i]) interior = false;
       const std::string name = objects[i].empty() ? "(background)" : objects[i];
@@ -118,6 +121,8 @@ int budget(const char* scenePath, const char* truthPath, const char* sigmaPath, 
         s.d2 += d * d, s.s2 += e * e;
       }
       s.a += image.pixels[i].sum(), s.t += truth.pixels[i].sum();
+      const double dl = image.pixels[i].g - truth.pixels[i].g;
+      s.tg += truth.pixels[i].g, s.diff += dl, s.diff2 += dl * dl, s.var += sigma.pixels[i].g * sigma.pixels[i].g;
     }
   std::vector<std::pair<double, std::string>> order;
   double edgeShare = 0;
@@ -130,13 +135,20 @@ int budget(const char* scenePath, const char* truthPath, const char* sigmaPath, 
   std::sort(order.rbegin(), order.rend());
   std::printf("E %.4f, sigma_E %.4f, E_true^2 %.4f (E_true %.4f); edges' share %.4f\n", std::sqrt(d2All / n),
               std::sqrt(s2All / n), (d2All - s2All) / n, std::sqrt(std::max(0.0, (d2All - s2All) / n)), edgeShare);
-  std::printf("region,pixels,share_of_E_true2,E_true_own,E_own,sigma_E_own,ratio\n");
+  // truth_sigma_rel: the σ of the region's mean truth over that mean (green channel: the channels of a
+  // path share their noise, so a sum's σ is not the channels' in quadrature); image_sigma_rel: the same of
+  // the image, estimated from the scatter of its pixels' differences to the truth about their mean, less the
+  // truth's share (Σ (d − d̄)² − Σ σ², treating the image's pixels as independent): a noisy image's own
+  // standard error of the region's mean
+  std::printf("region,pixels,share_of_E_true2,E_true_own,E_own,sigma_E_own,ratio,truth_sigma_rel,image_sigma_rel\n");
   for (const auto& [share, name] : order) {
     const Share& s = shares[name];
-    const double m = 3.0 * static_cast<double>(s.pixels);
-    std::printf("%s,%ld,%.5f,%.3f,%.3f,%.3f,%.4f\n", name.c_str(), s.pixels, share,
+    const double m = 3.0 * static_cast<double>(s.pixels), np = static_cast<double>(s.pixels);
+    const double scatter = s.diff2 - s.diff * s.diff / np;
+    std::printf("%s,%ld,%.5f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f\n", name.c_str(), s.pixels, share,
                 std::sqrt(std::max(0.0, (s.d2 - s.s2) / m)), std::sqrt(s.d2 / m), std::sqrt(s.s2 / m),
-                s.t > 0 ? s.a / s.t : 0.0);
+                s.t > 0 ? s.a / s.t : 0.0, s.tg > 0 ? std::sqrt(s.var) / s.tg : 0.0,
+                s.tg > 0 && np > 1 ? std::sqrt(std::max(0.0, scatter - s.var) * np / (np - 1)) / s.tg : 0.0);
   }
   return 0;
 }
@@ -153,8 +165,14 @@ int main(int argc, char** argv) {
     std::printf("E %.4f\n", compareImages(sumOf(argv[3]), sumOf(argv[4]), scene.exposure).l2Srgb8);
     return 0;
   }
-  if ((argc == 6 || argc == 8) && !std::strcmp(argv[4], "--budget"))
-    return budget(argv[1], argv[2], argv[3], argv[5], argc == 8 && !std::strcmp(argv[6], "--bin") ? std::atoi(argv[7]) : 1);
+  if (argc >= 6 && !std::strcmp(argv[4], "--budget")) {
+    int bin = 1;
+    bool splitEdges = true;
+    for (int i = 6; i < argc; ++i)
+      if (!std::strcmp(argv[i], "--bin") && i + 1 < argc) bin = std::atoi(argv[++i]);
+      else if (!std::strcmp(argv[i], "--whole")) splitEdges = false;
+    return budget(argv[1], argv[2], argv[3], argv[5], bin, splitEdges);
+  }
   long minPixels = 20;
   std::string filter;
   bool byRow = false;
