@@ -96,7 +96,8 @@ class HitDirectLight {
 /// constant misses (a dim receiver that sees the room through a slit) is found at the pixel itself, and
 /// the mesh's interpolation of the indirect light (quadtree banding) is not seen. Monte Carlo noise: the
 /// rays of each sample point come from a stream seeded by `options.seed` and the point, so the image is
-/// deterministic. With bounces > 1 the values the rays hit are themselves re-gathered first, bounces − 1
+/// deterministic. With more than one sample per pixel the pixel's samples share their rays' cells out
+/// (PixelStrata, below). With bounces > 1 the values the rays hit are themselves re-gathered first, bounces − 1
 /// times: every leaf vertex (a quarter of the way to its leaf's centroid, as Solver::vertexGather) gathers
 /// its reflected light the same way, and keeps the display's direct light and emission (needs
 /// SolverOptions::vertexGather); so the error of the links' indirect light enters one bounce later.
