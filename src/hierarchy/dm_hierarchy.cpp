@@ -176,6 +176,9 @@ class Builder {
     if (frame) m_frame = {frame->frame, frame->normal, frame->offset};
     else m_frame = {AxisFrame::unoriented(polygon.normal), polygon.normal, dot(polygon.normal, polygon.vertices[0])};
     gatherFootprints(poly);
+    // the outlines' vertices take the lit side's irradiance at the mesh's resolution (Mesh::directProbe)
+    if (hasFootprints)
+      m_mesh.setFootprints(poly, m_footprints3[poly], m_options.snapTolerance * std::sqrt(m_mesh.minArea()));
     m_poly = poly;
     ++m_stats.receivers;
     const double rootArea = m_mesh.element(root).area;

@@ -163,6 +163,53 @@ int Mesh::attachChildren(int e, std::vector<Element> kids) {
   return first;
 }
 
+void Mesh::setFootprints(int polygon, std::vector<std::vector<Vec3>> outlines, double offset) {
+  if (outlines.empty() || !(offset > 0)) return;
+  m_footprints[polygon] = {std::move(outlines), offset};
+}
+
+Vec3 Mesh::directProbe(int v, int polygon) const {
+  const Vec3& x = m_vertices[v];
+  const auto it = m_footprints.find(polygon);
+  if (it == m_footprints.end()) return x;
+  const Vec3& n = m_scene->polygons[polygon].normal;
+  // Signed in-plane distance of p to the left of a→b (inside a counter-clockwise ring is left of every edge)
+  auto left = [&](const Vec3& a, const Vec3& b, const Vec3& p) {
+    const Vec3 ab = b - a;
+    const double len = length(ab);
+    return len > 0 ? dot(cross(ab, p - a), n) / len : 0.0;
+  };
+  Vec3 outward;
+  for (const std::vector<Vec3>& ring : it->second.outlines)
+    for (size_t k = 0; k < ring.size(); ++k) {
+      const Vec3& a = ring[k];
+      const Vec3& b = ring[(k + 1) % ring.size()];
+      const Vec3 ab = b - a;
+      const double len = length(ab);
+      if (!(len > 0)) continue;
+      const double t = dot(x - a, ab) / (len * len);
+      const Vec3 d = x - (a + ab * std::clamp(t, 0.0, 1.0));
+      if (length(d) > tol::kMeshCollinear * len) continue;  // not on this edge
+      outward += normalize(cross(ab, n));
+    }
+  if (!(length(outward) > 0)) return x;
+  outward = normalize(outward);
+  const std::vector<Vec3>& poly = m_scene->polygons[polygon].vertices;
+  for (double step = it->second.offset; step > it->second.offset / 64; step /= 4) {
+    const Vec3 p = x + outward * step;
+    bool ok = true;
+    for (size_t k = 0; k < poly.size() && ok; ++k) ok = left(poly[k], poly[(k + 1) % poly.size()], p) >= 0;
+    for (const std::vector<Vec3>& ring : it->second.outlines) {
+      if (!ok) break;
+      bool inside = true;
+      for (size_t k = 0; k < ring.size() && inside; ++k) inside = left(ring[k], ring[(k + 1) % ring.size()], p) > 0;
+      ok = !inside;
+    }
+    if (ok) return p;
+  }
+  return x;
+}
+
 int Mesh::subdivide(int e) {
   if (m_elements[e].childCount > 0) return m_elements[e].firstChild;
   PENUMBRA_CHECK(m_elements[e].shape != ElementShape::Cluster, "a cluster without children cannot be split");

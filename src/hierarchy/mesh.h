@@ -121,6 +121,20 @@ class Mesh {
   }
   /// True for the vertices of the initial discontinuity-mesh triangles (see markDmVertex).
   bool isDmVertex(int v) const { return v < static_cast<int>(m_dmVertex.size()) && m_dmVertex[v]; }
+  /// For builders: the hidden contact footprints on polygon `polygon` (convex outlines in its plane,
+  /// counter-clockwise about its normal; hierarchy/contact.h) whose outlines are element boundaries, and
+  /// `offset`, the mesh's resolution there (scene units): see directProbe.
+  void setFootprints(int polygon, std::vector<std::vector<Vec3>> outlines, double offset);
+  /// Where the exact direct irradiance of vertex v (of a leaf of `polygon`) is evaluated for the
+  /// displayed radiosity: the vertex itself, except on a footprint's outline (setFootprints), where it
+  /// is the point `offset` outside the footprint (along the outward normal of the outline's edge, the
+  /// bisector at a corner; closer when that point would leave the polygon or enter another footprint).
+  /// On the outline itself the irradiance is a degenerate limit: at the foot of an occluder's lit face it
+  /// dips within a fraction of a millimetre (the face hides the light behind its plane, 7 % at
+  /// desk_chair's keyboard), at a corner it can be 0, and the visible elements around would interpolate
+  /// that over centimetres; the discontinuity mesh without footprints has its own vertex there, snapped
+  /// within the same resolution (docs/results.md, issue 14 session 13).
+  Vec3 directProbe(int v, int polygon) const;
   /// For builders: marks element e (one with pre-built children) as straddling a hidden contact
   /// footprint's outline, part of it hidden and part not (hierarchy/contact.h): the solver keeps no link
   /// that gathers on it (its mean would average the hidden part in; its children, which do not straddle,
@@ -201,6 +215,11 @@ class Mesh {
   std::vector<int> m_roots;
   std::unordered_map<uint64_t, int> m_midpoints;  ///< (min vertex, max vertex) → midpoint vertex
   std::unordered_map<int, std::vector<int>> m_outlines;  ///< cluster → convex outline (vertex ids)
+  struct Footprints {
+    std::vector<std::vector<Vec3>> outlines;
+    double offset = 0;
+  };
+  std::unordered_map<int, Footprints> m_footprints;  ///< polygon → its constrained contact footprints
   std::vector<uint8_t> m_dmVertex;                       ///< per vertex: of an initial DM triangle
   std::vector<uint8_t> m_straddling;                     ///< per element: straddles a footprint (markStraddling)
   struct BoundaryCache {

@@ -819,7 +819,7 @@ void Solver::updateVertexDirect() {
     Rgb e;
     for (int light : scene.lights)
       e += m_emission[light] *
-           m_estimator->pointVisibility()->evaluate(m_mesh.vertex(v), scene.polygons[poly].normal, poly, light,
+           m_estimator->pointVisibility()->evaluate(m_mesh.directProbe(v, poly), scene.polygons[poly].normal, poly, light,
                                                     mixSeed(m_options.seed, static_cast<uint64_t>(v), 0x7665727465ULL))
                .formFactor;
     m_vertexDirect[v] = e;
