@@ -176,9 +176,6 @@ class Builder {
     if (frame) m_frame = {frame->frame, frame->normal, frame->offset};
     else m_frame = {AxisFrame::unoriented(polygon.normal), polygon.normal, dot(polygon.normal, polygon.vertices[0])};
     gatherFootprints(poly);
-    // the outlines' vertices take the lit side's irradiance at the mesh's resolution (Mesh::directProbe)
-    if (hasFootprints)
-      m_mesh.setFootprints(poly, m_footprints3[poly], m_options.snapTolerance * std::sqrt(m_mesh.minArea()));
     m_poly = poly;
     ++m_stats.receivers;
     const double rootArea = m_mesh.element(root).area;
@@ -352,15 +349,23 @@ class Builder {
         if (segmentDistance(p, q, a) <= along && segmentDistance(p, q, b) <= along) return true;
       return false;
     };
+    // The edges the outlines replace, as traced, for the outline vertices' direct light (Mesh::directProbe)
+    std::vector<Vec3> replaced;
     for (auto [a, b] : meshingEdges(poly)) {
+      const Vec2 a0 = a, b0 = b;
       if (snap > 0) {
         a = snapper.snap(a);
         b = snapper.snap(b);
         if (a == b) continue;
       }
-      if (!outlines.empty() && onOutline(a, b)) continue;
+      if (!outlines.empty() && onOutline(a, b)) {
+        replaced.push_back(m_frame.to3D(a0));
+        replaced.push_back(m_frame.to3D(b0));
+        continue;
+      }
       cdt.insert_constraint(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]));
     }
+    if (!outlines.empty()) m_mesh.setFootprints(poly, m_footprints3[poly], std::move(replaced), snap);
   }
 
   /// The triangles of `cdt` inside the shadow region become elements (slivers below kMinTriangleArea ×

@@ -163,9 +163,9 @@ int Mesh::attachChildren(int e, std::vector<Element> kids) {
   return first;
 }
 
-void Mesh::setFootprints(int polygon, std::vector<std::vector<Vec3>> outlines, double offset) {
-  if (outlines.empty() || !(offset > 0)) return;
-  m_footprints[polygon] = {std::move(outlines), offset};
+void Mesh::setFootprints(int polygon, std::vector<std::vector<Vec3>> outlines, std::vector<Vec3> replaced, double offset) {
+  if (outlines.empty() || replaced.empty() || !(offset > 0)) return;
+  m_footprints[polygon] = {std::move(outlines), std::move(replaced), offset};
 }
 
 Vec3 Mesh::directProbe(int v, int polygon) const {
@@ -173,41 +173,42 @@ Vec3 Mesh::directProbe(int v, int polygon) const {
   const auto it = m_footprints.find(polygon);
   if (it == m_footprints.end()) return x;
   const Vec3& n = m_scene->polygons[polygon].normal;
-  // Signed in-plane distance of p to the left of a→b (inside a counter-clockwise ring is left of every edge)
-  auto left = [&](const Vec3& a, const Vec3& b, const Vec3& p) {
+  auto nearest = [](const Vec3& p, const Vec3& a, const Vec3& b) {
     const Vec3 ab = b - a;
-    const double len = length(ab);
-    return len > 0 ? dot(cross(ab, p - a), n) / len : 0.0;
+    const double l2 = dot(ab, ab);
+    return a + ab * (l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0);
   };
-  Vec3 outward;
-  for (const std::vector<Vec3>& ring : it->second.outlines)
+  // Inside a counter-clockwise ring: left of every edge
+  auto inside = [&](const std::vector<Vec3>& ring, const Vec3& p) {
     for (size_t k = 0; k < ring.size(); ++k) {
-      const Vec3& a = ring[k];
-      const Vec3& b = ring[(k + 1) % ring.size()];
-      const Vec3 ab = b - a;
-      const double len = length(ab);
-      if (!(len > 0)) continue;
-      const double t = dot(x - a, ab) / (len * len);
-      const Vec3 d = x - (a + ab * std::clamp(t, 0.0, 1.0));
-      if (length(d) > tol::kMeshCollinear * len) continue;  // not on this edge
-      outward += normalize(cross(ab, n));
+      const Vec3 ab = ring[(k + 1) % ring.size()] - ring[k];
+      if (!(dot(cross(ab, p - ring[k]), n) > tol::kMeshCollinear * dot(ab, ab))) return false;
     }
-  if (!(length(outward) > 0)) return x;
-  outward = normalize(outward);
-  const std::vector<Vec3>& poly = m_scene->polygons[polygon].vertices;
-  for (double step = it->second.offset; step > it->second.offset / 64; step /= 4) {
-    const Vec3 p = x + outward * step;
-    bool ok = true;
-    for (size_t k = 0; k < poly.size() && ok; ++k) ok = left(poly[k], poly[(k + 1) % poly.size()], p) >= 0;
-    for (const std::vector<Vec3>& ring : it->second.outlines) {
-      if (!ok) break;
-      bool inside = true;
-      for (size_t k = 0; k < ring.size() && inside; ++k) inside = left(ring[k], ring[(k + 1) % ring.size()], p) > 0;
-      ok = !inside;
-    }
-    if (ok) return p;
+    return true;
+  };
+  auto onOutline = [&](const Vec3& p) {
+    for (const std::vector<Vec3>& ring : it->second.outlines)
+      for (size_t k = 0; k < ring.size(); ++k) {
+        const Vec3& a = ring[k];
+        const Vec3& b = ring[(k + 1) % ring.size()];
+        if (length(p - nearest(p, a, b)) <= tol::kMeshCollinear * length(b - a)) return true;
+      }
+    return false;
+  };
+  if (!onOutline(x)) return x;
+  Vec3 best = x;
+  double bestD = it->second.offset;
+  const std::vector<Vec3>& r = it->second.replaced;
+  for (size_t k = 0; k + 1 < r.size(); k += 2) {
+    const Vec3 p = nearest(x, r[k], r[k + 1]);
+    const double d = length(p - x);
+    // the nearest edge off the outline (a replaced contact edge lies along it)
+    if (d > bestD || onOutline(p)) continue;
+    bool hidden = false;
+    for (const std::vector<Vec3>& ring : it->second.outlines) hidden = hidden || inside(ring, p);
+    if (!hidden) best = p, bestD = d;
   }
-  return x;
+  return best;
 }
 
 int Mesh::subdivide(int e) {

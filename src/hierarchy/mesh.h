@@ -123,17 +123,17 @@ class Mesh {
   bool isDmVertex(int v) const { return v < static_cast<int>(m_dmVertex.size()) && m_dmVertex[v]; }
   /// For builders: the hidden contact footprints on polygon `polygon` (convex outlines in its plane,
   /// counter-clockwise about its normal; hierarchy/contact.h) whose outlines are element boundaries, and
-  /// `offset`, the mesh's resolution there (scene units): see directProbe.
-  void setFootprints(int polygon, std::vector<std::vector<Vec3>> outlines, double offset);
+  /// the discontinuity-mesh edges the outlines replaced (segments in the plane, as the DM traced them,
+  /// before snapping; pairs of points), within `offset` of them: see directProbe.
+  void setFootprints(int polygon, std::vector<std::vector<Vec3>> outlines, std::vector<Vec3> replaced, double offset);
   /// Where the exact direct irradiance of vertex v (of a leaf of `polygon`) is evaluated for the
-  /// displayed radiosity: the vertex itself, except on a footprint's outline (setFootprints), where it
-  /// is the point `offset` outside the footprint (along the outward normal of the outline's edge, the
-  /// bisector at a corner; closer when that point would leave the polygon or enter another footprint).
-  /// On the outline itself the irradiance is a degenerate limit: at the foot of an occluder's lit face it
-  /// dips within a fraction of a millimetre (the face hides the light behind its plane, 7 % at
-  /// desk_chair's keyboard), at a corner it can be 0, and the visible elements around would interpolate
-  /// that over centimetres; the discontinuity mesh without footprints has its own vertex there, snapped
-  /// within the same resolution (docs/results.md, issue 14 session 13).
+  /// displayed radiosity: the vertex itself, except on a footprint's outline (setFootprints) when a
+  /// discontinuity-mesh edge the outline replaced passes within `offset` outside the footprint: then the
+  /// nearest point of that edge. On the outline itself the irradiance is a degenerate limit (at the foot
+  /// of an occluder's lit face it dips within a fraction of a millimetre, where the face hides the light
+  /// behind its plane: 7 % at desk_chair's keyboard, and at a corner it can be 0); the discontinuity
+  /// mesh bounds that sliver by its own edge, which the snapping merged into the outline, and without
+  /// footprints the hierarchy's vertex would lie on that edge (docs/results.md, issue 14 session 13).
   Vec3 directProbe(int v, int polygon) const;
   /// For builders: marks element e (one with pre-built children) as straddling a hidden contact
   /// footprint's outline, part of it hidden and part not (hierarchy/contact.h): the solver keeps no link
@@ -217,6 +217,7 @@ class Mesh {
   std::unordered_map<int, std::vector<int>> m_outlines;  ///< cluster → convex outline (vertex ids)
   struct Footprints {
     std::vector<std::vector<Vec3>> outlines;
+    std::vector<Vec3> replaced;  ///< segments (pairs of points)
     double offset = 0;
   };
   std::unordered_map<int, Footprints> m_footprints;  ///< polygon → its constrained contact footprints

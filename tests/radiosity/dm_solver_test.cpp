@@ -218,3 +218,91 @@ TEST(DmSolver, ContactFootprintsLeaveTheHiddenPartDark) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(DmSolver, ContactFootprintOutlineVerticesShowTheLitSide) {
+  // A low box (2 cm) on the floor, the lamp 2.5 m above mostly in front of its −y face and 5 cm beyond
+  // that face's plane: at the face's foot the face hides that strip of the lamp from the floor within
+  // 0.4 mm (a thin penumbra the discontinuity mesh bounds by its own edge), so the exact irradiance on
+  // the contact line itself is a few per cent below the lit floor's a millimetre away, and at the
+  // corners lower still. With the footprints as constraints the floor's leaves have vertices on the
+  // outline; their exact direct light is taken on the DM edge the outline replaced (Mesh::directProbe),
+  // so that the lit floor in front of the box interpolates the lit side's values. Measured: the
+  // displayed direct light 1–2 cm in front of the face against the exact value there, and the same mesh
+  // interpolating the exact values at the outline's vertices themselves (the control).
+  Scene s;
+  const int grey = addMaterial(s, Rgb(0.5));
+  const int lamp = addMaterial(s, Rgb(0.0), Rgb(10.0));
+  const int floor = addRectZ(s, 0, 4, 0, 3, 0, true, grey);
+  const Vec3 lo{1.8, 1.3, 0}, hi{2.2, 1.7, 0.02};
+  addRectZ(s, 1.5, 2.5, 0.7, lo.y + 0.05, 2.5, false, lamp);
+  addBox(s, lo, hi, grey, true);
+  DmRun r;
+  r.scene = s;
+  SolverOptions o;
+  o.minArea = 12.0 / 4096;
+  o.bfEps = 1e-3;
+  o.maxIterations = 4;
+  DmHierarchyOptions h;
+  h.contactFootprints = true;
+  r.solve(o, true, h);
+  const int light = r.scene.lights.at(0);
+  const double ke = 10.0;
+  const Vec3 n{0, 0, 1};
+  auto exact = [&](const Vec3& x) { return ke * r.oracle->evaluate(x, n, floor, light, 0).formFactor; };
+  // Every probe: the vertex itself off the outline; on it, a point outside the footprint within the snap
+  // distance, where the solver holds the exact value (backprojections: rounding of Lambert's sum)
+  const double snap = h.snapTolerance * std::sqrt(o.minArea);
+  int onOutline = 0, moved = 0;
+  for (int e : r.mesh->leaves()) {
+    const Element& el = r.mesh->element(e);
+    if (el.polygon != floor) continue;
+    for (int k = 0; k < el.cornerCount; ++k) {
+      const int v = el.corners[k];
+      const Vec3& x = r.mesh->vertex(v);
+      const bool onX = (std::abs(x.x - lo.x) < 1e-12 || std::abs(x.x - hi.x) < 1e-12) && x.y >= lo.y - 1e-12 && x.y <= hi.y + 1e-12;
+      const bool onY = (std::abs(x.y - lo.y) < 1e-12 || std::abs(x.y - hi.y) < 1e-12) && x.x >= lo.x - 1e-12 && x.x <= hi.x + 1e-12;
+      const Vec3 p = r.mesh->directProbe(v, floor);
+      EXPECT_NEAR(r.solver->vertexDirect(v).g, exact(p), 1e-9 * ke) << "vertex " << v << " at " << x.x << "," << x.y << " probe " << p.x << "," << p.y << " exact at vertex " << exact(x);
+      if (!(onX || onY)) {
+        EXPECT_EQ(p, x) << "vertex " << v << " off the outline keeps its own point";
+        continue;
+      }
+      ++onOutline;
+      EXPECT_FALSE(p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y) << "vertex " << v;
+      EXPECT_LE(length(p - x), snap * (1 + 1e-9)) << "vertex " << v;
+      moved += p == x ? 0 : 1;
+    }
+  }
+  EXPECT_GE(onOutline, 8);  // at least the four corners and a point on each side
+  EXPECT_GE(moved, 2);      // at least the lit face's two corners
+  // The displayed direct light 1 and 2 cm in front of the lit face (9 points each), and the control
+  double err = 0, errControl = 0;
+  int points = 0;
+  std::vector<double> w;
+  for (double d : {0.01, 0.02})
+    for (int k = 0; k < 9; ++k) {
+      const Vec3 x{lo.x + (k + 0.5) / 9 * (hi.x - lo.x), lo.y - d, 0};
+      const int leaf = r.mesh->locateLeaf(floor, x);
+      const std::span<const int> ring = r.mesh->boundaryWeights(leaf, x, w);
+      ASSERT_FALSE(w.empty());
+      double shown = 0, control = 0;
+      for (size_t i = 0; i < w.size(); ++i) {
+        shown += w[i] * r.solver->vertexDirect(ring[i]).g;
+        control += w[i] * exact(r.mesh->vertex(ring[i]));
+      }
+      const double e = exact(x);
+      ASSERT_GT(e, 0.1);  // lit: the lamp is in front of the face
+      err += std::abs(shown - e) / e;
+      errControl += std::abs(control - e) / e;
+      ++points;
+    }
+  err /= points;
+  errControl /= points;
+  std::printf("mean relative error of the displayed direct light 1-2 cm in front: %.4f (outline vertices' own values: %.4f)\n",
+              err, errControl);
+  EXPECT_LT(err, 0.5 * errControl);
+}
+
+}  // namespace
