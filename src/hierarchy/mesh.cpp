@@ -163,6 +163,54 @@ int Mesh::attachChildren(int e, std::vector<Element> kids) {
   return first;
 }
 
+void Mesh::setFootprints(int polygon, std::vector<std::vector<Vec3>> outlines, std::vector<Vec3> replaced, double offset) {
+  if (outlines.empty() || replaced.empty() || !(offset > 0)) return;
+  m_footprints[polygon] = {std::move(outlines), std::move(replaced), offset};
+}
+
+Vec3 Mesh::directProbe(int v, int polygon) const {
+  const Vec3& x = m_vertices[v];
+  const auto it = m_footprints.find(polygon);
+  if (it == m_footprints.end()) return x;
+  const Vec3& n = m_scene->polygons[polygon].normal;
+  auto nearest = [](const Vec3& p, const Vec3& a, const Vec3& b) {
+    const Vec3 ab = b - a;
+    const double l2 = dot(ab, ab);
+    return a + ab * (l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0);
+  };
+  // Inside a counter-clockwise ring: left of every edge
+  auto inside = [&](const std::vector<Vec3>& ring, const Vec3& p) {
+    for (size_t k = 0; k < ring.size(); ++k) {
+      const Vec3 ab = ring[(k + 1) % ring.size()] - ring[k];
+      if (!(dot(cross(ab, p - ring[k]), n) > tol::kMeshCollinear * dot(ab, ab))) return false;
+    }
+    return true;
+  };
+  auto onOutline = [&](const Vec3& p) {
+    for (const std::vector<Vec3>& ring : it->second.outlines)
+      for (size_t k = 0; k < ring.size(); ++k) {
+        const Vec3& a = ring[k];
+        const Vec3& b = ring[(k + 1) % ring.size()];
+        if (length(p - nearest(p, a, b)) <= tol::kMeshCollinear * length(b - a)) return true;
+      }
+    return false;
+  };
+  if (!onOutline(x)) return x;
+  Vec3 best = x;
+  double bestD = it->second.offset;
+  const std::vector<Vec3>& r = it->second.replaced;
+  for (size_t k = 0; k + 1 < r.size(); k += 2) {
+    const Vec3 p = nearest(x, r[k], r[k + 1]);
+    const double d = length(p - x);
+    // the nearest edge off the outline (a replaced contact edge lies along it)
+    if (d > bestD || onOutline(p)) continue;
+    bool hidden = false;
+    for (const std::vector<Vec3>& ring : it->second.outlines) hidden = hidden || inside(ring, p);
+    if (!hidden) best = p, bestD = d;
+  }
+  return best;
+}
+
 int Mesh::subdivide(int e) {
   if (m_elements[e].childCount > 0) return m_elements[e].firstChild;
   PENUMBRA_CHECK(m_elements[e].shape != ElementShape::Cluster, "a cluster without children cannot be split");

@@ -121,6 +121,20 @@ class Mesh {
   }
   /// True for the vertices of the initial discontinuity-mesh triangles (see markDmVertex).
   bool isDmVertex(int v) const { return v < static_cast<int>(m_dmVertex.size()) && m_dmVertex[v]; }
+  /// For builders: the hidden contact footprints on polygon `polygon` (convex outlines in its plane,
+  /// counter-clockwise about its normal; hierarchy/contact.h) whose outlines are element boundaries, and
+  /// the discontinuity-mesh edges the outlines replaced (segments in the plane, as the DM traced them,
+  /// before snapping; pairs of points), within `offset` of them: see directProbe.
+  void setFootprints(int polygon, std::vector<std::vector<Vec3>> outlines, std::vector<Vec3> replaced, double offset);
+  /// Where the exact direct irradiance of vertex v (of a leaf of `polygon`) is evaluated for the
+  /// displayed radiosity: the vertex itself, except on a footprint's outline (setFootprints) when a
+  /// discontinuity-mesh edge the outline replaced passes within `offset` outside the footprint: then the
+  /// nearest point of that edge. On the outline itself the irradiance is a degenerate limit (at the foot
+  /// of an occluder's lit face it dips within a fraction of a millimetre, where the face hides the light
+  /// behind its plane: 7 % at desk_chair's keyboard, and at a corner it can be 0); the discontinuity
+  /// mesh bounds that sliver by its own edge, which the snapping merged into the outline, and without
+  /// footprints the hierarchy's vertex would lie on that edge (docs/results.md, issue 14 session 13).
+  Vec3 directProbe(int v, int polygon) const;
   /// For builders: marks element e (one with pre-built children) as straddling a hidden contact
   /// footprint's outline, part of it hidden and part not (hierarchy/contact.h): the solver keeps no link
   /// that gathers on it (its mean would average the hidden part in; its children, which do not straddle,
@@ -201,6 +215,12 @@ class Mesh {
   std::vector<int> m_roots;
   std::unordered_map<uint64_t, int> m_midpoints;  ///< (min vertex, max vertex) → midpoint vertex
   std::unordered_map<int, std::vector<int>> m_outlines;  ///< cluster → convex outline (vertex ids)
+  struct Footprints {
+    std::vector<std::vector<Vec3>> outlines;
+    std::vector<Vec3> replaced;  ///< segments (pairs of points)
+    double offset = 0;
+  };
+  std::unordered_map<int, Footprints> m_footprints;  ///< polygon → its constrained contact footprints
   std::vector<uint8_t> m_dmVertex;                       ///< per vertex: of an initial DM triangle
   std::vector<uint8_t> m_straddling;                     ///< per element: straddles a footprint (markStraddling)
   struct BoundaryCache {
