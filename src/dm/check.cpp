@@ -45,6 +45,12 @@ double segmentDistance(const Vec2& q, const Vec2& a, const Vec2& b) {
   return std::hypot(a[0] + t * dx - q[0], a[1] + t * dy - q[1]);
 }
 
+/// The end points of edge feature f (a light or occluder edge).
+std::array<Vec3, 2> endPoints(const Scene& scene, const Feature& f) {
+  const auto& v = scene.polygons[f.polygon].vertices;
+  return {v[f.index], v[(f.index + 1) % v.size()]};
+}
+
 /// The structure up to the naming of the horizon line (receivers whose plane cuts the light). From a
 /// point of the receiver's plane, an occluder edge lying in that plane projects onto the horizon line,
 /// and so does every occluder vertex in the plane: the oracle names a vertex on that line by any of
@@ -60,10 +66,7 @@ double segmentDistance(const Vec2& q, const Vec2& a, const Vec2& b) {
 using LabelLoops = std::vector<std::vector<std::vector<std::string>>>;
 LabelLoops horizonNormalised(const VisibleSource& vs, const Scene& scene, const DmReceiver& r, double touch) {
   auto onPlane = [&](const Vec3& p) { return std::fabs(dot(r.normal, p) - r.offset) <= touch; };
-  auto edgeEnds = [&](const Feature& f) {
-    const auto& v = scene.polygons[f.polygon].vertices;
-    return std::array<Vec3, 2>{v[f.index], v[(f.index + 1) % v.size()]};
-  };
+  auto edgeEnds = [&](const Feature& f) { return endPoints(scene, f); };
   // A line on the horizon: the horizon itself, and edges lying in the receiver's plane (an occluder
   // edge, or a light edge: a box side aligned with the light's edge, whose ends are 0 and 5e-20 off
   // the plane, stress seed 72, where the oracle names the corner by either line)
@@ -210,10 +213,7 @@ std::pair<VisibleSource, VisibleSource> collinearRenamed(const VisibleSource& a,
   collect(b);
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  auto ends = [&](const Feature& f) {
-    const auto& v = scene.polygons[f.polygon].vertices;
-    return std::array<Vec3, 2>{v[f.index], v[(f.index + 1) % v.size()]};
-  };
+  auto ends = [&](const Feature& f) { return endPoints(scene, f); };
   auto endFeatures = [&](const Feature& f) {
     const int m = static_cast<int>(scene.polygons[f.polygon].vertices.size());
     const Feature::Type t = f.type == Feature::Type::kSourceEdge ? Feature::Type::kSourceVertex : Feature::Type::kOccluderVertex;

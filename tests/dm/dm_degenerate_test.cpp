@@ -20,12 +20,7 @@ using testing::addPolygon;
 /// ones otherwise.
 void expectComplete(Built& b, int k, uint64_t seed = 11) {
   b.build();
-  const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {k, seed, 5});
-  for (const DmCheckMismatch& m : r.mismatches)
-    std::printf("  mismatch (%s) receiver %d face %d at (%.17g %.17g %.17g): F face %.6g oracle %.6g\n    face:   %s\n"
-                "    oracle: %s\n",
-                m.formFactorWrong ? "form factor" : "label only", m.receiver, m.face, m.point.x, m.point.y, m.point.z,
-                m.formFactorFace, m.formFactorOracle, m.expected.c_str(), m.found.c_str());
+  const DmCheckResult r = checkPrintingMismatches(b, k, seed);
   EXPECT_EQ(r.mismatchedPoints, 0u) << r.formFactorWrongPoints << " with a wrong form factor";
   EXPECT_GT(r.points, 0u);
 }

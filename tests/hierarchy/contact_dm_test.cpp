@@ -4,9 +4,6 @@
 // the stress corpus run with `--contact-split true` (scripts/stress/run.py --commands dm_split).
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
-#include "dm/check.h"
 #include "hierarchy/contact.h"
 #include "support/build_scene.h"
 #include "support/built_dm.h"
@@ -48,10 +45,7 @@ TEST(ContactSplitDm, CollinearPiecesOfASplitReceiverNameOneBoundary) {
   s = splitContactFootprints(s, {}, &stats);
   ASSERT_GE(stats.receiversSplit, 1);  // the underside, along the legs' tops
   b.build();
-  const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {16, 11, 5});
-  for (const DmCheckMismatch& m : r.mismatches)
-    std::printf("  mismatch (%s) receiver %d face %d: face %s, oracle %s\n", m.formFactorWrong ? "form factor" : "label only",
-                m.receiver, m.face, m.expected.c_str(), m.found.c_str());
+  const DmCheckResult r = checkPrintingMismatches(b, 16);
   EXPECT_EQ(r.mismatchedPoints, 0u);
   // The case this test is about occurs: points where only the naming of collinear segments differs
   EXPECT_GT(r.collinearEquivalentPoints, 0u);
@@ -81,10 +75,7 @@ TEST(ContactSplitDm, LightPieceSharingABoxTopEdgeNamesOneCorner) {
   s = splitContactFootprints(s);
   ASSERT_GT(s.lights.size(), 1u);  // the light cut along the box top
   b.build();
-  const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {16, 11, 5});
-  for (const DmCheckMismatch& m : r.mismatches)
-    std::printf("  mismatch (%s) receiver %d face %d: face %s, oracle %s\n", m.formFactorWrong ? "form factor" : "label only",
-                m.receiver, m.face, m.expected.c_str(), m.found.c_str());
+  const DmCheckResult r = checkPrintingMismatches(b, 16);
   EXPECT_EQ(r.mismatchedPoints, 0u);
   EXPECT_GT(r.collinearEquivalentPoints, 0u);
   EXPECT_GT(r.points, 50u);

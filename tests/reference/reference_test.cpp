@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include "render/compare.h"
 #include "render/direct.h"
@@ -40,6 +41,21 @@ double blockSigma(const Image& sigma, int x0, int y0, int size) {
   for (int y = y0; y < y0 + size; ++y)
     for (int x = x0; x < x0 + size; ++x) s += sigma.at(x, y).g * sigma.at(x, y).g;
   return std::sqrt(s) / (size * size);
+}
+
+/// The truth of `s`'s first camera at `batches` × `samplesPerBatch` spp with two seeds.
+std::pair<ReferenceImage, ReferenceImage> twoSeeds(const Scene& s, int samplesPerBatch, int batches, uint64_t seedA,
+                                                   uint64_t seedB) {
+  const RayCaster caster(s);
+  const PathTracer tracer(s, caster);
+  ReferenceOptions ro;
+  ro.samplesPerBatch = samplesPerBatch;
+  ro.batches = batches;
+  ro.exposure = s.exposure;
+  ro.seed = seedA;
+  ReferenceImage a = renderReference(tracer, s.cameras[0], ro);
+  ro.seed = seedB;
+  return {std::move(a), renderReference(tracer, s.cameras[0], ro)};
 }
 
 }  // namespace
@@ -117,16 +133,7 @@ TEST(Reference, IndependentOfThreadCount) {
 // 48×48×3 values and the delta method's neglect of curvature.
 TEST(Reference, NoiseEstimatesPredictASecondSeed) {
   const Scene s = loadShipped("cornell_box", 48, 48);
-  const RayCaster caster(s);
-  const PathTracer tracer(s, caster);
-  ReferenceOptions ro;
-  ro.samplesPerBatch = 4;
-  ro.batches = 8;
-  ro.exposure = s.exposure;
-  ro.seed = 1;
-  const ReferenceImage a = renderReference(tracer, s.cameras[0], ro);
-  ro.seed = 2;
-  const ReferenceImage b = renderReference(tracer, s.cameras[0], ro);
+  const auto [a, b] = twoSeeds(s, 4, 8, 1, 2);
   const ImageError e = compareImages(a.mean, b.mean, s.exposure);
   const double predictedE = std::hypot(a.sigmaE, b.sigmaE);
   EXPECT_GT(a.sigmaE, 1.0);
@@ -148,16 +155,7 @@ TEST(Reference, NoiseEstimatesPredictASecondSeed) {
 TEST(Reference, TwoSeedsAgreeWithinTheirSigmaOnCornellBoxAndDeskChair) {
   for (const auto& [name, w, h] : {std::tuple{"cornell_box", 64, 64}, std::tuple{"desk_chair", 64, 48}}) {
     const Scene s = loadShipped(name, w, h);
-    const RayCaster caster(s);
-    const PathTracer tracer(s, caster);
-    ReferenceOptions ro;
-    ro.samplesPerBatch = 2;
-    ro.batches = 16;
-    ro.exposure = s.exposure;
-    ro.seed = 1;
-    const ReferenceImage a = renderReference(tracer, s.cameras[0], ro);
-    ro.seed = 5;
-    const ReferenceImage b = renderReference(tracer, s.cameras[0], ro);
+    const auto [a, b] = twoSeeds(s, 2, 16, 1, 5);
     const NoiseAgreement agree = noiseAgreement(a.mean, a.sigma, b.mean, b.sigma);
     std::printf("  %s: mean z² %.4f, beyond 3 σ %.3f %% of %ld values, z of the means %.2f %.2f %.2f\n", name,
                 agree.meanZ2, 100 * agree.fractionBeyond3, agree.values, agree.meanZ.r, agree.meanZ.g, agree.meanZ.b);

@@ -1,9 +1,12 @@
 #pragma once
 // Shipped scenes, and a scene with its ray caster, oracle and discontinuity mesh (for the tests of the
 // discontinuity mesh and of what is built on it).
+#include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <string>
 
+#include "dm/check.h"
 #include "dm/discontinuity_mesh.h"
 #include "raycast/ray_caster.h"
 #include "scene/scene.h"
@@ -32,6 +35,18 @@ struct Built {
     dm = std::make_unique<DiscontinuityMesh>(scene, *oracle, options);
   }
 };
+
+/// The completeness check of b's mesh (built), K points per face drawn with `seed`, up to five mismatches
+/// reported; prints the reported ones (for the failure's log).
+inline DmCheckResult checkPrintingMismatches(const Built& b, int k, uint64_t seed = 11) {
+  const DmCheckResult r = checkDiscontinuityMesh(*b.dm, {k, seed, 5});
+  for (const DmCheckMismatch& m : r.mismatches)
+    std::printf("  mismatch (%s) receiver %d face %d at (%.17g %.17g %.17g): F face %.6g oracle %.6g\n    face:   %s\n"
+                "    oracle: %s\n",
+                m.formFactorWrong ? "form factor" : "label only", m.receiver, m.face, m.point.x, m.point.y, m.point.z,
+                m.formFactorFace, m.formFactorOracle, m.expected.c_str(), m.found.c_str());
+  return r;
+}
 
 /// A shipped scene, built.
 inline std::unique_ptr<Built> shipped(const std::string& name) {
