@@ -388,6 +388,8 @@ nlohmann::json studyJson(const StudyResult& r) {
                     {"gather_vertex_rays_per_axis", ref.gatherVertexRays},
                     {"gather_vertex_points", ref.gatherVertexPoints},
                     {"seconds_gather_vertex", ref.secondsGatherVertex},
+                    {"cpu_seconds_gather", ref.cpuSecondsGather},
+                    {"cpu_seconds_gather_vertex", ref.cpuSecondsGatherVertex},
                     {"without_final_gather_against_truth", truthJson(ref.linksTruth)},
                     {"samples_per_axis", ref.samples}, {"gather_key", ref.gatherKey},
                     {"gather_from_cache", ref.gatherFromCache}, {"direct_key", ref.directKey},

@@ -604,6 +604,8 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
             readImageEntry(gatherCache, "gather.json", ref.gatherKey, "gather_indirect.exr", ref.gatherIndirect, say)) {
       ref.secondsGather = j->value("seconds_gather", 0.0);
       ref.secondsGatherVertex = j->value("seconds_gather_vertex", 0.0);
+      ref.cpuSecondsGather = j->value("cpu_seconds_gather", 0.0);
+      ref.cpuSecondsGatherVertex = j->value("cpu_seconds_gather_vertex", 0.0);
       ref.gatherVertexPoints = j->value("gather_vertex_points", 0L);
       ref.gatherFromCache = true;
       say("final gather from cache " + gatherCache.string());
@@ -646,10 +648,14 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
                                                                    ref.gatherShortLevels});
       ref.secondsGather = gather.seconds();
       ref.secondsGatherVertex = stats.vertexSeconds;
+      ref.cpuSecondsGather = stats.vertexCpuSeconds + stats.pixelCpuSeconds;
+      ref.cpuSecondsGatherVertex = stats.vertexCpuSeconds;
       ref.gatherVertexPoints = stats.vertexPoints;
       say("final gather: " + std::to_string(ref.secondsGather) + " s (vertex passes " +
           std::to_string(stats.vertexSeconds) + " s over " + std::to_string(stats.vertexPoints) +
-          " points, pixel pass " + std::to_string(stats.pixelSeconds) + " s)");
+          " points, pixel pass " + std::to_string(stats.pixelSeconds) + " s); CPU " +
+          std::to_string(ref.cpuSecondsGather) + " s (vertex passes " + std::to_string(stats.vertexCpuSeconds) +
+          " s, pixel pass " + std::to_string(stats.pixelCpuSeconds) + " s)");
       writeImageEntry(gatherCache, "gather.json", ref.gatherKey, "gather_indirect.exr", ref.gatherIndirect,
                       {{"solution_key", ref.key}, {"samples", ref.samples},
                        {"gather_rays_per_axis", ref.gatherRaysPerAxis}, {"gather_bounces", ref.gatherBounces},
@@ -657,7 +663,9 @@ void solveReference(const Scene& scene, const RayCaster& caster, VisibilityCache
                        {"gather_short_levels", ref.gatherShortLevels}, {"seconds_gather", ref.secondsGather},
                        {"gather_vertex_rays_per_axis", ref.gatherVertexRays},
                        {"gather_vertex_points", ref.gatherVertexPoints},
-                       {"seconds_gather_vertex", ref.secondsGatherVertex}});
+                       {"seconds_gather_vertex", ref.secondsGatherVertex},
+                       {"cpu_seconds_gather", ref.cpuSecondsGather},
+                       {"cpu_seconds_gather_vertex", ref.cpuSecondsGatherVertex}});
     }
   }
   if (!ref.fromCache) {

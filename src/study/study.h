@@ -141,6 +141,9 @@ struct ReferenceResult {
   int gatherVertexRays = 0;      ///< rays per axis of the vertex passes (bounces > 1; 0: gatherRaysPerAxis)
   long gatherVertexPoints = 0;   ///< gather points of one vertex pass (0 from older cache entries)
   double secondsGatherVertex = 0;  ///< the vertex passes' part of secondsGather
+  /// CPU time (user + system, every thread) of the final gather and of its vertex passes (0 from older
+  /// cache entries): the cost figure that does not depend on the machine's load
+  double cpuSecondsGather = 0, cpuSecondsGatherVertex = 0;
   bool gatherHitDirect = false;  ///< StudyOptions::referenceGatherHitDirect
   double gatherShortHits = 0;    ///< StudyOptions::referenceGatherShortHits (0: off)
   int gatherShortHitRays = 0;    ///< rays per axis of those gathers at short hits

@@ -203,6 +203,7 @@ Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, cons
                  "a gather at short hits needs the direct light at the hits and a ray");
   const int vertexRays = vertexRaysPerAxis > 0 ? vertexRaysPerAxis : raysPerAxis;
   Timer vertexTimer;
+  const double vertexCpu = processCpuSeconds();
   std::vector<Rgb> values = solver.vertexRadiosity();
   // The display split into its own part (emission and the direct light at the vertices) and its
   // interreflected part (the vertex gather of the reflectors' links): the rays see the second alone when
@@ -254,8 +255,9 @@ Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, cons
       for (int e : leaves) stats->vertexPoints += static_cast<long>(lb.of(e).size());
     }
   }
-  if (stats) stats->vertexSeconds = vertexTimer.seconds();
+  if (stats) stats->vertexSeconds = vertexTimer.seconds(), stats->vertexCpuSeconds = processCpuSeconds() - vertexCpu;
   Timer pixelTimer;
+  const double pixelCpu = processCpuSeconds();
   const std::vector<Rgb>& seen = directAtHits ? reflected : values;
   const Camera cam(camera);
   const int n = options.samplesPerAxis;
@@ -278,7 +280,7 @@ Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, cons
                     &shortHits, strata ? &*strata : nullptr);
   };
   Image image = renderImage(scene, caster, camera, options, radiance);
-  if (stats) stats->pixelSeconds = pixelTimer.seconds();
+  if (stats) stats->pixelSeconds = pixelTimer.seconds(), stats->pixelCpuSeconds = processCpuSeconds() - pixelCpu;
   return image;
 }
 

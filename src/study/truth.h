@@ -148,6 +148,8 @@ struct GatherStats {
   long vertexPoints = 0;       ///< gather points of one vertex pass (Σ_leaves |ring|)
   double vertexSeconds = 0;    ///< wall time of all vertex passes
   double pixelSeconds = 0;     ///< wall time of the pixel pass
+  double vertexCpuSeconds = 0; ///< CPU time (user + system, every thread) of all vertex passes
+  double pixelCpuSeconds = 0;  ///< CPU time of the pixel pass
 };
 Image finalGatherIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                                const CameraDesc& camera, const RenderOptions& options, int raysPerAxis,
