@@ -298,13 +298,10 @@ std::vector<RegionRatio> regionRatios(const Scene& scene, const RayCaster& caste
     RegionRatio rr;
     rr.region = name;
     rr.pixels = static_cast<long>(idx.size());
-    double t = 0, var = 0;
-    for (size_t i : idx) {
-      t += r.truth.mean.pixels[i].sum();
-      for (int c = 0; c < 3; ++c) var += r.truth.sigma.pixels[i][c] * r.truth.sigma.pixels[i][c];
-    }
+    double t = 0;
+    for (size_t i : idx) t += r.truth.mean.pixels[i].sum();
     rr.truthMean = t / static_cast<double>(idx.size());
-    rr.truthSigma = std::sqrt(var) / static_cast<double>(idx.size());
+    rr.truthSigma = channelSumSigmaOfMean(r.truth.sigma, idx);
     for (const Image* img : rows) {
       double a = 0;
       for (size_t i : idx) a += img->pixels[i].sum();

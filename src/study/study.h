@@ -162,7 +162,7 @@ struct RegionRatio {
   std::string region;           ///< "object:+y" (the object and the axis its faces there point along)
   long pixels = 0;
   double truthMean = 0;         ///< mean truth radiance over the region (sum of channels)
-  double truthSigma = 0;        ///< standard error of truthMean
+  double truthSigma = 0;        ///< standard error of truthMean (channelSumSigmaOfMean: an upper bound)
   std::vector<double> ratios;   ///< Σ image / Σ truth: the radiosity reference, then every configuration
   double linksRatio = 0;        ///< the radiosity reference without its final gather (ReferenceResult::links)
 };

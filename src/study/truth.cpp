@@ -51,6 +51,16 @@ DebiasedError debiasedError(const Image& image, const Image& truthMean, const Im
   return out;
 }
 
+double channelSumSigmaOfMean(const Image& sigma, std::span<const size_t> pixels) {
+  if (pixels.empty()) return 0;
+  double var = 0;
+  for (size_t i : pixels) {
+    const double s = sigma.pixels[i].sum();
+    var += s * s;
+  }
+  return std::sqrt(var) / static_cast<double>(pixels.size());
+}
+
 Image solutionIndirectImage(const Scene& scene, const RayCaster& caster, const Solver& solver,
                             const CameraDesc& camera, const RenderOptions& options) {
   const Mesh& mesh = solver.mesh();

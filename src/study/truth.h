@@ -3,6 +3,7 @@
 /// exact direct image, the split of a radiosity image into its direct and indirect parts, the 8-bit
 /// metric debiased for the truth's noise, ratio images and per-object ratios.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,14 @@ struct DebiasedError {
 };
 DebiasedError debiasedError(const Image& image, const Image& truthMean, const Image& truthSigma, double exposure,
                             double sigmaE2Systematic = 0);
+
+/// The standard error of the mean channel sum (r + g + b) over `pixels` of a truth whose per-pixel,
+/// per-channel standard errors are `sigma` (the study's regions.csv `truth_sigma`). A path carries all
+/// three channels (one path, its throughput per channel), so a pixel's channel errors are correlated and
+/// the σ of their sum is not the channels' σ in quadrature (up to √3 too small for a grey surface) but at
+/// most their sum (triangle inequality; equal when the errors are fully correlated, as on a grey surface):
+/// σ_r + σ_g + σ_b is taken, an upper bound. Different pixels' errors are independent (their own streams).
+double channelSumSigmaOfMean(const Image& sigma, std::span<const size_t> pixels);
 
 /// The exact direct image (see TruthResult::direct) through renderImage with `options`.
 Image exactDirectImage(const Scene& scene, const RayCaster& caster, const SourceVisibility& exact,

@@ -6,7 +6,11 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "core/rng.h"
 #include "geometry/form_factor.h"
@@ -14,6 +18,7 @@
 #include "reference/reference.h"
 #include "render/camera.h"
 #include "render/compare.h"
+#include "scene/scene.h"
 #include "support/build_scene.h"
 
 using namespace penumbra;
@@ -390,4 +395,60 @@ TEST(FinalGather, SharedPixelStrataKeepTheMeanAndCutTheNoise) {
               "stratifications\n", g / l, ns, ni);
   EXPECT_NEAR(g / l, 1.0, 0.02);
   EXPECT_LT(ns, 0.8 * ni);
+}
+
+// regions.csv's truth_sigma (channelSumSigmaOfMean) against the scatter of a second seed: the Cornell
+// box's truth twice (seeds 1 and 5, 16 batches × 2 spp, 64 × 64), cut into 2 × 2 tiles (~1 000 lit
+// ones); per tile z = (m_1 − m_2) / √(σ_1² + σ_2²) of the tile's mean channel sum. With the right σ the
+// mean z² is about 1.07 (each σ estimated from 15 degrees of freedom, Reference.TwoSeeds…) or less (the
+// bound is exact only where the channels' errors are fully correlated: the grey walls, not the red and
+// green ones); [0.75, 1.3] holds that and the mean's scatter over ~1 000 tiles (±0.05) with room for
+// the paths' tails. The channels' σ in quadrature (what regions.csv took before) must come out well
+// above it: a path's channels share their noise, so that σ is up to √3 too small (mean z² up to 3).
+// Measured: 0.929 with the channel sum's σ, 1.870 in quadrature; the latter asserted above 1.5.
+TEST(Truth, RegionSigmaOfTheChannelSumPredictsASecondSeed) {
+  Scene s = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell_box/cornell_box.json");
+  s.cameras[0].width = 64;
+  s.cameras[0].height = 64;
+  const RayCaster caster(s);
+  const PathTracer tracer(s, caster);
+  ReferenceOptions ro;
+  ro.samplesPerBatch = 2;
+  ro.batches = 16;
+  ro.exposure = s.exposure;
+  ro.seed = 1;
+  const ReferenceImage a = renderReference(tracer, s.cameras[0], ro);
+  ro.seed = 5;
+  const ReferenceImage b = renderReference(tracer, s.cameras[0], ro);
+  auto quadrature = [](const Image& sigma, std::span<const size_t> px) {
+    double v = 0;
+    for (size_t i : px)
+      for (int c = 0; c < 3; ++c) v += sigma.pixels[i][c] * sigma.pixels[i][c];
+    return std::sqrt(v) / static_cast<double>(px.size());
+  };
+  double z2 = 0, z2Quadrature = 0;
+  int tiles = 0;
+  for (int y = 0; y < 64; y += 2)
+    for (int x = 0; x < 64; x += 2) {
+      std::vector<size_t> px;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) px.push_back(static_cast<size_t>((y + dy) * 64 + x + dx));
+      double ma = 0, mb = 0;
+      for (size_t i : px) ma += a.mean.pixels[i].sum(), mb += b.mean.pixels[i].sum();
+      ma /= static_cast<double>(px.size()), mb /= static_cast<double>(px.size());
+      const double sa = channelSumSigmaOfMean(a.sigma, px), sb = channelSumSigmaOfMean(b.sigma, px);
+      if (!(sa > 0 && sb > 0)) continue;  // black background: no noise to predict
+      const double d2 = (ma - mb) * (ma - mb);
+      z2 += d2 / (sa * sa + sb * sb);
+      const double qa = quadrature(a.sigma, px), qb = quadrature(b.sigma, px);
+      z2Quadrature += d2 / (qa * qa + qb * qb);
+      ++tiles;
+    }
+  z2 /= tiles, z2Quadrature /= tiles;
+  std::printf("  %d tiles: mean z² %.4f with the channel sum's σ, %.4f with the channels' σ in quadrature\n", tiles,
+              z2, z2Quadrature);
+  EXPECT_GT(tiles, 800);
+  EXPECT_GT(z2, 0.75);
+  EXPECT_LT(z2, 1.3);
+  EXPECT_GT(z2Quadrature, 1.5);
 }
