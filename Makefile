@@ -22,7 +22,7 @@ build: deps
 demo: build
 	$(PENUMBRA) render scenes/cornell_box/cornell_box.json --direct --out out/demo/cornell_direct
 	$(PENUMBRA) solve scenes/desk_chair/desk_chair.json --mesh quadtree --visibility rays --out out/demo/desk_chair
-	$(PENUMBRA) study scenes/desk_chair/desk_chair.json --reference-gather 2 --truth-max-spp 128 --out out/demo/study
+	$(PENUMBRA) study scenes/desk_chair/desk_chair.json --reference-gather 2 --reference-gather-bounces 2 --truth-max-spp 128 --out out/demo/study
 	@echo "demo: out/demo/cornell_direct/image.png (direct light), out/demo/desk_chair/image.png and mesh.png (QT/RT solution)"
 	@echo "demo: the study's report is out/demo/study/report.html (tables: out/demo/study/table.md)"
 

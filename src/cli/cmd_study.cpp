@@ -44,7 +44,8 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
                   "sample (0: the fine solution's own, vertex-interpolated)")
       ->check(CLI::Range(0, 64))->capture_default_str();
   sub->add_option("--reference-gather-bounces", opt->study.referenceGatherBounces,
-                  "Bounces of that final gather (2: the display's interreflected light re-gathered at its vertices first)")
+                  "Bounces of that final gather (2: the display's interreflected light re-gathered at its vertices "
+                  "first; 3: twice)")
       ->check(CLI::Range(1, 4))->capture_default_str();
   sub->add_option("--reference-gather-vertex-rays", opt->study.referenceGatherVertexRays,
                   "Rays per axis of the extra bounces' gathers at the fine solution's vertices (0: --reference-gather's)")

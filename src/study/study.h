@@ -36,8 +36,11 @@ struct StudyOptions {
   /// fine solution's own indirect light (its links, vertex-interpolated). docs/decisions.md.
   int referenceGather = 4;
   /// Bounces of that final gather (finalGatherIndirectImage): 1 gathers from the fine solution's display,
-  /// 2 first re-gathers the display's interreflected light at its vertices (docs/decisions.md).
-  int referenceGatherBounces = 2;
+  /// 2 first re-gathers the display's interreflected light at its vertices, 3 (the default since issue 12
+  /// session 14) does that twice, so the links' own error enters two bounces behind the pixel: books'
+  /// floor strip under the bottom board +3 … +14 % → −4 … +4 %, every large region of books and
+  /// desk_chair 0.05–0.3 % nearer the truth, for one more vertex pass (+19 % of desk_chair's gather CPU).
+  int referenceGatherBounces = 3;
   /// Rays per axis of the extra bounces' vertex passes (finalGatherIndirectImage's vertexRaysPerAxis;
   /// 0: referenceGather's): 4, 16 rays per vertex point, a sixth of the gather's time on desk_chair.
   int referenceGatherVertexRays = 4;

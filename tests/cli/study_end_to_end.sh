@@ -55,8 +55,9 @@ sys.exit(1 if bad else 0)
 PY
 grep -q '"display_against_truth"' "$work/s/study.json" || { echo "FAIL: study.json lacks the reference's own display figures"; fail=1; }
 # The final-gathered row says so, and the row without the gather is reported beside it
-grep -q '^| radiosity reference (final gather, 4 rays/sample, 2×2 samples, 2 bounces (16 rays/vertex), direct light at the hits) |' "$work/s/table.md" || { echo "FAIL: the reference row does not name its final gather"; fail=1; }
+grep -q '^| radiosity reference (final gather, 4 rays/sample, 2×2 samples, 3 bounces (16 rays/vertex), direct light at the hits) |' "$work/s/table.md" || { echo "FAIL: the reference row does not name its final gather"; fail=1; }
 grep -q '"gather_vertex_points": [1-9]' "$work/s/study.json" || { echo "FAIL: study.json lacks the gather's vertex points"; fail=1; }
+grep -q '"cpu_seconds_gather": ' "$work/s/study.json" || { echo "FAIL: study.json lacks the gather's CPU time"; fail=1; }
 grep -q '"without_final_gather_against_truth"' "$work/s/study.json" || { echo "FAIL: study.json lacks the row without the final gather"; fail=1; }
 head -1 "$work/s/regions.csv" | grep -q ',radiosity reference without final gather$' || { echo "FAIL: regions.csv lacks the row without the final gather"; fail=1; }
 [ $fail -eq 0 ] && echo "study: $n configurations ($(echo $configs)), all outputs present, cache reused, a damaged cache recomputed"
