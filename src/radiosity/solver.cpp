@@ -1,6 +1,7 @@
 #include "radiosity/solver.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
@@ -1221,6 +1222,15 @@ std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
   const std::vector<int> leaves = m_mesh.leaves();
   const Scene& scene = m_mesh.scene();
   std::vector<std::vector<Rgb>> perLeaf(leaves.size());
+  // An unoccluded link above a leaf, evaluated at each point of the leaf's ring
+  struct PointLink {
+    int source = -1;
+    int cornerCount = 0;
+    Rgb b;
+    Vec3 normal, origin;
+    std::array<Vec3, 4> corners;
+  };
+  tbb::enumerable_thread_specific<std::vector<PointLink>> tlsPointLinks;
   tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
     const int e = leaves[i];
     const Element& el = m_mesh.element(e);
@@ -1230,23 +1240,46 @@ std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
     const Rgb& rho = m_reflectance[el.polygon];
     if (rho.maxComponent() == 0) return;
     const Vec3& n = scene.polygons[el.polygon].normal;
+    // What each link above the leaf gathers, once per leaf (not per ring vertex): the unoccluded links
+    // are evaluated at each vertex's point, the partial ones contribute their mean F b to every vertex
+    // (their visibility varies over the receiver; one mean visibility at a point would misplace light).
+    Rgb constant = clusterIrradiance(el.polygon, reflectorsOnly || directMode());  // uniform over the polygon
+    std::vector<PointLink>& pointLinks = tlsPointLinks.local();
+    pointLinks.clear();
+    for (int a = e; a >= 0; a = m_mesh.element(a).parent)
+      for (size_t k = begin[a]; k < begin[a + 1]; ++k) {
+        const Link& l = m_links[k];
+        if (l.formFactor <= 0 || l.unoccluded <= 0) continue;
+        Rgb b = gatheredRadiosity(k);
+        if (isLightElement(l.source) && (reflectorsOnly || directMode()))
+          b -= m_emission[m_mesh.element(l.source).polygon];
+        if (l.cls != LinkClass::Unoccluded) {
+          constant += b * l.formFactor;
+          continue;
+        }
+        // The source's corners, loaded once for all the ring's points (Mesh::pointFormFactor's work)
+        PointLink& p = pointLinks.emplace_back();
+        p.source = l.source;
+        p.b = b;
+        const Element& src = m_mesh.element(l.source);
+        const Polygon& poly = scene.polygons[src.polygon];
+        p.normal = poly.normal;
+        p.origin = poly.vertices[0];
+        p.cornerCount = src.cornerCount;
+        for (int c = 0; c < src.cornerCount; ++c) p.corners[c] = m_mesh.vertex(src.corners[c]);
+      }
     for (size_t j = 0; j < ring.size(); ++j) {
       const Vec3& v = m_mesh.vertex(ring[j]);
       const Vec3 x = v + (el.centroid - v) * 0.25;
       Rgb h;
-      for (int a = e; a >= 0; a = m_mesh.element(a).parent)
-        for (size_t k = begin[a]; k < begin[a + 1]; ++k) {
-          const Link& l = m_links[k];
-          if (l.formFactor <= 0 || l.unoccluded <= 0) continue;
-          Rgb b = gatheredRadiosity(k);
-          if (isLightElement(l.source) && (reflectorsOnly || directMode()))
-            b -= m_emission[m_mesh.element(l.source).polygon];
-          // Unoccluded links at the point's own form factor; partial ones keep the link's mean (their
-          // visibility varies over the receiver; one mean visibility at a point would misplace light)
-          h += b * (l.cls == LinkClass::Unoccluded ? m_mesh.pointFormFactor(x, n, l.source) : l.formFactor);
-        }
-      h += clusterIrradiance(el.polygon, reflectorsOnly || directMode());  // uniform over the polygon
-      out[j] = rho * h;
+      for (const PointLink& p : pointLinks) {
+        double f;
+        if (p.cornerCount == 0) f = m_mesh.pointFormFactor(x, n, p.source);
+        else if (dot(p.normal, x - p.origin) <= 0) f = 0;  // behind the source: it does not face x
+        else f = std::max(0.0, pointPolygonFormFactorClipped(x, n, std::span<const Vec3>(p.corners.data(), p.cornerCount)));
+        h += p.b * f;
+      }
+      out[j] = rho * (h + constant);
     }
   });
   std::vector<Rgb> sum(nv);
