@@ -5,7 +5,7 @@
 // how far their two ends are apart (centroid distance in the floor plane, bins of the office's 4 m
 // cells), plus the solver's phases per iteration. Printed figures, no assertions.
 //
-//   link_diag SCENE [--clustering on|off] [--cluster-refine bound|estimate] [--threads N] [--bf-eps E]
+//   link_diag SCENE [--clustering on|off] [--cluster-refine bound|estimate] [--cluster-bound sphere|oriented] [--threads N] [--bf-eps E]
 #include <tbb/global_control.h>
 
 #include <array>
@@ -57,15 +57,16 @@ double planeDistance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: link_diag SCENE [--clustering on|off] [--cluster-refine bound|estimate] [--threads N] [--bf-eps E]\n");
+    std::fprintf(stderr, "usage: link_diag SCENE [--clustering on|off] [--cluster-refine bound|estimate] [--cluster-bound sphere|oriented] [--threads N] [--bf-eps E]\n");
     return 2;
   }
-  bool clustering = true, estimate = false;
+  bool clustering = true, estimate = false, sphere = false;
   int threads = 0;
   double bfEps = -1;
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--clustering")) clustering = !std::strcmp(argv[i + 1], "on");
     else if (!std::strcmp(argv[i], "--cluster-refine")) estimate = !std::strcmp(argv[i + 1], "estimate");
+    else if (!std::strcmp(argv[i], "--cluster-bound")) sphere = !std::strcmp(argv[i + 1], "sphere");
     else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--bf-eps")) bfEps = std::atof(argv[i + 1]);
   }
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
   SolverOptions o = sceneSolverOptions(scene);
   o.clustering = clustering;
   o.clusterRefinement = estimate ? SolverOptions::ClusterRefinement::kEstimate : SolverOptions::ClusterRefinement::kBound;
+  o.clusterBound = sphere ? SolverOptions::ClusterBound::kSphere : SolverOptions::ClusterBound::kOriented;
   o.progress = false;
   if (bfEps > 0) o.bfEps = bfEps;
   Mesh mesh = Mesh::fromScene(scene, o.minArea);

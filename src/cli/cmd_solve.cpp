@@ -94,6 +94,10 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
                   "What opens a cluster pair: bound (its bound Phi Omega/pi reaches eps_BF) or estimate (its estimated "
                   "power does; docs/algorithms.md, Clustering)")
       ->check(CLI::IsMember({"bound", "estimate"}))->capture_default_str();
+  sub->add_option("--cluster-bound", opt->solver.clusterBound,
+                  "The bound a cluster pair is judged on: sphere (Phi Omega/pi) or oriented (with the nodes' normal "
+                  "cones and the receiver's area; docs/algorithms.md, Clustering)")
+      ->check(CLI::IsMember({"sphere", "oriented"}))->capture_default_str();
   sub->add_option("--contact-split", opt->contactSplit,
                   "Split receivers along hidden contact footprints before meshing (docs/algorithms.md)")
       ->capture_default_str();

@@ -13,6 +13,7 @@ struct SolverOverrides {
   std::optional<int> rays, maxIterations;
   std::string clustering = "off";  ///< --clustering on|off (SolverOptions::clustering)
   std::string clusterRefine = "bound";  ///< --cluster-refine bound|estimate (SolverOptions::clusterRefinement)
+  std::string clusterBound = "oriented";  ///< --cluster-bound sphere|oriented (SolverOptions::clusterBound)
   std::string srcRefine = "power";  ///< SolverOptions::SourceRefinement by name (CLI11 checks it)
 };
 
@@ -29,6 +30,7 @@ inline SolverOptions solverOptionsFor(const Scene& scene, const SolverOverrides&
   s.clustering = o.clustering == "on";
   s.clusterRefinement = o.clusterRefine == "estimate" ? SolverOptions::ClusterRefinement::kEstimate
                                                       : SolverOptions::ClusterRefinement::kBound;
+  s.clusterBound = o.clusterBound == "sphere" ? SolverOptions::ClusterBound::kSphere : SolverOptions::ClusterBound::kOriented;
   return s;
 }
 

@@ -13,6 +13,25 @@ namespace {
 
 double axisOf(const Vec3& v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
 
+/// The largest (±ω_k)⁺ over the directions ω within `spread` of unit w, in axisArea's order.
+std::array<double, 6> axisReach(const Vec3& w, double spread) {
+  std::array<double, 6> out{};
+  for (int k = 0; k < 3; ++k) {
+    const double c = axisOf(w, k);
+    for (int s = 0; s < 2; ++s) {
+      const double angle = std::acos(std::clamp(s == 0 ? c : -c, -1.0, 1.0)) - spread;
+      out[2 * k + s] = angle <= 0 ? 1.0 : (angle >= 0.5 * std::numbers::pi ? 0.0 : std::cos(angle));
+    }
+  }
+  return out;
+}
+
+double dot6(const std::array<double, 6>& a, const std::array<double, 6>& b) {
+  double s = 0;
+  for (int i = 0; i < 6; ++i) s += a[i] * b[i];
+  return s;
+}
+
 }  // namespace
 
 ClusterTree::ClusterTree(const Scene& scene) {
@@ -35,6 +54,7 @@ ClusterTree::ClusterTree(const Scene& scene) {
     m_areaPrefix[i + 1] = m_areaPrefix[i] + p.area;
     m_emitPrefix[i + 1] = m_emitPrefix[i] + scene.materials[p.material].emission.maxComponent() * p.area;
   }
+  buildCones(scene);
   m_leafOf.assign(n, -1);
   for (int k = 0; k < nodeCount(); ++k)
     if (m_nodes[k].isLeaf()) m_leafOf[polygonOf(k)] = k;
@@ -89,6 +109,116 @@ double ClusterTree::transferBound(int a, int b) const {
   const double s = na.radius / d;
   const double omega = 2 * std::numbers::pi * (1 - std::sqrt(1 - s * s));
   return std::min(1.0, omega / std::numbers::pi);
+}
+
+void ClusterTree::buildCones(const Scene& scene) {
+  constexpr double kFull = std::numbers::pi;
+  for (int k = nodeCount() - 1; k >= 0; --k) {  // parents are stored before their children
+    ClusterNode& nd = m_nodes[k];
+    if (nd.isLeaf()) {
+      const Polygon& p = scene.polygons[polygonOf(k)];
+      nd.coneAxis = p.normal;
+      nd.coneAngle = 0;
+      nd.axisArea = axisWeights(p.normal, p.area);
+      continue;
+    }
+    for (int i = 0; i < 6; ++i) nd.axisArea[i] = m_nodes[nd.left].axisArea[i] + m_nodes[nd.right].axisArea[i];
+    // The smallest cone holding both children's cones (each given by axis and half-angle)
+    const ClusterNode& l = m_nodes[nd.left];
+    const ClusterNode& r = m_nodes[nd.right];
+    if (l.coneAngle >= kFull || r.coneAngle >= kFull) {
+      nd.coneAngle = kFull;
+      continue;
+    }
+    // acos loses about 1.5e-8 rad next to 1: the margin keeps every normal inside despite it
+    constexpr double kMargin = 1e-7;
+    const double delta = std::acos(std::clamp(dot(l.coneAxis, r.coneAxis), -1.0, 1.0)) + kMargin;
+    if (delta + r.coneAngle <= l.coneAngle) {
+      nd.coneAxis = l.coneAxis;
+      nd.coneAngle = l.coneAngle;
+    } else if (delta + l.coneAngle <= r.coneAngle) {
+      nd.coneAxis = r.coneAxis;
+      nd.coneAngle = r.coneAngle;
+    } else {
+      const double angle = 0.5 * (l.coneAngle + delta + r.coneAngle);
+      const double sinDelta = std::sin(delta);
+      if (angle >= kFull || sinDelta < 1e-6) {
+        nd.coneAngle = kFull;
+        continue;
+      }
+      // Rotate l's axis towards r's by angle − l.coneAngle in their common plane
+      const double t = angle - l.coneAngle;
+      const Vec3 axis = l.coneAxis * (std::sin(delta - t) / sinDelta) + r.coneAxis * (std::sin(t) / sinDelta);
+      nd.coneAxis = normalize(axis);
+      // A margin for the rounding of the rotation (the bound must hold for every normal)
+      nd.coneAngle = std::min(kFull, angle + kMargin);
+    }
+  }
+}
+
+double ClusterTree::maxCosine(int n, const Vec3& w, double spread, const Vec3& lo, const Vec3& hi, double gap) const {
+  const ClusterNode& nd = m_nodes[n];
+  if (nd.coneAngle >= std::numbers::pi) return 1;
+  const double between = std::acos(std::clamp(dot(nd.coneAxis, w), -1.0, 1.0));
+  const double closest = between - nd.coneAngle - spread;
+  if (closest >= 0.5 * std::numbers::pi) return 0;
+  double c = closest <= 0 ? 1.0 : std::cos(closest);
+  if (nd.coneAngle < 0.05) {
+    // Nearly parallel polygons, normals ν within θ of u: ν·(x − y) ≤ u·(x − y) + θ |x − y|, and
+    // u·(x − y) ≤ max_{x ∈ other box} u·x − min_{y ∈ n's box} u·y, |x − y| ≥ gap
+    const Vec3& u = nd.coneAxis;
+    auto support = [&](const Vec3& l, const Vec3& h, double sign) {  // max over the box of sign · u·x
+      return std::max(sign * u.x * l.x, sign * u.x * h.x) + std::max(sign * u.y * l.y, sign * u.y * h.y) +
+             std::max(sign * u.z * l.z, sign * u.z * h.z);
+    };
+    const double extent = support(lo, hi, 1) + support(nd.lo, nd.hi, -1);
+    c = std::min(c, std::max(0.0, extent) / gap + nd.coneAngle);
+  }
+  return c;
+}
+
+double ClusterTree::orientedTransferBound(int a, int b) const {
+  const double sphere = transferBound(a, b);
+  const ClusterNode& na = m_nodes[a];
+  const ClusterNode& nb = m_nodes[b];
+  const Vec3 between = na.centre - nb.centre;  // from b to a
+  const double d = length(between);
+  const double gap = d - na.radius - nb.radius;
+  if (!(gap > 1e-9 * d) || sphere >= 1) return sphere;
+  const Vec3 w = between / d;
+  // Every direction from a point of b's sphere to a point of a's is within spread of w
+  const double spread = std::asin(std::min(1.0, (na.radius + nb.radius) / d));
+  const double cosB = maxCosine(b, w, spread, na.lo, na.hi, gap);
+  if (cosB <= 0) return 0;
+  const double cosA = maxCosine(a, -w, spread, nb.lo, nb.hi, gap);
+  const double omega = sphere * std::numbers::pi;  // transferBound is Ω/π (below 1 here)
+  return std::min(sphere, cosB / std::numbers::pi * std::min(omega, cosA * na.area / (gap * gap)));
+}
+
+std::array<double, 6> axisWeights(const Vec3& normal, double weight) {
+  return {weight * std::max(0.0, normal.x), weight * std::max(0.0, -normal.x), weight * std::max(0.0, normal.y),
+          weight * std::max(0.0, -normal.y), weight * std::max(0.0, normal.z), weight * std::max(0.0, -normal.z)};
+}
+
+double ClusterTree::orientedPowerBound(int a, int b, double phiB, const std::array<double, 6>& axisPowerB) const {
+  const double sphere = transferBound(a, b);
+  const ClusterNode& na = m_nodes[a];
+  const ClusterNode& nb = m_nodes[b];
+  const Vec3 between = na.centre - nb.centre;  // from b to a
+  const double d = length(between);
+  const double gap = d - na.radius - nb.radius;
+  if (!(gap > 1e-9 * d) || sphere >= 1) return phiB * sphere;
+  const Vec3 w = between / d;
+  const double spread = std::asin(std::min(1.0, (na.radius + nb.radius) / d));
+  // The intensity towards a (times π): by b's cone, and by its polygons' axis components
+  const double cosB = maxCosine(b, w, spread, na.lo, na.hi, gap);
+  if (cosB <= 0) return 0;
+  const double intensity = std::min(phiB * cosB, dot6(axisPowerB, axisReach(w, spread)));
+  // The solid angle a subtends from any point of b: its sphere's, and its projected area over g²
+  const double cosA = maxCosine(a, -w, spread, nb.lo, nb.hi, gap);
+  const double projected = std::min(cosA * na.area, dot6(na.axisArea, axisReach(-w, spread)));
+  const double omega = sphere * std::numbers::pi;
+  return std::min(phiB * sphere, intensity / std::numbers::pi * std::min(omega, projected / (gap * gap)));
 }
 
 int ClusterTree::pickPolygon(int n, double u) const {

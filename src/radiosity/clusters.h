@@ -3,6 +3,7 @@
 /// Sillion 1995): a binary tree of the polygons' bounding boxes built by median splits, whose leaves are
 /// single polygons. The solver links pairs of nodes (cluster links) where the power a link can carry is
 /// below ε_BF and pairs of polygons (element links, the ordinary hierarchy below) where it is not.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +23,13 @@ struct ClusterNode {
   int count = 0;
   int left = -1, right = -1;  ///< children (-1, -1 for a leaf: exactly one polygon)
   int parent = -1;            ///< -1 for the root; nodes are stored parents first
+  /// Cone of the polygons' (one-sided) normals: every normal is within coneAngle (radians) of coneAxis;
+  /// coneAngle ≥ π: any direction. A polygon's cone is its normal with angle 0.
+  Vec3 coneAxis;
+  double coneAngle = 0;
+  /// Σ A_i (n_i,k)⁺ and Σ A_i (n_i,k)⁻ over the polygons, k = x, y, z (order +x −x +y −y +z −z): the
+  /// projected area towards a direction ω is Σ_i A_i cos⁺(n_i·ω) ≤ Σ_k axisArea[k±] (±ω_k)⁺.
+  std::array<double, 6> axisArea{};
   bool isLeaf() const { return left < 0; }
 };
 
@@ -51,6 +59,9 @@ struct ClusterLink {
   uint32_t sampleFirst = 0, sampleCount = 0;
 };
 
+/// The axis components of a normal times a weight, in ClusterNode::axisArea's order: (n_k)⁺ w, (n_k)⁻ w.
+std::array<double, 6> axisWeights(const Vec3& normal, double weight);
+
 class ClusterTree {
  public:
   /// The tree over every polygon of `scene`. Median split of the polygons' centroids along the longest
@@ -71,6 +82,22 @@ class ClusterTree {
   /// emitter's intensity is at most B A / π, so the power onto anything within Ω is at most Φ Ω / π).
   /// 1 when the spheres are not separated.
   double transferBound(int a, int b) const;
+  /// A tighter upper bound of the same fraction, with the polygons' orientations (issue 15, session 14):
+  /// (cos_b / π) · min(Ω, cos_a A_a / g²), g the gap between the two bounding spheres, cos_b the largest
+  /// cos⁺ between a normal of b's cone and a direction from b's sphere to a's, cos_a the same for a's
+  /// normals and the directions back (for a narrow cone, nearly parallel polygons, also the extent of
+  /// the other node's box along the axis over g, plus the cone's angle). Each factor bounds its part of the exact transfer
+  /// ∫_a∫_b cos⁺θ_x cos⁺θ_y V/(π r²) / A_b: a Lambertian emitter's intensity is at most
+  /// B A cos_b / π towards a, and a's polygons subtend at most Ω and at most Σ A_i cos_a / g² from any
+  /// point of b. Never above transferBound; 1 when the spheres are not separated.
+  double orientedTransferBound(int a, int b) const;
+  /// The power (W) source node b can send onto receiver node a, at most: Φ_b × orientedTransferBound, and
+  /// at most (1/π) I_b · min(Ω, P_a / g²) with I_b = Σ_k axisPower_b[k±] max (±ω_k)⁺ over the directions ω
+  /// from b's sphere to a's (each polygon j of b has intensity Φ_j cos⁺(n_j·ω)/π ≤ Φ_j Σ_k (n_j,k)^± (ω_k)^±
+  /// / π) and P_a the same sum of a's axisArea over the directions back: a mixed node (a desk's lit top
+  /// facing up, its sides, its dark underside) is bounded by the polygons facing the receiver, not by
+  /// its whole power. axisPower_b: Σ Φ_j (n_j,k)^± over b's polygons, Φ_j = max_c A_j B_j, in axisArea's order.
+  double orientedPowerBound(int a, int b, double phiB, const std::array<double, 6>& axisPowerB) const;
   /// The transfer of link a ← b: the mean over `samples` stratified-by-area point pairs (x on a's
   /// polygons, y on b's) of cos⁺θ_x cos⁺θ_y V(x, y) / (π r²), V by shadow rays (counted in *rays). Then
   /// a gathers ∫_a∫_b B cos cos V/(π r²) / A_a ≈ transfer · Φ_b when b's radiosity is uniform.
@@ -89,6 +116,12 @@ class ClusterTree {
 
  private:
   int build(const Scene& scene, std::vector<Vec3>& centroids, int first, int count);
+  /// The normal cones, bottom-up (ClusterNode::coneAxis, coneAngle).
+  void buildCones(const Scene& scene);
+  /// The largest cos⁺ between a normal of node n's cone and a direction within angle spread of unit w;
+  /// for a narrow cone (angle θ < 0.05) also at most θ + the extent of box [lo, hi] along the axis beyond
+  /// n's own box, over gap.
+  double maxCosine(int n, const Vec3& w, double spread, const Vec3& lo, const Vec3& hi, double gap) const;
   /// A polygon of node n chosen with probability ∝ area by u ∈ [0, 1).
   int pickPolygon(int n, double u) const;
   /// A polygon of node n chosen with probability ∝ emitted power by u ∈ [0, 1) (n must have an emitter).

@@ -494,6 +494,7 @@ void Solver::updateNodePower() {
   const int nodes = m_tree->nodeCount();
   m_nodeReflected.assign(nodes, Rgb());
   m_nodeEmitted.assign(nodes, Rgb());
+  m_nodeAxisPower.assign(nodes, {});
   const Scene& scene = m_mesh.scene();
   for (int n = nodes - 1; n >= 0; --n) {
     const ClusterNode& nd = m_tree->node(n);
@@ -503,8 +504,10 @@ void Solver::updateNodePower() {
       const Rgb& b = m_radiosity[m_mesh.root(poly)];
       m_nodeEmitted[n] = m_emission[poly] * a;
       m_nodeReflected[n] = (b - m_emission[poly]) * a;
+      m_nodeAxisPower[n] = axisWeights(scene.polygons[poly].normal, (b * a).maxComponent());
     } else {
       m_nodeReflected[n] = m_nodeReflected[nd.left] + m_nodeReflected[nd.right];
+      for (int k = 0; k < 6; ++k) m_nodeAxisPower[n][k] = m_nodeAxisPower[nd.left][k] + m_nodeAxisPower[nd.right][k];
       m_nodeEmitted[n] = m_nodeEmitted[nd.left] + m_nodeEmitted[nd.right];
     }
   }
@@ -562,9 +565,9 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
           elementPairs.emplace_back(m_mesh.root(i), m_mesh.root(j));
         continue;
       }
-      // The most power the pair can carry: Φ_b Ω/π (ClusterTree::transferBound).
+      // The most power the pair can carry (clusterPowerBound).
       const double bound = m_tree->transferBound(a, b);
-      const double power = (m_nodeReflected[b] + m_nodeEmitted[b]).maxComponent() * bound;
+      const double power = clusterPowerBound(a, b);
       // At the memory limit the pair stays one cluster link (it carries its transfer, only less finely).
       if (power < m_options.bfEps || m_budget.exceeded()) {
         kept.emplace_back(a, b);
@@ -647,8 +650,7 @@ double Solver::clusterLinkPower(int receiver, int source, double transfer, doubl
 }
 
 bool Solver::clusterLinkStays(const ClusterLink& l) const {
-  const double phi = (m_nodeReflected[l.source] + m_nodeEmitted[l.source]).maxComponent();
-  if (phi * m_tree->transferBound(l.receiver, l.source) < m_options.bfEps) return true;
+  if (clusterPowerBound(l.receiver, l.source) < m_options.bfEps) return true;
   // By the estimate, with hysteresis: a link reopens once it carries kClusterReopen × ε_BF. At ε_BF itself
   // the noise of the estimates and the slow growth of the reflected light reopened a few links in every
   // iteration (the 1 074-polygon office with a light per desk refined until iteration 10 instead of 5).
@@ -656,6 +658,12 @@ bool Solver::clusterLinkStays(const ClusterLink& l) const {
   return m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate &&
          m_tree->transferBound(l.receiver, l.source) < 1 && !std::isnan(l.testTransfer) &&
          clusterLinkPower(l.receiver, l.source, l.testTransfer, l.testTransferEmitted) < kClusterReopen * m_options.bfEps;
+}
+
+double Solver::clusterPowerBound(int receiver, int source) const {
+  const double phi = (m_nodeReflected[source] + m_nodeEmitted[source]).maxComponent();
+  if (m_options.clusterBound == SolverOptions::ClusterBound::kSphere) return phi * m_tree->transferBound(receiver, source);
+  return m_tree->orientedPowerBound(receiver, source, phi, m_nodeAxisPower[source]);
 }
 
 Rgb Solver::clusterIrradiance(int polygon, bool reflectedOnly) const {

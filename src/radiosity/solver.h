@@ -115,6 +115,12 @@ struct SolverOptions {
   /// pairs). kEstimate made books' image 2.2 (8-bit RMS) different from kBound's (docs/results.md, Scale).
   enum class ClusterRefinement : uint8_t { kBound, kEstimate };
   ClusterRefinement clusterRefinement = ClusterRefinement::kBound;
+  /// The bound a cluster pair is judged on (kBound, and kEstimate's first test). kSphere: Φ_b Ω/π
+  /// (ClusterTree::transferBound). kOriented: with the normal cones of both nodes and the receiver's area
+  /// (ClusterTree::orientedTransferBound), never above the sphere's: a light facing down no longer opens
+  /// the ceiling beside it or far cells seen at grazing angles.
+  enum class ClusterBound : uint8_t { kSphere, kOriented };
+  ClusterBound clusterBound = ClusterBound::kOriented;
   uint64_t seed = 1;
   bool progress = true;  ///< progress on stderr (per-iteration lines, bars of long phases; core/log.h)
   /// Stop refining when the process's resident memory passes this many bytes (core/memory.h
@@ -287,6 +293,8 @@ class Solver {
   /// The power cluster link receiver ← source carries (W): max_c of (Φ_reflected · transfer +
   /// Φ_emitted · transferEmitted) · A_receiver (ClusterLink).
   double clusterLinkPower(int receiver, int source, double transfer, double transferEmitted) const;
+  /// The most power (W) cluster node source can send onto node receiver (SolverOptions::clusterBound).
+  double clusterPowerBound(int receiver, int source) const;
   /// True when cluster link l stays one link with the current node powers (SolverOptions::clusterRefinement).
   bool clusterLinkStays(const ClusterLink& l) const;
   /// Per cluster node: Σ A (B − E) and Σ A E over its polygons, from the roots' current radiosity.
@@ -334,6 +342,7 @@ class Solver {
   std::vector<ClusterLink> m_clusterLinks;    ///< sorted by receiver node after each refinement
   std::vector<ClusterSample> m_clusterSamples;  ///< the cluster links' source polygons (ClusterLink::sampleFirst)
   std::vector<Rgb> m_nodeReflected, m_nodeEmitted;  ///< per node: Σ A (B − E), Σ A E (W)
+  std::vector<std::array<double, 6>> m_nodeAxisPower;  ///< per node: Σ max_c(A B) (n_k)^± (ClusterNode::axisArea's order)
   std::vector<Rgb> m_clusterH, m_clusterHd;   ///< per polygon: irradiance over cluster links (reflected, emitted)
   SolverStats m_stats;
   SolutionInvariants m_invariants;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/rng.h"
+#include "geometry/form_factor.h"
 #include "radiosity/clusters.h"
 #include "radiosity/solver.h"
 #include "support/build_scene.h"
@@ -120,6 +122,108 @@ TEST(ClusterTree, FarParallelSquaresTransferTheirFormFactorWithinTheBound) {
   EXPECT_GE(tree.transferBound(a, b), exact);
   // Reversed, the same by symmetry of the pair
   EXPECT_NEAR(tree.transfer(mesh, caster, b, a, 16, 1, nullptr), exact, 0.01 * exact);
+}
+
+TEST(ClusterTree, OrientedBoundsHoldTheExactUnoccludedTransferOfRandomNodes) {
+  // Four blobs of 24 random parallelograms each (random normals; half of one blob facing down, a
+  // "light and ceiling"), every pair of nodes with separated spheres: the exact power b sends onto a
+  // with B = 1 on every polygon, P = Σ_i ∫_{A_i} Σ_j F(x → j) dx (Lambert's point form factor, clipped to
+  // x's tangent plane, 0 behind j; a 24 × 24 midpoint rule over x), is at most orientedPowerBound and at
+  // most A_b × orientedTransferBound, and neither is above the sphere's bound. The midpoint rule's own
+  // error is far below the 1 % allowed (its h² error on these smooth integrands: about 1e-4).
+  Scene s;
+  const int m = addMaterial(s, Rgb(0.5));
+  Rng rng(7);
+  const Vec3 centres[4] = {{0, 0, 0}, {3, 0.5, 0}, {0, 2.5, 3}, {6, 1, 5}};
+  std::vector<std::array<Vec3, 3>> frames;  // corner, u, v of each parallelogram
+  for (int blob = 0; blob < 4; ++blob)
+    for (int k = 0; k < 24; ++k) {
+      Vec3 n{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
+      if (blob == 3) n = k % 2 ? Vec3{0, -1, 0} : Vec3{0.1 * (rng.uniform() - 0.5), -1, 0};
+      n = normalize(n);
+      const Vec3 t = normalize(cross(n, std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}));
+      const Vec3 b = cross(n, t);
+      const Vec3 c = centres[blob] + Vec3{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5} * 1.2;
+      const Vec3 u = t * (0.1 + 0.3 * rng.uniform()), v = (b + t * (rng.uniform() - 0.5)) * (0.1 + 0.3 * rng.uniform());
+      addPolygon(s, {c, c + u, c + u + v, c + v}, m);  // counter-clockwise about n = u × v direction
+      frames.push_back({c, u, v});
+    }
+  const ClusterTree tree(s);
+  auto exactPower = [&](int a, int b) {
+    const ClusterNode& na = tree.node(a);
+    const ClusterNode& nb = tree.node(b);
+    constexpr int kGrid = 24;
+    double sum = 0;
+    for (int i = na.first; i < na.first + na.count; ++i) {
+      const int pi = tree.polygons()[i];
+      const auto& [c, u, v] = frames[pi];
+      const Vec3& n = s.polygons[pi].normal;
+      for (int gx = 0; gx < kGrid; ++gx)
+        for (int gy = 0; gy < kGrid; ++gy) {
+          const Vec3 x = c + u * ((gx + 0.5) / kGrid) + v * ((gy + 0.5) / kGrid);
+          for (int j = nb.first; j < nb.first + nb.count; ++j) {
+            const Polygon& q = s.polygons[tree.polygons()[j]];
+            if (dot(q.normal, x - q.vertices[0]) <= 0) continue;  // behind q
+            sum += std::max(0.0, pointPolygonFormFactorClipped(x, n, q.vertices)) * s.polygons[pi].area / (kGrid * kGrid);
+          }
+        }
+    }
+    return sum;
+  };
+  int pairs = 0, tight = 0;
+  for (int a = 0; a < tree.nodeCount(); ++a)
+    for (int b = 0; b < tree.nodeCount(); ++b) {
+      const ClusterNode& na = tree.node(a);
+      const ClusterNode& nb = tree.node(b);
+      if (length(na.centre - nb.centre) <= na.radius + nb.radius || na.count + nb.count > 16) continue;
+      if ((a * 31 + b * 17) % 5 != 0) continue;  // a fifth of the pairs (the exact sum is slow)
+      const double sphere = tree.transferBound(a, b) * nb.area;
+      const double oriented = tree.orientedTransferBound(a, b) * nb.area;
+      const double power = tree.orientedPowerBound(a, b, nb.area, nb.axisArea);
+      const double exact = exactPower(a, b);
+      ASSERT_LE(exact, power * 1.01 + 1e-12) << a << " <- " << b;
+      ASSERT_LE(exact, oriented * 1.01 + 1e-12) << a << " <- " << b;
+      EXPECT_LE(oriented, sphere * (1 + 1e-12));
+      EXPECT_LE(power, sphere * (1 + 1e-12));
+      ++pairs;
+      if (power < 0.5 * sphere) ++tight;
+    }
+  EXPECT_GT(pairs, 200);
+  // The orientation bites: a real share of the pairs get under half the sphere's bound
+  EXPECT_GT(tight, pairs / 4) << tight << " of " << pairs;
+}
+
+TEST(ClusterTree, NormalConesHoldEveryPolygonsNormal) {
+  Scene s;
+  const int m = addMaterial(s, Rgb(0.5));
+  Rng rng(3);
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 c{4 * rng.uniform(), 4 * rng.uniform(), 4 * rng.uniform()};
+    // Mostly near-vertical normals, some anywhere: cones of every width
+    Vec3 n = k % 3 ? Vec3{0.3 * (rng.uniform() - 0.5), 1, 0.3 * (rng.uniform() - 0.5)}
+                   : Vec3{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
+    n = normalize(n);
+    const Vec3 t = normalize(cross(n, std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0})) * 0.2;
+    const Vec3 b = cross(n, t);
+    addPolygon(s, {c, c + t, c + t + b, c + b}, m);
+  }
+  const ClusterTree tree(s);
+  int narrow = 0;
+  for (int k = 0; k < tree.nodeCount(); ++k) {
+    const ClusterNode& nd = tree.node(k);
+    if (nd.coneAngle < 0.5) ++narrow;
+    std::array<double, 6> area{};
+    for (int i = nd.first; i < nd.first + nd.count; ++i) {
+      const Polygon& p = s.polygons[tree.polygons()[i]];
+      if (nd.coneAngle < std::numbers::pi) {  // (acos itself is good to about 1.5e-8 rad next to 1)
+        EXPECT_LE(std::acos(std::clamp(dot(p.normal, nd.coneAxis), -1.0, 1.0)), nd.coneAngle + 3e-8) << k;
+      }
+      const std::array<double, 6> w = axisWeights(p.normal, p.area);
+      for (int j = 0; j < 6; ++j) area[j] += w[j];
+    }
+    for (int j = 0; j < 6; ++j) EXPECT_NEAR(nd.axisArea[j], area[j], 1e-12 * (1 + area[j])) << k;
+  }
+  EXPECT_GT(narrow, tree.nodeCount() / 4);  // the leaves (angle 0) alone are half the nodes
 }
 
 TEST(ClusterTree, SourceSamplesCarryThePolygonsOwnRadiosity) {
