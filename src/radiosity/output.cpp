@@ -62,6 +62,7 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                   {"max_iterations", o.maxIterations}, {"tolerance", o.tolerance}, {"seed", o.seed},
                   {"clustering", o.clustering},
                   {"cluster_refine", o.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate ? "estimate" : "bound"},
+                  {"cluster_bound", o.clusterBound == SolverOptions::ClusterBound::kSphere ? "sphere" : "oriented"},
                   {"source_quadrature", exact ? o.sourceQuadrature : 0},
                   {"direct_at_vertices", exact && o.directAtVertices},
                   {"vertex_mean_leaves", exact && o.directAtVertices && o.vertexMeanLeaves}};
