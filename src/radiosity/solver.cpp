@@ -1,6 +1,7 @@
 #include "radiosity/solver.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
@@ -493,6 +494,7 @@ void Solver::updateNodePower() {
   const int nodes = m_tree->nodeCount();
   m_nodeReflected.assign(nodes, Rgb());
   m_nodeEmitted.assign(nodes, Rgb());
+  m_nodeAxisPower.assign(nodes, {});
   const Scene& scene = m_mesh.scene();
   for (int n = nodes - 1; n >= 0; --n) {
     const ClusterNode& nd = m_tree->node(n);
@@ -502,8 +504,10 @@ void Solver::updateNodePower() {
       const Rgb& b = m_radiosity[m_mesh.root(poly)];
       m_nodeEmitted[n] = m_emission[poly] * a;
       m_nodeReflected[n] = (b - m_emission[poly]) * a;
+      m_nodeAxisPower[n] = axisWeights(scene.polygons[poly].normal, (b * a).maxComponent());
     } else {
       m_nodeReflected[n] = m_nodeReflected[nd.left] + m_nodeReflected[nd.right];
+      for (int k = 0; k < 6; ++k) m_nodeAxisPower[n][k] = m_nodeAxisPower[nd.left][k] + m_nodeAxisPower[nd.right][k];
       m_nodeEmitted[n] = m_nodeEmitted[nd.left] + m_nodeEmitted[nd.right];
     }
   }
@@ -561,9 +565,9 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
           elementPairs.emplace_back(m_mesh.root(i), m_mesh.root(j));
         continue;
       }
-      // The most power the pair can carry: Φ_b Ω/π (ClusterTree::transferBound).
+      // The most power the pair can carry (clusterPowerBound).
       const double bound = m_tree->transferBound(a, b);
-      const double power = (m_nodeReflected[b] + m_nodeEmitted[b]).maxComponent() * bound;
+      const double power = clusterPowerBound(a, b);
       // At the memory limit the pair stays one cluster link (it carries its transfer, only less finely).
       if (power < m_options.bfEps || m_budget.exceeded()) {
         kept.emplace_back(a, b);
@@ -646,8 +650,7 @@ double Solver::clusterLinkPower(int receiver, int source, double transfer, doubl
 }
 
 bool Solver::clusterLinkStays(const ClusterLink& l) const {
-  const double phi = (m_nodeReflected[l.source] + m_nodeEmitted[l.source]).maxComponent();
-  if (phi * m_tree->transferBound(l.receiver, l.source) < m_options.bfEps) return true;
+  if (clusterPowerBound(l.receiver, l.source) < m_options.bfEps) return true;
   // By the estimate, with hysteresis: a link reopens once it carries kClusterReopen × ε_BF. At ε_BF itself
   // the noise of the estimates and the slow growth of the reflected light reopened a few links in every
   // iteration (the 1 074-polygon office with a light per desk refined until iteration 10 instead of 5).
@@ -655,6 +658,12 @@ bool Solver::clusterLinkStays(const ClusterLink& l) const {
   return m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate &&
          m_tree->transferBound(l.receiver, l.source) < 1 && !std::isnan(l.testTransfer) &&
          clusterLinkPower(l.receiver, l.source, l.testTransfer, l.testTransferEmitted) < kClusterReopen * m_options.bfEps;
+}
+
+double Solver::clusterPowerBound(int receiver, int source) const {
+  const double phi = (m_nodeReflected[source] + m_nodeEmitted[source]).maxComponent();
+  if (m_options.clusterBound == SolverOptions::ClusterBound::kSphere) return phi * m_tree->transferBound(receiver, source);
+  return m_tree->orientedPowerBound(receiver, source, phi, m_nodeAxisPower[source]);
 }
 
 Rgb Solver::clusterIrradiance(int polygon, bool reflectedOnly) const {
@@ -1221,6 +1230,15 @@ std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
   const std::vector<int> leaves = m_mesh.leaves();
   const Scene& scene = m_mesh.scene();
   std::vector<std::vector<Rgb>> perLeaf(leaves.size());
+  // An unoccluded link above a leaf, evaluated at each point of the leaf's ring
+  struct PointLink {
+    int source = -1;
+    int cornerCount = 0;
+    Rgb b;
+    Vec3 normal, origin;
+    std::array<Vec3, 4> corners;
+  };
+  tbb::enumerable_thread_specific<std::vector<PointLink>> tlsPointLinks;
   tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
     const int e = leaves[i];
     const Element& el = m_mesh.element(e);
@@ -1230,23 +1248,46 @@ std::vector<Rgb> Solver::vertexGather(bool reflectorsOnly) const {
     const Rgb& rho = m_reflectance[el.polygon];
     if (rho.maxComponent() == 0) return;
     const Vec3& n = scene.polygons[el.polygon].normal;
+    // What each link above the leaf gathers, once per leaf (not per ring vertex): the unoccluded links
+    // are evaluated at each vertex's point, the partial ones contribute their mean F b to every vertex
+    // (their visibility varies over the receiver; one mean visibility at a point would misplace light).
+    Rgb constant = clusterIrradiance(el.polygon, reflectorsOnly || directMode());  // uniform over the polygon
+    std::vector<PointLink>& pointLinks = tlsPointLinks.local();
+    pointLinks.clear();
+    for (int a = e; a >= 0; a = m_mesh.element(a).parent)
+      for (size_t k = begin[a]; k < begin[a + 1]; ++k) {
+        const Link& l = m_links[k];
+        if (l.formFactor <= 0 || l.unoccluded <= 0) continue;
+        Rgb b = gatheredRadiosity(k);
+        if (isLightElement(l.source) && (reflectorsOnly || directMode()))
+          b -= m_emission[m_mesh.element(l.source).polygon];
+        if (l.cls != LinkClass::Unoccluded) {
+          constant += b * l.formFactor;
+          continue;
+        }
+        // The source's corners, loaded once for all the ring's points (Mesh::pointFormFactor's work)
+        PointLink& p = pointLinks.emplace_back();
+        p.source = l.source;
+        p.b = b;
+        const Element& src = m_mesh.element(l.source);
+        const Polygon& poly = scene.polygons[src.polygon];
+        p.normal = poly.normal;
+        p.origin = poly.vertices[0];
+        p.cornerCount = src.cornerCount;
+        for (int c = 0; c < src.cornerCount; ++c) p.corners[c] = m_mesh.vertex(src.corners[c]);
+      }
     for (size_t j = 0; j < ring.size(); ++j) {
       const Vec3& v = m_mesh.vertex(ring[j]);
       const Vec3 x = v + (el.centroid - v) * 0.25;
       Rgb h;
-      for (int a = e; a >= 0; a = m_mesh.element(a).parent)
-        for (size_t k = begin[a]; k < begin[a + 1]; ++k) {
-          const Link& l = m_links[k];
-          if (l.formFactor <= 0 || l.unoccluded <= 0) continue;
-          Rgb b = gatheredRadiosity(k);
-          if (isLightElement(l.source) && (reflectorsOnly || directMode()))
-            b -= m_emission[m_mesh.element(l.source).polygon];
-          // Unoccluded links at the point's own form factor; partial ones keep the link's mean (their
-          // visibility varies over the receiver; one mean visibility at a point would misplace light)
-          h += b * (l.cls == LinkClass::Unoccluded ? m_mesh.pointFormFactor(x, n, l.source) : l.formFactor);
-        }
-      h += clusterIrradiance(el.polygon, reflectorsOnly || directMode());  // uniform over the polygon
-      out[j] = rho * h;
+      for (const PointLink& p : pointLinks) {
+        double f;
+        if (p.cornerCount == 0) f = m_mesh.pointFormFactor(x, n, p.source);
+        else if (dot(p.normal, x - p.origin) <= 0) f = 0;  // behind the source: it does not face x
+        else f = std::max(0.0, pointPolygonFormFactorClipped(x, n, std::span<const Vec3>(p.corners.data(), p.cornerCount)));
+        h += p.b * f;
+      }
+      out[j] = rho * (h + constant);
     }
   });
   std::vector<Rgb> sum(nv);
