@@ -218,12 +218,20 @@ void writeStudyImages(const StudyResult& r, const Scene& scene, const std::strin
   writeExr(dir + "/truth.exr", truth.mean);
   writeExr(dir + "/truth_sigma.exr", truth.sigma);
   writePng(dir + "/direct.png", truth.direct, scene.exposure);
+  // Linear images for measuring beside the study (tools/indirect_parts): the exact direct image, the
+  // reference row, its indirect part and the fine solution's own display; each row's image and indirect part
+  writeExr(dir + "/direct.exr", truth.direct);
+  writeExr(dir + "/reference.exr", ref.exact);
+  writeExr(dir + "/reference_indirect.exr", ref.gatherRaysPerAxis > 0 ? ref.gatherIndirect : ref.exactIndirect);
+  writeExr(dir + "/reference_display.exr", ref.display);
   const int w = truth.mean.width, ht = truth.mean.height;
   writePng(dir + "/ratio_reference.png", w, ht, ratioImage(ref.exact, truth.mean, r.pixelRegion));
   writePng(dir + "/diff_reference.png", w, ht, differenceImage(ref.exact, truth.mean, scene.exposure));
   for (const ConfigResult& c : r.configs) {
     const std::string s = configSlug(c.config);
     writePng(dir + "/image_" + s + ".png", c.image, scene.exposure);
+    writeExr(dir + "/image_" + s + ".exr", c.image);
+    writeExr(dir + "/indirect_" + s + ".exr", c.indirect);
     writePng(dir + "/mesh_" + s + ".png", c.meshImage, scene.exposure);
     writePng(dir + "/diff_" + s + ".png", w, ht, differenceImage(c.image, truth.mean, scene.exposure));
     writePng(dir + "/ratio_" + s + ".png", w, ht, ratioImage(c.image, truth.mean, r.pixelRegion));
