@@ -113,7 +113,9 @@ int main(int argc, char** argv) {
   h.footprintCellFactor = cellFactor;
   h.contactFootprints = footprints != "off";
   using Links = DmHierarchyOptions::FootprintLinks;
-  h.footprintLinks = footprints == "none" ? Links::kNone : footprints == "receivers" ? Links::kReceivers : Links::kBoth;
+  h.footprintLinks = footprints == "none" ? Links::kNone : footprints == "receivers" ? Links::kReceivers
+                   : footprints == "power"   ? Links::kPower
+                                             : Links::kBoth;
 
   ConfiguredRun run(runScene, caster, *config, so, nullptr, h);
   run.run();

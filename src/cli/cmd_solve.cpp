@@ -58,8 +58,9 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
       ->capture_default_str();
   sub->add_option("--dm-footprint-links", opt->footprintLinks,
                   "Mixed hierarchy with --dm-footprints: no link stays on an element straddling a footprint, as "
-                  "receiver or source (both), as receiver (receivers), or the rule is off (none)")
-      ->check(CLI::IsMember({"none", "receivers", "both"}))->capture_default_str();
+                  "receiver or source (both), as receiver (receivers), as receiver and as a source where its hidden share "
+                  "misplaces at least eps_BF of power (power), or the rule is off (none)")
+      ->check(CLI::IsMember({"none", "receivers", "both", "power"}))->capture_default_str();
   sub->add_option("--direct-vertices", opt->directVertices,
                   "With exact or bp visibility, the vertices with the exact direct irradiance: all (every leaf vertex, "
                   "as the paper) or dm (the discontinuity-mesh vertices and the vertices of leaves linked to a "
@@ -111,6 +112,7 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
             using Links = DmHierarchyOptions::FootprintLinks;
             request.hierarchy.footprintLinks = opt->footprintLinks == "none"        ? Links::kNone
                                                : opt->footprintLinks == "receivers" ? Links::kReceivers
+                                               : opt->footprintLinks == "power" ? Links::kPower
                                                                                     : Links::kBoth;
             request.samplesPerAxis = opt->samples;
             request.luminance = opt->luminance;

@@ -117,8 +117,9 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
       ->check(CLI::Range(1.0, 1e9))->capture_default_str();
   sub->add_option("--dm-footprint-links", opt->footprintLinks,
                   "DM rows' mixed hierarchy with --dm-footprints: no link stays on an element straddling a footprint, "
-                  "as receiver or source (both), as receiver (receivers), or the rule is off (none)")
-      ->check(CLI::IsMember({"none", "receivers", "both"}))->capture_default_str();
+                  "as receiver or source (both), as receiver (receivers), as receiver and as a source where its hidden "
+                  "share misplaces at least eps_BF of power (power), or the rule is off (none)")
+      ->check(CLI::IsMember({"none", "receivers", "both", "power"}))->capture_default_str();
   sub->add_option("--seed", opt->study.seed, "Random seed")->capture_default_str();
   sub->add_option("--points", opt->study.points,
                   "Error-cost curves: thresholds per configuration, the matched (ε_BF, ε_src) times "
@@ -139,6 +140,7 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
             using Links = DmHierarchyOptions::FootprintLinks;
             so.hierarchy.footprintLinks = opt->footprintLinks == "none"        ? Links::kNone
                                           : opt->footprintLinks == "receivers" ? Links::kReceivers
+                                               : opt->footprintLinks == "power" ? Links::kPower
                                                                                : Links::kBoth;
             so.targetLeaves = opt->targetLeaves;
             so.sourceRefinement = *parseSourceRefinement(opt->srcRefine);

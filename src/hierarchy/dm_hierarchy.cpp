@@ -202,6 +202,7 @@ class Builder {
     PENUMBRA_CHECK(!top.empty(), "mixed hierarchy: a receiver with shadows got no elements");
     if (marks() && !m_cells[0].cuts.empty()) m_mesh.markStraddling(root, marksSources());
     emit(root, std::move(top));
+    if (m_options.footprintLinks == DmHierarchyOptions::FootprintLinks::kPower) hiddenShares(root);
   }
 
  private:
@@ -254,7 +255,27 @@ class Builder {
   }
 
   bool marks() const { return m_options.footprintLinks != DmHierarchyOptions::FootprintLinks::kNone; }
-  bool marksSources() const { return m_options.footprintLinks == DmHierarchyOptions::FootprintLinks::kBoth; }
+  bool marksSources() const {
+    return m_options.footprintLinks == DmHierarchyOptions::FootprintLinks::kBoth ||
+           m_options.footprintLinks == DmHierarchyOptions::FootprintLinks::kPower;
+  }
+
+  /// The hidden share of every straddling element under `e` (Mesh::setHiddenShare): the area of its
+  /// leaves inside a footprint (a leaf straddles none, so its centroid says which side it is on) over its
+  /// own; returns the hidden area under e.
+  double hiddenShares(int e) {
+    const Element& el = m_mesh.element(e);
+    if (el.isLeaf()) {
+      const Vec2 c = m_frame.to2D(el.centroid);
+      for (const Convex& f : m_footprints)
+        if (f.outside(c) <= 0) return el.area;
+      return 0;
+    }
+    double hidden = 0;
+    for (int k = 0; k < el.childCount; ++k) hidden += hiddenShares(el.firstChild + k);
+    if (m_mesh.straddlesAsSource(e)) m_mesh.setHiddenShare(e, el.area > 0 ? hidden / el.area : 0);
+    return hidden;
+  }
 
   /// A cell the hierarchy must follow: shadows (other than a whole umbra) or a footprint's outline.
   bool featured(const Cell& c) const { return !c.shadow.empty() || !c.cuts.empty(); }

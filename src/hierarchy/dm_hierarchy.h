@@ -53,8 +53,11 @@ struct DmHierarchyOptions {
   /// The elements that straddle a footprint's outline are marked (Mesh::markStraddling), so that the
   /// solver keeps no link on them: neither as receivers nor as sources (kBoth), as receivers only
   /// (kReceivers: far fewer links on books, docs/results.md "Session 12"), or not at all (kNone: they hold
-  /// links like any other, averaging the hidden part in).
-  enum class FootprintLinks : uint8_t { kNone, kReceivers, kBoth };
+  /// links like any other, averaging the hidden part in). kPower: none as receivers, and as sources those
+  /// whose hidden share h of the source element misplaces at least ε_BF of power, h B F A_receiver ≥ ε_BF
+  /// (a straddling source's mean radiosity and its rays' visibility both include the hidden part, so its
+  /// link carries about (1 − h) of what the source's visible part sends; Mesh::hiddenShare).
+  enum class FootprintLinks : uint8_t { kNone, kReceivers, kBoth, kPower };
   FootprintLinks footprintLinks = FootprintLinks::kBoth;
 };
 

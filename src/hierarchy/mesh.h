@@ -9,6 +9,7 @@
 /// `canSubdivide` / `subdivide` / `children`: an element that already has children (pre-built by a
 /// builder) is "subdivided" by descending to them; one without is split regularly (quads into 4 by
 /// their midpoints, triangles into 4 by their edge midpoints). Area weights are always A_child / A_parent.
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -147,6 +148,15 @@ class Mesh {
   bool straddlesFootprint(int e) const { return e < static_cast<int>(m_straddling.size()) && m_straddling[e]; }
   /// True for the elements marked by markStraddling with `asSource`.
   bool straddlesAsSource(int e) const { return e < static_cast<int>(m_straddling.size()) && (m_straddling[e] & 2); }
+  /// For builders: the share of element e's area inside a hidden footprint (in [0, 1]), for a straddling
+  /// element whose links as a source are split only where that share matters (FootprintLinks::kPower).
+  void setHiddenShare(int e, double share) {
+    if (static_cast<int>(m_hiddenShare.size()) <= e) m_hiddenShare.resize(e + 1, -1.0f);
+    m_hiddenShare[e] = static_cast<float>(std::clamp(share, 0.0, 1.0));
+  }
+  /// The share set by setHiddenShare, or −1 when none was set (a straddling source then has every link
+  /// split on its side).
+  double hiddenShare(int e) const { return e < static_cast<int>(m_hiddenShare.size()) ? m_hiddenShare[e] : -1.0; }
   /// Area and centroid of an element from its corners.
   void finish(Element& e) const { finishElement(e); }
 
@@ -223,6 +233,7 @@ class Mesh {
   std::unordered_map<int, Footprints> m_footprints;  ///< polygon → its constrained contact footprints
   std::vector<uint8_t> m_dmVertex;                       ///< per vertex: of an initial DM triangle
   std::vector<uint8_t> m_straddling;                     ///< per element: straddles a footprint (markStraddling)
+  std::vector<float> m_hiddenShare;                      ///< per element: its area's hidden share (setHiddenShare), −1 unset
   struct BoundaryCache {
     std::mutex mutex;                  ///< taken only to recompute
     std::atomic<int> elementCount{-1};  ///< the mesh state the boundaries are of (published last)

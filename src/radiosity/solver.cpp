@@ -246,6 +246,18 @@ bool Solver::straddles(int e) const { return m_mesh.straddlesFootprint(e) && can
 
 bool Solver::straddlesAsSource(int e) const { return m_mesh.straddlesAsSource(e) && canSplit(e); }
 
+bool Solver::splitsStraddlingSource(const Link& l, double margin) const {
+  if (!straddlesAsSource(l.source)) return false;
+  const double h = m_mesh.hiddenShare(l.source);
+  if (h < 0) return true;  // every link on a straddling source (FootprintLinks::kBoth)
+  // The power its hidden share misplaces (FootprintLinks::kPower): the link carries about (1 − h) of
+  // what the source's visible part sends, as the BF criterion counts it
+  const double f = l.cls == LinkClass::Partial
+                       ? l.formFactor + m_options.visibilityFactor * (l.unoccluded - l.formFactor)
+                       : l.formFactor;
+  return h * m_radiosity[l.source].maxComponent() * f * m_mesh.element(l.receiver).area >= margin * m_options.bfEps;
+}
+
 bool Solver::canSplit(int e) const {
   // With exact source visibility the source stays whole (the paper): links to it are refined on the
   // receiver side only.
@@ -452,7 +464,7 @@ bool Solver::surelySplits(const Link& l) const {
   // office's sampled links (lowest ratio grid / N points 0.40, docs/results.md): with a margin of 4 the
   // full estimate decides every link it could decide otherwise. The visibility is the same rays' in both.
   constexpr double kSplitMargin = 4;
-  if (straddles(l.receiver) || straddlesAsSource(l.source)) return true;
+  if (straddles(l.receiver) || splitsStraddlingSource(l, kSplitMargin)) return true;
   if (l.interpolationError >= 0) return false;
   if (!(canSplit(l.receiver) || canSplit(l.source))) return false;
   const double b = m_radiosity[l.source].maxComponent();
@@ -467,8 +479,9 @@ bool Solver::surelySplits(const Link& l) const {
 }
 
 bool Solver::wantsRefinement(const Link& l) const {
-  // No link stays on an element straddling a hidden contact footprint (Mesh::markStraddling)
-  if (straddles(l.receiver) || straddlesAsSource(l.source)) return true;
+  // No link stays on an element straddling a hidden contact footprint (Mesh::markStraddling), as a
+  // receiver; as a source, none or those whose hidden share matters (splitsStraddlingSource)
+  if (straddles(l.receiver) || splitsStraddlingSource(l)) return true;
   const double b = m_radiosity[l.source].maxComponent();
   const double area = m_mesh.element(l.receiver).area;
   // Links from a light source against their own threshold, a fraction of the source's power (srcEps)
@@ -725,7 +738,7 @@ long Solver::refine() {
   // parent's radiosity so the criterion can be evaluated on the new links in this same pass.
   auto split = [&](const Link& l, std::vector<std::pair<int, int>>& out) {
     const bool canR = canSplit(l.receiver), canS = canSplit(l.source);
-    const bool straddleR = straddles(l.receiver), straddleS = straddlesAsSource(l.source);
+    const bool straddleR = straddles(l.receiver), straddleS = splitsStraddlingSource(l);
     const bool splitReceiver =
         straddleR || (!straddleS && canR && (!canS || m_mesh.element(l.receiver).area >= m_mesh.element(l.source).area));
     const int e = splitReceiver ? l.receiver : l.source;

@@ -303,6 +303,10 @@ class Solver {
   bool straddles(int e) const;
   /// The same for links that shoot from it (Mesh::straddlesAsSource).
   bool straddlesAsSource(int e) const;
+  /// True when link l must be split on its source's side for the source straddling a footprint: every
+  /// link of a straddling source, or with its hidden share set (Mesh::hiddenShare, FootprintLinks::kPower)
+  /// those for which h × the power the link carries is at least `margin` × ε_BF.
+  bool splitsStraddlingSource(const Link& l, double margin = 1) const;
   bool isLightElement(int e) const { return m_isLight[m_mesh.element(e).polygon]; }
   void updateVertexDirect();
   /// Sets Link::frontier of the current links, computing weights where needed (see sourceFrontier).

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <numbers>
 
@@ -352,6 +353,66 @@ TEST(DmHierarchy, ContactFootprintsSplitTheCellsTheirOutlinesCross) {
       EXPECT_GT(straddling, 0);
     }
   }
+}
+
+TEST(DmHierarchy, ContactFootprintsPowerRuleKnowsEachSourcesHiddenShare) {
+  // FootprintLinks::kPower marks the same straddling elements as kBoth, as receivers and sources, and
+  // gives each its hidden share: the part of its area inside the footprint, here from the leaves'
+  // exact intersections with it (the builder uses their centroids, which is the same when no leaf
+  // straddles). kBoth sets none (every link of a straddling source is split).
+  BoxUnderTable b = boxUnderTable();
+  Built built;
+  built.scene = b.scene;
+  built.build();
+  auto build = [&](DmHierarchyOptions::FootprintLinks links) {
+    Mesh mesh = Mesh::fromScene(built.scene, 12.0 / 4096, false);
+    DmHierarchyOptions o;
+    o.contactFootprints = true;
+    o.footprintLinks = links;
+    buildDmHierarchy(mesh, *built.dm, o);
+    mesh.validate();
+    return mesh;
+  };
+  const Mesh power = build(DmHierarchyOptions::FootprintLinks::kPower);
+  const Mesh both = build(DmHierarchyOptions::FootprintLinks::kBoth);
+  ASSERT_EQ(power.elementCount(), both.elementCount());  // the rule changes the marks, not the mesh
+  // The hidden area under every element, from its leaves' exact overlaps with the footprint
+  std::vector<double> hidden(power.elementCount(), 0);
+  std::map<int, double> leafOverlap;
+  for (int e : power.leaves()) {
+    if (power.element(e).polygon != b.floor) continue;
+    std::vector<P2> p;
+    for (const Vec3& v : power.cornerPositions(e)) p.push_back({v.x, v.y});
+    leafOverlap[e] = intersectionArea(ccw(p), footprint2(b), 1e-13);
+  }
+  auto under = [&](auto&& self, int e) -> double {
+    const Element& el = power.element(e);
+    if (el.isLeaf()) return leafOverlap.count(e) ? leafOverlap[e] : 0.0;
+    double h = 0;
+    for (int k = 0; k < el.childCount; ++k) h += self(self, el.firstChild + k);
+    return hidden[e] = h;
+  };
+  under(under, power.root(b.floor));
+  int marked = 0, withHidden = 0;
+  for (int e = 0; e < power.elementCount(); ++e) {
+    EXPECT_EQ(power.straddlesFootprint(e), both.straddlesFootprint(e));
+    EXPECT_EQ(power.straddlesAsSource(e), both.straddlesFootprint(e));
+    EXPECT_LT(both.hiddenShare(e), 0);
+    if (!power.straddlesFootprint(e)) {
+      EXPECT_LT(power.hiddenShare(e), 0);
+      continue;
+    }
+    ++marked;
+    const double expected = hidden[e] / power.element(e).area;
+    // Tolerance: the share is stored as a float (relative 6e-8); a leaf straddling would be off by a whole leaf
+    EXPECT_NEAR(power.hiddenShare(e), expected, 1e-6 * expected) << "element " << e;
+    EXPECT_LT(expected, 1);  // not wholly hidden (some marked cells have no hidden leaf: share 0)
+    withHidden += expected > 0;
+  }
+  EXPECT_GT(marked, 1);
+  EXPECT_GE(withHidden, 1);  // measured: the floor's root alone; its other marked nodes hold no hidden leaf
+  // The floor's root: the footprint (0.3 × 0.3) over the floor (12)
+  EXPECT_NEAR(power.hiddenShare(power.root(b.floor)), 0.09 / 12.0, 1e-6 * 0.09 / 12.0);
 }
 
 TEST(DmHierarchy, ContactFootprintsOnAReceiverWithoutShadow) {

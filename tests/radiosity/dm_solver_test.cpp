@@ -2,7 +2,9 @@
 // the vertices, crack-free interpolation, energy balance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -215,6 +217,66 @@ TEST(DmSolver, ContactFootprintsLeaveTheHiddenPartDark) {
       }
     }
   }
+}
+
+TEST(DmSolver, ContactFootprintsPowerRuleSplitsOnlyTheSourceLinksWhoseHiddenShareMatters) {
+  // FootprintLinks::kPower: no link gathers on a straddling element (as kBoth and kReceivers), and a
+  // straddling source keeps a link only while its hidden share h misplaces less than ε_BF of the power
+  // the link carries (h B F A < ε_BF). The box under the table: the floor's inner nodes straddle the
+  // box's footprint, and they light the table's underside and the walls.
+  BoxUnderTable b = boxUnderTable();
+  SolverOptions o;
+  o.minArea = 12.0 / 4096;
+  o.bfEps = 1e-3;
+  o.maxIterations = 12;
+  std::map<DmHierarchyOptions::FootprintLinks, size_t> links;
+  for (auto rule : {DmHierarchyOptions::FootprintLinks::kReceivers, DmHierarchyOptions::FootprintLinks::kPower,
+                    DmHierarchyOptions::FootprintLinks::kBoth}) {
+    DmRun r;
+    r.scene = b.scene;
+    DmHierarchyOptions h;
+    h.contactFootprints = true;
+    h.footprintLinks = rule;
+    r.solve(o, true, h);
+    links[rule] = r.solver->links().size();
+    if (rule != DmHierarchyOptions::FootprintLinks::kPower) continue;
+    int onStraddlingSources = 0;
+    double worst = 0;
+    for (const Link& l : r.solver->links()) {
+      EXPECT_FALSE(r.mesh->straddlesFootprint(l.receiver) && !r.mesh->element(l.receiver).isLeaf())
+          << "a link gathers on straddling element " << l.receiver;
+      if (!r.mesh->straddlesAsSource(l.source)) continue;
+      ++onStraddlingSources;
+      const double share = r.mesh->hiddenShare(l.source);
+      ASSERT_GE(share, 0);
+      const double f = l.cls == LinkClass::Partial ? l.formFactor + o.visibilityFactor * (l.unoccluded - l.formFactor)
+                                                   : l.formFactor;
+      const double misplaced =
+          share * r.solver->radiosity(l.source).maxComponent() * f * r.mesh->element(l.receiver).area;
+      worst = std::max(worst, misplaced / o.bfEps);
+    }
+    // The links were judged on the radiosity before the last iteration's solve, which converged to τ:
+    // 1.05 allows the sources' radiosity to have risen 5 % since (measured: see the message)
+    EXPECT_LT(worst, 1.05) << onStraddlingSources << " links on straddling sources";
+    EXPECT_GT(onStraddlingSources, 0);  // the rule keeps some: the floor's nodes still shoot as a whole
+    // The hidden part stays dark (as with kBoth, ContactFootprintsLeaveTheHiddenPartDark)
+    double hiddenLeafMax = 0, ring = 0;
+    const Vec3 centre{2.1, 1.4, 0};
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2 * std::numbers::pi * (k + 0.5) / 16;
+      ring += r.solver->radiosity(r.mesh->locateLeaf(b.floor, centre + Vec3{0.3 * std::cos(a), 0.3 * std::sin(a), 0})).g / 16;
+    }
+    for (int e : r.mesh->leaves()) {
+      const Element& el = r.mesh->element(e);
+      if (el.polygon == b.floor && areaInside(*r.mesh, e, b.footprint) >= el.area * (1 - 1e-9))
+        hiddenLeafMax = std::max(hiddenLeafMax, r.solver->radiosity(e).g);
+    }
+    EXPECT_GT(ring, 1e-4);
+    EXPECT_LE(hiddenLeafMax, 1e-6 * ring);
+  }
+  // Fewer links than splitting every link of a straddling source, at least those of the receivers' rule
+  EXPECT_LT(links[DmHierarchyOptions::FootprintLinks::kPower], links[DmHierarchyOptions::FootprintLinks::kBoth]);
+  EXPECT_GE(links[DmHierarchyOptions::FootprintLinks::kPower], links[DmHierarchyOptions::FootprintLinks::kReceivers]);
 }
 
 }  // namespace
