@@ -984,14 +984,7 @@ void Solver::updateSourceWeights() {
 
 Rgb Solver::gatheredRadiosity(size_t k) const {
   const Link& l = m_links[k];
-  if (l.frontier < 0) {
-    // A straddling source that keeps its links (FootprintLinks::kPower): its mean radiosity averages its
-    // hidden part in (dark: nothing reaches it) while the receiver's form factor, with visibility, sees
-    // only the visible part; what that part sends is the mean over it, B A / (A (1 − h))
-    const double h = m_mesh.straddlesAsSource(l.source) ? m_mesh.hiddenShare(l.source) : -1.0;
-    if (h > 0 && h < 1) return m_radiosity[l.source] / (1 - h);
-    return m_radiosity[l.source];
-  }
+  if (l.frontier < 0) return m_radiosity[l.source];
   const Frontier& f = m_frontiers[l.frontier];
   Rgb b;
   for (size_t i = 0; i < f.nodes.size(); ++i) b += m_radiosity[f.nodes[i]] * f.weights[i];
