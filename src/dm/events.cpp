@@ -802,6 +802,18 @@ static void addDegenerateTrace(EventSet& out, int receiver, int& genId, int tag,
   out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
 }
 
+/// True when p (on the plane of convex polygon v, counter-clockwise about n) is inside it or within tol
+/// of its boundary.
+static bool pointInConvexPolygon(const Vec3& p, const std::vector<Vec3>& v, const Vec3& n, double tol) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    const Vec3& a = v[i];
+    const Vec3& b = v[(i + 1) % v.size()];
+    const double l = length(b - a);
+    if (l > 0 && dot(cross(b - a, p - a), n) < -tol * l) return false;
+  }
+  return true;
+}
+
 /// Receivers whose plane cuts or touches the light: S' has vertices h on the receiver's plane (a light
 /// edge crossing it, or light vertices lying in it), and occluder features in the receiver's plane (vertices on it, edges piercing it at q) project
 /// onto the horizon line from any receiver point. Their events are lines in the receiver's plane: from q
@@ -835,6 +847,25 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
     q.swap(kept);
     if (q.empty()) continue;
     const Vec3 hd = h.size() >= 2 ? h[1] - h[0] : Vec3{};
+    // Vertices of the visible part of S' on the horizon that are no vertex of S': where an occluder
+    // edge lying in the light's plane (a wall's top against the ceiling round a flush light) crosses the
+    // receiver's plane inside the light, or ends on it there. Points of the receiver see S' cut by that
+    // edge, so the cut's end on the horizon is a corner of what they see, and lines in the receiver's
+    // plane from it through q are events as from h (stress seed 914: a box side facing a wall that
+    // cuts the light, a tilted plate's edge sweeping past that corner, F 4.7 % of F_unoccluded high).
+    for (int e : ctx.edgesInLightPlane) {
+      const Vec3 a = ctx.vertices[ctx.edges[e].a], b = ctx.vertices[ctx.edges[e].b];
+      const double fa = rc.plane.value(a), fb = rc.plane.value(b);
+      Vec3 p;
+      if ((fa > touch && fb < -touch) || (fa < -touch && fb > touch)) p = lerp(a, b, fa / (fa - fb));
+      else if (std::fabs(fa) <= touch) p = a;
+      else if (std::fabs(fb) <= touch) p = b;
+      else continue;
+      if (!pointInConvexPolygon(p, ctx.lightVertices, ctx.lightPlane.n, touch)) continue;
+      bool known = false;
+      for (size_t k = 0; k < h.size() && !known; ++k) known = lengthSquared(h[k] - p) <= touch * touch;
+      if (!known) h.push_back(p);
+    }
     // Occluders crossing the receiver's plane, as segments in it (2D visibility along the lines)
     std::vector<std::array<Vec3, 2>> cuts;
     for (const Occluder& o : ctx.occluders) {
@@ -960,18 +991,6 @@ void traceContactEdges(const LightContext& ctx, EventSet& out) {
 }
 
 }  // namespace dm
-
-/// True when p (on the plane of convex polygon v, counter-clockwise about n) is inside it or within tol
-/// of its boundary.
-static bool pointInConvexPolygon(const Vec3& p, const std::vector<Vec3>& v, const Vec3& n, double tol) {
-  for (size_t i = 0; i < v.size(); ++i) {
-    const Vec3& a = v[i];
-    const Vec3& b = v[(i + 1) % v.size()];
-    const double l = length(b - a);
-    if (l > 0 && dot(cross(b - a, p - a), n) < -tol * l) return false;
-  }
-  return true;
-}
 
 EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& options) {
   dm::LightContext ctx(scene, light);

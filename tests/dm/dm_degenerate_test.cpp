@@ -553,5 +553,23 @@ TEST(DmDegenerate, EeeSurfaceOfAPanelEdgeBesideAFlushLightFromAPiercingPoint) {
   expectComplete(b, 16);
 }
 
+// A wall whose top edge lies in the light's plane and crosses the light, and a box side whose plane
+// cuts the light: the points of the box side see S' (the light in front of their plane) cut by the
+// wall's top edge, and where that edge crosses the horizon (S' on the box side's plane) is a corner of
+// what they see. A tilted plate's edge passing that corner is an event in the box side's plane; it was
+// none (stress seed 914, reduced and scaled ×1000: F 4.7 % of F_unoccluded high next to it).
+TEST(DmDegenerate, EdgeInLightPlaneCrossingAReceiversHorizonIsACorner) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.6));
+  addPolygon(s, {{-13.75, -7.5, 27.5}, {-13.75, -2.5, 27.5}, {-10, -2.5, 27.5}, {-10, -7.5, 27.5}}, lamp);
+  addPolygon(s, {{0.301063, -13.888191, 14.354764}, {2.600233, -12.906451, 14.354764},
+                 {-0.301063, -6.111809, 15.645236}, {-2.600233, -7.093549, 15.645236}}, grey);
+  addPolygon(s, {{12.5, -6.25, 1.25}, {20, -6.25, 1.25}, {20, -6.25, 6.25}, {12.5, -6.25, 6.25}}, grey);
+  addPolygon(s, {{-11.25, -27.5, 27.5}, {-11.25, 27.5, 27.5}, {-11.25, 27.5, 0}, {-11.25, -27.5, 0}}, grey);
+  expectComplete(b, 16);
+}
+
 }  // namespace
 }  // namespace penumbra
