@@ -494,11 +494,13 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
         const double m = 0.5 * (good + bad);
         (surface.at(m) == states[k] ? good : bad) = m;
       }
-      // The line at the end grazes an edge of the obstructing / next receiving occluder: the lines
-      // meeting it and two of this surface's edges form another EEE surface
+      // The line at the end grazes an edge of the obstructing occluder, or of the receiver it leaves
+      // for another (the lines beyond are valid on that one): the lines meeting it and two of this
+      // surface's edges form another EEE surface (stress seed 316: lines passing over the end edge of a
+      // bar's top onto the wall behind, the surface of that edge with the other two never traced)
       const LineState sb = surface.at(bad), sg = surface.at(good);
       current = {sg.l, sg.w};
-      if (sg.valid && !sb.valid)
+      if (sg.valid && !(sb == sg))
         for (int e4 : grazedEdges(ctx, triple, sg.l, sg.w)) {
           tag(triple[0], triple[1], e4);
           tag(triple[0], triple[2], e4);

@@ -571,5 +571,41 @@ TEST(DmDegenerate, EdgeInLightPlaneCrossingAReceiversHorizonIsACorner) {
   expectComplete(b, 16);
 }
 
+// A bar along a wall under a flush light, its corner split by noise into three vertices 5e-5 apart, a
+// light box beside the light: an EEE surface (the light box's vertical edge, the bar side's top edge,
+// the bar top's end edge) is found only from the surface of the first two and the bar top's front edge,
+// whose lines pass over the bar top's end edge onto the wall behind. A run that ended on another
+// receiver tagged nothing, only one that ended obstructed; the surface was never traced and a face of
+// the wall took the bar's light as blocked (stress seed 316, reduced: F 0.13e-3 against the oracle's
+// 0.87e-3). Sampled with seed 1, the points the bug failed; with other seeds the check still finds
+// mismatches where the wall's top edge, 4e-5 below the light, grazes a light edge (docs/dm.md).
+TEST(DmDegenerate, EeeRunEndingOnAnotherReceiverTagsTheGrazedEdge) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.6));
+  addPolygon(s, {{-0.18758768005626597, 0.087435063616313979, 0.27495436297392367}, {-0.18758768005626597, 0.18743506361631398, 0.27495436297392367}, {-0.13758768005626595, 0.18743506361631398, 0.27495436297392367}, {-0.13758768005626595, 0.087435063616313979, 0.27495436297392367}}, lamp);  // light
+  addPolygon(s, {{-0.2124406003430718, 0.21247615530422254, 0.00015398917416305496}, {0.21255939965692822, 0.21247615530422254, 0.00015398917416305496}, {0.21255939965692822, 0.21247615530422254, 0.27515398917416306}, {-0.2124406003430718, 0.21247615530422254, 0.27515398917416306}}, grey);  // wall+y
+  addPolygon(s, {{-0.14988260658160485, -0.21240123042434877, 0.27491567690529845}, {-0.14988260658160485, 0.21259876957565124, 0.27491567690529845}, {-0.14988260658160485, 0.21259876957565124, -8.4323094701577023e-05}, {-0.14988260658160485, -0.21240123042434877, -8.4323094701577023e-05}}, grey);  // wall2
+  addPolygon(s, {{-0.21251136408812821, 0.17493451931661416, 0.23737678432765039}, {-0.025011364088128197, 0.17493451931661416, 0.23737678432765039}, {-0.025011364088128197, 0.18743451931661415, 0.23737678432765039}, {-0.21251136408812821, 0.18743451931661415, 0.23737678432765039}}, grey);  // bar_0
+  addPolygon(s, {{-0.21236450068720925, 0.17488216001594004, 0.22496142261889596}, {-0.02486450068720927, 0.17488216001594004, 0.22496142261889596}, {-0.02486450068720927, 0.17488216001594004, 0.23746142261889594}, {-0.21236450068720925, 0.17488216001594004, 0.23746142261889594}}, grey);  // bar_1
+  addPolygon(s, {{-0.025033610603816193, 0.17501862137178092, 0.22487272492940236}, {-0.025033610603816193, 0.18751862137178094, 0.22487272492940236}, {-0.025033610603816193, 0.18751862137178094, 0.23737272492940234}, {-0.025033610603816193, 0.17501862137178092, 0.23737272492940234}}, grey);  // bar_2
+  addPolygon(s, {{-0.13765484592420352, 0.10001253937690319, 0.27494727173189143}, {-0.11265484592420352, 0.10001253937690319, 0.27494727173189143}, {-0.11265484592420352, 0.11251253937690318, 0.27494727173189143}, {-0.13765484592420352, 0.11251253937690318, 0.27494727173189143}}, grey);  // lightbox_0
+  addPolygon(s, {{-0.13741760807375822, 0.10009232416485569, 0.22488492329019261}, {-0.11241760807375822, 0.10009232416485569, 0.22488492329019261}, {-0.11241760807375822, 0.10009232416485569, 0.2748849232901926}, {-0.13741760807375822, 0.10009232416485569, 0.2748849232901926}}, grey);  // lightbox_1
+  addPolygon(s, {{-0.1374921032532071, 0.11246770087940985, 0.22505361142041955}, {-0.1374921032532071, 0.099967700879409857, 0.22505361142041955}, {-0.1374921032532071, 0.099967700879409857, 0.27505361142041956}, {-0.1374921032532071, 0.11246770087940985, 0.27505361142041956}}, grey);  // lightbox_4
+  b.build();
+  // The point where the face's form factor was 0.15 of the oracle's: the face's structure is the oracle's
+  const Vec3 x{0.018617832777542948, 0.21247615530422254, 0.22425215114413191};
+  const Polygon& wall = s.polygons[1];
+  const SourceSample bp = b.dm->evaluate(x, wall.normal, 1, 0, 0);
+  const SourceSample ex = b.oracle->evaluate(x, wall.normal, 1, 0, 0);
+  EXPECT_NEAR(bp.formFactor, ex.formFactor, 1e-9 * ex.unoccludedFormFactor);  // kLabelOnlyTolerance
+  const DmFace* f = b.dm->locate(x, 1, 0);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(structureString(f->backprojection.structure()), structureString(b.oracle->visibleSource(x, wall.normal, 1, 0)));
+  const DmCheckResult r = checkPrintingMismatches(b, 4, 1);
+  EXPECT_EQ(r.mismatchedPoints, 0u) << r.formFactorWrongPoints << " with a wrong form factor";
+}
+
 }  // namespace
 }  // namespace penumbra
