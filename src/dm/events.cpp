@@ -1322,20 +1322,37 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
           tagTriple(-1 - i, static_cast<int>(e), static_cast<int>(e2), q, c - q);
         });
       }
-      for (int en : nearLight) {
-        if (en == static_cast<int>(e)) continue;
+      // The same through two occluder edges e2 and en, en beyond e2: for an edge in nearLight the line
+      // then reaches the light's edge region (it bounds what a point sees as a light edge does); for any
+      // other usable edge, the line must go on to stab the light (stress seed 986: a box's vertical edge
+      // piercing the floor, the box top's edge at its corner 4e-5 × diagonal away, a wall's top 1.4e-5 ×
+      // diagonal below the light: the surface of the three lit a strip of floor and was never traced)
+      auto throughEdge = [&](int en, bool atLight) {
+        if (en == static_cast<int>(e)) return;
         const Vec3 A = clipped[en][0], B = clipped[en][1];
         forCrossings(q, A, B, e, en, [&](size_t e2, const Vec3& c, const Plane& pi) {
-          if (!(ctx.lightPlane.value(c) < ctx.lightPlane.value(q))) return;
+          const double hq = ctx.lightPlane.value(q), hc = ctx.lightPlane.value(c);
+          if (!(hc < hq)) return;
           // The line from q through c meets the edge beyond c (t > 1), inside it
           const Vec3 dir = c - q, ab = B - A;
           const double den = dot(cross(dir, ab), pi.n);
           if (den == 0) return;
           const double t = dot(cross(A - q, ab), pi.n) / den, sa = dot(cross(A - q, dir), pi.n) / den;
           if (!(t > 1 && sa >= 0 && sa <= 1)) return;
+          if (!atLight) {
+            if (!(hc > 0)) return;
+            const double s = hq / (hq - hc);  // the light's plane at q + s·dir
+            if (!(t < s)) return;              // en between c and the light
+            const Vec3 l = q + dir * s;
+            if (!pointInConvexPolygon(l, ctx.lightVertices, ctx.lightPlane.n, ctx.touch)) return;
+          }
           tagTriple(en, static_cast<int>(e), static_cast<int>(e2), q, dir);
         });
-      }
+      };
+      for (int en : nearLight) throughEdge(en, true);
+      for (size_t en = 0; en < ctx.edges.size(); ++en)
+        if (usable[en] && ctx.edges[en].potential && !std::binary_search(nearLight.begin(), nearLight.end(), static_cast<int>(en)))
+          throughEdge(static_cast<int>(en), false);
     };
     std::vector<int> near;  // the edges that may pierce the receiver inside it (to touch)
     for (const Receiver& rc : ctx.receivers) {

@@ -607,5 +607,25 @@ TEST(DmDegenerate, EeeRunEndingOnAnotherReceiverTagsTheGrazedEdge) {
   EXPECT_EQ(r.mismatchedPoints, 0u) << r.formFactorWrongPoints << " with a wrong form factor";
 }
 
+// A table's top and its side standing through the floor, their corner split by noise (the side's top
+// edge 1e-2 above the top's, 4e-5 × diagonal), a partition whose top lies 6e-3 (1.4e-5 × diagonal)
+// below the light: the EEE surface of the side's vertical edge, the top's edge and the partition's top
+// ends on the floor where the vertical edge pierces it, and only the piercing point's lines seeded it,
+// through light edges and edges near the light's plane; the partition's top is neither (stress seed
+// 986, reduced: F wrong over a strip of floor, 1e-4 of F_unoccluded).
+TEST(DmDegenerate, EeeSurfaceThroughTwoOccluderEdgesFromAPiercingPoint) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.6));
+  addPolygon(s, {{-50, 37.5, 187.5}, {-50, 87.5, 187.5}, {37.5, 87.5, 187.5}, {37.5, 37.5, 187.5}}, lamp);  // light
+  addPolygon(s, {{62.49587035294357, -162.50429483839287, 0.014972861685438399}, {162.49587035294357, -162.50429483839287, 0.014972861685438399}, {162.49587035294357, 162.49570516160713, 0.014972861685438399}, {62.49587035294357, 162.49570516160713, 0.014972861685438399}}, grey);  // floor_1_0
+  addPolygon(s, {{99.999873209154813, -12.494735617637218, -0.011534756783146805}, {99.999873209154813, 0.0052643823627811451, -0.011534756783146805}, {99.999873209154813, 0.0052643823627811451, 49.988465243216851}, {99.999873209154813, -12.494735617637218, 49.988465243216851}}, grey);  // st0_2
+  addPolygon(s, {{99.997434055075402, 62.50337945584026, 49.986333947705461}, {137.49743405507539, 62.50337945584026, 49.986333947705461}, {137.49743405507539, 137.50337945584025, 49.986333947705461}, {99.997434055075402, 137.50337945584025, 49.986333947705461}}, grey);  // ta_0
+  addPolygon(s, {{100.00813500850288, 62.494768235738306, -0.0026655281352812293}, {137.50813500850288, 62.494768235738306, -0.0026655281352812293}, {137.50813500850288, 62.494768235738306, 49.997334471864718}, {100.00813500850288, 62.494768235738306, 49.997334471864718}}, grey);  // ta_1
+  addPolygon(s, {{0.0033739379821698212, -125.01278564619136, -0.0061325103801229252}, {0.0033739379821698212, 124.98721435380864, -0.0061325103801229252}, {0.0033739379821698212, 124.98721435380864, 187.49386748961987}, {0.0033739379821698212, -125.01278564619136, 187.49386748961987}}, grey);  // partition
+  expectComplete(b, 16);
+}
+
 }  // namespace
 }  // namespace penumbra
