@@ -802,6 +802,18 @@ static void addDegenerateTrace(EventSet& out, int receiver, int& genId, int tag,
   out.counts.traces[static_cast<int>(DmEventType::kDegenerate)]++;
 }
 
+/// True when p (on the plane of convex polygon v, counter-clockwise about n) is inside it or within tol
+/// of its boundary.
+static bool pointInConvexPolygon(const Vec3& p, const std::vector<Vec3>& v, const Vec3& n, double tol) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    const Vec3& a = v[i];
+    const Vec3& b = v[(i + 1) % v.size()];
+    const double l = length(b - a);
+    if (l > 0 && dot(cross(b - a, p - a), n) < -tol * l) return false;
+  }
+  return true;
+}
+
 /// Receivers whose plane cuts or touches the light: S' has vertices h on the receiver's plane (a light
 /// edge crossing it, or light vertices lying in it), and occluder features in the receiver's plane (vertices on it, edges piercing it at q) project
 /// onto the horizon line from any receiver point. Their events are lines in the receiver's plane: from q
@@ -835,6 +847,25 @@ void traceInPlane(const LightContext& ctx, EventSet& out) {
     q.swap(kept);
     if (q.empty()) continue;
     const Vec3 hd = h.size() >= 2 ? h[1] - h[0] : Vec3{};
+    // Vertices of the visible part of S' on the horizon that are no vertex of S': where an occluder
+    // edge lying in the light's plane (a wall's top against the ceiling round a flush light) crosses the
+    // receiver's plane inside the light, or ends on it there. Points of the receiver see S' cut by that
+    // edge, so the cut's end on the horizon is a corner of what they see, and lines in the receiver's
+    // plane from it through q are events as from h (stress seed 914: a box side facing a wall that
+    // cuts the light, a tilted plate's edge sweeping past that corner, F 4.7 % of F_unoccluded high).
+    for (int e : ctx.edgesInLightPlane) {
+      const Vec3 a = ctx.vertices[ctx.edges[e].a], b = ctx.vertices[ctx.edges[e].b];
+      const double fa = rc.plane.value(a), fb = rc.plane.value(b);
+      Vec3 p;
+      if ((fa > touch && fb < -touch) || (fa < -touch && fb > touch)) p = lerp(a, b, fa / (fa - fb));
+      else if (std::fabs(fa) <= touch) p = a;
+      else if (std::fabs(fb) <= touch) p = b;
+      else continue;
+      if (!pointInConvexPolygon(p, ctx.lightVertices, ctx.lightPlane.n, touch)) continue;
+      bool known = false;
+      for (size_t k = 0; k < h.size() && !known; ++k) known = lengthSquared(h[k] - p) <= touch * touch;
+      if (!known) h.push_back(p);
+    }
     // Occluders crossing the receiver's plane, as segments in it (2D visibility along the lines)
     std::vector<std::array<Vec3, 2>> cuts;
     for (const Occluder& o : ctx.occluders) {
@@ -960,18 +991,6 @@ void traceContactEdges(const LightContext& ctx, EventSet& out) {
 }
 
 }  // namespace dm
-
-/// True when p (on the plane of convex polygon v, counter-clockwise about n) is inside it or within tol
-/// of its boundary.
-static bool pointInConvexPolygon(const Vec3& p, const std::vector<Vec3>& v, const Vec3& n, double tol) {
-  for (size_t i = 0; i < v.size(); ++i) {
-    const Vec3& a = v[i];
-    const Vec3& b = v[(i + 1) % v.size()];
-    const double l = length(b - a);
-    if (l > 0 && dot(cross(b - a, p - a), n) < -tol * l) return false;
-  }
-  return true;
-}
 
 EventSet computeEvents(const Scene& scene, int light, const DmEventOptions& options) {
   dm::LightContext ctx(scene, light);
@@ -1303,20 +1322,37 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
           tagTriple(-1 - i, static_cast<int>(e), static_cast<int>(e2), q, c - q);
         });
       }
-      for (int en : nearLight) {
-        if (en == static_cast<int>(e)) continue;
+      // The same through two occluder edges e2 and en, en beyond e2: for an edge in nearLight the line
+      // then reaches the light's edge region (it bounds what a point sees as a light edge does); for any
+      // other usable edge, the line must go on to stab the light (stress seed 986: a box's vertical edge
+      // piercing the floor, the box top's edge at its corner 4e-5 × diagonal away, a wall's top 1.4e-5 ×
+      // diagonal below the light: the surface of the three lit a strip of floor and was never traced)
+      auto throughEdge = [&](int en, bool atLight) {
+        if (en == static_cast<int>(e)) return;
         const Vec3 A = clipped[en][0], B = clipped[en][1];
         forCrossings(q, A, B, e, en, [&](size_t e2, const Vec3& c, const Plane& pi) {
-          if (!(ctx.lightPlane.value(c) < ctx.lightPlane.value(q))) return;
+          const double hq = ctx.lightPlane.value(q), hc = ctx.lightPlane.value(c);
+          if (!(hc < hq)) return;
           // The line from q through c meets the edge beyond c (t > 1), inside it
           const Vec3 dir = c - q, ab = B - A;
           const double den = dot(cross(dir, ab), pi.n);
           if (den == 0) return;
           const double t = dot(cross(A - q, ab), pi.n) / den, sa = dot(cross(A - q, dir), pi.n) / den;
           if (!(t > 1 && sa >= 0 && sa <= 1)) return;
+          if (!atLight) {
+            if (!(hc > 0)) return;
+            const double s = hq / (hq - hc);  // the light's plane at q + s·dir
+            if (!(t < s)) return;              // en between c and the light
+            const Vec3 l = q + dir * s;
+            if (!pointInConvexPolygon(l, ctx.lightVertices, ctx.lightPlane.n, ctx.touch)) return;
+          }
           tagTriple(en, static_cast<int>(e), static_cast<int>(e2), q, dir);
         });
-      }
+      };
+      for (int en : nearLight) throughEdge(en, true);
+      for (size_t en = 0; en < ctx.edges.size(); ++en)
+        if (usable[en] && ctx.edges[en].potential && !std::binary_search(nearLight.begin(), nearLight.end(), static_cast<int>(en)))
+          throughEdge(static_cast<int>(en), false);
     };
     std::vector<int> near;  // the edges that may pierce the receiver inside it (to touch)
     for (const Receiver& rc : ctx.receivers) {
@@ -1338,6 +1374,67 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
         }
       }
     }
+  }
+  // EEE seeds at near corners: where noise splits a corner into occluder vertices a hair apart (a box's
+  // top and sides modelled as separate polygons), lines through the edges at those vertices that were
+  // lines through one vertex become EEE surfaces of three edges: an edge whose two ends are both near
+  // other polygons' vertices, with an edge at each of them (stress seed 620: a bar's short end edge, the
+  // bar top's edge near its top end and the bar side's near its bottom; lit over almost all of its
+  // parameter, it lit a strip of floor and was never traced), or three edges at three near vertices.
+  // Tags only: the EEE tracer decides validity.
+  if (options.eee) {
+    const double reach = tol::kNearCorner * ctx.scale;
+    std::vector<int> front;
+    for (size_t v = 0; v < ctx.vertices.size(); ++v)
+      if (ctx.vertexPotential[v] && ctx.lightPlane.value(ctx.vertices[v]) > ctx.touch) front.push_back(static_cast<int>(v));
+    std::sort(front.begin(), front.end(), [&](int a, int b) { return ctx.vertices[a].x < ctx.vertices[b].x; });
+    std::vector<std::vector<int>> near(ctx.vertices.size());
+    for (size_t i = 0; i < front.size(); ++i)
+      for (size_t j = i + 1; j < front.size() && ctx.vertices[front[j]].x - ctx.vertices[front[i]].x <= reach; ++j)
+        if (lengthSquared(ctx.vertices[front[j]] - ctx.vertices[front[i]]) <= reach * reach) {
+          near[front[i]].push_back(front[j]);
+          near[front[j]].push_back(front[i]);
+        }
+    // The usable edges at the vertices near v (not at v itself)
+    auto edgesNear = [&](int v) {
+      std::vector<int> es;
+      for (int w : near[v])
+        for (int e : ctx.vertexEdges[w])
+          if (usable[e] && ctx.edges[e].potential && ctx.edges[e].a != v && ctx.edges[e].b != v) es.push_back(e);
+      std::sort(es.begin(), es.end());
+      es.erase(std::unique(es.begin(), es.end()), es.end());
+      return es;
+    };
+    auto tagNear = [&](int x, int y, int z, const Vec3& at, const Vec3& dir) {
+      if (x == y || y == z || x == z) return;
+      std::array<int, 3> tr{x, y, z};
+      std::sort(tr.begin(), tr.end());
+      auto& seeds = ctx.eeeTags[tr];
+      if (seeds.size() < LightContext::kMaxSeeds) seeds.push_back({at, dir});
+    };
+    const Vec3 lightCentre = polygonCentroid(ctx.lightVertices);
+    for (size_t e = 0; e < ctx.edges.size(); ++e) {
+      if (!usable[e] || !ctx.edges[e].potential) continue;
+      const int a = ctx.edges[e].a, b = ctx.edges[e].b;
+      if (near[a].empty() || near[b].empty()) continue;
+      const std::vector<int> ea = edgesNear(a), eb = edgesNear(b);
+      const Vec3 mid = (ctx.vertices[a] + ctx.vertices[b]) * 0.5;
+      for (int e2 : ea)
+        for (int e3 : eb) tagNear(static_cast<int>(e), e2, e3, mid, lightCentre - mid);
+    }
+    for (int v : front)
+      for (size_t i = 0; i < near[v].size(); ++i)
+        for (size_t j = i + 1; j < near[v].size(); ++j) {
+          const int w = near[v][i], u = near[v][j];
+          if (!(v < w && v < u)) continue;  // each triangle of near vertices once, from its lowest vertex
+          const Vec3& pv = ctx.vertices[v];
+          for (int e1 : ctx.vertexEdges[v])
+            for (int e2 : ctx.vertexEdges[w])
+              for (int e3 : ctx.vertexEdges[u])
+                if (usable[e1] && usable[e2] && usable[e3] && ctx.edges[e1].potential && ctx.edges[e2].potential &&
+                    ctx.edges[e3].potential)
+                  tagNear(e1, e2, e3, pv, lightCentre - pv);
+        }
   }
   out.eeeChord = tol::kEeeChord * ctx.scale;
   if (options.eee) traceEeeEvents(ctx, out);
