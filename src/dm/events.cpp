@@ -1375,67 +1375,6 @@ EventSet dm::computeEvents(const LightContext& ctx, const DmEventOptions& option
       }
     }
   }
-  // EEE seeds at near corners: where noise splits a corner into occluder vertices a hair apart (a box's
-  // top and sides modelled as separate polygons), lines through the edges at those vertices that were
-  // lines through one vertex become EEE surfaces of three edges: an edge whose two ends are both near
-  // other polygons' vertices, with an edge at each of them (stress seed 620: a bar's short end edge, the
-  // bar top's edge near its top end and the bar side's near its bottom; lit over almost all of its
-  // parameter, it lit a strip of floor and was never traced), or three edges at three near vertices.
-  // Tags only: the EEE tracer decides validity.
-  if (options.eee) {
-    const double reach = tol::kNearCorner * ctx.scale;
-    std::vector<int> front;
-    for (size_t v = 0; v < ctx.vertices.size(); ++v)
-      if (ctx.vertexPotential[v] && ctx.lightPlane.value(ctx.vertices[v]) > ctx.touch) front.push_back(static_cast<int>(v));
-    std::sort(front.begin(), front.end(), [&](int a, int b) { return ctx.vertices[a].x < ctx.vertices[b].x; });
-    std::vector<std::vector<int>> near(ctx.vertices.size());
-    for (size_t i = 0; i < front.size(); ++i)
-      for (size_t j = i + 1; j < front.size() && ctx.vertices[front[j]].x - ctx.vertices[front[i]].x <= reach; ++j)
-        if (lengthSquared(ctx.vertices[front[j]] - ctx.vertices[front[i]]) <= reach * reach) {
-          near[front[i]].push_back(front[j]);
-          near[front[j]].push_back(front[i]);
-        }
-    // The usable edges at the vertices near v (not at v itself)
-    auto edgesNear = [&](int v) {
-      std::vector<int> es;
-      for (int w : near[v])
-        for (int e : ctx.vertexEdges[w])
-          if (usable[e] && ctx.edges[e].potential && ctx.edges[e].a != v && ctx.edges[e].b != v) es.push_back(e);
-      std::sort(es.begin(), es.end());
-      es.erase(std::unique(es.begin(), es.end()), es.end());
-      return es;
-    };
-    auto tagNear = [&](int x, int y, int z, const Vec3& at, const Vec3& dir) {
-      if (x == y || y == z || x == z) return;
-      std::array<int, 3> tr{x, y, z};
-      std::sort(tr.begin(), tr.end());
-      auto& seeds = ctx.eeeTags[tr];
-      if (seeds.size() < LightContext::kMaxSeeds) seeds.push_back({at, dir});
-    };
-    const Vec3 lightCentre = polygonCentroid(ctx.lightVertices);
-    for (size_t e = 0; e < ctx.edges.size(); ++e) {
-      if (!usable[e] || !ctx.edges[e].potential) continue;
-      const int a = ctx.edges[e].a, b = ctx.edges[e].b;
-      if (near[a].empty() || near[b].empty()) continue;
-      const std::vector<int> ea = edgesNear(a), eb = edgesNear(b);
-      const Vec3 mid = (ctx.vertices[a] + ctx.vertices[b]) * 0.5;
-      for (int e2 : ea)
-        for (int e3 : eb) tagNear(static_cast<int>(e), e2, e3, mid, lightCentre - mid);
-    }
-    for (int v : front)
-      for (size_t i = 0; i < near[v].size(); ++i)
-        for (size_t j = i + 1; j < near[v].size(); ++j) {
-          const int w = near[v][i], u = near[v][j];
-          if (!(v < w && v < u)) continue;  // each triangle of near vertices once, from its lowest vertex
-          const Vec3& pv = ctx.vertices[v];
-          for (int e1 : ctx.vertexEdges[v])
-            for (int e2 : ctx.vertexEdges[w])
-              for (int e3 : ctx.vertexEdges[u])
-                if (usable[e1] && usable[e2] && usable[e3] && ctx.edges[e1].potential && ctx.edges[e2].potential &&
-                    ctx.edges[e3].potential)
-                  tagNear(e1, e2, e3, pv, lightCentre - pv);
-        }
-  }
   out.eeeChord = tol::kEeeChord * ctx.scale;
   if (options.eee) traceEeeEvents(ctx, out);
   out.counts.secondsEee = timer.seconds();

@@ -166,11 +166,6 @@ inline constexpr double kSampleMargin = 1e-6;
 /// sides (parameter, one per two decades from an ulp to 1e-3): the runs of valid lines a seed tags may be
 /// as short as ~1e-11 of the parameter (stress seed 56).
 inline constexpr double kSeedOffsets[] = {0.0, 1e-15, 1e-13, 1e-11, 1e-9, 1e-7, 1e-5, 1e-3};
-/// EEE seeds at near corners (× diagonal): occluder vertices closer than this, but not one vertex, are a
-/// corner split by noise, and the triples of their edges (two with a light edge, three together) are
-/// tagged for the EEE tracer (events.cpp). Only the cost depends on it: the tracer decides whether a
-/// tagged surface has valid lines. 1e-3 covers the stress corpus's noise (up to 1e-3 of the scene).
-inline constexpr double kNearCorner = 1e-3;
 /// EEE diagnostics (× diagonal): edges within this of a critical line are reported as grazed by it.
 inline constexpr double kGrazeDistance = 1e-5;
 /// A crossing with an edge counts only strictly inside the edge, by this parameter at both ends (the
