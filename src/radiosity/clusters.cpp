@@ -177,22 +177,30 @@ double ClusterTree::maxCosine(int n, const Vec3& w, double spread, const Vec3& l
   return c;
 }
 
-double ClusterTree::orientedTransferBound(int a, int b) const {
-  const double sphere = transferBound(a, b);
+ClusterTree::PairGeometry ClusterTree::pairGeometry(int a, int b) const {
+  PairGeometry g;
+  g.sphere = transferBound(a, b);
   const ClusterNode& na = m_nodes[a];
   const ClusterNode& nb = m_nodes[b];
   const Vec3 between = na.centre - nb.centre;  // from b to a
   const double d = length(between);
-  const double gap = d - na.radius - nb.radius;
-  if (!(gap > 1e-9 * d) || sphere >= 1) return sphere;
-  const Vec3 w = between / d;
+  g.gap = d - na.radius - nb.radius;
+  g.separated = g.gap > 1e-9 * d && g.sphere < 1;
+  if (!g.separated) return g;
+  g.w = between / d;
   // Every direction from a point of b's sphere to a point of a's is within spread of w
-  const double spread = std::asin(std::min(1.0, (na.radius + nb.radius) / d));
-  const double cosB = maxCosine(b, w, spread, na.lo, na.hi, gap);
-  if (cosB <= 0) return 0;
-  const double cosA = maxCosine(a, -w, spread, nb.lo, nb.hi, gap);
-  const double omega = sphere * std::numbers::pi;  // transferBound is Ω/π (below 1 here)
-  return std::min(sphere, cosB / std::numbers::pi * std::min(omega, cosA * na.area / (gap * gap)));
+  g.spread = std::asin(std::min(1.0, (na.radius + nb.radius) / d));
+  g.cosB = maxCosine(b, g.w, g.spread, na.lo, na.hi, g.gap);
+  if (g.cosB > 0) g.cosA = maxCosine(a, -g.w, g.spread, nb.lo, nb.hi, g.gap);  // no bound needs it otherwise
+  return g;
+}
+
+double ClusterTree::orientedTransferBound(int a, int b) const {
+  const PairGeometry g = pairGeometry(a, b);
+  if (!g.separated) return g.sphere;
+  if (g.cosB <= 0) return 0;
+  const double omega = g.sphere * std::numbers::pi;  // transferBound is Ω/π (below 1 here)
+  return std::min(g.sphere, g.cosB / std::numbers::pi * std::min(omega, g.cosA * m_nodes[a].area / (g.gap * g.gap)));
 }
 
 std::array<double, 6> axisWeights(const Vec3& normal, double weight) {
@@ -201,24 +209,16 @@ std::array<double, 6> axisWeights(const Vec3& normal, double weight) {
 }
 
 double ClusterTree::orientedPowerBound(int a, int b, double phiB, const std::array<double, 6>& axisPowerB) const {
-  const double sphere = transferBound(a, b);
+  const PairGeometry g = pairGeometry(a, b);
+  if (!g.separated) return phiB * g.sphere;
+  if (g.cosB <= 0) return 0;
   const ClusterNode& na = m_nodes[a];
-  const ClusterNode& nb = m_nodes[b];
-  const Vec3 between = na.centre - nb.centre;  // from b to a
-  const double d = length(between);
-  const double gap = d - na.radius - nb.radius;
-  if (!(gap > 1e-9 * d) || sphere >= 1) return phiB * sphere;
-  const Vec3 w = between / d;
-  const double spread = std::asin(std::min(1.0, (na.radius + nb.radius) / d));
   // The intensity towards a (times π): by b's cone, and by its polygons' axis components
-  const double cosB = maxCosine(b, w, spread, na.lo, na.hi, gap);
-  if (cosB <= 0) return 0;
-  const double intensity = std::min(phiB * cosB, dot6(axisPowerB, axisReach(w, spread)));
+  const double intensity = std::min(phiB * g.cosB, dot6(axisPowerB, axisReach(g.w, g.spread)));
   // The solid angle a subtends from any point of b: its sphere's, and its projected area over g²
-  const double cosA = maxCosine(a, -w, spread, nb.lo, nb.hi, gap);
-  const double projected = std::min(cosA * na.area, dot6(na.axisArea, axisReach(-w, spread)));
-  const double omega = sphere * std::numbers::pi;
-  return std::min(phiB * sphere, intensity / std::numbers::pi * std::min(omega, projected / (gap * gap)));
+  const double projected = std::min(g.cosA * na.area, dot6(na.axisArea, axisReach(-g.w, g.spread)));
+  const double omega = g.sphere * std::numbers::pi;
+  return std::min(phiB * g.sphere, intensity / std::numbers::pi * std::min(omega, projected / (g.gap * g.gap)));
 }
 
 int ClusterTree::pickPolygon(int n, double u) const {

@@ -122,6 +122,16 @@ class ClusterTree {
   /// for a narrow cone (angle θ < 0.05) also at most θ + the extent of box [lo, hi] along the axis beyond
   /// n's own box, over gap.
   double maxCosine(int n, const Vec3& w, double spread, const Vec3& lo, const Vec3& hi, double gap) const;
+  /// The geometry both oriented bounds share: the sphere bound, the gap between the bounding spheres, and
+  /// (when they are separated) the direction w from b to a, the spread of the directions between the
+  /// spheres about it, and the largest cosines of b's normals towards a and of a's back towards b.
+  struct PairGeometry {
+    double sphere = 1, gap = 0;
+    bool separated = false;
+    Vec3 w;
+    double spread = 0, cosB = 0, cosA = 0;
+  };
+  PairGeometry pairGeometry(int a, int b) const;
   /// A polygon of node n chosen with probability ∝ area by u ∈ [0, 1).
   int pickPolygon(int n, double u) const;
   /// A polygon of node n chosen with probability ∝ emitted power by u ∈ [0, 1) (n must have an emitter).
