@@ -337,10 +337,22 @@ Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<boo
   const Vec3& nLo = scene.polygons[eLo.polygon].normal;
   const Vec3& nHi = scene.polygons[eHi.polygon].normal;
   Rng rng(mixSeed(m_seed, static_cast<uint64_t>(lo), static_cast<uint64_t>(hi)));
-  std::vector<Vec2> sLo, sHi;
+  // The per-pair arrays reuse this thread's buffers (an estimate allocated seven of them)
+  struct Scratch {
+    std::vector<Vec2> sLo, sHi;
+    std::vector<int> pairing, segmentOf;
+    std::vector<double> ffLo, ffHi;
+    std::vector<Segment> segments;
+    std::unique_ptr<bool[]> blocked;
+    size_t blockedSize = 0;
+  };
+  thread_local Scratch scratch;
+  std::vector<Vec2>& sLo = scratch.sLo;
+  std::vector<Vec2>& sHi = scratch.sHi;
   stratifiedSamples(n, rng, sLo);
   stratifiedSamples(n, rng, sHi);
-  std::vector<int> pairing(n);
+  std::vector<int>& pairing = scratch.pairing;
+  pairing.resize(n);
   std::iota(pairing.begin(), pairing.end(), 0);
   for (int i = n - 1; i > 0; --i) std::swap(pairing[i], pairing[rng.nextU32() % static_cast<uint32_t>(i + 1)]);
   // Each element wholly in front of the other: the unoccluded part by the midpoint rule below, and every
@@ -349,10 +361,14 @@ Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<boo
 
   // Per pair i: the point form factors at both ends, and the shadow ray where the pair is a possible
   // light path (each point in front of the other).
-  std::vector<double> ffLo(n), ffHi(n);
-  std::vector<int> segmentOf(n, -1);
-  std::vector<Segment> segments;
-  segments.reserve(n);
+  std::vector<double>& ffLo = scratch.ffLo;
+  std::vector<double>& ffHi = scratch.ffHi;
+  ffLo.assign(n, 0.0);
+  ffHi.assign(n, 0.0);
+  std::vector<int>& segmentOf = scratch.segmentOf;
+  segmentOf.assign(n, -1);
+  std::vector<Segment>& segments = scratch.segments;
+  segments.clear();
   double unoccLo = 0, unoccHi = 0;
   for (int i = 0; i < n; ++i) {
     const Vec3 x = m_mesh.samplePoint(lo, sLo[i][0], sLo[i][1]);
@@ -393,8 +409,12 @@ Link RayLinks::estimateOrSplit(int receiver, int source, const std::function<boo
   if (gUnocc <= 0) return link;
 
   // Visibility of each pair; pairs without a valid ray take the mean of the others.
-  std::unique_ptr<bool[]> blocked(new bool[segments.size() + 1]);
-  m_caster.occluded(std::span<const Segment>(segments), std::span<bool>(blocked.get(), segments.size()));
+  if (scratch.blockedSize < segments.size() + 1) {
+    scratch.blockedSize = segments.size() + 1;
+    scratch.blocked.reset(new bool[scratch.blockedSize]);
+  }
+  bool* blocked = scratch.blocked.get();
+  m_caster.occluded(std::span<const Segment>(segments), std::span<bool>(blocked, segments.size()));
   cost.rays += static_cast<long>(segments.size());
   size_t blockedCount = 0;
   for (size_t i = 0; i < segments.size(); ++i) blockedCount += blocked[i] ? 1 : 0;
@@ -930,73 +950,120 @@ void Solver::updateSourceWeights() {
   // the plain mean; weights are kept with the link while its frontier is unchanged.
   if (m_options.sourceFrontier <= 0) return;
   const size_t nl = m_links.size();
-  std::vector<Frontier> fresh(nl);
-  std::vector<uint8_t> use(nl, 0);
   const Scene& scene = m_mesh.scene();
-  tbb::parallel_for(size_t(0), nl, [&](size_t k) {
-    const Link& l = m_links[k];
-    const Element& q = m_mesh.element(l.source);
-    if (q.isLeaf()) return;
-    double variation = 0;
-    for (int c = q.firstChild; c < q.firstChild + q.childCount; ++c)
-      for (double d : {m_radiosity[c].r - m_radiosity[l.source].r, m_radiosity[c].g - m_radiosity[l.source].g,
-                       m_radiosity[c].b - m_radiosity[l.source].b})
-        variation = std::max(variation, std::fabs(d));
-    if (variation * l.formFactor * m_mesh.element(l.receiver).area < m_options.sourceFrontierEps * m_options.bfEps) return;
-    std::vector<int> front{l.source}, next;
-    for (;;) {
-      next.clear();
-      bool deeper = false;
-      for (int e : front) {
-        const Element& el = m_mesh.element(e);
-        if (el.isLeaf()) next.push_back(e);
-        else {
-          deeper = true;
-          for (int c = el.firstChild; c < el.firstChild + el.childCount; ++c) next.push_back(c);
+  // In fixed blocks of links, each with a pool of its own (no allocation per link), joined in block
+  // order: the same pool whatever the threads.
+  constexpr size_t kBlock = 4096;
+  const size_t blocks = (nl + kBlock - 1) / kBlock;
+  struct Pool {
+    std::vector<size_t> start{0};  ///< per frontier of the block
+    std::vector<int> nodes;
+    std::vector<double> weights;
+  };
+  std::vector<Pool> pools(blocks);
+  std::vector<int> local(nl, -1);  // per link: its frontier within its block's pool, or -1 (the plain mean)
+  tbb::parallel_for(size_t(0), blocks, [&](size_t blk) {
+    Pool& pool = pools[blk];
+    std::vector<int> front, next;
+    std::vector<double> w;
+    for (size_t k = blk * kBlock; k < std::min(nl, (blk + 1) * kBlock); ++k) {
+      const Link& l = m_links[k];
+      const Element& q = m_mesh.element(l.source);
+      if (q.isLeaf()) continue;
+      double variation = 0;
+      for (int c = q.firstChild; c < q.firstChild + q.childCount; ++c)
+        for (double d : {m_radiosity[c].r - m_radiosity[l.source].r, m_radiosity[c].g - m_radiosity[l.source].g,
+                         m_radiosity[c].b - m_radiosity[l.source].b})
+          variation = std::max(variation, std::fabs(d));
+      if (variation * l.formFactor * m_mesh.element(l.receiver).area < m_options.sourceFrontierEps * m_options.bfEps)
+        continue;
+      front.assign(1, l.source);
+      for (;;) {
+        next.clear();
+        bool deeper = false;
+        for (int e : front) {
+          const Element& el = m_mesh.element(e);
+          if (el.isLeaf()) next.push_back(e);
+          else {
+            deeper = true;
+            for (int c = el.firstChild; c < el.firstChild + el.childCount; ++c) next.push_back(c);
+          }
+        }
+        if (!deeper || static_cast<int>(next.size()) > m_options.sourceFrontier) break;
+        front.swap(next);
+      }
+      if (front.size() <= 1) continue;
+      const size_t at = pool.nodes.size();
+      // Unchanged: keep its weights
+      if (l.frontier >= 0) {
+        const size_t f0 = m_frontierStart[l.frontier], f1 = m_frontierStart[l.frontier + 1];
+        if (f1 - f0 == front.size() && std::equal(front.begin(), front.end(), m_frontierNodes.begin() + f0)) {
+          pool.nodes.insert(pool.nodes.end(), front.begin(), front.end());
+          pool.weights.insert(pool.weights.end(), m_frontierWeights.begin() + f0, m_frontierWeights.begin() + f1);
+          local[k] = static_cast<int>(pool.start.size()) - 1;
+          pool.start.push_back(pool.nodes.size());
+          continue;
         }
       }
-      if (!deeper || static_cast<int>(next.size()) > m_options.sourceFrontier) break;
-      front.swap(next);
+      // A side × side grid of midpoints per node, about sourceFrontier points per link in all.
+      const int side = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(m_options.sourceFrontier) / front.size())));
+      const Vec3& nq = scene.polygons[q.polygon].normal;
+      w.resize(front.size());
+      double sum = 0;
+      for (size_t i = 0; i < front.size(); ++i) {
+        double f = 0;
+        for (int a = 0; a < side; ++a)
+          for (int b = 0; b < side; ++b)
+            f += m_mesh.pointFormFactor(m_mesh.samplePoint(front[i], (a + 0.5) / side, (b + 0.5) / side), nq, l.receiver);
+        w[i] = m_mesh.element(front[i]).area * f;
+        sum += w[i];
+      }
+      if (!(sum > 0)) continue;  // no point sees the receiver: the plain mean
+      for (double& x : w) x /= sum;
+      pool.nodes.insert(pool.nodes.end(), front.begin(), front.end());
+      pool.weights.insert(pool.weights.end(), w.begin(), w.end());
+      local[k] = static_cast<int>(pool.start.size()) - 1;
+      pool.start.push_back(at + front.size());
     }
-    if (front.size() <= 1) return;
-    use[k] = 1;
-    if (l.frontier >= 0 && m_frontiers[l.frontier].nodes == front) return;  // unchanged: keep its weights
-    // A side × side grid of midpoints per node, about sourceFrontier points per link in all.
-    const int side = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(m_options.sourceFrontier) / front.size())));
-    const Vec3& nq = scene.polygons[q.polygon].normal;
-    std::vector<double> w(front.size());
-    double sum = 0;
-    for (size_t i = 0; i < front.size(); ++i) {
-      double f = 0;
-      for (int a = 0; a < side; ++a)
-        for (int b = 0; b < side; ++b)
-          f += m_mesh.pointFormFactor(m_mesh.samplePoint(front[i], (a + 0.5) / side, (b + 0.5) / side), nq, l.receiver);
-      w[i] = m_mesh.element(front[i]).area * f;
-      sum += w[i];
-    }
-    if (!(sum > 0)) {  // no point sees the receiver: the plain mean
-      use[k] = 0;
-      return;
-    }
-    for (double& x : w) x /= sum;
-    fresh[k] = {std::move(front), std::move(w)};
   });
-  for (size_t k = 0; k < nl; ++k) {
-    if (!use[k]) {
-      m_links[k].frontier = -1;
-    } else if (!fresh[k].nodes.empty()) {
-      m_links[k].frontier = static_cast<int>(m_frontiers.size());
-      m_frontiers.push_back(std::move(fresh[k]));
-    }
+  // The old pool (frontiers no longer used included) goes first, then the new one is joined block by
+  // block, each block freed once copied: about one pool's memory at a time beside the blocks'
+  std::vector<size_t>().swap(m_frontierStart);
+  std::vector<int>().swap(m_frontierNodes);
+  std::vector<double>().swap(m_frontierWeights);
+  std::vector<size_t> start{0};
+  std::vector<int> nodes;
+  std::vector<double> weights;
+  size_t frontiers = 0, entries = 0;
+  for (const Pool& pool : pools) {
+    frontiers += pool.start.size() - 1;
+    entries += pool.nodes.size();
   }
+  start.reserve(frontiers + 1);
+  nodes.reserve(entries);
+  weights.reserve(entries);
+  for (size_t blk = 0; blk < blocks; ++blk) {
+    const int base = static_cast<int>(start.size()) - 1;
+    const size_t offset = nodes.size();
+    for (size_t k = blk * kBlock; k < std::min(nl, (blk + 1) * kBlock); ++k)
+      m_links[k].frontier = local[k] >= 0 ? base + local[k] : -1;
+    Pool& pool = pools[blk];
+    for (size_t i = 1; i < pool.start.size(); ++i) start.push_back(offset + pool.start[i]);
+    nodes.insert(nodes.end(), pool.nodes.begin(), pool.nodes.end());
+    weights.insert(weights.end(), pool.weights.begin(), pool.weights.end());
+    pool = Pool();
+  }
+  m_frontierStart.swap(start);
+  m_frontierNodes.swap(nodes);
+  m_frontierWeights.swap(weights);
 }
 
 Rgb Solver::gatheredRadiosity(size_t k) const {
   const Link& l = m_links[k];
   if (l.frontier < 0) return m_radiosity[l.source];
-  const Frontier& f = m_frontiers[l.frontier];
   Rgb b;
-  for (size_t i = 0; i < f.nodes.size(); ++i) b += m_radiosity[f.nodes[i]] * f.weights[i];
+  for (size_t i = m_frontierStart[l.frontier]; i < m_frontierStart[l.frontier + 1]; ++i)
+    b += m_radiosity[m_frontierNodes[i]] * m_frontierWeights[i];
   return b;
 }
 
@@ -1047,7 +1114,7 @@ IterationRecord Solver::solve() {
       std::vector<Rgb> h(nodes), hd(nodes);
       std::vector<Vec3> dir(nodes);
       std::vector<double> weight(nodes, 0);
-      for (const ClusterLink& l : m_clusterLinks) {
+      auto gatherLink = [&](const ClusterLink& l) {
         // The reflected light by the source polygons' own radiosities (ClusterSample), the emitted by
         // the emitters' power (transferEmitted)
         Rgb reflected;
@@ -1061,6 +1128,20 @@ IterationRecord Solver::solve() {
         const double w = phi.r + phi.g + phi.b;
         dir[l.receiver] += l.direction * w;
         weight[l.receiver] += w;
+      };
+      // In parallel over the receivers (the links are sorted by receiver after every refinement): each
+      // receiver's sums in the links' order, as serially
+      const auto byReceiver = [](const ClusterLink& a, const ClusterLink& b) { return a.receiver < b.receiver; };
+      if (std::is_sorted(m_clusterLinks.begin(), m_clusterLinks.end(), byReceiver)) {
+        std::vector<size_t> groups;  // first link of each receiver, then the end
+        for (size_t k = 0; k < m_clusterLinks.size(); ++k)
+          if (k == 0 || m_clusterLinks[k].receiver != m_clusterLinks[k - 1].receiver) groups.push_back(k);
+        groups.push_back(m_clusterLinks.size());
+        tbb::parallel_for(size_t(0), groups.size() - 1, [&](size_t g) {
+          for (size_t k = groups[g]; k < groups[g + 1]; ++k) gatherLink(m_clusterLinks[k]);
+        });
+      } else {
+        for (const ClusterLink& l : m_clusterLinks) gatherLink(l);
       }
       // Per receiving node: its anisotropy a, mean direction ω and the normaliser Σ_j A_j c_j of the
       // shares c_j = (1 − a)/4 + a cos⁺(n_j · ω), so that Σ_j A_j E_j is the power the node received.
@@ -1143,7 +1224,9 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   double callbackSeconds = 0;  // time spent in onIteration, excluded from the solver's figures
   m_stats = {};
   m_vertexRadiosityValid = false;
-  m_frontiers.clear();
+  m_frontierStart.assign(1, 0);
+  m_frontierNodes.clear();
+  m_frontierWeights.clear();
   m_stats.memoryLimitBytes = m_options.memoryLimitBytes > 0 ? m_options.memoryLimitBytes : memoryLimitBytes();
   m_budget = MemoryBudget(m_stats.memoryLimitBytes);
   // Before the first refinement only the emitters have radiosity.

@@ -337,11 +337,13 @@ class Solver {
   std::vector<uint8_t> m_vertexDone;   ///< per mesh vertex: m_vertexDirect computed (exactly)
   std::vector<Rgb> m_leafDirect;       ///< per element: the leaf's direct irradiance (see vertexMeanLeaves)
   std::vector<Rgb> m_gatheredDirect;   ///< per element: irradiance gathered from the sources' emission
-  struct Frontier {
-    std::vector<int> nodes;       ///< parts of the link's source
-    std::vector<double> weights;  ///< their shares of its form factor, summing to 1
-  };
-  std::vector<Frontier> m_frontiers;  ///< Link::frontier indexes it (append-only during a run)
+  /// The links' source frontiers in one pool, rebuilt by every updateSourceWeights (a frontier that is no
+  /// longer used is gone, one still used is copied over): frontier f (Link::frontier) is the parts
+  /// m_frontierNodes[i] of the link's source with their shares m_frontierWeights[i] of its form factor
+  /// (summing to 1), i in [m_frontierStart[f], m_frontierStart[f + 1]).
+  std::vector<size_t> m_frontierStart{0};
+  std::vector<int> m_frontierNodes;
+  std::vector<double> m_frontierWeights;
   std::unique_ptr<ClusterTree> m_tree;        ///< with clustering
   std::vector<ClusterLink> m_clusterLinks;    ///< sorted by receiver node after each refinement
   std::vector<ClusterSample> m_clusterSamples;  ///< the cluster links' source polygons (ClusterLink::sampleFirst)
