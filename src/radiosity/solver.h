@@ -61,8 +61,11 @@ struct SolverOptions {
   /// 0: the plain mean (Hanrahan et al. 1991).
   int sourceFrontier = 16;
   /// Links whose bound A_p F_pq max_c |B_c − B_q| (W) is below sourceFrontierEps · bfEps gather the plain
-  /// mean (their error is negligible; it saves the weights' cost on most links).
-  double sourceFrontierEps = 1e-3;
+  /// mean (their error is negligible; it saves the weights' cost on most links). 1e-2 (1e-3 before issue
+  /// 15's session 15): on the 1 074-polygon office with a light per desk 55 % fewer frontiers, −28 % peak
+  /// memory, and the closed office's power as close to Φ/(1 − ρ) (119.524 W against 119.508 of 120); at
+  /// 1e-1 the closed box of ClosedBoxEnergyBalanceAtEveryBfEps loses 0.9 %, at 1e-2 0.06 % at most.
+  double sourceFrontierEps = 1e-2;
   /// A_ε: elements are split only while their children would be at least this large (scene units²).
   double minArea = 1e-3;
   /// Near pairs of elements (centroid distance² < 2 (A_p + A_q)) and links with a light within
