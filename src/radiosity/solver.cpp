@@ -578,6 +578,17 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
       pending.swap(next);
       continue;
     }
+    // The bounds of the round's pairs of nodes in parallel (each a pure function of the pair), the
+    // decisions below in order
+    std::vector<double> bounds(pending.size(), 1), powers(pending.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pending.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k != r.end(); ++k) {
+        const auto [a, b] = pending[k];
+        if (a == b || (m_tree->node(a).isLeaf() && m_tree->node(b).isLeaf())) continue;
+        bounds[k] = m_tree->transferBound(a, b);
+        powers[k] = clusterPowerBound(a, b);
+      }
+    });
     for (size_t k = 0; k < pending.size(); ++k) {
       const auto [a, b] = pending[k];
       const ClusterNode& na = m_tree->node(a);
@@ -599,8 +610,8 @@ long Solver::openClusterPairs(std::vector<std::pair<int, int>> pending, std::vec
         continue;
       }
       // The most power the pair can carry (clusterPowerBound).
-      const double bound = m_tree->transferBound(a, b);
-      const double power = clusterPowerBound(a, b);
+      const double bound = bounds[k];
+      const double power = powers[k];
       // At the memory limit the pair stays one cluster link (it carries its transfer, only less finely).
       if (power < m_options.bfEps || m_budget.exceeded()) {
         kept.emplace_back(a, b);
@@ -784,12 +795,23 @@ long Solver::refine() {
 
   // At the memory limit (checked now and every 1024 splits) links stay as they are: no new elements.
   m_budget.check();
+  // The refinement test of each link in parallel: a pure function of the link, the radiosities and the
+  // elements' areas, which splitting (children inherit their parent's B) does not change; the splits in order
+  const auto tests = [this](const std::vector<Link>& links) {
+    std::vector<uint8_t> wants(links.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, links.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k != r.end(); ++k) wants[k] = wantsRefinement(links[k]) ? 1 : 0;
+    });
+    return wants;
+  };
+  std::vector<uint8_t> wants = tests(m_links);
   size_t keep = 0;
   for (size_t k = 0; k < m_links.size(); ++k) {
     const Link& l = m_links[k];
-    if (wantsRefinement(l) && !m_budget.exceeded()) split(l, work);
+    if (wants[k] && !m_budget.exceeded()) split(l, work);
     else m_links[keep++] = l;
   }
+  std::vector<uint8_t>().swap(wants);
   m_links.resize(keep);
   // Cluster links whose bound now reaches ε_BF (the receivers' reflected light has grown) are opened;
   // the element pairs they reach are estimated and decided with the rest of this generation.
@@ -798,8 +820,14 @@ long Solver::refine() {
     std::vector<ClusterLink> stay;
     std::vector<std::pair<int, int>> reopen, retest;
     stay.reserve(m_clusterLinks.size());
-    for (const ClusterLink& l : m_clusterLinks) {
-      if (m_budget.hasExceeded() || clusterLinkStays(l)) stay.push_back(l);
+    // Each link's test in parallel (a pure function of the link and the node powers), the lists in order
+    std::vector<uint8_t> stays(m_clusterLinks.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, m_clusterLinks.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k != r.end(); ++k) stays[k] = clusterLinkStays(m_clusterLinks[k]) ? 1 : 0;
+    });
+    for (size_t k = 0; k < m_clusterLinks.size(); ++k) {
+      const ClusterLink& l = m_clusterLinks[k];
+      if (m_budget.hasExceeded() || stays[k]) stay.push_back(l);
       // A link the bound kept that the estimate test has not judged yet: tested now (it may stay)
       else if (std::isnan(l.testTransfer) && m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate)
         retest.emplace_back(l.receiver, l.source);
@@ -856,9 +884,11 @@ long Solver::refine() {
     m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
     m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
     std::vector<std::pair<int, int>> next;
-    for (Link& l : estimates) {
+    wants = tests(estimates);
+    for (size_t k = 0; k < estimates.size(); ++k) {
+      Link& l = estimates[k];
       if (l.unoccluded <= 0) continue;  // the two elements do not see each other at all
-      if (wantsRefinement(l) && !m_budget.exceeded()) {
+      if (wants[k] && !m_budget.exceeded()) {
         split(l, next);
       } else {
         // A provisional estimate that stays after all (the memory limit): the full one
