@@ -865,24 +865,24 @@ long Solver::refine() {
   for (int generation = 1; !work.empty(); ++generation) {
     m_budget.check();
     std::vector<Link> estimates(work.size());
-    std::vector<long> rays(work.size(), 0), evaluations(work.size(), 0);
+    // The cost per thread, summed after (integers: the same sums in any order; no array per link)
+    tbb::enumerable_thread_specific<LinkCost> costs;
     {
       Progress progress(m_progressLabel + "refine, generation " + std::to_string(generation),
                         static_cast<long>(work.size()));
       // Links that will surely be split may stop at a provisional estimate (estimateOrSplit)
       const std::function<bool(const Link&)> surely = [this](const Link& l) { return surelySplits(l); };
       tbb::parallel_for(tbb::blocked_range<size_t>(0, work.size()), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t k = r.begin(); k != r.end(); ++k) {
-          LinkCost cost;
+        LinkCost& cost = costs.local();
+        for (size_t k = r.begin(); k != r.end(); ++k)
           estimates[k] = m_estimator->estimateOrSplit(work[k].first, work[k].second, surely, cost);
-          rays[k] += cost.rays;
-          evaluations[k] += cost.sourceEvaluations;
-        }
         if (m_options.progress) progress.advance(static_cast<long>(r.size()));
       });
     }
-    m_stats.rays += std::accumulate(rays.begin(), rays.end(), 0L);
-    m_stats.sourceEvaluations += std::accumulate(evaluations.begin(), evaluations.end(), 0L);
+    for (const LinkCost& c : costs) {
+      m_stats.rays += c.rays;
+      m_stats.sourceEvaluations += c.sourceEvaluations;
+    }
     std::vector<std::pair<int, int>> next;
     wants = tests(estimates);
     for (size_t k = 0; k < estimates.size(); ++k) {

@@ -1,6 +1,7 @@
 // Volume clusters above the input polygons (SolverOptions::clustering): the tree, the cluster-link
 // transfer against an exact form factor, energy balance in a closed box, and the growth of the links.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <numbers>
@@ -276,6 +277,36 @@ TEST(Clustering, ClosedTiledBoxBalancesItsEnergy) {
   EXPECT_GT(solver.clusterLinks().size(), 0u);
   EXPECT_NEAR(solver.totalPower().g, emitted / (1 - rho), 0.01 * emitted / (1 - rho));
   EXPECT_TRUE(solver.invariants().ok());
+}
+
+TEST(Clustering, SameSolutionWhateverTheThreads) {
+  // The refinement tests, the cluster pairs' bounds, the cluster links' stay test and the gather over
+  // cluster links run in parallel (issue 15, session 15), the decisions and each receiver's sums in a
+  // fixed order: one thread and four give the same links and bit-identical radiosities. The box with
+  // source frontiers in play (bf_eps low enough that sources have children) and cluster links.
+  const Scene s = tiledBox(0.5, 36.0, 6);
+  RayCaster caster(s);
+  std::vector<Rgb> b[2];
+  size_t links[2], clusterLinks[2];
+  for (int k = 0; k < 2; ++k) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, k == 0 ? 1 : 4);
+    Mesh mesh = Mesh::fromScene(s, 1e-3);
+    SolverOptions o = clusterOptions();
+    o.bfEps = 3e-4;
+    Solver solver(mesh, caster, o);
+    solver.run();
+    links[k] = solver.links().size();
+    clusterLinks[k] = solver.clusterLinks().size();
+    for (int e = 0; e < solver.mesh().elementCount(); ++e) b[k].push_back(solver.radiosity(e));
+  }
+  EXPECT_GT(clusterLinks[0], 0u);
+  EXPECT_EQ(links[0], links[1]);
+  EXPECT_EQ(clusterLinks[0], clusterLinks[1]);
+  ASSERT_EQ(b[0].size(), b[1].size());
+  size_t differ = 0;
+  for (size_t e = 0; e < b[0].size(); ++e)
+    differ += b[0][e].r != b[1][e].r || b[0][e].g != b[1][e].g || b[0][e].b != b[1][e].b ? 1 : 0;
+  EXPECT_EQ(differ, 0u);
 }
 
 TEST(Clustering, EstimateRefinementBalancesItsEnergyWithFewerLinks) {
