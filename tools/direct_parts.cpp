@@ -7,9 +7,14 @@
 // (contactFootprints: the contact lines, on both the receiver and the object standing on it). Written:
 // direct.exr, indirect.exr, ratio_direct.png (direct part ÷ exact, white 1, blue ≤ 0.9, red ≥ 1.1, by
 // region, radius 1), err_direct.png (|8-bit difference| × 8, grey), contact_distance.png (the bins).
+// With --gather R the row's interreflected part is instead a final gather into its own solution
+// (finalGatherIndirectImage, R² rays per pixel sample, the direct light at the hits, --gather-bounces B),
+// the way the study's radiosity reference row is shown, and image.exr / indirect.exr are that display
+// (for tools/indirect_parts: what the row's E_true would be with a gathered interreflected part).
 // Figures only, no assertions.
 //
 //   direct_parts SCENE DIRECT.exr OUTDIR --config DM/BP --bf-eps E [--footprints off|none|receivers|both]
+//                [--gather R [--gather-bounces B]]
 //                [--src-refine power|irradiance] [--samples 2] [--seed 1] [--footprint-cell-factor F]
 #include <algorithm>
 #include <array>
@@ -63,12 +68,12 @@ void writeCrop(const std::string& path, const std::vector<uint8_t>& rgb, int wid
 int main(int argc, char** argv) {
   if (argc < 4) {
     std::fprintf(stderr, "usage: direct_parts SCENE DIRECT.exr OUTDIR --config C --bf-eps E [--footprints off|none|receivers|both] "
-                         "[--src-refine power|irradiance] [--samples N] [--seed S] [--footprint-cell-factor F]\n");
+                         "[--src-refine power|irradiance] [--samples N] [--seed S] [--footprint-cell-factor F] [--gather R [--gather-bounces B]]\n");
     return 2;
   }
   std::string configName = "DM/BP", footprints = "off", srcRefine = "irradiance";
   double bfEps = 0, cellFactor = 64;
-  int samples = 2;
+  int samples = 2, gather = 0, gatherBounces = 1;
   uint64_t seed = 1;
   std::array<int, 4> zoom = {0, 0, 0, 0};
   std::array<double, 6> dump = {1, 1, 1, 0, 0, 0};  // box x0 y0 z0 x1 y1 z1: the leaf vertices in it  // x0 y0 x1 y1 (pixels): crops ×4 of the images
@@ -82,6 +87,8 @@ int main(int argc, char** argv) {
     else if (a == "--samples" && more) samples = std::atoi(argv[++i]);
     else if (a == "--seed" && more) seed = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--footprint-cell-factor" && more) cellFactor = std::atof(argv[++i]);
+    else if (a == "--gather" && more) gather = std::atoi(argv[++i]);
+    else if (a == "--gather-bounces" && more) gatherBounces = std::atoi(argv[++i]);
     else if (a == "--dump" && i + 6 < argc) {
       for (int k = 0; k < 6; ++k) dump[k] = std::atof(argv[++i]);
     } else if (a == "--zoom" && i + 4 < argc) {
@@ -124,10 +131,20 @@ int main(int argc, char** argv) {
   ro.seed = seed;
   const CameraDesc& camera = runScene.cameras.front();
   const std::vector<Rgb> vv = run.solver().vertexRadiosity();
-  const Image image = renderImage(runScene, caster, camera, ro, solutionRadiance(run.solver(), vv));
-  const Image indirect = solutionIndirectImage(runScene, caster, run.solver(), camera, ro);
+  Image image = renderImage(runScene, caster, camera, ro, solutionRadiance(run.solver(), vv));
+  Image indirect = solutionIndirectImage(runScene, caster, run.solver(), camera, ro);
   Image direct = image;
   for (size_t i = 0; i < direct.pixels.size(); ++i) direct.pixels[i] -= indirect.pixels[i];
+  if (gather > 0) {
+    // The row's interreflected light by a final gather into its own solution (the study's reference row's
+    // method, finalGatherIndirectImage with the direct light at the hits), its direct part kept: image.exr
+    // and indirect.exr are then that display
+    GatherStats gs;
+    indirect = finalGatherIndirectImage(runScene, caster, run.solver(), camera, ro, gather, gatherBounces, true, 4, &gs);
+    for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = direct.pixels[i] + indirect.pixels[i];
+    std::printf("final gather: %d rays per sample, %d bounce(s), %.1f s pixel pass (%.1f s CPU), %.1f s vertex passes\n",
+                gather * gather, gatherBounces, gs.pixelSeconds, gs.pixelCpuSeconds, gs.vertexSeconds);
+  }
   const Image exact = readImage(argv[2]).image;
   if (exact.width != direct.width || exact.height != direct.height) {
     std::fprintf(stderr, "direct_parts: %s is %dx%d, the render %dx%d\n", argv[2], exact.width, exact.height,
