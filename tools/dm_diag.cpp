@@ -143,6 +143,17 @@ int mismatches() {
         }
         good = t;
       }
+      if (std::getenv("DM_DIAG_WALK")) {  // the faces the straight path from the interior point crosses
+        const DmFace* last = nullptr;
+        constexpr int kWalk = 1 << 14;
+        for (int s = 0; s <= kWalk; ++s) {
+          const double t = static_cast<double>(s) / kWalk;
+          const DmFace* f = b.dm->locate(I + (m.point - I) * t, m.receiver, light);
+          if (f != last)
+            std::printf("    walk t=%.6f face %ld\n", t, f ? static_cast<long>(f - rec.faces.data()) : -1L);
+          last = f;
+        }
+      }
       for (int it = 0; it < 50; ++it) {
         const double mid = 0.5 * (good + bad);
         (sameStructure(structAt(I + (m.point - I) * mid), want) ? good : bad) = mid;
@@ -162,7 +173,13 @@ int mismatches() {
                     structureString(structAt(I + (m.point - I) * bad)).c_str());
       std::printf("  path from interior (%.9f %.9f %.9f)%s: change at (%.12f %.12f %.12f)\n    gone:%s\n    added:%s\n", I.x,
                   I.y, I.z, leaves ? " (leaves the face)" : "", P.x, P.y, P.z, gone.c_str(), added.c_str());
-      const Vec3 at = std::getenv("DM_DIAG_AT") ? Vec3{std::atof(std::getenv("DM_DIAG_AT")), 0, std::atof(std::strchr(std::getenv("DM_DIAG_AT"), ',') + 1)} : P;
+      // DM_DIAG_AT=x,z (y = 0) or x,y,z: list the DM edges near that point instead of the change point
+      Vec3 at = P;
+      if (const char* a = std::getenv("DM_DIAG_AT")) {
+        double c[3] = {0, 0, 0};
+        const int got = std::sscanf(a, "%lf,%lf,%lf", &c[0], &c[1], &c[2]);
+        at = got == 3 ? Vec3{c[0], c[1], c[2]} : Vec3{c[0], 0, c[1]};
+      }
       const auto q = rec.to2D(at);
       for (const DmEdge2& e : rec.edges) {
         const double dx = e.b[0] - e.a[0], dy = e.b[1] - e.a[1];
@@ -210,6 +227,20 @@ int mismatches() {
         if (G.a == ga && G.b == gb && G.c == gc)
           std::printf("    trace (%.9f %.9f %.9f)-(%.9f %.9f %.9f)\n", t.a.x, t.a.y, t.a.z, t.b.x, t.b.y, t.b.z);
       }
+    }
+    // DM_DIAG_POLY=p: the canonical edge ids of occluder polygon p's edges (as the light sees it)
+    if (const char* pp = std::getenv("DM_DIAG_POLY")) {
+      const int want = std::atoi(pp);
+      for (size_t o = 0; o < ctx.occluders.size(); ++o)
+        if (ctx.occluders[o].polygon == want) {
+          std::printf("  polygon %d edges:", want);
+          for (size_t j = 0; j < ctx.occluderEdges[o].size(); ++j) {
+            const int e = ctx.occluderEdges[o][j];
+            const Vec3 a = ctx.vertices[ctx.edges[e].a], c = ctx.vertices[ctx.edges[e].b];
+            std::printf(" %d[(%.4f %.4f %.4f)-(%.4f %.4f %.4f)]", e, a.x, a.y, a.z, c.x, c.y, c.z);
+          }
+          std::printf("\n");
+        }
     }
     // DM_DIAG_DESCRIBE=a,b,c: the tracer's account of that triple (light edges are −1 − i)
     if (const char* d = std::getenv("DM_DIAG_DESCRIBE")) {

@@ -171,6 +171,130 @@ Pieces splitAndMerge(const std::vector<std::pair<int, int>>& ends,
   return Pieces(merged.begin(), merged.end());
 }
 
+/// Gaps between trace ends: two dangling end points (each the end of exactly one piece) within `close` of
+/// each other are joined by a piece carrying both pieces' generators. Where two or three event curves
+/// meet at one point in exact arithmetic (an EEE curve ending where it meets a vertex's EV event and a
+/// second EEE curve begins), each is computed from its own features, to its own tolerance (EEE polylines
+/// to tol::kEeeChord), so their ends can miss each other by more than the weld; a face then leaks round
+/// the gap and spans both sides of both curves (stress seeds 296 and 584). The join splits nothing a
+/// complete mesh would not split: it runs between two ends of discontinuities that meet there.
+int closeGaps(Pieces& segs, std::vector<Vec2>& pts, double close) {
+  if (!(close > 0)) return 0;
+  // An end that overshoots a piece it crosses (trace ends are extended past the events they end on) is
+  // not a gap: joining it would only cut a sliver off
+  auto side = [&](const Vec2& a, const Vec2& b, const Vec2& c) {
+    const double o = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    return (o > 0) - (o < 0);
+  };
+  auto crosses = [&](int i, int j) {
+    const Vec2& a = pts[segs[i].first.first];
+    const Vec2& b = pts[segs[i].first.second];
+    const Vec2& c = pts[segs[j].first.first];
+    const Vec2& d = pts[segs[j].first.second];
+    const int sc = side(a, b, c), sd = side(a, b, d);
+    if (sc == 0 && sd == 0) {  // collinear: they cross if they overlap along the line
+      const int k = std::fabs(b[0] - a[0]) >= std::fabs(b[1] - a[1]) ? 0 : 1;
+      return std::max(std::min(a[k], b[k]), std::min(c[k], d[k])) <= std::min(std::max(a[k], b[k]), std::max(c[k], d[k]));
+    }
+    return sc * sd <= 0 && side(c, d, a) * side(c, d, b) <= 0;
+  };
+  std::vector<int> degree(pts.size(), 0);
+  std::vector<int> pieceOf(pts.size(), -1);
+  for (size_t i = 0; i < segs.size(); ++i)
+    for (int p : {segs[i].first.first, segs[i].first.second}) ++degree[p], pieceOf[p] = static_cast<int>(i);
+  std::vector<int> dangling;
+  for (size_t p = 0; p < pts.size(); ++p)
+    if (degree[p] == 1) dangling.push_back(static_cast<int>(p));
+  if (dangling.empty()) return 0;
+  const double cell = std::max(close, tol::kDivisionFloor);
+  auto key = [&](int64_t x, int64_t y) { return (static_cast<uint64_t>(x) * 0x9E3779B97F4A7C15ULL) ^ static_cast<uint64_t>(y); };
+  auto cellOf = [&](const Vec2& p) { return std::pair<int64_t, int64_t>{static_cast<int64_t>(std::floor(p[0] / cell)), static_cast<int64_t>(std::floor(p[1] / cell))}; };
+  std::unordered_map<uint64_t, std::vector<int>> endGrid;
+  for (int p : dangling) {
+    const auto [cx, cy] = cellOf(pts[p]);
+    endGrid[key(cx, cy)].push_back(p);
+  }
+  auto nearest = [&](int p) {
+    const auto [cx, cy] = cellOf(pts[p]);
+    int best = -1;
+    double bestD = close * close;
+    for (int64_t dx = -1; dx <= 1; ++dx)
+      for (int64_t dy = -1; dy <= 1; ++dy) {
+        auto it = endGrid.find(key(cx + dx, cy + dy));
+        if (it == endGrid.end()) continue;
+        for (int q : it->second) {
+          if (q == p || pieceOf[q] == pieceOf[p]) continue;
+          const double d = dist2(pts[p], pts[q]);
+          if (d < bestD || (d == bestD && q < best)) bestD = d, best = q;
+        }
+      }
+    return best;
+  };
+  int joined = 0;
+  std::vector<char> used(pts.size(), 0);
+  const size_t n = segs.size();
+  for (int p : dangling) {
+    if (used[p]) continue;
+    const int q = nearest(p);
+    if (q < 0 || used[q] || nearest(q) != p) continue;  // mutual nearest only
+    if (crosses(pieceOf[p], pieceOf[q])) continue;
+    used[p] = used[q] = 1;
+    std::vector<int> gens = segs[pieceOf[p]].second;
+    for (int g : segs[pieceOf[q]].second)
+      if (std::find(gens.begin(), gens.end(), g) == gens.end()) gens.push_back(g);
+    segs.push_back({{std::min(p, q), std::max(p, q)}, gens});
+    ++joined;
+  }
+  // A dangling end within `close` of another piece's interior (an EEE curve ending where it runs into an
+  // EV line it nearly follows: seed 584) is joined to that piece: a piece from the end through the
+  // nearest point, continued as far again beyond it, so that the exact arrangement sees it cross
+  std::vector<std::pair<int, int>> ends(n);
+  for (size_t i = 0; i < n; ++i) ends[i] = segs[i].first;
+  const Box2 box(pts);
+  const int grid = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(n))), 1, 256);
+  const double cw = std::max((box.hi[0] - box.lo[0]) / grid, tol::kDivisionFloor), ch = std::max((box.hi[1] - box.lo[1]) / grid, tol::kDivisionFloor);
+  auto cellX = [&](double x) { return std::clamp(static_cast<int>((x - box.lo[0]) / cw), 0, grid - 1); };
+  auto cellY = [&](double y) { return std::clamp(static_cast<int>((y - box.lo[1]) / ch), 0, grid - 1); };
+  std::vector<std::vector<int>> cells(static_cast<size_t>(grid) * grid);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2& a = pts[ends[i].first];
+    const Vec2& b = pts[ends[i].second];
+    for (int x = cellX(std::min(a[0], b[0]) - close); x <= cellX(std::max(a[0], b[0]) + close); ++x)
+      for (int y = cellY(std::min(a[1], b[1]) - close); y <= cellY(std::max(a[1], b[1]) + close); ++y)
+        cells[static_cast<size_t>(x) * grid + y].push_back(static_cast<int>(i));
+  }
+  for (int p : dangling) {
+    if (used[p]) continue;
+    const Vec2 q = pts[p];  // a copy: pts grows below
+    int best = -1;
+    double bestD = close * close, bestT = 0;
+    for (int i : cells[static_cast<size_t>(cellX(q[0])) * grid + cellY(q[1])]) {
+      const auto [ia, ib] = ends[i];
+      if (i == pieceOf[p] || ia == p || ib == p) continue;
+      const Vec2& a = pts[ia];
+      const Vec2& b = pts[ib];
+      const double dx = b[0] - a[0], dy = b[1] - a[1];
+      const double l2 = dx * dx + dy * dy;
+      if (!(l2 > 0)) continue;
+      const double t = ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / l2;
+      if (t <= 0 || t >= 1) continue;  // beyond an end: that end is a point of its own (the pass above)
+      const double ex = a[0] + t * dx - q[0], ey = a[1] + t * dy - q[1];
+      const double d = ex * ex + ey * ey;
+      if (d < bestD && d > 0) bestD = d, best = i, bestT = t;
+    }
+    if (best < 0 || crosses(pieceOf[p], best)) continue;
+    const Vec2& a = pts[ends[best].first];
+    const Vec2& b = pts[ends[best].second];
+    const Vec2 foot{a[0] + bestT * (b[0] - a[0]), a[1] + bestT * (b[1] - a[1])};
+    pts.push_back({2 * foot[0] - q[0], 2 * foot[1] - q[1]});
+    const int r = static_cast<int>(pts.size()) - 1;
+    segs.push_back({{std::min(p, r), std::max(p, r)}, segs[pieceOf[p]].second});
+    used[p] = 1;
+    ++joined;
+  }
+  return joined;
+}
+
 /// Collinear overlapping pieces merged into elementary pieces carrying the union of their generators
 /// (CGAL 5.5's aggregated insertion can assert on many collinear overlaps).
 Pieces mergeCollinearOverlaps(Pieces segs, const std::vector<Vec2>& pts, const std::vector<EP2>& epts,
@@ -390,7 +514,7 @@ void collectFaces(Cdt& cdt, const std::vector<Vec2>& boundary, ReceiverArrangeme
 }  // namespace
 
 ReceiverArrangement buildReceiverArrangement(const std::vector<Vec2>& boundary, std::vector<DmSegment2> segments,
-                                             double weld) {
+                                             double weld, double close) {
   ReceiverArrangement out;
   // Nothing non-finite reaches the exact kernel (GMP traps on NaN/inf): such segments are dropped and
   // counted (dm_stats.json), and the completeness check then shows what they would have split
@@ -409,11 +533,12 @@ ReceiverArrangement buildReceiverArrangement(const std::vector<Vec2>& boundary, 
   for (size_t i = 0; i < boundary.size(); ++i) welder.add(boundary[i]);
   for (const DmSegment2& s : segments) ends.push_back({welder.add(s.a), welder.add(s.b)});
   out.weldedPoints = welder.moved;
-  const auto& pts = welder.points;
+  auto& pts = welder.points;
   const Box2 box(pts);
 
   auto splits = tJunctions(pts, ends, box, weld);
   Pieces segs = splitAndMerge(ends, splits, segments, out);
+  out.closedGaps = closeGaps(segs, pts, close);
   // Exact points
   std::vector<EP2> epts;
   epts.reserve(pts.size());

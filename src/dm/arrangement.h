@@ -37,6 +37,7 @@ struct ReceiverArrangement {
   int weldedPoints = 0;    ///< end points moved by the weld
   int tJunctions = 0;      ///< end points inserted into another segment
   int droppedAlongBoundary = 0;  ///< traces lying along the boundary (within the weld), redundant
+  int closedGaps = 0;            ///< pairs of dangling trace ends within `close` joined by a piece
   int droppedNonFinite = 0;      ///< segments with a NaN or infinite end point (a bug upstream; never
                                  ///< given to the exact kernel)
 };
@@ -44,9 +45,10 @@ struct ReceiverArrangement {
 /// Builds the arrangement of the convex `boundary` (2D, either orientation) and `segments`. End points
 /// closer than `weld` are merged (the same doubles), end points closer than `weld` to another segment
 /// are inserted into it; exactly collinear overlapping segments are merged into elementary pieces carrying
-/// all their generator ids, then everything is inserted at once (a sweep). Faces outside the boundary (slivers of segments overshooting it by
+/// all their generator ids, then everything is inserted at once (a sweep). Two dangling end points (each
+/// ending one piece only) closer than `close` to each other, and each the other's nearest, are joined. Faces outside the boundary (slivers of segments overshooting it by
 /// rounding) are dropped. Not thread-safe with respect to itself; separate calls may run concurrently.
 ReceiverArrangement buildReceiverArrangement(const std::vector<Vec2>& boundary,
-                                             std::vector<DmSegment2> segments, double weld);
+                                             std::vector<DmSegment2> segments, double weld, double close = 0);
 
 }  // namespace penumbra

@@ -324,10 +324,11 @@ DiscontinuityMesh::DiscontinuityMesh(const Scene& scene, const ExactVisibility& 
       const Plane lp{L.normal, dot(L.normal, L.vertices[0])};
       if (dm::cutPolygon(R.vertices, lp, tol::kTouch * scale, a, b) && lengthSquared(a - b) > 0)
         segs.push_back({rec.to2D(a), rec.to2D(b), -1});
-      ReceiverArrangement ra = buildReceiverArrangement(boundary, std::move(segs), tol::kWeld * scale);
+      ReceiverArrangement ra = buildReceiverArrangement(boundary, std::move(segs), tol::kWeld * scale, tol::kTraceGap * scale);
       rec.edges = std::move(ra.edges);
       rec.segments = ra.inputSegments;
       rec.droppedNonFinite = ra.droppedNonFinite;
+      rec.closedGaps = ra.closedGaps;
       rec.vertices = ra.vertices;
       const double areaScale = 1 / std::fabs(R.normal[rec.frame.drop]);
       for (DmFace2& f2 : ra.faces) {

@@ -72,6 +72,7 @@ struct DmReceiver {
   std::vector<DmEdge2> edges;  ///< arrangement edges, generator ids into DmLight::events.generators
   int segments = 0;            ///< trace segments fed to the arrangement (after welding)
   int droppedNonFinite = 0;    ///< trace segments with a non-finite end point (dropped; a bug upstream)
+  int closedGaps = 0;          ///< pairs of dangling trace ends (or an end and a piece) joined (arrangement.h)
   int droppedOutside = 0;      ///< trace segments wholly outside the receiver (clipping drops them)
   int mergedFaces = 0;         ///< arrangement faces merged into a neighbour of the same structure
   int droppedEdges = 0;        ///< arrangement edges between faces of the same structure (dropped)

@@ -143,6 +143,16 @@ inline constexpr double kEmptyInterval = 1e-15;
 /// close to another segment is inserted into it (T-junction). 10× above kAngleMargin × scene size.
 inline constexpr double kWeld = 1e-9;
 
+/// × diagonal: two dangling trace ends (each ending one piece of the arrangement's input, neither crossing
+/// the other's piece) closer than kTraceGap are joined by a piece, and a dangling end that close to another
+/// piece is continued through it (dm/arrangement.cpp, closeGaps). Where event curves meet at one point in
+/// exact arithmetic (an EEE curve ending where a vertex's EV event and another EEE curve begin), each is
+/// computed from its own features, an EEE polyline to kEeeChord, so their ends can miss each other by up
+/// to that much, far above kWeld; a face then leaks round the gap and spans both sides of an event
+/// (stress seeds 296 and 584, faces of 0.006 and 0.024 % of the receivers wrong). It is kEeeChord: a gap
+/// the polylines' own accuracy cannot tell from a junction. Conservative: a join only splits a face.
+inline constexpr double kTraceGap = 1e-6;
+
 /// EEE conics are traced as polylines whose chord error (largest distance between the conic and the
 /// chord, measured on the receiver) is below kEeeChord × diagonal (6 µm in the 6 m rooms). Points closer
 /// than that to an EEE polyline are the only ones the completeness check may excuse.

@@ -9,7 +9,7 @@ nlohmann::json dmStatsJson(const DiscontinuityMesh& dm) {
   json out;
   json lights = json::array();
   uint64_t surfaces[kDmEventTypes] = {}, traces[kDmEventTypes] = {};
-  uint64_t totalSegments = 0, totalFaces = 0, totalEdges = 0, totalNonFinite = 0;
+  uint64_t totalSegments = 0, totalFaces = 0, totalEdges = 0, totalNonFinite = 0, totalClosed = 0;
   for (const DmLight& l : dm.lights()) {
     json jl;
     jl["light"] = l.light;
@@ -35,6 +35,7 @@ nlohmann::json dmStatsJson(const DiscontinuityMesh& dm) {
                       {"object", dm.scene().polygons[r.polygon].object},
                       {"segments", r.segments},
                       {"dropped_non_finite_segments", r.droppedNonFinite},
+                      {"closed_gaps", r.closedGaps},
                       {"edges", r.edges.size()},
                       {"vertices", r.vertices},
                       {"faces", r.faces.size()},
@@ -45,6 +46,7 @@ nlohmann::json dmStatsJson(const DiscontinuityMesh& dm) {
                       {"umbra_faces", shades[2]}});
       totalSegments += r.segments;
       totalNonFinite += r.droppedNonFinite;
+      totalClosed += r.closedGaps;
       totalFaces += r.faces.size();
       totalEdges += r.edges.size();
     }
@@ -58,6 +60,7 @@ nlohmann::json dmStatsJson(const DiscontinuityMesh& dm) {
   out["events"] = ev;
   out["segments"] = totalSegments;
   out["dropped_non_finite_segments"] = totalNonFinite;
+  out["closed_gaps"] = totalClosed;
   out["edges"] = totalEdges;
   out["faces"] = totalFaces;
   out["time_s"] = {{"events", dm.timings().events},
