@@ -105,31 +105,47 @@ void dropTracesAlongBoundary(const std::vector<Vec2>& boundary, std::vector<DmSe
   segments.swap(kept);
 }
 
+/// A uniform grid of about √n × √n cells over `box`, each listing the segments (welded ends `ends` into
+/// `pts`) whose bounding box grown by `margin` meets it: the candidates near a point.
+class SegmentGrid {
+ public:
+  SegmentGrid(const std::vector<Vec2>& pts, const std::vector<std::pair<int, int>>& ends, const Box2& box, double margin)
+      : m_lo{box.lo[0], box.lo[1]},
+        m_grid(std::clamp(static_cast<int>(std::sqrt(static_cast<double>(ends.size()))), 1, 256)),
+        m_w(std::max((box.hi[0] - box.lo[0]) / m_grid, tol::kDivisionFloor)),
+        m_h(std::max((box.hi[1] - box.lo[1]) / m_grid, tol::kDivisionFloor)),
+        m_cells(static_cast<size_t>(m_grid) * m_grid) {
+    for (size_t s = 0; s < ends.size(); ++s) {
+      const Vec2& a = pts[ends[s].first];
+      const Vec2& b = pts[ends[s].second];
+      const int x0 = cellX(std::min(a[0], b[0]) - margin), x1 = cellX(std::max(a[0], b[0]) + margin);
+      const int y0 = cellY(std::min(a[1], b[1]) - margin), y1 = cellY(std::max(a[1], b[1]) + margin);
+      for (int x = x0; x <= x1; ++x)
+        for (int y = y0; y <= y1; ++y) m_cells[static_cast<size_t>(x) * m_grid + y].push_back(static_cast<int>(s));
+    }
+  }
+  /// The segments listed in q's cell
+  const std::vector<int>& near(const Vec2& q) const { return m_cells[static_cast<size_t>(cellX(q[0])) * m_grid + cellY(q[1])]; }
+
+ private:
+  int cellX(double x) const { return std::clamp(static_cast<int>((x - m_lo[0]) / m_w), 0, m_grid - 1); }
+  int cellY(double y) const { return std::clamp(static_cast<int>((y - m_lo[1]) / m_h), 0, m_grid - 1); }
+  double m_lo[2];
+  int m_grid;
+  double m_w, m_h;
+  std::vector<std::vector<int>> m_cells;
+};
+
 /// T-junctions: for each segment (welded ends `ends` into `pts`), the welded points within `weld` of its
 /// interior, as (parameter along it, point), to be inserted into it. A uniform grid over `box`.
 std::vector<std::vector<std::pair<double, int>>> tJunctions(const std::vector<Vec2>& pts,
                                                             const std::vector<std::pair<int, int>>& ends,
                                                             const Box2& box, double weld) {
-  const double* lo = box.lo;
-  const double* hi = box.hi;
-  const size_t segmentCount = ends.size();
-  const int grid = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(segmentCount))), 1, 256);
-  const double cw = std::max((hi[0] - lo[0]) / grid, tol::kDivisionFloor), ch = std::max((hi[1] - lo[1]) / grid, tol::kDivisionFloor);
-  auto cellX = [&](double x) { return std::clamp(static_cast<int>((x - lo[0]) / cw), 0, grid - 1); };
-  auto cellY = [&](double y) { return std::clamp(static_cast<int>((y - lo[1]) / ch), 0, grid - 1); };
-  std::vector<std::vector<int>> cells(static_cast<size_t>(grid) * grid);
-  for (size_t s = 0; s < ends.size(); ++s) {
-    const Vec2& a = pts[ends[s].first];
-    const Vec2& b = pts[ends[s].second];
-    const int x0 = cellX(std::min(a[0], b[0]) - weld), x1 = cellX(std::max(a[0], b[0]) + weld);
-    const int y0 = cellY(std::min(a[1], b[1]) - weld), y1 = cellY(std::max(a[1], b[1]) + weld);
-    for (int x = x0; x <= x1; ++x)
-      for (int y = y0; y <= y1; ++y) cells[static_cast<size_t>(x) * grid + y].push_back(static_cast<int>(s));
-  }
+  const SegmentGrid grid(pts, ends, box, weld);
   std::vector<std::vector<std::pair<double, int>>> splits(ends.size());
   for (int p = 0; p < static_cast<int>(pts.size()); ++p) {
     const Vec2& q = pts[p];
-    for (int s : cells[static_cast<size_t>(cellX(q[0])) * grid + cellY(q[1])]) {
+    for (int s : grid.near(q)) {
       const auto [ia, ib] = ends[s];
       if (ia == p || ib == p || ia == ib) continue;
       const Vec2& a = pts[ia];
@@ -176,8 +192,9 @@ Pieces splitAndMerge(const std::vector<std::pair<int, int>>& ends,
 /// meet at one point in exact arithmetic (an EEE curve ending where it meets a vertex's EV event and a
 /// second EEE curve begins), each is computed from its own features, to its own tolerance (EEE polylines
 /// to tol::kEeeChord), so their ends can miss each other by more than the weld; a face then leaks round
-/// the gap and spans both sides of both curves (stress seeds 296 and 584). The join splits nothing a
-/// complete mesh would not split: it runs between two ends of discontinuities that meet there.
+/// the gap and spans both sides of both curves (stress seeds 296 and 584). A join only splits a face
+/// (each side is labelled at its own point, equal neighbours merged again), so it cannot make the mesh
+/// less complete.
 int closeGaps(Pieces& segs, std::vector<Vec2>& pts, double close) {
   if (!(close > 0)) return 0;
   // An end that overshoots a piece it crosses (trace ends are extended past the events they end on) is
@@ -250,25 +267,13 @@ int closeGaps(Pieces& segs, std::vector<Vec2>& pts, double close) {
   // nearest point, continued as far again beyond it, so that the exact arrangement sees it cross
   std::vector<std::pair<int, int>> ends(n);
   for (size_t i = 0; i < n; ++i) ends[i] = segs[i].first;
-  const Box2 box(pts);
-  const int grid = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(n))), 1, 256);
-  const double cw = std::max((box.hi[0] - box.lo[0]) / grid, tol::kDivisionFloor), ch = std::max((box.hi[1] - box.lo[1]) / grid, tol::kDivisionFloor);
-  auto cellX = [&](double x) { return std::clamp(static_cast<int>((x - box.lo[0]) / cw), 0, grid - 1); };
-  auto cellY = [&](double y) { return std::clamp(static_cast<int>((y - box.lo[1]) / ch), 0, grid - 1); };
-  std::vector<std::vector<int>> cells(static_cast<size_t>(grid) * grid);
-  for (size_t i = 0; i < n; ++i) {
-    const Vec2& a = pts[ends[i].first];
-    const Vec2& b = pts[ends[i].second];
-    for (int x = cellX(std::min(a[0], b[0]) - close); x <= cellX(std::max(a[0], b[0]) + close); ++x)
-      for (int y = cellY(std::min(a[1], b[1]) - close); y <= cellY(std::max(a[1], b[1]) + close); ++y)
-        cells[static_cast<size_t>(x) * grid + y].push_back(static_cast<int>(i));
-  }
+  const SegmentGrid grid(pts, ends, Box2(pts), close);
   for (int p : dangling) {
     if (used[p]) continue;
     const Vec2 q = pts[p];  // a copy: pts grows below
     int best = -1;
     double bestD = close * close, bestT = 0;
-    for (int i : cells[static_cast<size_t>(cellX(q[0])) * grid + cellY(q[1])]) {
+    for (int i : grid.near(q)) {
       const auto [ia, ib] = ends[i];
       if (i == pieceOf[p] || ia == p || ib == p) continue;
       const Vec2& a = pts[ia];
