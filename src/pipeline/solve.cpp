@@ -66,7 +66,7 @@ nlohmann::json camerasJson(const Scene& scene) {
 /// stats.json: the solver's statistics, the scene's views and warnings, the configuration and what
 /// building it cost (t_DM, t_C, N_init, the mixed hierarchy's figures), the times.
 nlohmann::json statsJson(const Scene& scene, const SolveRequest& request, const ConfiguredRun& run,
-                         double imageSeconds, double commandSeconds) {
+                         double imageSeconds, double outputSeconds, double commandSeconds) {
   const Configuration& config = request.config;
   nlohmann::json stats = solverStatsJson(run.solver());
   stats["scene"] = scene.name;
@@ -97,6 +97,7 @@ nlohmann::json statsJson(const Scene& scene, const SolveRequest& request, const 
   stats["time_s"]["dm"] = run.dmSeconds();
   stats["time_s"]["hierarchy"] = run.hierarchySeconds();
   stats["time_s"]["images"] = imageSeconds;
+  stats["time_s"]["outputs"] = outputSeconds;  // solution.ply, solution.glb, convergence.csv
   stats["time_s"]["command"] = commandSeconds;
   return stats;
 }
@@ -147,10 +148,13 @@ SolveSummary solveToFolder(const Scene& scene, const SolveRequest& request, cons
   const double imageSeconds = phase.seconds();
 
   // The leaf mesh, the convergence record, the statistics
+  phase.reset();
   writeSolutionPly(dir + "/solution.ply", solver, scene.exposure);
   writeSolutionGlb(dir + "/solution.glb", solver, scene.exposure);
   writeConvergenceCsv(dir + "/convergence.csv", solver);
-  writeFileAtomically(dir + "/stats.json", statsJson(scene, request, run, imageSeconds, total.seconds()).dump(2) + "\n");
+  const double outputSeconds = phase.seconds();
+  writeFileAtomically(dir + "/stats.json",
+                      statsJson(scene, request, run, imageSeconds, outputSeconds, total.seconds()).dump(2) + "\n");
 
   const SolverStats& st = solver.stats();
   return {mesh.leafCount(), solver.links().size(), st.rays,         st.iterations.size(),

@@ -38,7 +38,8 @@ nlohmann::json solverStatsJson(const Solver& solver) {
                  {"initial_linking", st.linkSeconds},
                  {"refine", st.refineSeconds},
                  {"solve", st.solveSeconds},
-                 {"direct_at_vertices", st.directSeconds}};
+                 {"direct_at_vertices", st.directSeconds},
+                 {"vertex_gather", st.invariantSeconds}};
   j["peak_memory_mb"] = peakMemoryMiB();  // the whole process so far (getrusage ru_maxrss)
   // --memory-limit: whether refinement stopped at it, the limit (MiB; null without one)
   j["memory_limited"] = st.memoryLimited;

@@ -1333,7 +1333,9 @@ void Solver::run(const std::function<void(const IterationRecord&)>& onIteration)
   }
   m_stats.totalSeconds = total.seconds() - callbackSeconds;
   // The physical invariants are code: say so when a solution breaks them (stats.json has the details)
+  Timer invariants;
   m_invariants = checkInvariants();
+  m_stats.invariantSeconds = invariants.seconds();
   for (const std::string& v : m_invariants.violations) logWarning("solution invariant violated: " + v);
 }
 

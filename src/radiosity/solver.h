@@ -191,6 +191,7 @@ struct SolverStats {
   double refineSeconds = 0;
   double solveSeconds = 0;
   double totalSeconds = 0;
+  double invariantSeconds = 0;  ///< checkInvariants after the run (the display vertex gather), not in totalSeconds
   long rays = 0;
   long sourceEvaluations = 0;  ///< SourceVisibility::evaluate calls (link quadrature + vertices)
   double directSeconds = 0;    ///< time spent evaluating the direct irradiance at vertices
