@@ -63,6 +63,13 @@ TEST(Pipeline, SolveToFolderWritesTheStandardOutputs) {
   EXPECT_EQ(stats["direct_vertices"], "dm");
   EXPECT_EQ(stats["leaves"], s.leaves);
   EXPECT_TRUE(stats.contains("dm_hierarchy"));
+  // The phases after the solver: the display vertex gather (inside Solver::run, outside `total`), the
+  // images and the other outputs all fall within the command's time
+  const nlohmann::json& t = stats["time_s"];
+  for (const char* k : {"vertex_gather", "images", "outputs"}) EXPECT_GE(t[k].get<double>(), 0) << k;
+  EXPECT_LE(t["total"].get<double>() + t["vertex_gather"].get<double>() + t["images"].get<double>() +
+                t["outputs"].get<double>(),
+            t["command"].get<double>());
 }
 
 // The occluder scene's analytic values (scenes/occluder/README.md, the design's oracle table: source [-1,1]² at z=2,
