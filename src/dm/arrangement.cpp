@@ -36,37 +36,59 @@ using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constrai
 
 double dist2(const Vec2& a, const Vec2& b) { return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]); }
 
-/// Welds end points: representatives within `weld` of each other are one point.
-class PointWelder {
+/// Point ids hashed into square cells of side `cell`: visits the ids in a point's cell and its eight
+/// neighbours, i.e. every id within `cell` of it (and some farther).
+class PointGrid {
  public:
-  explicit PointWelder(double weld) : m_weld(weld), m_cell(std::max(weld, tol::kDivisionFloor)) {}
-  int add(const Vec2& p) {
-    const int64_t cx = static_cast<int64_t>(std::floor(p[0] / m_cell));
-    const int64_t cy = static_cast<int64_t>(std::floor(p[1] / m_cell));
-    int best = -1;
-    double bestD = m_weld * m_weld;
+  explicit PointGrid(double cell) : m_cell(std::max(cell, tol::kDivisionFloor)) {}
+  void insert(const Vec2& p, int id) {
+    const auto [cx, cy] = cellOf(p);
+    m_grid[key(cx, cy)].push_back(id);
+  }
+  template <class Visit>
+  void forEachNear(const Vec2& p, Visit&& visit) const {
+    const auto [cx, cy] = cellOf(p);
     for (int64_t dx = -1; dx <= 1; ++dx)
       for (int64_t dy = -1; dy <= 1; ++dy) {
         auto it = m_grid.find(key(cx + dx, cy + dy));
         if (it == m_grid.end()) continue;
-        for (int r : it->second)
-          if (double d = dist2(points[r], p); d <= bestD) bestD = d, best = r;
+        for (int id : it->second) visit(id);
       }
+  }
+
+ private:
+  std::pair<int64_t, int64_t> cellOf(const Vec2& p) const {
+    return {static_cast<int64_t>(std::floor(p[0] / m_cell)), static_cast<int64_t>(std::floor(p[1] / m_cell))};
+  }
+  static uint64_t key(int64_t x, int64_t y) { return (static_cast<uint64_t>(x) * 0x9E3779B97F4A7C15ULL) ^ static_cast<uint64_t>(y); }
+  double m_cell;
+  std::unordered_map<uint64_t, std::vector<int>> m_grid;
+};
+
+/// Welds end points: representatives within `weld` of each other are one point.
+class PointWelder {
+ public:
+  explicit PointWelder(double weld) : m_weld(weld), m_grid(weld) {}
+  int add(const Vec2& p) {
+    int best = -1;
+    double bestD = m_weld * m_weld;
+    m_grid.forEachNear(p, [&](int r) {
+      if (double d = dist2(points[r], p); d <= bestD) bestD = d, best = r;
+    });
     if (best >= 0) {
       if (dist2(points[best], p) > 0) ++moved;
       return best;
     }
     points.push_back(p);
-    m_grid[key(cx, cy)].push_back(static_cast<int>(points.size()) - 1);
+    m_grid.insert(p, static_cast<int>(points.size()) - 1);
     return static_cast<int>(points.size()) - 1;
   }
   std::vector<Vec2> points;
   int moved = 0;
 
  private:
-  static uint64_t key(int64_t x, int64_t y) { return (static_cast<uint64_t>(x) * 0x9E3779B97F4A7C15ULL) ^ static_cast<uint64_t>(y); }
-  double m_weld, m_cell;
-  std::unordered_map<uint64_t, std::vector<int>> m_grid;
+  double m_weld;
+  PointGrid m_grid;
 };
 
 /// Pieces of the arrangement's input: (welded end points, smaller first) and the generators along them.
@@ -223,28 +245,16 @@ int closeGaps(Pieces& segs, std::vector<Vec2>& pts, double close) {
   for (size_t p = 0; p < pts.size(); ++p)
     if (degree[p] == 1) dangling.push_back(static_cast<int>(p));
   if (dangling.empty()) return 0;
-  const double cell = std::max(close, tol::kDivisionFloor);
-  auto key = [&](int64_t x, int64_t y) { return (static_cast<uint64_t>(x) * 0x9E3779B97F4A7C15ULL) ^ static_cast<uint64_t>(y); };
-  auto cellOf = [&](const Vec2& p) { return std::pair<int64_t, int64_t>{static_cast<int64_t>(std::floor(p[0] / cell)), static_cast<int64_t>(std::floor(p[1] / cell))}; };
-  std::unordered_map<uint64_t, std::vector<int>> endGrid;
-  for (int p : dangling) {
-    const auto [cx, cy] = cellOf(pts[p]);
-    endGrid[key(cx, cy)].push_back(p);
-  }
+  PointGrid endGrid(close);
+  for (int p : dangling) endGrid.insert(pts[p], p);
   auto nearest = [&](int p) {
-    const auto [cx, cy] = cellOf(pts[p]);
     int best = -1;
     double bestD = close * close;
-    for (int64_t dx = -1; dx <= 1; ++dx)
-      for (int64_t dy = -1; dy <= 1; ++dy) {
-        auto it = endGrid.find(key(cx + dx, cy + dy));
-        if (it == endGrid.end()) continue;
-        for (int q : it->second) {
-          if (q == p || pieceOf[q] == pieceOf[p]) continue;
-          const double d = dist2(pts[p], pts[q]);
-          if (d < bestD || (d == bestD && q < best)) bestD = d, best = q;
-        }
-      }
+    endGrid.forEachNear(pts[p], [&](int q) {
+      if (q == p || pieceOf[q] == pieceOf[p]) return;
+      const double d = dist2(pts[p], pts[q]);
+      if (d < bestD || (d == bestD && q < best)) bestD = d, best = q;
+    });
     return best;
   };
   int joined = 0;
