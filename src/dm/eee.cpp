@@ -168,26 +168,8 @@ class EeeSurface {
   std::vector<double> criticalParameters() const {
     std::vector<double> out;
     const Vec3 X0 = m_edges[0].a, Dx = m_edges[0].b - m_edges[0].a;
-    const Vec3 da = m_edges[1].b - m_edges[1].a, db = m_edges[2].b - m_edges[2].a;
-    // na(u) = da × (a1 − X(u)) = A0 + u A1, likewise nb; w = na × nb = W0 + u W1 + u² W2
-    const Vec3 A0 = cross(da, m_edges[1].a - X0), A1 = -cross(da, Dx);
-    const Vec3 B0 = cross(db, m_edges[2].a - X0), B1 = -cross(db, Dx);
-    const Vec3 W0 = cross(A0, B0), W1 = cross(A0, B1) + cross(A1, B0), W2 = cross(A1, B1);
     auto meets = [&](const Vec3& a, const Vec3& d, bool segment) {
-      const Vec3 C0 = cross(W0, d), C1 = cross(W1, d), C2 = cross(W2, d);
-      const Vec3 P0 = X0 - a;
-      const double c[4] = {dot(P0, C0), dot(P0, C1) + dot(Dx, C0), dot(P0, C2) + dot(Dx, C1), dot(Dx, C2)};
-      for (double u : cubicRootsInUnit(c)) {
-        if (segment) {
-          const Vec3 X = X0 + Dx * u, w = W0 + W1 * u + W2 * (u * u);
-          const Vec3 cw = cross(d, w);
-          const double cc = dot(cw, cw);
-          if (!(cc > 0)) continue;
-          const double s = dot(cross(X - a, w), cw) / cc;
-          if (s < -tol::kSampleMargin || s > 1 + tol::kSampleMargin) continue;  // a sample too many is harmless
-        }
-        out.push_back(u);
-      }
+      for (double u : meetingLine(a, d, segment)) out.push_back(u);
     };
     const auto isGenerator = [&](const Vec3& a, const Vec3& b) {
       for (const Segment3& g : m_edges)
@@ -221,6 +203,50 @@ class EeeSurface {
         if (u >= 0 && u <= 1) out.push_back(u);
       }
     return out;
+  }
+
+  /// The parameters u in [0, 1] where the surface's line meets the line (a, d) (with `segment`: within
+  /// a + [0, 1] d, to kSampleMargin). X(u) + t w(u) meets (a, d) where det[X − a, w, d] = 0; X is linear
+  /// in u and w = na × nb quadratic (na(u) = da × (a1 − X(u)), likewise nb), so that is a cubic.
+  std::vector<double> meetingLine(const Vec3& a, const Vec3& d, bool segment) const {
+    std::vector<double> out;
+    const Vec3 X0 = m_edges[0].a, Dx = m_edges[0].b - m_edges[0].a;
+    const Vec3 da = m_edges[1].b - m_edges[1].a, db = m_edges[2].b - m_edges[2].a;
+    const Vec3 A0 = cross(da, m_edges[1].a - X0), A1 = -cross(da, Dx);
+    const Vec3 B0 = cross(db, m_edges[2].a - X0), B1 = -cross(db, Dx);
+    const Vec3 W0 = cross(A0, B0), W1 = cross(A0, B1) + cross(A1, B0), W2 = cross(A1, B1);
+    const Vec3 C0 = cross(W0, d), C1 = cross(W1, d), C2 = cross(W2, d);
+    const Vec3 P0 = X0 - a;
+    const double c[4] = {dot(P0, C0), dot(P0, C1) + dot(Dx, C0), dot(P0, C2) + dot(Dx, C1), dot(Dx, C2)};
+    for (double u : cubicRootsInUnit(c)) {
+      if (segment) {
+        const Vec3 X = X0 + Dx * u, w = W0 + W1 * u + W2 * (u * u);
+        const Vec3 cw = cross(d, w);
+        const double cc = dot(cw, cw);
+        if (!(cc > 0)) continue;
+        const double s = dot(cross(X - a, w), cw) / cc;
+        if (s < -tol::kSampleMargin || s > 1 + tol::kSampleMargin) continue;  // a sample too many is harmless
+      }
+      out.push_back(u);
+    }
+    return out;
+  }
+
+  /// The surface's line at u (its point l on the light's plane, unit direction w away from the light),
+  /// whatever its validity; false where it does not exist (the generators' planes parallel, or the line
+  /// parallel to the light).
+  bool lineAt(double u, Vec3& l, Vec3& w) const {
+    const Vec3 X = lerp(m_edges[0].a, m_edges[0].b, u);
+    const Vec3 da = m_edges[1].b - m_edges[1].a, db = m_edges[2].b - m_edges[2].a;
+    w = cross(cross(da, m_edges[1].a - X), cross(db, m_edges[2].a - X));
+    const double wl = length(w);
+    if (!(wl > 0)) return false;
+    w = w / wl;
+    if (dot(w, m_ctx.lightPlane.n) < 0) w = -w;
+    const double wn = dot(w, m_ctx.lightPlane.n);
+    if (wn <= tol::kParallelSine) return false;
+    l = X + w * (-m_ctx.lightPlane.value(X) / wn);
+    return true;
   }
 
   /// The line through the parameter edge's point at u meeting the other two edges' lines.
@@ -567,6 +593,43 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       }
     }
     const EeeSurface& run = *surf;
+    // The exact end of a run that stops where its lines begin to land on the polygon of a fourth edge e4
+    // (or to leave it): the validity test counts a hit within kEeeTouch of e4 as a hit, so the bisected end
+    // is where the line passes kEeeTouch from e4, which moves it along the receiver by kEeeTouch × the
+    // lever arm ÷ the sine of the angle at which the surface's lines sweep past e4: unbounded. Near-parallel
+    // edges make it large (stress seed 832: a box's corner edge 5e-3 from the parallel edge of the box it
+    // touches, the EEE curve through one of them stopped 6e-4 × diagonal short of where both meet the
+    // plane of the two, far beyond the gap joins; the face wrapped round the end). Every line between the
+    // bisected end and the parameter where the line meets e4 exactly passes within kEeeTouch of e4, as
+    // undecidable as the end itself, so the run is continued over them to that parameter, on its own
+    // receiver's plane (conservative: the curve overshoots by at most the touch, it no longer stops short).
+    // Only while the samples in between keep the first bad sample's outcome (nothing else changes there).
+    const auto exactEnd = [&](double uEnd, size_t badSample, int dir) -> double {
+      if (surf != &surface) return NAN;
+      Vec3 l, w;
+      if (!run.lineAt(uEnd, l, w)) return NAN;
+      const double touch = 4 * ctx.eeeTouch;
+      const auto lineDistance = [](const Vec3& p, const Vec3& along, const Vec3& a, const Vec3& d) {
+        const Vec3 n = cross(along, d);
+        const double nl = length(n);
+        return nl > 0 ? std::fabs(dot(a - p, n)) / nl : length(cross(a - p, along));
+      };
+      double best = NAN;
+      for (int e4 : grazedEdges(ctx, triple, l, w)) {
+        const Vec3 a = ctx.vertices[ctx.edges[e4].a], d = ctx.vertices[ctx.edges[e4].b] - a;
+        if (!(lineDistance(l, w, a, d) <= touch)) continue;
+        for (double uc : run.meetingLine(a, d, true)) {
+          if (!((uc - uEnd) * dir > 0) || (std::isfinite(best) && (uc - best) * dir >= 0)) continue;
+          Vec3 lm, wm;
+          if (!run.lineAt(0.5 * (uEnd + uc), lm, wm) || !(lineDistance(lm, wm, a, d) <= touch)) continue;
+          bool same = true;
+          for (long i = static_cast<long>(badSample); i >= 0 && i < static_cast<long>(us.size()) && (us[i] - uc) * dir < 0; i += dir)
+            same = same && states[i].sameOutcome(states[badSample]);
+          if (same) best = uc;
+        }
+      }
+      return best;
+    };
     // Adaptive polyline: split a chord while the conic strays from it by more than the tolerance
     std::vector<Vec3> pts;
     // The parametrisation by u can be far from uniform along the conic (a half of the u range may cover
@@ -591,10 +654,44 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
           }
           pts.push_back(pb);
         };
+    // The lines between a run's end and its exact end (exactEnd), on the run's receiver's plane
+    const Plane& receiverPlane = ctx.receivers[states[k].receiver].plane;
+    const auto onReceiver = [&](double u, Vec3& p) {
+      Vec3 l, w;
+      if (!run.lineAt(u, l, w)) return false;
+      const double den = dot(receiverPlane.n, w);
+      if (!(std::fabs(den) > 0)) return false;
+      p = l + w * ((receiverPlane.d - dot(receiverPlane.n, l)) / den);
+      return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+    };
+    std::function<void(double, const Vec3&, double, const Vec3&, int, std::vector<Vec3>&)> refineBeyond =
+        [&](double ua, const Vec3& pa, double ub, const Vec3& pb, int depth, std::vector<Vec3>& to) {
+          Vec3 pm;
+          if (depth < kMaxDepth && onReceiver(0.5 * (ua + ub), pm) && (depth < 1 || distanceToLine(pm, pa, pb) > chord)) {
+            refineBeyond(ua, pa, 0.5 * (ua + ub), pm, depth + 1, to);
+            refineBeyond(0.5 * (ua + ub), pm, ub, pb, depth + 1, to);
+            return;
+          }
+          to.push_back(pb);
+        };
     const LineState s0 = run.at(u0), s1 = run.at(u1);
     if (s0 == states[k] && s1 == states[k] && u1 > u0) {
+      if (k > 0) {  // continued below u0 to its exact end: the points from there up to (not including) s0.p
+        const double uc = exactEnd(u0, k - 1, -1);
+        Vec3 pc;
+        if (std::isfinite(uc) && onReceiver(uc, pc)) {
+          std::vector<Vec3> beyond;
+          refineBeyond(u0, s0.p, uc, pc, 0, beyond);
+          pts.assign(beyond.rbegin(), beyond.rend());
+        }
+      }
       pts.push_back(s0.p);
       refine(u0, s0.p, u1, s1.p, run.at(0.5 * (u0 + u1)), 0);
+      if (j + 1 < states.size()) {
+        const double uc = exactEnd(u1, j + 1, 1);
+        Vec3 pc;
+        if (std::isfinite(uc) && onReceiver(uc, pc)) refineBeyond(u1, s1.p, uc, pc, 0, pts);
+      }
       // A run ending inside the parameter range ends where its line starts passing an edge end or
       // grazing a fourth edge: there it meets the traces of those events, but the tolerances of the
       // validity test (kEeeTouch at the blockers) move the bisected end by up to kEeeTouch × the lever arm
