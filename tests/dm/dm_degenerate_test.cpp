@@ -670,5 +670,31 @@ TEST(DmDegenerate, EeeCurvesMeetingAcrossAGapBelowTheChordToleranceAreJoined) {
   EXPECT_GT(r.points, 0u);
 }
 
+// Two boxes whose shared corner the noise split into two vertical edges 5e-3 apart (parallel, 1e-5 of the
+// diagonal), a bar below the light and a partition through it: the EEE curves (partition's cut, box edge,
+// bar edge) through either box edge end where their lines meet the plane of the two edges, all three
+// curves (the two EEE and the coplanar trace of the pair) at one floor point in exact arithmetic. There
+// the lines sweep past the other box's edge within 1e-6 over 0.3 of the floor, so the hit test's touch
+// stopped the EEE curves 0.1 and 0.32 short of it, and a floor face of 17.9 wrapped round the end (form
+// factor 2 % of the unoccluded one off). The runs are now continued to where their line meets the grazed
+// edge exactly (stress seed 832 reduced to 6 polygons; 5 points wrong at 16 per face before).
+TEST(DmDegenerate, EeeCurveGrazingANearParallelEdgeIsContinuedToWhereItMeetsIt) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.6));
+  addPolygon(s, {{74.999578858671839, 25.003611665174517, 174.99372923686741}, {74.999578858671839, 112.5036116651745, 174.99372923686741}, {137.49957885867187, 112.5036116651745, 174.99372923686741}, {137.49957885867187, 25.003611665174517, 174.99372923686741}}, lamp);  // light
+  addPolygon(s, {{-187.49533230969823, -187.50726181275982, 4.9121497412164734e-05}, {187.50466769030177, -187.50726181275982, 4.9121497412164734e-05}, {187.50466769030177, 187.49273818724018, 4.9121497412164734e-05}, {-187.49533230969823, 187.49273818724018, 4.9121497412164734e-05}}, grey);  // floor
+  addPolygon(s, {{100.00365275757683, 25.006401079873275, -0.0061956505342542576}, {100.00365275757683, 175.00640107987329, -0.0061956505342542576}, {100.00365275757683, 175.00640107987329, 199.99380434946573}, {100.00365275757683, 25.006401079873275, 199.99380434946573}}, grey);  // partition
+  addPolygon(s, {{-24.99876652076037, -25.005596921777627, -0.0033166390654037719}, {75.00123347923963, -25.005596921777627, -0.0033166390654037719}, {75.00123347923963, -25.005596921777627, 37.496683360934597}, {-24.99876652076037, -25.005596921777627, 37.496683360934597}}, grey);  // box0_1
+  addPolygon(s, {{75.002900523112757, -25.001029435248245, 0.00059261604558442872}, {75.002900523112757, 12.498970564751751, 0.00059261604558442872}, {75.002900523112757, 12.498970564751751, 37.500592616045587}, {75.002900523112757, -25.001029435248245, 37.500592616045587}}, grey);  // box0_2
+  addPolygon(s, {{49.99391807512788, 37.495794766747593, 162.49353570625547}, {162.49391807512788, 37.495794766747593, 162.49353570625547}, {162.49391807512788, 24.995794766747593, 162.49353570625547}, {49.99391807512788, 24.995794766747593, 162.49353570625547}}, grey);  // bar_5
+  detail::snapCoordinates(s.polygons, tol::kSnap);  // as the loader gives it
+  b.build();
+  const DmCheckResult r = checkPrintingMismatches(b, 16, 11);
+  EXPECT_EQ(r.mismatchedPoints, 0u);
+  EXPECT_GT(r.points, 0u);
+}
+
 }  // namespace
 }  // namespace penumbra
