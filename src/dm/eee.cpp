@@ -620,8 +620,12 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
         if (!(lineDistance(l, w, a, d) <= touch)) continue;
         for (double uc : run.meetingLine(a, d, true)) {
           if (!((uc - uEnd) * dir > 0) || (std::isfinite(best) && (uc - best) * dir >= 0)) continue;
-          Vec3 lm, wm;
-          if (!run.lineAt(0.5 * (uEnd + uc), lm, wm) || !(lineDistance(lm, wm, a, d) <= touch)) continue;
+          bool grazing = true;  // every line in between passes within the touch of e4 (8 samples)
+          for (int q = 1; q < 8 && grazing; ++q) {
+            Vec3 lm, wm;
+            grazing = run.lineAt(uEnd + (uc - uEnd) * q / 8, lm, wm) && lineDistance(lm, wm, a, d) <= touch;
+          }
+          if (!grazing) continue;
           bool same = true;
           for (long i = static_cast<long>(badSample); i >= 0 && i < static_cast<long>(us.size()) && (us[i] - uc) * dir < 0; i += dir)
             same = same && states[i].sameOutcome(states[badSample]);
@@ -654,7 +658,10 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
           }
           pts.push_back(pb);
         };
-    // The lines between a run's end and its exact end (exactEnd), on the run's receiver's plane
+    // The lines between a run's end and its exact end (exactEnd), on the run's receiver's plane. An exact
+    // end within the chord tolerance of the bisected one adds nothing (the end chord's extension below
+    // covers it) and is left out: a last chord of rounding length would give that extension a random
+    // direction (stress seeds 298 and 366)
     const Plane& receiverPlane = ctx.receivers[states[k].receiver].plane;
     const auto onReceiver = [&](double u, Vec3& p) {
       Vec3 l, w;
@@ -679,7 +686,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       if (k > 0) {  // continued below u0 to its exact end: the points from there up to (not including) s0.p
         const double uc = exactEnd(u0, k - 1, -1);
         Vec3 pc;
-        if (std::isfinite(uc) && onReceiver(uc, pc)) {
+        if (std::isfinite(uc) && onReceiver(uc, pc) && length(pc - s0.p) > chord) {
           std::vector<Vec3> beyond;
           refineBeyond(u0, s0.p, uc, pc, 0, beyond);
           pts.assign(beyond.rbegin(), beyond.rend());
@@ -690,7 +697,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       if (j + 1 < states.size()) {
         const double uc = exactEnd(u1, j + 1, 1);
         Vec3 pc;
-        if (std::isfinite(uc) && onReceiver(uc, pc)) refineBeyond(u1, s1.p, uc, pc, 0, pts);
+        if (std::isfinite(uc) && onReceiver(uc, pc) && length(pc - s1.p) > chord) refineBeyond(u1, s1.p, uc, pc, 0, pts);
       }
       // A run ending inside the parameter range ends where its line starts passing an edge end or
       // grazing a fourth edge: there it meets the traces of those events, but the tolerances of the
