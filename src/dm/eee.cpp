@@ -671,15 +671,20 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       p = l + w * ((receiverPlane.d - dot(receiverPlane.n, l)) / den);
       return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
     };
-    std::function<void(double, const Vec3&, double, const Vec3&, int, std::vector<Vec3>&)> refineBeyond =
+    // false where the curve cannot be followed to the chord tolerance within kBeyondDepth halvings: its
+    // points there are rounding noise (stress seed 657: 4e-15 of u near the end of a light edge swept 0.13
+    // of the receiver), and the continuation is dropped
+    constexpr int kBeyondDepth = 12;
+    std::function<bool(double, const Vec3&, double, const Vec3&, int, std::vector<Vec3>&)> refineBeyond =
         [&](double ua, const Vec3& pa, double ub, const Vec3& pb, int depth, std::vector<Vec3>& to) {
           Vec3 pm;
-          if (depth < kMaxDepth && onReceiver(0.5 * (ua + ub), pm) && (depth < 1 || distanceToLine(pm, pa, pb) > chord)) {
-            refineBeyond(ua, pa, 0.5 * (ua + ub), pm, depth + 1, to);
-            refineBeyond(0.5 * (ua + ub), pm, ub, pb, depth + 1, to);
-            return;
+          if (!onReceiver(0.5 * (ua + ub), pm)) return false;
+          if (depth < 1 || distanceToLine(pm, pa, pb) > chord) {
+            if (depth >= kBeyondDepth) return false;
+            return refineBeyond(ua, pa, 0.5 * (ua + ub), pm, depth + 1, to) && refineBeyond(0.5 * (ua + ub), pm, ub, pb, depth + 1, to);
           }
           to.push_back(pb);
+          return true;
         };
     const LineState s0 = run.at(u0), s1 = run.at(u1);
     if (s0 == states[k] && s1 == states[k] && u1 > u0) {
@@ -688,8 +693,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
         Vec3 pc;
         if (std::isfinite(uc) && onReceiver(uc, pc) && length(pc - s0.p) > chord) {
           std::vector<Vec3> beyond;
-          refineBeyond(u0, s0.p, uc, pc, 0, beyond);
-          pts.assign(beyond.rbegin(), beyond.rend());
+          if (refineBeyond(u0, s0.p, uc, pc, 0, beyond)) pts.assign(beyond.rbegin(), beyond.rend());
         }
       }
       pts.push_back(s0.p);
@@ -697,7 +701,9 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       if (j + 1 < states.size()) {
         const double uc = exactEnd(u1, j + 1, 1);
         Vec3 pc;
-        if (std::isfinite(uc) && onReceiver(uc, pc) && length(pc - s1.p) > chord) refineBeyond(u1, s1.p, uc, pc, 0, pts);
+        std::vector<Vec3> beyond;
+        if (std::isfinite(uc) && onReceiver(uc, pc) && length(pc - s1.p) > chord && refineBeyond(u1, s1.p, uc, pc, 0, beyond))
+          pts.insert(pts.end(), beyond.begin(), beyond.end());
       }
       // A run ending inside the parameter range ends where its line starts passing an edge end or
       // grazing a fourth edge: there it meets the traces of those events, but the tolerances of the
@@ -738,6 +744,44 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
 
 }  // namespace
 
+/// The triples (light edge, e1, e2) of the occluder edges e1 < e2 whose segments nearly meet
+/// (tol::kNearMeeting), and (e0, e1, e2) for each occluder edge e0 of a traced non-source EV event with a
+/// vertex of e1 or e2 (the surfaces near that event's plane, as the light edges' are near the EV planes),
+/// sorted.
+static std::vector<std::array<int, 3>> nearMeetingTriples(const LightContext& ctx, const std::vector<DmGenerator>& generators) {
+  const double near = tol::kNearMeeting * ctx.scale;
+  std::map<int, std::vector<int>> nonSourceEdges;  // vertex → the edges of its traced non-source EV events
+  for (const DmGenerator& g : generators)
+    if (g.type == DmEventType::kEVNonSource && g.c == -1) nonSourceEdges[g.b].push_back(g.a);
+  std::set<std::array<int, 3>> out;
+  std::vector<int> candidates;
+  const int lightEdges = static_cast<int>(ctx.lightVertices.size());
+  for (int e = 0; e < static_cast<int>(ctx.edges.size()); ++e) {
+    if (!ctx.edges[e].potential) continue;
+    const Vec3 a = ctx.vertices[ctx.edges[e].a], b = ctx.vertices[ctx.edges[e].b];
+    ctx.edgeTree.alongLine(a, b - a, 0, 1, near + ctx.cullPad, candidates);
+    for (int f : candidates) {
+      if (f <= e || !ctx.edges[f].potential) continue;
+      const std::array<int, 3> pair{-1, e, f};
+      if (degenerateTriple(ctx, pair)) continue;  // a shared vertex or parallel: EV and coplanar events
+      const Vec3 c = ctx.vertices[ctx.edges[f].a], d = ctx.vertices[ctx.edges[f].b];
+      if (!(segmentDistance(a, b, c, d) <= near)) continue;
+      for (int i = 0; i < lightEdges; ++i) out.insert({-1 - i, e, f});
+      for (int v : {ctx.edges[e].a, ctx.edges[e].b, ctx.edges[f].a, ctx.edges[f].b}) {
+        const auto it = nonSourceEdges.find(v);
+        if (it == nonSourceEdges.end()) continue;
+        for (int e0 : it->second) {
+          if (e0 == e || e0 == f) continue;
+          std::array<int, 3> t{e0, e, f};
+          std::sort(t.begin(), t.end());
+          out.insert(t);
+        }
+      }
+    }
+  }
+  return {out.begin(), out.end()};
+}
+
 void traceEeeEvents(const LightContext& ctx, EventSet& out) {
   const double chord = tol::kEeeChord * ctx.scale;
   constexpr size_t kMaxTriples = 20000;
@@ -746,6 +790,8 @@ void traceEeeEvents(const LightContext& ctx, EventSet& out) {
   std::map<std::array<int, 3>, std::vector<Seed>> done(ctx.eeeTags.begin(), ctx.eeeTags.end());
   std::vector<std::array<int, 3>> round;
   for (const auto& [t, seeds] : ctx.eeeTags) round.push_back(t);
+  for (const auto& t : nearMeetingTriples(ctx, out.generators))
+    if (done.emplace(t, std::vector<Seed>{}).second) round.push_back(t);
   std::map<std::array<int, 3>, std::vector<Seed>> pending;
   while (!round.empty()) {
     std::vector<TripleResult> results(round.size());

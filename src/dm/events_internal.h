@@ -39,6 +39,8 @@ bool cutPolygon(const std::vector<Vec3>& v, const Plane& plane, double tol, Vec3
 /// Keeps the part of [A, B] with plane.value ≥ −tol; false when nothing remains.
 bool clipSegment(Vec3& A, Vec3& B, const Plane& plane, double tol);
 double distanceToLine(const Vec3& p, const Vec3& a, const Vec3& b);
+/// The distance between the segments [a, b] and [c, d] (their closest points, each clamped to its segment).
+double segmentDistance(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 struct Occluder {
   int polygon = -1;

@@ -155,4 +155,22 @@ double distanceToLine(const Vec3& p, const Vec3& a, const Vec3& b) {
   return length(cross(p - a, d)) / l;
 }
 
+double segmentDistance(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3 u = b - a, v = d - c, w = a - c;
+  const double uu = dot(u, u), vv = dot(v, v), uv = dot(u, v), uw = dot(u, w), vw = dot(v, w);
+  if (!(uu > 0) || !(vv > 0)) {  // a point: the distance to the other segment (or point)
+    if (!(uu > 0) && !(vv > 0)) return length(w);
+    const Vec3& p = uu > 0 ? c : a;
+    const Vec3 o = uu > 0 ? a : c, e = uu > 0 ? u : v;
+    const double t = std::clamp(dot(p - o, e) / dot(e, e), 0.0, 1.0);
+    return length(o + e * t - p);
+  }
+  // s on [a, b], t on [c, d]: the unclamped minimum, then each parameter clamped and the other re-solved
+  const double den = uu * vv - uv * uv;
+  double s = den > 0 ? std::clamp((uv * vw - vv * uw) / den, 0.0, 1.0) : 0.0;
+  double t = std::clamp((uv * s + vw) / vv, 0.0, 1.0);
+  s = std::clamp((uv * t - uw) / uu, 0.0, 1.0);
+  return length(a + u * s - (c + v * t));
+}
+
 }  // namespace penumbra::dm

@@ -176,6 +176,14 @@ inline constexpr double kSampleMargin = 1e-6;
 /// sides (parameter, one per two decades from an ulp to 1e-3): the runs of valid lines a seed tags may be
 /// as short as ~1e-11 of the parameter (stress seed 56).
 inline constexpr double kSeedOffsets[] = {0.0, 1e-15, 1e-13, 1e-11, 1e-9, 1e-7, 1e-5, 1e-3};
+/// Two occluder edges of different polygons whose segments come within kNearMeeting × diagonal of each
+/// other without sharing a vertex (a box corner or a contact split by noise, 1e-12…1e-3 of the scene in
+/// the stress corpus) have the EEE surfaces (light edge, e1, e2) traced whatever the tagging found: those
+/// surfaces lie close to the EV plane of the point where the edges nearly meet, where every crossing the
+/// pencils' tagging tests is within the noise of that point and may be decided against (stress seeds
+/// 316 and 350: such triples with valid runs 0.06 long, never tagged). Exactly meeting edges are the EV
+/// events' (degenerateTriple). Costs a triple per light edge and pair; tracing it finds its runs, if any.
+inline constexpr double kNearMeeting = 1e-3;
 /// EEE diagnostics (× diagonal): edges within this of a critical line are reported as grazed by it.
 inline constexpr double kGrazeDistance = 1e-5;
 /// A crossing with an edge counts only strictly inside the edge, by this parameter at both ends (the
