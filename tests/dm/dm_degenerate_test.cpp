@@ -696,5 +696,30 @@ TEST(DmDegenerate, EeeCurveGrazingANearParallelEdgeIsContinuedToWhereItMeetsIt) 
   EXPECT_GT(r.points, 0u);
 }
 
+// A flush light above a bar whose faces the noise keeps apart by up to 1e-4 (2e-4 of the diagonal) beside a
+// wall: the bar top's edge, the top edge of its side face and the short vertical edge of its end face
+// nearly meet at one corner. The EEE surfaces (light edge, top edge, vertical edge) lie close to the EV
+// plane of that corner, where every crossing the pencils' tagging tests is within the noise of the corner;
+// none tagged them, though their runs light a strip of the wall 0.06 long (11 points wrong at 16 per face,
+// form factor 2e-6 of the unoccluded one). Nearly meeting edge pairs now have their surfaces with every
+// light edge traced (tol::kNearMeeting; stress seed 316 reduced to 6 polygons).
+TEST(DmDegenerate, EeeSurfacesOfEdgesNearlyMeetingAtANoisyCornerAreTraced) {
+  Built b;
+  Scene& s = b.scene;
+  const int lamp = addMaterial(s, Rgb(0), Rgb(100));
+  const int grey = addMaterial(s, Rgb(0.6));
+  addPolygon(s, {{-0.18758768005626597, 0.087435063616313979, 0.27495436297392367}, {-0.18758768005626597, 0.18743506361631398, 0.27495436297392367}, {-0.13758768005626595, 0.18743506361631398, 0.27495436297392367}, {-0.13758768005626595, 0.087435063616313979, 0.27495436297392367}}, lamp);  // light
+  addPolygon(s, {{-0.2124406003430718, 0.21247615530422254, 0.00015398917416305496}, {0.21255939965692822, 0.21247615530422254, 0.00015398917416305496}, {0.21255939965692822, 0.21247615530422254, 0.27515398917416306}, {-0.2124406003430718, 0.21247615530422254, 0.27515398917416306}}, grey);  // wall+y
+  addPolygon(s, {{-0.21251136408812821, 0.17493451931661416, 0.23737678432765039}, {-0.025011364088128197, 0.17493451931661416, 0.23737678432765039}, {-0.025011364088128197, 0.18743451931661415, 0.23737678432765039}, {-0.21251136408812821, 0.18743451931661415, 0.23737678432765039}}, grey);  // bar_0
+  addPolygon(s, {{-0.21236450068720925, 0.17488216001594004, 0.22496142261889596}, {-0.02486450068720927, 0.17488216001594004, 0.22496142261889596}, {-0.02486450068720927, 0.17488216001594004, 0.23746142261889594}, {-0.21236450068720925, 0.17488216001594004, 0.23746142261889594}}, grey);  // bar_1
+  addPolygon(s, {{-0.025033610603816193, 0.17501862137178092, 0.22487272492940236}, {-0.025033610603816193, 0.18751862137178094, 0.22487272492940236}, {-0.025033610603816193, 0.18751862137178094, 0.23737272492940234}, {-0.025033610603816193, 0.17501862137178092, 0.23737272492940234}}, grey);  // bar_2
+  addPolygon(s, {{-0.21244535201966272, 0.18741516010375989, 0.22501823726167608}, {-0.02494535201966272, 0.18741516010375989, 0.22501823726167608}, {-0.02494535201966272, 0.17491516010375988, 0.22501823726167608}, {-0.21244535201966272, 0.17491516010375988, 0.22501823726167608}}, grey);  // bar_5
+  detail::snapCoordinates(s.polygons, tol::kSnap);  // as the loader gives it
+  b.build();
+  const DmCheckResult r = checkPrintingMismatches(b, 16, 11);
+  EXPECT_EQ(r.mismatchedPoints, 0u);
+  EXPECT_GT(r.points, 0u);
+}
+
 }  // namespace
 }  // namespace penumbra
