@@ -790,10 +790,17 @@ void traceEeeEvents(const LightContext& ctx, EventSet& out) {
   std::map<std::array<int, 3>, std::vector<Seed>> done(ctx.eeeTags.begin(), ctx.eeeTags.end());
   std::vector<std::array<int, 3>> round;
   for (const auto& [t, seeds] : ctx.eeeTags) round.push_back(t);
-  for (const auto& t : nearMeetingTriples(ctx, out.generators))
-    if (done.emplace(t, std::vector<Seed>{}).second) round.push_back(t);
+  // The nearly meeting pairs' triples come once the tagged ones are exhausted, those not traced by then
+  // (with no seed lines: a triple that the tracing tags gets its seeds, stress seed 942)
+  std::vector<std::array<int, 3>> nearMeeting = nearMeetingTriples(ctx, out.generators);
   std::map<std::array<int, 3>, std::vector<Seed>> pending;
-  while (!round.empty()) {
+  for (;;) {
+    if (round.empty()) {
+      for (const auto& t : nearMeeting)
+        if (done.size() < kMaxTriples && done.emplace(t, std::vector<Seed>{}).second) round.push_back(t);
+      nearMeeting.clear();
+      if (round.empty()) break;
+    }
     std::vector<TripleResult> results(round.size());
     tbb::parallel_for(size_t(0), round.size(), [&](size_t i) { results[i] = traceTriple(ctx, round[i], done[round[i]], chord); });
     std::vector<std::array<int, 3>> next;
