@@ -123,8 +123,11 @@ Command addSolveCommand(CLI::App& app, const LoadOptions& load) {
             // Validate: the scene. The DM bounds contact footprints with its own contact events
             // (dm::traceContactEdges); the split would cost it 15x on desk_chair for nothing it lacks
             // (docs/decisions.md)
-            const Scene scene = solverScene(loadInput(opt->scene, load),
-                                            opt->contactSplit && request.config.mesh != MeshChoice::kDm);
+            const Scene input = loadInput(opt->scene, load);
+            const Scene scene = solverScene(input, opt->contactSplit && request.config.mesh != MeshChoice::kDm,
+                                            &request.inputPolygon);
+            // QT/BP's backprojections from the input's DM, mapped to the split polygons (docs/decisions.md)
+            if (opt->contactSplit) request.input = &input;
             request.solver = solverOptionsFor(scene, opt->solver);
             request.solver.seed = opt->seed;
             request.solver.sourceQuadrature = opt->quadrature;

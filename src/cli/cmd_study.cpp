@@ -133,10 +133,13 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
       ->check(CLI::Range(1, 64))->capture_default_str();
   return {sub, [opt, &load]() {
             const Scene input = loadInput(opt->scene, load);
-            Scene scene = solverScene(input, opt->contactSplit);
             StudyOptions so = opt->study;
-            // the DM rows mesh the input (docs/decisions.md), unless told to mesh the split scene
+            Scene scene = solverScene(input, opt->contactSplit, &so.dmScenePolygon);
+            // the DM rows mesh the input (docs/decisions.md), unless told to mesh the split scene; QT/BP's
+            // backprojections and the exact direct image's come from the input's DM, mapped to the split
+            // polygons
             if (opt->contactSplit && !opt->dmMeshSplit) so.dmScene = &input;
+            else so.dmScenePolygon.clear();
             so.hierarchy.contactFootprints = so.hierarchy.contactFootprints && so.dmScene != nullptr;
             using Links = DmHierarchyOptions::FootprintLinks;
             so.hierarchy.footprintLinks = opt->footprintLinks == "none"        ? Links::kNone

@@ -1,11 +1,14 @@
 #include "pipeline/configuration.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 
 #include "core/error.h"
 #include "core/timer.h"
 #include "dm/discontinuity_mesh.h"
+#include "geometry/tolerances.h"
+#include "geometry/vec2.h"
 #include "visibility/exact_visibility.h"
 #include "visibility/ray_visibility.h"
 
@@ -73,8 +76,110 @@ std::vector<Configuration> tableConfigurations() {
           {MeshChoice::kDm, VisibilityChoice::kBp}};
 }
 
+/// The backprojections of the scene before the contact split, answering for the split scene
+/// (VisibilityCache's second constructor): a receiver piece becomes the input polygon it is part of, but
+/// near a split piece's boundary the split scene's oracle answers, as the split scene's own DM would send
+/// it there (DiscontinuityMesh::evaluate, its receivers' boundaries).
+class SplitSceneBackprojections final : public SourceVisibility {
+ public:
+  SplitSceneBackprojections(const Scene& split, const std::vector<int>& inputPolygon, const DiscontinuityMesh& dm,
+                            const ExactVisibility& splitOracle)
+      : m_inputPolygon(inputPolygon), m_dm(dm), m_oracle(splitOracle) {
+    // The polygons whose input polygon was split: their boundaries are not the input's
+    std::vector<int> pieces(dm.scene().polygons.size(), 0);
+    for (int q : inputPolygon) ++pieces[q];
+    m_tolerance = tol::kWeld * length(split.bounds().diagonal());  // the DM's receivers' boundary tolerance
+    m_pieces.resize(split.polygons.size());
+    for (size_t p = 0; p < split.polygons.size(); ++p) {
+      if (pieces[inputPolygon[p]] < 2) continue;
+      Piece& piece = m_pieces[p];
+      piece.split = true;
+      piece.frame = AxisFrame::unoriented(split.polygons[p].normal);
+      for (const Vec3& v : split.polygons[p].vertices) piece.boundary.push_back(piece.frame(v));
+    }
+  }
+
+  SourceSample evaluate(const Vec3& x, const Vec3& n, int receiver, int light, uint64_t seed) const override {
+    if (receiver < 0) return m_dm.evaluate(x, n, -1, light, seed);
+    const Piece& piece = m_pieces[receiver];
+    if (piece.split && nearBoundary(piece, piece.frame(x))) {
+      m_boundaryQueries.fetch_add(1, std::memory_order_relaxed);
+      return m_oracle.evaluate(x, n, receiver, light, seed);
+    }
+    return m_dm.evaluate(x, n, m_inputPolygon[receiver], light, seed);
+  }
+  bool exact() const override { return true; }
+  uint64_t boundaryQueries() const { return m_boundaryQueries.load(std::memory_order_relaxed); }
+
+ private:
+  struct Piece {
+    bool split = false;
+    AxisFrame frame;
+    std::vector<Vec2> boundary;
+  };
+
+  /// q within m_tolerance of the piece's boundary (2D distance in its frame, as DmReceiver::nearBoundary)
+  bool nearBoundary(const Piece& piece, const Vec2& q) const {
+    const size_t n = piece.boundary.size();
+    const double tol2 = m_tolerance * m_tolerance;
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2& a = piece.boundary[i];
+      const Vec2& b = piece.boundary[(i + 1) % n];
+      const double ex = b[0] - a[0], ey = b[1] - a[1], px = q[0] - a[0], py = q[1] - a[1];
+      const double len2 = ex * ex + ey * ey;
+      const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
+      const double dx = px - t * ex, dy = py - t * ey;
+      if (dx * dx + dy * dy <= tol2) return true;
+    }
+    return false;
+  }
+
+  const std::vector<int>& m_inputPolygon;
+  const DiscontinuityMesh& m_dm;
+  const ExactVisibility& m_oracle;
+  std::vector<Piece> m_pieces;
+  double m_tolerance = 0;
+  mutable std::atomic<uint64_t> m_boundaryQueries{0};
+};
+
+namespace {
+
+/// `inputPolygon` maps every polygon of `split` into `input`, and the lights are the input's, each
+/// polygon of its own (a split light would be another light to the input's DM).
+bool mapFits(const Scene& split, const Scene& input, const std::vector<int>& inputPolygon) {
+  if (inputPolygon.size() != split.polygons.size()) return false;
+  std::vector<int> pieces(input.polygons.size(), 0);
+  for (int q : inputPolygon) {
+    if (q < 0 || q >= static_cast<int>(input.polygons.size())) return false;
+    ++pieces[q];
+  }
+  std::vector<int> a = split.lights, b = input.lights;
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  if (a != b) return false;
+  for (int l : a)
+    if (inputPolygon[l] != l || pieces[l] != 1) return false;
+  return true;
+}
+
+}  // namespace
+
 VisibilityCache::VisibilityCache(const Scene& scene, const RayCaster& caster) : m_scene(scene), m_caster(caster) {}
+
+VisibilityCache::VisibilityCache(const Scene& scene, const RayCaster& caster, VisibilityCache& input,
+                                 std::vector<int> inputPolygon)
+    : m_scene(scene), m_caster(caster) {
+  if (mapFits(scene, input.m_scene, inputPolygon)) {
+    m_input = &input;
+    m_inputPolygon = std::move(inputPolygon);
+  }
+}
+
 VisibilityCache::~VisibilityCache() = default;
+
+double VisibilityCache::dmSeconds() const { return m_input ? m_input->dmSeconds() : m_dmSeconds; }
+
+uint64_t VisibilityCache::splitBoundaryQueries() const { return m_mapped ? m_mapped->boundaryQueries() : 0; }
 
 const ExactVisibility& VisibilityCache::oracle() {
   if (!m_oracle) m_oracle = std::make_unique<ExactVisibility>(m_scene, m_caster);
@@ -82,6 +187,7 @@ const ExactVisibility& VisibilityCache::oracle() {
 }
 
 const DiscontinuityMesh& VisibilityCache::discontinuityMesh() {
+  if (m_input) return m_input->discontinuityMesh();
   if (!m_dm) {
     const ExactVisibility& o = oracle();
     Timer t;
@@ -95,7 +201,11 @@ const SourceVisibility* VisibilityCache::exactSources(VisibilityChoice v) {
   switch (v) {
     case VisibilityChoice::kRays: return nullptr;
     case VisibilityChoice::kExact: return &oracle();
-    case VisibilityChoice::kBp: return &discontinuityMesh();
+    case VisibilityChoice::kBp:
+      if (!m_input) return &discontinuityMesh();
+      if (!m_mapped)
+        m_mapped = std::make_unique<SplitSceneBackprojections>(m_scene, m_inputPolygon, discontinuityMesh(), oracle());
+      return m_mapped.get();
   }
   return nullptr;
 }
@@ -121,6 +231,7 @@ ConfiguredRun::ConfiguredRun(const Scene& scene, const RayCaster& caster, const 
   if (shared) m_sources = shared->exactSources(config.visibility);
   // The discontinuity mesh: for the backprojections, and for the mixed hierarchy (t_DM either way).
   if (config.visibility == VisibilityChoice::kBp || dmMesh) {
+    PENUMBRA_CHECK(!dmMesh || !shared->mapped(), "the mixed hierarchy meshes its own scene's discontinuity mesh");
     m_dm = &shared->discontinuityMesh();
     m_dmSeconds = shared->dmSeconds();
   }

@@ -57,28 +57,54 @@ std::optional<Configuration> parseConfiguration(const std::string& name);
 /// The configurations of the paper's table, in table order: QT/RT, QT/exact, QT/BP, DM/RT, DM/BP.
 std::vector<Configuration> tableConfigurations();
 
+class SplitSceneBackprojections;
+
 /// The exact oracle and the discontinuity mesh of a scene, built once (lazily) and shared by the runs of
 /// a study: they do not depend on the solver's parameters. Keeps the DM's build time for t_DM.
 class VisibilityCache {
  public:
   VisibilityCache(const Scene& scene, const RayCaster& caster);
+  /// The cache of a contact-split scene (solverScene) whose backprojections come from the discontinuity
+  /// mesh of the scene before the split, held by `input` (which must outlive this cache; the DM rows that
+  /// mesh the input share it): `inputPolygon[p]` is the input polygon that polygon p is part of
+  /// (splitContactFootprints). The split adds no discontinuity of the light (the pieces tile each input
+  /// polygon in its plane), but the split scene's own DM treats every split line as an occluder edge:
+  /// desk_chair 11 182 arrangement faces before the merge of equal structures against the input's 1 680,
+  /// EEE triples 18 170 against 1 601, t_DM 19.5 s against 0.83 s (docs/results.md, issue 14 session 16).
+  /// A point within the weld tolerance of a split piece's boundary goes to this scene's oracle, as the
+  /// split scene's own DM sends its receivers' boundary points there. When the map does not fit the scene
+  /// or the split changed a light source, the scene's own DM is built as by the first constructor
+  /// (mapped() false).
+  VisibilityCache(const Scene& scene, const RayCaster& caster, VisibilityCache& input, std::vector<int> inputPolygon);
   ~VisibilityCache();
   const ExactVisibility& oracle();
+  /// The discontinuity mesh the backprojections evaluate: this scene's, or the input's when mapped().
   const DiscontinuityMesh& discontinuityMesh();
   /// The exact point visibility of the light sources that `v` means: the oracle (kExact), the
-  /// backprojections of the discontinuity mesh (kBp, built on first use), nullptr for kRays (links then
-  /// cast rays between the elements). The one place a visibility choice becomes an object.
+  /// backprojections of the discontinuity mesh (kBp, built on first use; mapped to the input's DM when
+  /// mapped()), nullptr for kRays (links then cast rays between the elements). The one place a
+  /// visibility choice becomes an object.
   const SourceVisibility* exactSources(VisibilityChoice v);
   /// The point visibility of the light sources for probing points: exactSources(v), or for kRays a
   /// RayVisibility casting raysPerAxis² shadow rays per light (built on first use, for that raysPerAxis).
   const SourceVisibility& pointSources(VisibilityChoice v, int raysPerAxis);
-  double dmSeconds() const { return m_dmSeconds; }
+  /// t_DM: the build of discontinuityMesh() (the input's when mapped(), built once for both caches)
+  double dmSeconds() const;
+  /// The backprojections come from the input scene's discontinuity mesh (the second constructor, with a
+  /// map that fits).
+  bool mapped() const { return m_input != nullptr; }
+  /// Queries (mapped() only) within the weld tolerance of a split piece's boundary, answered by this
+  /// scene's oracle.
+  uint64_t splitBoundaryQueries() const;
 
  private:
   const Scene& m_scene;
   const RayCaster& m_caster;
+  VisibilityCache* m_input = nullptr;
+  std::vector<int> m_inputPolygon;
   std::unique_ptr<ExactVisibility> m_oracle;
   std::unique_ptr<DiscontinuityMesh> m_dm;
+  std::unique_ptr<SplitSceneBackprojections> m_mapped;
   std::unique_ptr<RayVisibility> m_rays;
   int m_raysPerAxis = 0;
   double m_dmSeconds = 0;

@@ -30,10 +30,16 @@ std::optional<SolverOptions::DirectVertices> parseDirectVertices(const std::stri
   return std::nullopt;
 }
 
-Scene solverScene(Scene scene, bool split) {
-  if (!split) return scene;
+Scene solverScene(Scene scene, bool split, std::vector<int>* inputPolygon) {
+  if (!split) {
+    if (inputPolygon) {
+      inputPolygon->resize(scene.polygons.size());
+      for (size_t p = 0; p < scene.polygons.size(); ++p) (*inputPolygon)[p] = static_cast<int>(p);
+    }
+    return scene;
+  }
   ContactSplitStats st;
-  Scene out = splitContactFootprints(scene, {}, &st);
+  Scene out = splitContactFootprints(scene, {}, &st, inputPolygon);
   if (st.receiversSplit > 0)
     std::fprintf(stderr, "penumbra: contact: %d receivers split along %d hidden footprints (%zu polygons for the solver)\n",
                  st.receiversSplit, st.footprints, out.polygons.size());
@@ -66,7 +72,7 @@ nlohmann::json camerasJson(const Scene& scene) {
 /// stats.json: the solver's statistics, the scene's views and warnings, the configuration and what
 /// building it cost (t_DM, t_C, N_init, the mixed hierarchy's figures), the times.
 nlohmann::json statsJson(const Scene& scene, const SolveRequest& request, const ConfiguredRun& run,
-                         double imageSeconds, double outputSeconds, double commandSeconds) {
+                         const VisibilityCache* cache, double imageSeconds, double outputSeconds, double commandSeconds) {
   const Configuration& config = request.config;
   nlohmann::json stats = solverStatsJson(run.solver());
   stats["scene"] = scene.name;
@@ -80,10 +86,14 @@ nlohmann::json statsJson(const Scene& scene, const SolveRequest& request, const 
   stats["n_init"] = run.initialLeaves();
   stats["t_dm_s"] = run.dmSeconds();
   stats["t_c_s"] = run.hierarchySeconds();
-  if (const DiscontinuityMesh* dm = run.discontinuityMesh())
+  if (const DiscontinuityMesh* dm = run.discontinuityMesh()) {
     stats["dm_queries"] = {{"fallbacks", dm->fallbacks()},
                            {"boundary", dm->boundaryQueries()},
                            {"inconsistent", dm->inconsistentQueries()}};
+    // QT/BP of a contact-split scene: the DM is the input's, and the split pieces' boundaries go to the oracle
+    stats["dm_scene"] = cache && cache->mapped() ? "input" : "solved";
+    if (cache && cache->mapped()) stats["dm_queries"]["split_boundary"] = cache->splitBoundaryQueries();
+  }
   if (config.mesh == MeshChoice::kDm) {
     const DmHierarchyStats& h = run.hierarchyStats();
     stats["dm_hierarchy"] = {{"receivers", h.receivers},         {"max_depth", h.maxDepth},
@@ -118,9 +128,16 @@ SolveSummary solveToFolder(const Scene& scene, const SolveRequest& request, cons
   const bool dmMesh = request.config.mesh == MeshChoice::kDm;
   Timer total;
 
-  // Solve
+  // Solve: QT/BP of a contact-split scene takes its backprojections from the input's DM (SolveRequest::input)
   RayCaster caster(scene);
-  ConfiguredRun run(scene, caster, request.config, request.solver, nullptr, request.hierarchy);
+  std::unique_ptr<RayCaster> inputCaster;
+  std::unique_ptr<VisibilityCache> inputCache, cache;
+  if (request.input && request.config.visibility == VisibilityChoice::kBp && !dmMesh) {
+    inputCaster = std::make_unique<RayCaster>(*request.input);
+    inputCache = std::make_unique<VisibilityCache>(*request.input, *inputCaster);
+    cache = std::make_unique<VisibilityCache>(scene, caster, *inputCache, request.inputPolygon);
+  }
+  ConfiguredRun run(scene, caster, request.config, request.solver, cache.get(), request.hierarchy);
   const int initialElements = run.mesh().elementCount();
   if (dmMesh) writeInitialHierarchy(scene, run.mesh(), dir);
   run.run();
@@ -154,7 +171,7 @@ SolveSummary solveToFolder(const Scene& scene, const SolveRequest& request, cons
   writeConvergenceCsv(dir + "/convergence.csv", solver);
   const double outputSeconds = phase.seconds();
   writeFileAtomically(dir + "/stats.json",
-                      statsJson(scene, request, run, imageSeconds, outputSeconds, total.seconds()).dump(2) + "\n");
+                      statsJson(scene, request, run, cache.get(), imageSeconds, outputSeconds, total.seconds()).dump(2) + "\n");
 
   const SolverStats& st = solver.stats();
   return {mesh.leafCount(), solver.links().size(), st.rays,         st.iterations.size(),

@@ -6,6 +6,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hierarchy/dm_hierarchy.h"
 #include "pipeline/configuration.h"
@@ -20,8 +21,9 @@ std::string directVerticesName(SolverOptions::DirectVertices d);
 std::optional<SolverOptions::DirectVertices> parseDirectVertices(const std::string& name);
 
 /// The scene the solver meshes: `scene` with its receivers split along hidden contact footprints
-/// (hierarchy/contact.h) when `split`; one line on stderr says what was split.
-Scene solverScene(Scene scene, bool split);
+/// (hierarchy/contact.h) when `split`; one line on stderr says what was split. `inputPolygon` (optional)
+/// receives, per polygon of the result, the polygon of `scene` it is part of (the identity without split).
+Scene solverScene(Scene scene, bool split, std::vector<int>* inputPolygon = nullptr);
 
 /// The loader's warnings as [{kind, count, file, line, message}] (stats.json's load_warnings, `info --json`).
 nlohmann::json warningsJson(const Scene& scene);
@@ -34,6 +36,12 @@ struct SolveRequest {
   DmHierarchyOptions hierarchy;
   int samplesPerAxis = 3;  ///< pixel samples per axis of the images (RenderOptions::samplesPerAxis)
   bool luminance = false;  ///< also luminance.png per camera (false colour, cd/m²)
+  /// The scene before the contact split, and per polygon of the solved scene the input polygon it is part
+  /// of (solverScene's inputPolygon): with visibility bp on a quadtree, the backprojections then come from
+  /// the input's discontinuity mesh (VisibilityCache's second constructor; the split scene's own costs
+  /// 20× more on desk_chair for the same answers). Null: the solved scene's own DM.
+  const Scene* input = nullptr;
+  std::vector<int> inputPolygon;
 };
 
 /// The figures `solve` reports on its one line.

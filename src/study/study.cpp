@@ -228,6 +228,9 @@ uint64_t directSceneHash(const Scene& scene) {
 std::string directKey(const Scene& scene, const StudyOptions& options, int samples) {
   std::ostringstream params;
   params << kDirectVersion << ' ' << samples << ' ' << options.seed;
+  // the backprojections of the input's DM mapped to the split polygons (StudyOptions::dmScenePolygon):
+  // the same light to rounding, but not the same doubles
+  if (options.dmScene && !options.dmScenePolygon.empty()) params << " input-dm";
   return std::string(scene.name) + "-direct-" + hexKey(params.str(), directSceneHash(scene));
 }
 
@@ -536,7 +539,7 @@ Image cachedDirectImage(const Scene& scene, const RayCaster& caster, VisibilityC
   Timer t;
   RenderOptions ro = imageOptions(options);
   ro.samplesPerAxis = samples;
-  image = exactDirectImage(scene, caster, shared.discontinuityMesh(), scene.cameras.front(), ro);
+  image = exactDirectImage(scene, caster, *shared.exactSources(VisibilityChoice::kBp), scene.cameras.front(), ro);
   seconds = t.seconds();
   fromCache = false;
   say("exact direct image: " + std::to_string(seconds) + " s (the discontinuity mesh's part " +
@@ -868,7 +871,20 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
   result.base.sourceRefinement = options.sourceRefinement;
   std::vector<Configuration> configs = options.configs.empty() ? tableConfigurations() : options.configs;
   RayCaster caster(scene);
-  VisibilityCache shared(scene, caster);  // the oracle and the DM, built once for every run
+  // The DM configurations' own world (StudyOptions::dmScene): the same surfaces, so the images compare
+  std::unique_ptr<RayCaster> dmCaster;
+  std::unique_ptr<VisibilityCache> dmShared;
+  if (options.dmScene) {
+    dmCaster = std::make_unique<RayCaster>(*options.dmScene);
+    dmShared = std::make_unique<VisibilityCache>(*options.dmScene, *dmCaster);
+  }
+  // The oracle and the DM, built once for every run; the backprojections from dmScene's DM when the map
+  // to it is given (StudyOptions::dmScenePolygon)
+  const std::unique_ptr<VisibilityCache> sharedCache =
+      dmShared && !options.dmScenePolygon.empty()
+          ? std::make_unique<VisibilityCache>(scene, caster, *dmShared, options.dmScenePolygon)
+          : std::make_unique<VisibilityCache>(scene, caster);
+  VisibilityCache& shared = *sharedCache;
   auto say = [&](const std::string& s) {
     if (options.progress) logInfo("study: " + s);
   };
@@ -893,15 +909,12 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       std::to_string(static_cast<int>(100 * options.leafTolerance)) + "%)");
 
   // Every configuration: tune ε_BF to the target, then the measured run with the error per iteration.
-  // The DM configurations' own world (StudyOptions::dmScene): the same surfaces, so the images compare
-  std::unique_ptr<RayCaster> dmCaster;
-  std::unique_ptr<VisibilityCache> dmShared;
+  if (options.dmScene && !options.dmScenePolygon.empty())
+    say(std::string("QT/BP and the exact direct image: backprojections ") +
+        (shared.mapped() ? "of the input scene's discontinuity mesh, mapped to the split polygons"
+                         : "of the split scene's own discontinuity mesh (the map does not fit: a light was split)"));
   for (const Configuration& c : configs) {
     const bool own = c.mesh == MeshChoice::kDm && options.dmScene != nullptr;
-    if (own && !dmCaster) {
-      dmCaster = std::make_unique<RayCaster>(*options.dmScene);
-      dmShared = std::make_unique<VisibilityCache>(*options.dmScene, *dmCaster);
-    }
     const Scene& runScene = own ? *options.dmScene : scene;
     const RayCaster& runCaster = own ? *dmCaster : caster;
     VisibilityCache& runShared = own ? *dmShared : shared;

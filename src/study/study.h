@@ -83,6 +83,11 @@ struct StudyOptions {
   /// scene: the input before the contact split, whose footprints the DM bounds with its own contact
   /// events (dm::traceContactEdges) at a fraction of the cost (docs/decisions.md). Null: runStudy's.
   const Scene* dmScene = nullptr;
+  /// Per polygon of runStudy's scene, the dmScene polygon it is part of (splitContactFootprints'
+  /// inputPolygon; empty: none). With it, QT/BP's backprojections and the exact direct image's come
+  /// from dmScene's discontinuity mesh too, built once for every row (VisibilityCache's second
+  /// constructor), not from the split scene's, which costs 20× more for the same answers.
+  std::vector<int> dmScenePolygon;
   /// The mixed hierarchy of the DM rows (`--dm-cell-factor`, `--dm-snap`, …; the solver's defaults).
   DmHierarchyOptions hierarchy;
 };

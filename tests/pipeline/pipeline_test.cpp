@@ -1,16 +1,21 @@
 // The pipeline: the standard outputs of solve, the probes, the names the command line reads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/error.h"
+#include "dm/discontinuity_mesh.h"
+#include "pipeline/configuration.h"
 #include "pipeline/dm_outputs.h"
 #include "pipeline/outputs.h"
 #include "pipeline/probe.h"
 #include "pipeline/solve.h"
+#include "raycast/ray_caster.h"
 #include "scene/scene.h"
 #include "support/built_dm.h"
 
@@ -124,3 +129,51 @@ TEST(Pipeline, DmStatsAndCheckJson) {
 }
 
 }  // namespace
+
+// QT/BP of a contact-split scene with its backprojections from the input scene's discontinuity mesh
+// (VisibilityCache's second constructor) is the solution of the split scene's own DM: the same leaves and
+// links, every element's radiosity and every vertex's display to 1e-9 of the largest (the two DMs give
+// the same visible source to rounding; the pieces' boundaries go to the same oracle in both).
+TEST(Pipeline, QtBpOfASplitSceneFromTheInputsDmIsTheSplitDmsSolution) {
+  const Scene input = loadScene(sceneFile("degenerate_contact"));
+  std::vector<int> inputPolygon;
+  const Scene split = solverScene(input, true, &inputPolygon);
+  ASSERT_GT(split.polygons.size(), input.polygons.size());  // the boxes' footprints were split off the floor
+  ASSERT_EQ(inputPolygon.size(), split.polygons.size());
+  const RayCaster caster(split), inputCaster(input);
+  SolverOptions o = sceneSolverOptions(split);
+  o.bfEps *= 4;  // a coarser solution than the scene's: a fast test, the same comparison
+  const Configuration qtbp{MeshChoice::kQuadtree, VisibilityChoice::kBp};
+
+  ConfiguredRun own(split, caster, qtbp, o);  // the split scene's own DM
+  own.run();
+  VisibilityCache inputCache(input, inputCaster);
+  VisibilityCache cache(split, caster, inputCache, inputPolygon);
+  ASSERT_TRUE(cache.mapped());
+  ConfiguredRun mapped(split, caster, qtbp, o, &cache);
+  mapped.run();
+  EXPECT_EQ(&mapped.discontinuityMesh()->scene(), &input);
+  EXPECT_GT(cache.splitBoundaryQueries(), 0u);  // element corners on the footprints' outlines
+
+  ASSERT_EQ(mapped.mesh().leafCount(), own.mesh().leafCount());
+  EXPECT_EQ(mapped.mesh().leaves(), own.mesh().leaves());
+  EXPECT_EQ(mapped.solver().links().size(), own.solver().links().size());
+  double largest = 0, worst = 0;
+  for (int e = 0; e < own.mesh().elementCount(); ++e)
+    for (int c = 0; c < 3; ++c) largest = std::max(largest, std::fabs(own.solver().radiosity(e)[c]));
+  ASSERT_GT(largest, 0);
+  for (int e = 0; e < own.mesh().elementCount(); ++e)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::fabs(mapped.solver().radiosity(e)[c] - own.solver().radiosity(e)[c]));
+  EXPECT_LE(worst, 1e-9 * largest);
+  const std::vector<Rgb> a = own.solver().vertexRadiosity(), b = mapped.solver().vertexRadiosity();
+  ASSERT_EQ(a.size(), b.size());
+  double worstVertex = 0;
+  for (size_t v = 0; v < a.size(); ++v)
+    for (int c = 0; c < 3; ++c) worstVertex = std::max(worstVertex, std::fabs(a[v][c] - b[v][c]));
+  EXPECT_LE(worstVertex, 1e-9 * largest);
+
+  // A map that does not fit the scene (another size) falls back to the scene's own DM
+  VisibilityCache unfit(split, caster, inputCache, std::vector<int>(input.polygons.size(), 0));
+  EXPECT_FALSE(unfit.mapped());
+}
