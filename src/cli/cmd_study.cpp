@@ -128,6 +128,11 @@ Command addStudyCommand(CLI::App& app, const LoadOptions& load) {
       ->check(CLI::Range(1, 32))->capture_default_str();
   sub->add_option("--sweep-step", opt->study.sweepStep, "Error-cost curves: the factor between neighbouring thresholds")
       ->check(CLI::Range(1.01, 100.0))->capture_default_str();
+  sub->add_option("--extend", opt->study.extendThresholds,
+                  "Error-cost curves (--points 2 or more): thresholds at most added beyond the end of a curve whose runs "
+                  "do not reach the matched T (the median of the matched runs' T) on both sides, a --sweep-step apart "
+                  "(0: off)")
+      ->check(CLI::Range(0, 16))->capture_default_str();
   sub->add_option("--seeds", opt->study.seeds,
                   "Error-cost curves: solver seeds per threshold of the ray-cast configurations (QT/RT, DM/RT)")
       ->check(CLI::Range(1, 64))->capture_default_str();

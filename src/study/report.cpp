@@ -56,20 +56,13 @@ std::string htmlEscape(const std::string& s) {
   return o;
 }
 
-/// The cost the "matched T" table is read at: the median of the configurations' T at matched N (their
-/// table runs), so that about half the curves reach it from below and half from above.
-double matchedSeconds(const StudyResult& r) {
-  std::vector<double> t;
-  for (const ConfigResult& c : r.configs) t.push_back(c.totalSeconds);
-  if (t.empty()) return 0;
-  std::sort(t.begin(), t.end());
-  return t.size() % 2 ? t[t.size() / 2] : std::sqrt(t[t.size() / 2 - 1] * t[t.size() / 2]);
-}
-
 /// "3.15 ± 0.01 (seeds ± 0.05)" or "— (range a–b)".
 std::string curveCell(const CurvePoint& p) {
-  if (!p.inRange)
-    return "— (measured " + fmt(p.xMin, 3) + "–" + fmt(p.xMax, 3) + ")";
+  if (!p.inRange) {
+    if (!(p.endX > 0)) return "—";
+    return "— (measured " + fmt(p.xMin, 3) + "–" + fmt(p.xMax, 3) + "; at its end " + fmt(p.endX, 3) + ": " +
+           fixed(p.endETrue, 2) + " ± " + fixed(p.endETrueSigma, 2) + ")";
+  }
   std::string s = fixed(p.eTrue, 2) + " ± " + fixed(p.eTrueSigma, 2);
   if (p.seedSpread > 0) s += " (seeds sd " + fixed(p.seedSpread, 2) + ")";
   return s;
@@ -93,7 +86,14 @@ std::string curvesMarkdown(const StudyResult& r) {
      << r.curves.size() << " runs, curves.csv)\n\n"
      << "Interpolated on each configuration's curve (seeds averaged), linearly in (log cost, log E); '—': the cost lies "
      << "outside the measured range (10 % beyond an end is extrapolated). ± is the truth's noise; seeds sd the standard "
-     << "deviation over solver seeds.\n\n"
+     << "deviation over solver seeds.";
+  std::string extended;
+  for (const ConfigResult& c : r.configs)
+    if (c.extensionThresholds > 0)
+      extended += (extended.empty() ? "" : ", ") + c.config.name() + " +" + std::to_string(c.extensionThresholds);
+  if (!extended.empty())
+    md << " Curves extended towards the matched T (thresholds a step beyond their end, --extend): " << extended << ".";
+  md << "\n\n"
      << "| configuration | E_true at N = " << r.targetLeaves << " | E_direct at N | E_true at T = " << fmt(tStar, 3)
      << " s | E_direct at T |\n|---|---:|---:|---:|---:|\n";
   for (const ConfigResult& c : r.configs) {
@@ -298,7 +298,11 @@ std::string tableMarkdown(const StudyResult& r) {
   };
   std::ostringstream md;
   md << "# Study: " << r.scene << "\n\n"
-     << "Leaves matched to " << r.targetLeaves << " (±5%) by tuning ε_BF; E is the L2 image error (RMS of 8-bit sRGB "
+     << "Leaves matched to " << r.targetLeaves << " (±5%) by tuning ε_BF"
+     << (r.targetRaisedFrom > 0 ? " (raised from QT/RT's " + std::to_string(r.targetRaisedFrom) +
+                                      " at the scene's ε_BF, below what a DM row can reach)"
+                                : std::string())
+     << "; E is the L2 image error (RMS of 8-bit sRGB "
      << "differences, 0–255) against the path-traced truth (" << truth.spp << " spp, σ_E " << fixed(truth.sigmaE, 2)
      << "); E_true = sqrt(max(0, E² − σ_E²)) ± its standard error; E_direct: the direct part against the exact "
      << "direct image; E_indirect: the indirect part against truth − exact direct (debiased); ratio: mean radiance "
@@ -376,6 +380,7 @@ nlohmann::json studyJson(const StudyResult& r) {
   nlohmann::json j;
   j["scene"] = r.scene;
   j["target_leaves"] = r.targetLeaves;
+  j["target_raised_from"] = r.targetRaisedFrom;
   j["seconds"] = r.seconds;
   j["base"] = {{"bf_eps", r.base.bfEps}, {"src_eps", r.base.srcEps},
                {"src_refine", sourceRefinementName(r.base.sourceRefinement)}, {"min_area", r.base.minArea}, {"rays", r.base.rays},
@@ -415,7 +420,7 @@ nlohmann::json studyJson(const StudyResult& r) {
                             {"truth_sigma", g.truthSigma}, {"ratios", g.ratios}});
   for (const ConfigResult& c : r.configs) {
     nlohmann::json cj = {{"config", c.config.name()}, {"bf_eps", c.bfEps},        {"matched", c.matched},
-                         {"tuning_runs", c.tuningRuns}, {"T_s", c.totalSeconds},  {"t_dm_s", c.dmSeconds},
+                         {"tuning_runs", c.tuningRuns}, {"extension_thresholds", c.extensionThresholds}, {"T_s", c.totalSeconds},  {"t_dm_s", c.dmSeconds},
                          {"t_c_s", c.hierarchySeconds}, {"N_init", c.initialLeaves}, {"N", c.leaves},
                          {"links", c.links},         {"rays", c.rays},            {"source_evaluations", c.sourceEvaluations},
                          {"iterations", c.iterations}, {"converged", c.converged}, {"E", c.error},

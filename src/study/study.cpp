@@ -456,7 +456,11 @@ CurvePoint interpolateCurve(const std::vector<CurveRun>& runs, const Configurati
   if (nodes.empty() || !(x > 0)) return p;
   p.xMin = nodes.front().x;
   p.xMax = nodes.back().x;
-  if (x < p.xMin / 1.1 || x > p.xMax * 1.1) return p;
+  if (x < p.xMin / 1.1 || x > p.xMax * 1.1) {
+    const CurveNode& end = x < p.xMin ? nodes.front() : nodes.back();
+    p.endX = end.x, p.endETrue = end.eTrue, p.endETrueSigma = end.eTrueSigma;
+    return p;
+  }
   p.inRange = true;
   if (nodes.size() == 1) {
     const CurveNode& n = nodes.front();
@@ -478,6 +482,47 @@ CurvePoint interpolateCurve(const std::vector<CurveRun>& runs, const Configurati
   p.eTrueSigma = std::max(0.0, a.eTrueSigma + t * (b.eTrueSigma - a.eTrueSigma));
   p.seedSpread = std::max(0.0, a.spread + t * (b.spread - a.spread));
   return p;
+}
+
+double matchedSeconds(const StudyResult& r) {
+  std::vector<double> t;
+  for (const ConfigResult& c : r.configs) t.push_back(c.totalSeconds);
+  if (t.empty()) return 0;
+  std::sort(t.begin(), t.end());
+  return t.size() % 2 ? t[t.size() / 2] : std::sqrt(t[t.size() / 2 - 1] * t[t.size() / 2]);
+}
+
+std::optional<double> nextCurveExtension(const std::vector<CurveRun>& runs, const Configuration& config, double tStar,
+                                         double sweepStep, int done, int budget) {
+  if (done >= budget || !(tStar > 0)) return std::nullopt;
+  // The curve's thresholds, seeds averaged: factor → (T, leaves), coarse (large factor) to fine
+  std::map<double, std::pair<double, double>, std::greater<>> byFactor;
+  std::map<double, int, std::greater<>> count;
+  for (const CurveRun& r : runs) {
+    if (r.config != config) continue;
+    byFactor[r.factor].first += r.seconds;
+    byFactor[r.factor].second += static_cast<double>(r.leaves);
+    ++count[r.factor];
+  }
+  if (byFactor.empty()) return std::nullopt;
+  std::vector<double> factor, seconds, leaves;
+  for (const auto& [f, sum] : byFactor) {
+    factor.push_back(f);
+    seconds.push_back(sum.first / count[f]);
+    leaves.push_back(sum.second / count[f]);
+  }
+  const double tMin = *std::min_element(seconds.begin(), seconds.end());
+  const double tMax = *std::max_element(seconds.begin(), seconds.end());
+  if (tMin <= tStar && tMax >= tStar) return std::nullopt;  // bracketed: interpolated
+  const size_t n = factor.size();
+  if (tMax < tStar) {
+    // Ends below T*: a finer threshold, unless the finest no longer adds leaves
+    if (n >= 2 && leaves[n - 1] <= 1.02 * leaves[n - 2]) return std::nullopt;
+    return factor[n - 1] / sweepStep;
+  }
+  // Starts above T*: a coarser threshold, unless the coarsest no longer gets faster
+  if (n >= 2 && seconds[0] >= 0.9 * seconds[1]) return std::nullopt;
+  return factor[0] * sweepStep;
 }
 
 std::vector<CurveRun> paretoFront(const std::vector<CurveRun>& runs, CurveCost cost) {
@@ -752,6 +797,41 @@ void referenceRow(const TruthResult& truth, double exposure, ReferenceResult& re
       std::to_string(ref.truth.meanRatio));
 }
 
+/// One run of a curve: `c` at the matched thresholds `o` times `factor`, with solver seed `seed`, measured
+/// against the truth.
+CurveRun curveRun(const Scene& runScene, const RayCaster& runCaster, VisibilityCache& runShared, const Configuration& c,
+                  const SolverOptions& o, double factor, uint64_t seed, const TruthResult& truth,
+                  const StudyOptions& options, const Say& say) {
+  CurveRun cr;
+  cr.config = c;
+  cr.factor = factor;
+  cr.seed = seed;
+  SolverOptions so = o;
+  so.bfEps = o.bfEps * factor;
+  so.srcEps = o.srcEps * factor;
+  so.seed = cr.seed;
+  cr.bfEps = so.bfEps;
+  cr.srcEps = so.srcEps;
+  ConfiguredRun sweep(runScene, runCaster, c, so, &runShared, options.hierarchy);
+  sweep.run();
+  cr.leaves = sweep.mesh().leafCount();
+  cr.links = static_cast<long>(sweep.solver().links().size());
+  cr.seconds = sweep.totalSeconds();
+  cr.truth = measureAgainstTruth(renderSolution(runScene, runCaster, sweep.solver(), options),
+                                 renderIndirect(runScene, runCaster, sweep.solver(), options), truth,
+                                 runScene.exposure);
+  say(c.name() + " curve: ε_BF " + std::to_string(cr.bfEps) + ", seed " + std::to_string(cr.seed) + ", " +
+      std::to_string(cr.leaves) + " leaves, " + std::to_string(cr.links) + " links, E_true " +
+      std::to_string(cr.truth.eTrue) + ", E_direct " + std::to_string(cr.truth.eDirect) + ", T " +
+      std::to_string(cr.seconds) + " s");
+  return cr;
+}
+
+/// The seeds a threshold of `c` runs with (StudyOptions::seeds; one for the exact configurations).
+int seedsOf(const Configuration& c, const StudyOptions& options) {
+  return c.visibility == VisibilityChoice::kRays ? std::max(options.seeds, 1) : 1;
+}
+
 /// One configuration's error–cost curve: the matched run `r` (at `o`), then the other thresholds and
 /// seeds (StudyOptions::points, seeds), appended to `curves`.
 void appendCurve(const Scene& runScene, const RayCaster& runCaster, VisibilityCache& runShared, const Configuration& c,
@@ -768,34 +848,14 @@ void appendCurve(const Scene& runScene, const RayCaster& runCaster, VisibilityCa
   matched.seconds = r.totalSeconds;
   matched.truth = r.truth;
   curves.push_back(matched);
-  const int seeds = c.visibility == VisibilityChoice::kRays ? std::max(options.seeds, 1) : 1;
+  const int seeds = seedsOf(c, options);
   const int centre = std::max(options.points, 1) / 2;
   for (int k = 0; k < std::max(options.points, 1); ++k) {
     const double factor = std::pow(options.sweepStep, centre - k);
     for (int s = 0; s < seeds; ++s) {
       if (k == centre && s == 0) continue;  // the table's run
-      CurveRun cr = matched;
-      cr.factor = factor;
-      cr.seed = options.seed + static_cast<uint64_t>(s);
-      SolverOptions so = o;
-      so.bfEps = o.bfEps * factor;
-      so.srcEps = o.srcEps * factor;
-      so.seed = cr.seed;
-      cr.bfEps = so.bfEps;
-      cr.srcEps = so.srcEps;
-      ConfiguredRun sweep(runScene, runCaster, c, so, &runShared, options.hierarchy);
-      sweep.run();
-      cr.leaves = sweep.mesh().leafCount();
-      cr.links = static_cast<long>(sweep.solver().links().size());
-      cr.seconds = sweep.totalSeconds();
-      cr.truth = measureAgainstTruth(renderSolution(runScene, runCaster, sweep.solver(), options),
-                                     renderIndirect(runScene, runCaster, sweep.solver(), options), truth,
-                                     runScene.exposure);
-      say(c.name() + " curve: ε_BF " + std::to_string(cr.bfEps) + ", seed " + std::to_string(cr.seed) + ", " +
-          std::to_string(cr.leaves) + " leaves, " + std::to_string(cr.links) + " links, E_true " +
-          std::to_string(cr.truth.eTrue) + ", E_direct " + std::to_string(cr.truth.eDirect) + ", T " +
-          std::to_string(cr.seconds) + " s");
-      curves.push_back(cr);
+      curves.push_back(curveRun(runScene, runCaster, runShared, c, o, factor, options.seed + static_cast<uint64_t>(s),
+                                truth, options, say));
     }
   }
 }
@@ -897,29 +957,75 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       std::to_string(truth.sigmaESplit) + ")");
   referenceRow(truth, scene.exposure, result.reference, say);
 
-  // Target leaf count: QT/RT at the scene's ε_BF, unless given.
+  // Every configuration: tune ε_BF to the target, then the measured run with the error per iteration.
+  if (options.dmScene && !options.dmScenePolygon.empty())
+    say(std::string("QT/BP and the exact direct image: backprojections ") +
+        (shared.mapped() ? "of the input scene's discontinuity mesh, mapped to the split polygons"
+                         : "of the split scene's own discontinuity mesh (the map does not fit: a light was split)"));
+  struct World {
+    const Scene& scene;
+    const RayCaster& caster;
+    VisibilityCache& shared;
+  };
+  const auto worldOf = [&](const Configuration& c) {
+    const bool own = c.mesh == MeshChoice::kDm && options.dmScene != nullptr;
+    return World{own ? *options.dmScene : scene, own ? *dmCaster : caster, own ? *dmShared : shared};
+  };
+  // Target leaf count: QT/RT at the scene's ε_BF, unless given; raised to what every DM row can reach
+  // (its initial mesh) when it lies below that
   if (options.targetLeaves) {
     result.targetLeaves = *options.targetLeaves;
   } else {
     ConfiguredRun run(scene, caster, *parseConfiguration("QT/RT"), result.base);
     run.run();
     result.targetLeaves = run.mesh().leafCount();
+    // The fewest leaves a DM row can have: at the largest ε_BF the tuning tries (its initial mesh and what
+    // ε_src, fixed while ε_BF is tuned, refines)
+    long fewest = 0;
+    for (const Configuration& c : configs) {
+      if (c.mesh != MeshChoice::kDm) continue;
+      const World w = worldOf(c);
+      SolverOptions coarsest = result.base;
+      coarsest.bfEps *= std::pow(4.0, options.maxTuningRuns);
+      ConfiguredRun dm(w.scene, w.caster, c, coarsest, &w.shared, options.hierarchy);
+      dm.run();
+      fewest = std::max(fewest, static_cast<long>(dm.mesh().leafCount()));
+    }
+    const int reachable = static_cast<int>(std::ceil((1 + 2 * options.leafTolerance) * static_cast<double>(fewest)));
+    if (reachable > result.targetLeaves) {
+      say("target: QT/RT's " + std::to_string(result.targetLeaves) + " leaves at the scene's ε_BF lie below the " +
+          "fewest a DM row reaches (" + std::to_string(fewest) + " leaves, at the largest ε_BF the tuning tries); " +
+          "raised to " + std::to_string(reachable));
+      result.targetRaisedFrom = result.targetLeaves;
+      result.targetLeaves = reachable;
+    }
   }
   say("target: " + std::to_string(result.targetLeaves) + " leaves (±" +
       std::to_string(static_cast<int>(100 * options.leafTolerance)) + "%)");
 
-  // Every configuration: tune ε_BF to the target, then the measured run with the error per iteration.
-  if (options.dmScene && !options.dmScenePolygon.empty())
-    say(std::string("QT/BP and the exact direct image: backprojections ") +
-        (shared.mapped() ? "of the input scene's discontinuity mesh, mapped to the split polygons"
-                         : "of the split scene's own discontinuity mesh (the map does not fit: a light was split)"));
   for (const Configuration& c : configs) {
-    const bool own = c.mesh == MeshChoice::kDm && options.dmScene != nullptr;
-    const Scene& runScene = own ? *options.dmScene : scene;
-    const RayCaster& runCaster = own ? *dmCaster : caster;
-    VisibilityCache& runShared = own ? *dmShared : shared;
-    result.configs.push_back(measureConfiguration(runScene, runCaster, runShared, c, result.base, result.targetLeaves,
+    const World w = worldOf(c);
+    result.configs.push_back(measureConfiguration(w.scene, w.caster, w.shared, c, result.base, result.targetLeaves,
                                                   truth, options, result.curves, say));
+  }
+  // The curves that do not reach the matched T on both sides: more thresholds beyond their end
+  // (StudyOptions::extendThresholds, nextCurveExtension)
+  if (options.points >= 2 && options.extendThresholds > 0) {
+    const double tStar = matchedSeconds(result);
+    for (ConfigResult& r : result.configs) {
+      const World w = worldOf(r.config);
+      SolverOptions o = result.base;
+      o.bfEps = r.bfEps;
+      while (const std::optional<double> factor = nextCurveExtension(result.curves, r.config, tStar, options.sweepStep,
+                                                                     r.extensionThresholds, options.extendThresholds)) {
+        say(r.config.name() + " curve: extended towards the matched T " + std::to_string(tStar) +
+            " s, thresholds × " + std::to_string(*factor));
+        for (int s = 0; s < seedsOf(r.config, options); ++s)
+          result.curves.push_back(curveRun(w.scene, w.caster, w.shared, r.config, o, *factor,
+                                           options.seed + static_cast<uint64_t>(s), truth, options, say));
+        ++r.extensionThresholds;
+      }
+    }
   }
   result.points = std::max(options.points, 1);
   result.seeds = std::max(options.seeds, 1);

@@ -15,7 +15,10 @@ namespace penumbra {
 
 struct StudyOptions {
   std::vector<Configuration> configs;  ///< empty: every available configuration
-  /// Leaves every configuration is tuned to (±leafTolerance); unset: QT/RT's count at the scene's ε_BF.
+  /// Leaves every configuration is tuned to (±leafTolerance); unset: QT/RT's count at the scene's ε_BF,
+  /// raised to (1 + 2 × leafTolerance) × the fewest leaves a DM row reaches where those are more (a dark
+  /// variant: the light's discontinuities do not depend on ρ, QT/RT's leaves do), so that every row can
+  /// reach it (StudyResult::targetRaisedFrom).
   std::optional<int> targetLeaves;
   double leafTolerance = 0.05;
   int maxTuningRuns = 14;  ///< solver runs per configuration for the ε_BF bisection at most
@@ -78,6 +81,11 @@ struct StudyOptions {
   int points = 1;
   double sweepStep = 2;
   int seeds = 1;
+  /// With points ≥ 2: every curve whose runs do not reach the matched T (matchedSeconds: the median of
+  /// the table runs' T) on both sides gets up to this many more thresholds, a sweepStep apart beyond its
+  /// end (nextCurveExtension: finer for a curve ending below it, coarser for one starting above), so that
+  /// the matched-T table has a value for it; 0: off.
+  int extendThresholds = 3;
   bool progress = true;
   /// The scene the discontinuity-mesh configurations (DM/RT, DM/BP) mesh, when it is not runStudy's
   /// scene: the input before the contact split, whose footprints the DM bounds with its own contact
@@ -101,6 +109,7 @@ struct IterationError {
 
 struct ConfigResult {
   Configuration config;
+  int extensionThresholds = 0;  ///< thresholds added to its curve to reach the matched T (StudyOptions)
   double bfEps = 0;
   bool matched = false;   ///< leaves within the tolerance of the target
   int tuningRuns = 0;
@@ -195,6 +204,9 @@ struct CurvePoint {
   double eTrue = 0, eTrueSigma = 0, eDirect = 0;
   double seedSpread = 0;   ///< the sample standard deviation over seeds, interpolated (0 with one seed)
   double xMin = 0, xMax = 0;  ///< the curve's measured range of the cost
+  /// Out of range: the curve's end nearest to x (its cost, E_true ± σ, seeds averaged), which bounds the
+  /// value at x where the curve is monotone.
+  double endX = 0, endETrue = 0, endETrueSigma = 0;
 };
 
 /// The cost a curve is evaluated on.
@@ -206,12 +218,25 @@ enum class CurveCost : uint8_t { kLeaves, kLinks, kSeconds };
 /// two nearest, further it is out of range (inRange false).
 CurvePoint interpolateCurve(const std::vector<CurveRun>& runs, const Configuration& config, CurveCost cost, double x);
 
+/// The extension of a curve towards the matched T (StudyOptions::extendThresholds): the factor (of the
+/// matched thresholds) of the next threshold `config`'s curve should run, or nullopt when its runs'
+/// seed-averaged T already bracket `tStar`, `done` ≥ `budget`, or the curve cannot get there: finer
+/// thresholds that no longer add leaves (2 % or less: A_ε reached), coarser ones whose T no longer falls
+/// (10 % or less: a floor such as t_DM or the initial mesh). A curve ending below tStar gets the finest
+/// factor ÷ sweepStep, one starting above it the coarsest × sweepStep.
+std::optional<double> nextCurveExtension(const std::vector<CurveRun>& runs, const Configuration& config, double tStar,
+                                         double sweepStep, int done, int budget);
+
 /// The runs no other run beats on both `cost` and E_true (the Pareto front), in increasing cost.
 std::vector<CurveRun> paretoFront(const std::vector<CurveRun>& runs, CurveCost cost);
 
 struct StudyResult {
   std::string scene;
   int targetLeaves = 0;
+  /// The default target (QT/RT at the scene's ε_BF) when it lay below (1 + 2 × leafTolerance) × the fewest
+  /// leaves a DM row reaches (at the largest ε_BF the tuning tries: its initial mesh and what ε_src
+  /// refines); the target was then raised to that. 0: not raised.
+  int targetRaisedFrom = 0;
   SolverOptions base;            ///< the scene's parameters
   ReferenceResult reference;     ///< the fine radiosity solution ("radiosity reference" row)
   TruthResult truth;             ///< the path-traced truth every E is measured against
@@ -239,6 +264,11 @@ struct StudyCacheKeys {
   std::string solution, gather, direct, referenceDirect, truth;
 };
 StudyCacheKeys studyCacheKeys(const Scene& scene, const StudyOptions& options);
+
+/// The cost the "matched T" table is read at, T*: the median of the configurations' T at matched N (their
+/// table runs; the geometric mean of the middle two for an even count), so that about half the curves
+/// reach it from below and half from above. 0 without configurations.
+double matchedSeconds(const StudyResult& r);
 
 /// Runs the study. Cost: the reference (cached) plus
 /// up to maxTuningRuns solver runs per configuration.

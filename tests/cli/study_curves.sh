@@ -2,7 +2,8 @@
 # `study --points 2 --seeds 2` on a tiny scene: curves.csv has the issue's header and exactly one row per
 # measured run (points × seeds for the ray-cast configuration, points for the exact one), the thresholds
 # step by --sweep-step, N grows as the thresholds fall, every E is finite; the matched rows are the
-# table's runs; the figure and the report's curve tables exist.
+# table's runs; the curves were extended towards the matched T by nextCurveExtension's rule; the figure
+# and the report's curve tables exist.
 set -u
 . "$(dirname "$0")/lib/prologue.bash"
 fail=0
@@ -20,7 +21,7 @@ grep -q 'src="curves.svg"' "$work/s/report.html" || { echo "FAIL: report.html do
 grep -q "Pareto front" "$work/s/report.html" || { echo "FAIL: report.html has no Pareto front"; fail=1; }
 grep -q "E_true at N = " "$work/s/table.md" || { echo "FAIL: table.md has no matched-N table"; fail=1; }
 /usr/bin/python3 - "$work/s" <<'PY' || fail=1
-import csv, math, struct, sys
+import csv, json, math, struct, sys
 d = sys.argv[1]
 rows = list(csv.DictReader(open(d + "/curves.csv")))
 table = {r["config"]: r for r in csv.DictReader(open(d + "/table.csv"))}
@@ -28,13 +29,40 @@ bad = []
 def check(ok, what):
     if not ok:
         bad.append(what)
-# One row per run: QT/RT 2 thresholds x 2 seeds, QT/BP 2 thresholds x 1 seed
+study = json.load(open(d + "/study.json"))
+extended = {c["config"]: c["extension_thresholds"] for c in study["configs"]}
+t_star = study["curves"]["matched_T_s"]
+# One row per run: QT/RT (2 + its extension) thresholds x 2 seeds, QT/BP (2 + its extension) x 1 seed
 by = {}
 for r in rows:
     by.setdefault(r["config"], []).append(r)
 check(sorted(by) == ["QT/BP", "QT/RT"], "configurations %s" % sorted(by))
-check(len(by.get("QT/RT", [])) == 4, "QT/RT rows %d, 4 expected" % len(by.get("QT/RT", [])))
-check(len(by.get("QT/BP", [])) == 2, "QT/BP rows %d, 2 expected" % len(by.get("QT/BP", [])))
+n_rt, n_bp = 2 + extended.get("QT/RT", -9), 2 + extended.get("QT/BP", -9)
+check(len(by.get("QT/RT", [])) == 2 * n_rt, "QT/RT rows %d, %d expected" % (len(by.get("QT/RT", [])), 2 * n_rt))
+check(len(by.get("QT/BP", [])) == n_bp, "QT/BP rows %d, %d expected" % (len(by.get("QT/BP", [])), n_bp))
+# T* is the geometric mean of the two table runs' T; each curve was extended (--extend 3) until its
+# runs' seed-averaged T bracket T*, or its budget was spent, or it could not get nearer (no more leaves
+# finer, T no longer falling coarser): the rule of nextCurveExtension, checked on the runs themselves
+tt = sorted(float(table[c]["T_s"]) for c in ("QT/RT", "QT/BP"))
+check(abs(t_star - math.sqrt(tt[0] * tt[1])) <= 1e-4 * t_star, "matched T %g, table T %s" % (t_star, tt))
+for c, rs in by.items():
+    nodes = {}
+    for r in rs:
+        nodes.setdefault(float(r["eps_bf"]), []).append(r)
+    node = sorted(((e, sum(float(r["T_s"]) for r in g) / len(g), sum(int(r["N"]) for r in g) / len(g))
+                   for e, g in nodes.items()), reverse=True)  # coarse to fine
+    ts = [n[1] for n in node]
+    bracketed = min(ts) <= t_star <= max(ts)
+    spent = extended[c] == 3
+    stuck_fine = max(ts) < t_star and len(node) >= 2 and node[-1][2] <= 1.02 * node[-2][2]
+    stuck_coarse = min(ts) > t_star and len(node) >= 2 and node[0][1] >= 0.9 * node[1][1]
+    check(bracketed or spent or stuck_fine or stuck_coarse,
+          "%s: T %s against T* %g after %d extension thresholds" % (c, ts, t_star, extended[c]))
+    if extended[c] > 0:  # the curve without its last added threshold did not bracket T* yet
+        eps_matched = [float(r["eps_bf"]) for r in rs if r["seed"] == "1" and r["N"] == table[c]["N"]]
+        finer = eps_matched and node[-1][0] < min(eps_matched) * (1 - 1e-6)
+        prev = ts[:-1] if finer else ts[1:]
+        check(not (min(prev) <= t_star <= max(prev)), "%s: extended past a bracketed curve (T %s, T* %g)" % (c, ts, t_star))
 check(sorted({r["seed"] for r in by.get("QT/RT", [])}) == ["1", "2"], "QT/RT seeds")
 check({r["seed"] for r in by.get("QT/BP", [])} == {"1"}, "QT/BP seeds")
 for r in rows:
@@ -42,20 +70,21 @@ for r in rows:
         check(math.isfinite(float(r[k])) and float(r[k]) >= 0, "%s %s = %s" % (r["config"], k, r[k]))
     check(float(r["E_true_sigma"]) > 0, "E_true_sigma 0")
     check(int(r["N"]) > 0 and int(r["links"]) > 0, "N or links 0")
-# Per configuration and seed: two thresholds a factor 4 apart (both ε), more leaves and links at the finer
+# Per configuration and seed: thresholds a factor 4 apart (both ε), more leaves and links at the finer
 for c, rs in by.items():
     for seed in {r["seed"] for r in rs}:
         s = sorted((r for r in rs if r["seed"] == seed), key=lambda r: -float(r["eps_bf"]))
-        if len(s) != 2:
+        if len(s) != 2 + extended[c]:
             check(False, "%s seed %s: %d thresholds" % (c, seed, len(s)))
             continue
-        coarse, fine = s
-        check(abs(float(coarse["eps_bf"]) / float(fine["eps_bf"]) - 4) < 1e-3, "%s ε_BF ratio" % c)
-        if float(fine["eps_src"]) > 0:
-            check(abs(float(coarse["eps_src"]) / float(fine["eps_src"]) - 4) < 1e-3, "%s ε_src ratio" % c)
-        check(int(fine["N"]) > int(coarse["N"]), "%s seed %s: N %s at ε/4 against %s" % (c, seed, fine["N"], coarse["N"]))
-        check(int(fine["links"]) > int(coarse["links"]), "%s: links do not grow" % c)
-    # The table's run is the finer threshold with seed 1 (K = 2: the matched one and one coarser)
+        for coarse, fine in zip(s, s[1:]):
+            check(abs(float(coarse["eps_bf"]) / float(fine["eps_bf"]) - 4) < 1e-3, "%s ε_BF ratio" % c)
+            if float(fine["eps_src"]) > 0:
+                check(abs(float(coarse["eps_src"]) / float(fine["eps_src"]) - 4) < 1e-3, "%s ε_src ratio" % c)
+            check(int(fine["N"]) >= int(coarse["N"]), "%s seed %s: N %s at ε/4 against %s" % (c, seed, fine["N"], coarse["N"]))
+        check(int(s[-1]["N"]) > int(s[0]["N"]), "%s seed %s: N does not grow" % (c, seed))
+        check(int(s[-1]["links"]) > int(s[0]["links"]), "%s: links do not grow" % c)
+    # The table's run is a threshold with seed 1 (K = 2: the matched one and one coarser, then the extension)
     t = table[c]
     m = [r for r in rs if r["seed"] == "1" and r["N"] == t["N"] and abs(float(r["E_true"]) - float(t["E_true"])) < 1e-4]
     check(len(m) == 1, "%s: the table's run (N %s, E_true %s) is not one row of curves.csv" % (c, t["N"], t["E_true"]))

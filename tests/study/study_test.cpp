@@ -143,3 +143,40 @@ TEST(Study, ParetoFrontKeepsTheRunsNoneBeats) {
   // In T: QT/RT 1 s (5.0), DM/RT 2 s (4.0), QT/BP 9 s (3.0)
   EXPECT_EQ(t, (std::vector<std::string>{"QT/RT", "DM/RT", "QT/BP"}));
 }
+
+// The extension of a curve towards the matched T: a curve ending below T* gets the next finer threshold
+// (factor ÷ step) until its runs bracket T*, one starting above it the next coarser; none when bracketed,
+// at the budget, or where the curve cannot get nearer (no more leaves, or T no longer falling).
+TEST(Study, CurveExtensionRunsTowardsTheMatchedT) {
+  const Configuration qtrt = *parseConfiguration("QT/RT"), qtbp = *parseConfiguration("QT/BP");
+  // QT/RT at factors 4 and 1 (two seeds each): T 1 and 2 s, below T* = 7.4 s
+  std::vector<CurveRun> runs = {curveRun("QT/RT", 4, 1, 1000, 1.0, 5.0), curveRun("QT/RT", 4, 2, 1010, 1.2, 5.1),
+                                curveRun("QT/RT", 1, 1, 3000, 2.0, 4.0), curveRun("QT/RT", 1, 2, 3050, 2.2, 4.1)};
+  std::optional<double> f = nextCurveExtension(runs, qtrt, 7.4, 4, 0, 3);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_DOUBLE_EQ(*f, 0.25);  // a step finer than the finest
+  EXPECT_FALSE(nextCurveExtension(runs, qtrt, 7.4, 4, 3, 3).has_value());  // the budget spent
+  // A finer run that reaches T* ends it: the curve brackets T* and is interpolated there
+  runs.push_back(curveRun("QT/RT", 0.25, 1, 9000, 8.0, 3.5));
+  runs.push_back(curveRun("QT/RT", 0.25, 2, 9100, 7.0, 3.6));
+  EXPECT_FALSE(nextCurveExtension(runs, qtrt, 7.4, 4, 1, 3).has_value());
+  EXPECT_TRUE(interpolateCurve(runs, qtrt, CurveCost::kSeconds, 7.4).inRange);
+  // Below T* still (a larger T*), but the finest threshold added no leaves (A_ε reached): stop
+  std::vector<CurveRun> flat = {curveRun("QT/RT", 1, 1, 3000, 2.0, 4.0), curveRun("QT/RT", 0.25, 1, 3040, 2.5, 3.9)};
+  EXPECT_FALSE(nextCurveExtension(flat, qtrt, 7.4, 4, 1, 3).has_value());
+  // QT/BP starting above T*: a step coarser than the coarsest while its T falls ...
+  std::vector<CurveRun> slow = {curveRun("QT/BP", 1, 1, 3000, 20.0, 3.0), curveRun("QT/BP", 0.25, 1, 9000, 40.0, 2.5)};
+  f = nextCurveExtension(slow, qtbp, 7.4, 4, 0, 3);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_DOUBLE_EQ(*f, 4);
+  // ... and none once a coarser threshold no longer makes it faster (a floor: its DM's time)
+  slow.push_back(curveRun("QT/BP", 4, 1, 1000, 19.0, 4.0));
+  EXPECT_FALSE(nextCurveExtension(slow, qtbp, 7.4, 4, 1, 3).has_value());
+  // Out of range, the matched-T value names the end that bounds it
+  const CurvePoint end = interpolateCurve(slow, qtbp, CurveCost::kSeconds, 7.4);
+  EXPECT_FALSE(end.inRange);
+  EXPECT_DOUBLE_EQ(end.endX, 19.0);
+  EXPECT_DOUBLE_EQ(end.endETrue, 4.0);
+  // Another configuration's runs do not count, and a configuration without runs gets nothing
+  EXPECT_FALSE(nextCurveExtension(runs, *parseConfiguration("DM/BP"), 7.4, 4, 0, 3).has_value());
+}
