@@ -991,8 +991,10 @@ StudyResult runStudy(const Scene& scene, const StudyOptions& options) {
       dm.run();
       fewest = std::max(fewest, static_cast<long>(dm.mesh().leafCount()));
     }
-    const int reachable = static_cast<int>(std::ceil((1 + 2 * options.leafTolerance) * static_cast<double>(fewest)));
-    if (reachable > result.targetLeaves) {
+    // Unreachable: even the fewest lie beyond the tolerance above the target; then the least target
+    // that they match
+    const int reachable = static_cast<int>(std::ceil((1 + options.leafTolerance) * static_cast<double>(fewest)));
+    if (static_cast<double>(fewest) > (1 + options.leafTolerance) * result.targetLeaves) {
       say("target: QT/RT's " + std::to_string(result.targetLeaves) + " leaves at the scene's ε_BF lie below the " +
           "fewest a DM row reaches (" + std::to_string(fewest) + " leaves, at the largest ε_BF the tuning tries); " +
           "raised to " + std::to_string(reachable));

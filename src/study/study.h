@@ -16,9 +16,9 @@ namespace penumbra {
 struct StudyOptions {
   std::vector<Configuration> configs;  ///< empty: every available configuration
   /// Leaves every configuration is tuned to (±leafTolerance); unset: QT/RT's count at the scene's ε_BF,
-  /// raised to (1 + 2 × leafTolerance) × the fewest leaves a DM row reaches where those are more (a dark
-  /// variant: the light's discontinuities do not depend on ρ, QT/RT's leaves do), so that every row can
-  /// reach it (StudyResult::targetRaisedFrom).
+  /// raised to (1 + leafTolerance) × the fewest leaves a DM row reaches where those lie beyond the
+  /// tolerance above it (a dark variant: the light's discontinuities do not depend on ρ, QT/RT's leaves
+  /// do), so that every row can reach it (StudyResult::targetRaisedFrom).
   std::optional<int> targetLeaves;
   double leafTolerance = 0.05;
   int maxTuningRuns = 14;  ///< solver runs per configuration for the ε_BF bisection at most
@@ -233,9 +233,9 @@ std::vector<CurveRun> paretoFront(const std::vector<CurveRun>& runs, CurveCost c
 struct StudyResult {
   std::string scene;
   int targetLeaves = 0;
-  /// The default target (QT/RT at the scene's ε_BF) when it lay below (1 + 2 × leafTolerance) × the fewest
-  /// leaves a DM row reaches (at the largest ε_BF the tuning tries: its initial mesh and what ε_src
-  /// refines); the target was then raised to that. 0: not raised.
+  /// The default target (QT/RT at the scene's ε_BF) when the fewest leaves a DM row reaches (at the
+  /// largest ε_BF the tuning tries: its initial mesh and what ε_src refines) lay more than leafTolerance
+  /// above it; the target was then raised to (1 + leafTolerance) × those, the least they match. 0: not raised.
   int targetRaisedFrom = 0;
   SolverOptions base;            ///< the scene's parameters
   ReferenceResult reference;     ///< the fine radiosity solution ("radiosity reference" row)
