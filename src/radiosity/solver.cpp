@@ -817,23 +817,25 @@ long Solver::refine() {
   // the element pairs they reach are estimated and decided with the rest of this generation.
   if (m_tree) {
     updateNodePower();
-    std::vector<ClusterLink> stay;
     std::vector<std::pair<int, int>> reopen, retest;
-    stay.reserve(m_clusterLinks.size());
     // Each link's test in parallel (a pure function of the link and the node powers), the lists in order
     std::vector<uint8_t> stays(m_clusterLinks.size(), 0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, m_clusterLinks.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t k = r.begin(); k != r.end(); ++k) stays[k] = clusterLinkStays(m_clusterLinks[k]) ? 1 : 0;
     });
+    // The links that stay compacted in place, in order (a second array of them was the peak of the
+    // 2 656-polygon office's run: docs/results.md, "Session 16")
+    size_t kept = 0;
     for (size_t k = 0; k < m_clusterLinks.size(); ++k) {
-      const ClusterLink& l = m_clusterLinks[k];
-      if (m_budget.hasExceeded() || stays[k]) stay.push_back(l);
+      const ClusterLink l = m_clusterLinks[k];
+      if (m_budget.hasExceeded() || stays[k]) m_clusterLinks[kept++] = l;
       // A link the bound kept that the estimate test has not judged yet: tested now (it may stay)
       else if (std::isnan(l.testTransfer) && m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate)
         retest.emplace_back(l.receiver, l.source);
       else reopen.emplace_back(l.receiver, l.source);
     }
-    m_clusterLinks.swap(stay);
+    m_clusterLinks.resize(kept);
+    std::vector<uint8_t>().swap(stays);
     {  // the pool keeps the samples of the links that stayed only
       std::vector<ClusterSample> pool;
       pool.reserve(m_clusterSamples.size());
