@@ -5,6 +5,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -49,6 +53,16 @@ bool facesTowards(const Polygon& a, const Polygon& b) {
   for (const Vec3& v : b.vertices)
     if (dot(a.normal, v - o) > 1e-9 * scale) return true;
   return false;
+}
+
+/// Hands the heap's free pages back to the system (glibc's malloc_trim): after a phase that frees large
+/// arrays (the refinement's merge, the frontier pools' blocks), glibc keeps freed chunks below its
+/// dynamic mmap threshold (up to 32 MiB each) in the heap, resident, and the next phase's peak stacks on
+/// them. No effect on any value.
+void releaseFreeMemory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
 }
 
 }  // namespace
@@ -915,6 +929,7 @@ long Solver::refine() {
     std::inplace_merge(m_links.begin(), m_links.begin() + middle, m_links.end(), byReceiver);
   else
     std::sort(m_links.begin(), m_links.end(), byReceiver);
+  releaseFreeMemory();
   return newLinks;
 }
 
@@ -1088,6 +1103,7 @@ void Solver::updateSourceWeights() {
   m_frontierStart.swap(start);
   m_frontierNodes.swap(nodes);
   m_frontierWeights.swap(weights);
+  releaseFreeMemory();
 }
 
 Rgb Solver::gatheredRadiosity(size_t k) const {
