@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <span>
@@ -922,13 +923,28 @@ long Solver::refine() {
     return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
   };
   std::sort(added.begin(), added.end(), byReceiver);
-  const auto middle = static_cast<std::ptrdiff_t>(m_links.size());
-  m_links.insert(m_links.end(), added.begin(), added.end());
-  std::vector<Link>().swap(added);
-  if (std::is_sorted(m_links.begin(), m_links.begin() + middle, byReceiver))
-    std::inplace_merge(m_links.begin(), m_links.begin() + middle, m_links.end(), byReceiver);
-  else
-    std::sort(m_links.begin(), m_links.end(), byReceiver);
+  const bool sorted = std::is_sorted(m_links.begin(), m_links.end(), byReceiver);
+  if (sorted && m_links.capacity() < m_links.size() + added.size()) {
+    // The array must grow, so old and new are resident at once anyway: merge straight into the new one
+    // (std::merge keeps the first range's element first, as inplace_merge; the keys are unique) instead
+    // of appending and merging in place, whose temporary buffer (the smaller range) stacked on both
+    std::vector<Link> merged;
+    // Half as much again reserved: pages not yet written are not resident, so the room costs nothing
+    // until used, and a later refinement that adds fewer links merges in place instead of growing again
+    // (the 2 656-polygon office's iteration 3 added 10 % to its links: a second array at its peak)
+    const size_t need = m_links.size() + added.size();
+    merged.reserve(need + need / 2);
+    std::merge(m_links.begin(), m_links.end(), added.begin(), added.end(), std::back_inserter(merged), byReceiver);
+    std::vector<Link>().swap(m_links);
+    std::vector<Link>().swap(added);
+    m_links.swap(merged);
+  } else {
+    const auto middle = static_cast<std::ptrdiff_t>(m_links.size());
+    m_links.insert(m_links.end(), added.begin(), added.end());
+    std::vector<Link>().swap(added);
+    if (sorted) std::inplace_merge(m_links.begin(), m_links.begin() + middle, m_links.end(), byReceiver);
+    else std::sort(m_links.begin(), m_links.end(), byReceiver);
+  }
   releaseFreeMemory();
   return newLinks;
 }
