@@ -1021,7 +1021,7 @@ void Solver::updateSourceWeights() {
   struct Pool {
     std::vector<size_t> start{0};  ///< per frontier of the block
     std::vector<int> nodes;
-    std::vector<double> weights;
+    std::vector<float> weights;
   };
   std::vector<Pool> pools(blocks);
   std::vector<int> local(nl, -1);  // per link: its frontier within its block's pool, or -1 (the plain mean)
@@ -1084,7 +1084,7 @@ void Solver::updateSourceWeights() {
       if (!(sum > 0)) continue;  // no point sees the receiver: the plain mean
       for (double& x : w) x /= sum;
       pool.nodes.insert(pool.nodes.end(), front.begin(), front.end());
-      pool.weights.insert(pool.weights.end(), w.begin(), w.end());
+      for (double x : w) pool.weights.push_back(static_cast<float>(x));
       local[k] = static_cast<int>(pool.start.size()) - 1;
       pool.start.push_back(at + front.size());
     }
@@ -1093,10 +1093,10 @@ void Solver::updateSourceWeights() {
   // block, each block freed once copied: about one pool's memory at a time beside the blocks'
   std::vector<size_t>().swap(m_frontierStart);
   std::vector<int>().swap(m_frontierNodes);
-  std::vector<double>().swap(m_frontierWeights);
+  std::vector<float>().swap(m_frontierWeights);
   std::vector<size_t> start{0};
   std::vector<int> nodes;
-  std::vector<double> weights;
+  std::vector<float> weights;
   size_t frontiers = 0, entries = 0;
   for (const Pool& pool : pools) {
     frontiers += pool.start.size() - 1;

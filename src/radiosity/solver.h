@@ -344,10 +344,12 @@ class Solver {
   /// The links' source frontiers in one pool, rebuilt by every updateSourceWeights (a frontier that is no
   /// longer used is gone, one still used is copied over): frontier f (Link::frontier) is the parts
   /// m_frontierNodes[i] of the link's source with their shares m_frontierWeights[i] of its form factor
-  /// (summing to 1), i in [m_frontierStart[f], m_frontierStart[f + 1]).
+  /// (summing to 1 to float precision, about 1e-7), i in [m_frontierStart[f], m_frontierStart[f + 1]).
+  /// Floats: 8 bytes per entry instead of 12 (the pool is a tenth of a large solve's memory, and twice
+  /// that while it is rebuilt; docs/results.md, "Session 16").
   std::vector<size_t> m_frontierStart{0};
   std::vector<int> m_frontierNodes;
-  std::vector<double> m_frontierWeights;
+  std::vector<float> m_frontierWeights;
   std::unique_ptr<ClusterTree> m_tree;        ///< with clustering
   std::vector<ClusterLink> m_clusterLinks;    ///< sorted by receiver node after each refinement
   std::vector<ClusterSample> m_clusterSamples;  ///< the cluster links' source polygons (ClusterLink::sampleFirst)
