@@ -309,6 +309,45 @@ TEST(Clustering, SameSolutionWhateverTheThreads) {
   EXPECT_EQ(differ, 0u);
 }
 
+TEST(Clustering, LinksStaySortedAndUniqueAfterEveryRefinement) {
+  // The gather reads each receiver's links as one range: after every refinement the element links are
+  // sorted by (receiver, source) with no pair twice, whichever way they were merged (in place, or into a
+  // new array when they outgrow theirs; issue 15, session 16), and so are the cluster links (compacted in
+  // place). Stopped after 1, 2, 3 and 12 iterations, so that every refinement's result is checked.
+  const Scene s = tiledBox(0.5, 36.0, 6);
+  RayCaster caster(s);
+  size_t previous = 0;
+  for (int iterations : {1, 2, 3, 12}) {
+    Mesh mesh = Mesh::fromScene(s, 1e-3);
+    SolverOptions o = clusterOptions();
+    o.bfEps = 3e-4;
+    o.maxIterations = iterations;
+    Solver solver(mesh, caster, o);
+    solver.run();
+    const std::vector<Link>& links = solver.links();
+    ASSERT_FALSE(links.empty());
+    size_t bad = 0;
+    for (size_t k = 1; k < links.size(); ++k) {
+      const Link& a = links[k - 1];
+      const Link& b = links[k];
+      bad += a.receiver < b.receiver || (a.receiver == b.receiver && a.source < b.source) ? 0 : 1;
+    }
+    EXPECT_EQ(bad, 0u) << iterations << " iterations";
+    const std::vector<ClusterLink>& cl = solver.clusterLinks();
+    EXPECT_GT(cl.size(), 0u);
+    size_t badClusters = 0;
+    for (size_t k = 1; k < cl.size(); ++k)
+      badClusters += cl[k - 1].receiver < cl[k].receiver ||
+                             (cl[k - 1].receiver == cl[k].receiver && cl[k - 1].source < cl[k].source)
+                         ? 0
+                         : 1;
+    EXPECT_EQ(badClusters, 0u) << iterations << " iterations";
+    // Refinement only adds links here (the box's links all carry light): more iterations, at least as many
+    EXPECT_GE(links.size(), previous) << iterations << " iterations";
+    previous = links.size();
+  }
+}
+
 TEST(Clustering, EstimateRefinementBalancesItsEnergyWithFewerLinks) {
   // The same box with SolverOptions::ClusterRefinement::kEstimate: pairs stay cluster links by their
   // estimated power rather than the bound, so at most as many links, and the balance within the same 1 %
