@@ -5,10 +5,15 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <span>
@@ -49,6 +54,16 @@ bool facesTowards(const Polygon& a, const Polygon& b) {
   for (const Vec3& v : b.vertices)
     if (dot(a.normal, v - o) > 1e-9 * scale) return true;
   return false;
+}
+
+/// Hands the heap's free pages back to the system (glibc's malloc_trim): after a phase that frees large
+/// arrays (the refinement's merge, the frontier pools' blocks), glibc keeps freed chunks below its
+/// dynamic mmap threshold (up to 32 MiB each) in the heap, resident, and the next phase's peak stacks on
+/// them. No effect on any value.
+void releaseFreeMemory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
 }
 
 }  // namespace
@@ -817,23 +832,25 @@ long Solver::refine() {
   // the element pairs they reach are estimated and decided with the rest of this generation.
   if (m_tree) {
     updateNodePower();
-    std::vector<ClusterLink> stay;
     std::vector<std::pair<int, int>> reopen, retest;
-    stay.reserve(m_clusterLinks.size());
     // Each link's test in parallel (a pure function of the link and the node powers), the lists in order
     std::vector<uint8_t> stays(m_clusterLinks.size(), 0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, m_clusterLinks.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t k = r.begin(); k != r.end(); ++k) stays[k] = clusterLinkStays(m_clusterLinks[k]) ? 1 : 0;
     });
+    // The links that stay compacted in place, in order (a second array of them was the peak of the
+    // 2 656-polygon office's run: docs/results.md, "Session 16")
+    size_t kept = 0;
     for (size_t k = 0; k < m_clusterLinks.size(); ++k) {
-      const ClusterLink& l = m_clusterLinks[k];
-      if (m_budget.hasExceeded() || stays[k]) stay.push_back(l);
+      const ClusterLink l = m_clusterLinks[k];
+      if (m_budget.hasExceeded() || stays[k]) m_clusterLinks[kept++] = l;
       // A link the bound kept that the estimate test has not judged yet: tested now (it may stay)
       else if (std::isnan(l.testTransfer) && m_options.clusterRefinement == SolverOptions::ClusterRefinement::kEstimate)
         retest.emplace_back(l.receiver, l.source);
       else reopen.emplace_back(l.receiver, l.source);
     }
-    m_clusterLinks.swap(stay);
+    m_clusterLinks.resize(kept);
+    std::vector<uint8_t>().swap(stays);
     {  // the pool keeps the samples of the links that stayed only
       std::vector<ClusterSample> pool;
       pool.reserve(m_clusterSamples.size());
@@ -906,13 +923,29 @@ long Solver::refine() {
     return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
   };
   std::sort(added.begin(), added.end(), byReceiver);
-  const auto middle = static_cast<std::ptrdiff_t>(m_links.size());
-  m_links.insert(m_links.end(), added.begin(), added.end());
-  std::vector<Link>().swap(added);
-  if (std::is_sorted(m_links.begin(), m_links.begin() + middle, byReceiver))
-    std::inplace_merge(m_links.begin(), m_links.begin() + middle, m_links.end(), byReceiver);
-  else
-    std::sort(m_links.begin(), m_links.end(), byReceiver);
+  const bool sorted = std::is_sorted(m_links.begin(), m_links.end(), byReceiver);
+  if (sorted && m_links.capacity() < m_links.size() + added.size()) {
+    // The array must grow, so old and new are resident at once anyway: merge straight into the new one
+    // (std::merge keeps the first range's element first, as inplace_merge; the keys are unique) instead
+    // of appending and merging in place, whose temporary buffer (the smaller range) stacked on both
+    std::vector<Link> merged;
+    // Half as much again reserved: pages not yet written are not resident, so the room costs nothing
+    // until used, and a later refinement that adds fewer links merges in place instead of growing again
+    // (the 2 656-polygon office's iteration 3 added 10 % to its links: a second array at its peak)
+    const size_t need = m_links.size() + added.size();
+    merged.reserve(need + need / 2);
+    std::merge(m_links.begin(), m_links.end(), added.begin(), added.end(), std::back_inserter(merged), byReceiver);
+    std::vector<Link>().swap(m_links);
+    std::vector<Link>().swap(added);
+    m_links.swap(merged);
+  } else {
+    const auto middle = static_cast<std::ptrdiff_t>(m_links.size());
+    m_links.insert(m_links.end(), added.begin(), added.end());
+    std::vector<Link>().swap(added);
+    if (sorted) std::inplace_merge(m_links.begin(), m_links.begin() + middle, m_links.end(), byReceiver);
+    else std::sort(m_links.begin(), m_links.end(), byReceiver);
+  }
+  releaseFreeMemory();
   return newLinks;
 }
 
@@ -988,7 +1021,7 @@ void Solver::updateSourceWeights() {
   struct Pool {
     std::vector<size_t> start{0};  ///< per frontier of the block
     std::vector<int> nodes;
-    std::vector<double> weights;
+    std::vector<float> weights;
   };
   std::vector<Pool> pools(blocks);
   std::vector<int> local(nl, -1);  // per link: its frontier within its block's pool, or -1 (the plain mean)
@@ -1051,7 +1084,7 @@ void Solver::updateSourceWeights() {
       if (!(sum > 0)) continue;  // no point sees the receiver: the plain mean
       for (double& x : w) x /= sum;
       pool.nodes.insert(pool.nodes.end(), front.begin(), front.end());
-      pool.weights.insert(pool.weights.end(), w.begin(), w.end());
+      for (double x : w) pool.weights.push_back(static_cast<float>(x));
       local[k] = static_cast<int>(pool.start.size()) - 1;
       pool.start.push_back(at + front.size());
     }
@@ -1060,10 +1093,10 @@ void Solver::updateSourceWeights() {
   // block, each block freed once copied: about one pool's memory at a time beside the blocks'
   std::vector<size_t>().swap(m_frontierStart);
   std::vector<int>().swap(m_frontierNodes);
-  std::vector<double>().swap(m_frontierWeights);
+  std::vector<float>().swap(m_frontierWeights);
   std::vector<size_t> start{0};
   std::vector<int> nodes;
-  std::vector<double> weights;
+  std::vector<float> weights;
   size_t frontiers = 0, entries = 0;
   for (const Pool& pool : pools) {
     frontiers += pool.start.size() - 1;
@@ -1086,6 +1119,7 @@ void Solver::updateSourceWeights() {
   m_frontierStart.swap(start);
   m_frontierNodes.swap(nodes);
   m_frontierWeights.swap(weights);
+  releaseFreeMemory();
 }
 
 Rgb Solver::gatheredRadiosity(size_t k) const {
