@@ -47,20 +47,7 @@ int DmReceiver::locate(const Vec2& q) const {
   return best >= 0 ? best : bestSliver;
 }
 
-bool DmReceiver::nearBoundary(const Vec2& q) const {
-  const size_t n = boundary.size();
-  const double tol2 = boundaryTolerance * boundaryTolerance;
-  for (size_t i = 0; i < n; ++i) {
-    const auto& a = boundary[i];
-    const auto& b = boundary[(i + 1) % n];
-    const double ex = b[0] - a[0], ey = b[1] - a[1], px = q[0] - a[0], py = q[1] - a[1];
-    const double len2 = ex * ex + ey * ey;
-    const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
-    const double dx = px - t * ex, dy = py - t * ey;
-    if (dx * dx + dy * dy <= tol2) return true;
-  }
-  return false;
-}
+bool DmReceiver::nearBoundary(const Vec2& q) const { return nearLoopBoundary(boundary, q, boundaryTolerance); }
 
 namespace {
 

@@ -515,7 +515,9 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     }
     size_t j = k;
     while (j + 1 < states.size() && states[j + 1] == states[k]) ++j;
-    auto bisect = [&](double good, double bad) {
+    // The edges the end lines graze (below u0, above u1): the tags here, the exact ends (exactEnd) below
+    std::vector<int> grazed0, grazed1;
+    auto bisect = [&](double good, double bad, std::vector<int>& grazed) {
       for (int it = 0; it < 60 && std::fabs(bad - good) > tol::kParameterResolution; ++it) {
         const double m = 0.5 * (good + bad);
         (surface.at(m) == states[k] ? good : bad) = m;
@@ -526,16 +528,16 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       // bar's top onto the wall behind, the surface of that edge with the other two never traced)
       const LineState sb = surface.at(bad), sg = surface.at(good);
       current = {sg.l, sg.w};
-      if (sg.valid && !(sb == sg))
-        for (int e4 : grazedEdges(ctx, triple, sg.l, sg.w)) {
-          tag(triple[0], triple[1], e4);
-          tag(triple[0], triple[2], e4);
-          tag(triple[1], triple[2], e4);
-        }
+      if (sg.valid && !(sb == sg)) grazed = grazedEdges(ctx, triple, sg.l, sg.w);
+      for (int e4 : grazed) {
+        tag(triple[0], triple[1], e4);
+        tag(triple[0], triple[2], e4);
+        tag(triple[1], triple[2], e4);
+      }
       return good;
     };
-    double u0 = k > 0 ? bisect(us[k], us[k - 1]) : us[k];
-    double u1 = j + 1 < states.size() ? bisect(us[j], us[j + 1]) : us[j];
+    double u0 = k > 0 ? bisect(us[k], us[k - 1], grazed0) : us[k];
+    double u1 = j + 1 < states.size() ? bisect(us[j], us[j + 1], grazed1) : us[j];
     // An ill-conditioned parametrisation: the run is narrow in u while its lines sweep far along another
     // edge of the triple (an occluder edge a hair in front of the light along the parameter edge, stress
     // seed 56: 1e-11 of u for the whole height of a wall). u then cannot resolve the conic, nor its ends
@@ -604,7 +606,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     // undecidable as the end itself, so the run is continued over them to that parameter, on its own
     // receiver's plane (conservative: the curve overshoots by at most the touch, it no longer stops short).
     // Only while the samples in between keep the first bad sample's outcome (nothing else changes there).
-    const auto exactEnd = [&](double uEnd, size_t badSample, int dir) -> double {
+    const auto exactEnd = [&](double uEnd, size_t badSample, int dir, const std::vector<int>& grazed) -> double {
       if (surf != &surface) return NAN;
       Vec3 l, w;
       if (!run.lineAt(uEnd, l, w)) return NAN;
@@ -615,7 +617,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
         return nl > 0 ? std::fabs(dot(a - p, n)) / nl : length(cross(a - p, along));
       };
       double best = NAN;
-      for (int e4 : grazedEdges(ctx, triple, l, w)) {
+      for (int e4 : grazed) {
         const Vec3 a = ctx.vertices[ctx.edges[e4].a], d = ctx.vertices[ctx.edges[e4].b] - a;
         if (!(lineDistance(l, w, a, d) <= touch)) continue;
         for (double uc : run.meetingLine(a, d, true)) {
@@ -689,7 +691,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
     const LineState s0 = run.at(u0), s1 = run.at(u1);
     if (s0 == states[k] && s1 == states[k] && u1 > u0) {
       if (k > 0) {  // continued below u0 to its exact end: the points from there up to (not including) s0.p
-        const double uc = exactEnd(u0, k - 1, -1);
+        const double uc = exactEnd(u0, k - 1, -1, grazed0);
         Vec3 pc;
         if (std::isfinite(uc) && onReceiver(uc, pc) && length(pc - s0.p) > chord) {
           std::vector<Vec3> beyond;
@@ -699,7 +701,7 @@ TripleResult traceTriple(const LightContext& ctx, const std::array<int, 3>& trip
       pts.push_back(s0.p);
       refine(u0, s0.p, u1, s1.p, run.at(0.5 * (u0 + u1)), 0);
       if (j + 1 < states.size()) {
-        const double uc = exactEnd(u1, j + 1, 1);
+        const double uc = exactEnd(u1, j + 1, 1, grazed1);
         Vec3 pc;
         std::vector<Vec3> beyond;
         if (std::isfinite(uc) && onReceiver(uc, pc) && length(pc - s1.p) > chord && refineBeyond(u1, s1.p, uc, pc, 0, beyond))

@@ -1,5 +1,6 @@
 #include "geometry/polygon.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/vec2.h"
@@ -111,6 +112,21 @@ std::optional<std::vector<std::array<int, 3>>> triangulatePolygon(const std::vec
   if (turn(idx[0], idx[1], idx[2]) <= 0) return std::nullopt;
   tris.push_back({idx[0], idx[1], idx[2]});
   return tris;
+}
+
+bool nearLoopBoundary(const std::vector<Vec2>& loop, const Vec2& q, double tolerance) {
+  const size_t n = loop.size();
+  const double tol2 = tolerance * tolerance;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2& a = loop[i];
+    const Vec2& b = loop[(i + 1) % n];
+    const double ex = b[0] - a[0], ey = b[1] - a[1], px = q[0] - a[0], py = q[1] - a[1];
+    const double len2 = ex * ex + ey * ey;
+    const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
+    const double dx = px - t * ex, dy = py - t * ey;
+    if (dx * dx + dy * dy <= tol2) return true;
+  }
+  return false;
 }
 
 }  // namespace penumbra

@@ -4,6 +4,7 @@
 #include <optional>
 #include <vector>
 
+#include "geometry/vec2.h"
 #include "geometry/vec3.h"
 
 namespace penumbra {
@@ -31,5 +32,8 @@ bool isConvex(const std::vector<Vec3>& v);
 /// with the input orientation, or nullopt if the loop is not simple enough to clip. O(n³) worst case;
 /// input faces are small.
 std::optional<std::vector<std::array<int, 3>>> triangulatePolygon(const std::vector<Vec3>& v);
+
+/// True when q is within `tolerance` of the closed 2D loop's boundary (the distance to its nearest edge).
+bool nearLoopBoundary(const std::vector<Vec2>& loop, const Vec2& q, double tolerance);
 
 }  // namespace penumbra

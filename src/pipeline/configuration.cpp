@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "dm/discontinuity_mesh.h"
+#include "geometry/polygon.h"
 #include "geometry/tolerances.h"
 #include "geometry/vec2.h"
 #include "visibility/exact_visibility.h"
@@ -102,7 +103,7 @@ class SplitSceneBackprojections final : public SourceVisibility {
   SourceSample evaluate(const Vec3& x, const Vec3& n, int receiver, int light, uint64_t seed) const override {
     if (receiver < 0) return m_dm.evaluate(x, n, -1, light, seed);
     const Piece& piece = m_pieces[receiver];
-    if (piece.split && nearBoundary(piece, piece.frame(x))) {
+    if (piece.split && nearLoopBoundary(piece.boundary, piece.frame(x), m_tolerance)) {
       m_boundaryQueries.fetch_add(1, std::memory_order_relaxed);
       return m_oracle.evaluate(x, n, receiver, light, seed);
     }
@@ -118,21 +119,6 @@ class SplitSceneBackprojections final : public SourceVisibility {
     std::vector<Vec2> boundary;
   };
 
-  /// q within m_tolerance of the piece's boundary (2D distance in its frame, as DmReceiver::nearBoundary)
-  bool nearBoundary(const Piece& piece, const Vec2& q) const {
-    const size_t n = piece.boundary.size();
-    const double tol2 = m_tolerance * m_tolerance;
-    for (size_t i = 0; i < n; ++i) {
-      const Vec2& a = piece.boundary[i];
-      const Vec2& b = piece.boundary[(i + 1) % n];
-      const double ex = b[0] - a[0], ey = b[1] - a[1], px = q[0] - a[0], py = q[1] - a[1];
-      const double len2 = ex * ex + ey * ey;
-      const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
-      const double dx = px - t * ex, dy = py - t * ey;
-      if (dx * dx + dy * dy <= tol2) return true;
-    }
-    return false;
-  }
 
   const std::vector<int>& m_inputPolygon;
   const DiscontinuityMesh& m_dm;
